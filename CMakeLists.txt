@@ -1,0 +1,34 @@
+cmake_minimum_required(VERSION 3.25)
+project(drhc_fleet LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(DRHC_WERROR "Treat compiler warnings as errors" OFF)
+add_compile_options(-Wall -Wextra)
+if(DRHC_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+# Every executable lands in build/bin/.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+
+# Repository root on the include path: #include "common/models/wheeled.h".
+include_directories(${CMAKE_SOURCE_DIR})
+
+add_subdirectory(common)
+add_subdirectory(lockstep)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,23 @@
+add_library(common
+  models/angle.cc
+  models/fan_map.cc
+  models/hovercraft.cc
+  models/nominal_params.cc
+  models/wheeled.cc
+  spline/cubic_spline.cc
+  cost/terms.cc
+  rhc/controller.cc
+  rhc/cost_set.cc
+  rhc/flat_wheeled.cc
+  rhc/plan.cc
+  rhc/problem.cc
+  rhc/reference.cc
+  solver/ipopt_solver.cc
+  sim/cases.cc
+  sim/metrics.cc
+)
+target_link_libraries(common PUBLIC Eigen3::Eigen)
+# Ipopt is private: only solver/ipopt_solver.cc includes it. Debian's 3.11
+# headers need HAVE_CSTDDEF to find <cstddef>.
+target_link_libraries(common PRIVATE PkgConfig::IPOPT)
+set_source_files_properties(solver/ipopt_solver.cc PROPERTIES COMPILE_DEFINITIONS HAVE_CSTDDEF)

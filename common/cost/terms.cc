@@ -1,0 +1,198 @@
+#include "common/cost/terms.h"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace drhc {
+namespace {
+
+double WrapAngle(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
+
+std::vector<int> Nonzero(const Eigen::VectorXd& w) {
+  std::vector<int> idx;
+  for (int i = 0; i < w.size(); ++i) {
+    if (w[i] < 0.0) throw std::invalid_argument("cost weights must be >= 0");
+    if (w[i] > 0.0) idx.push_back(i);
+  }
+  return idx;
+}
+
+// √(weight·dt) for integral stages, √weight for the terminal.
+double Scale(const Stage& s, double weight) {
+  return std::sqrt(s.terminal ? weight : weight * s.dt_s);
+}
+
+}  // namespace
+
+TrackingTerm::TrackingTerm(std::string name, Eigen::VectorXd stage_weights,
+                           Eigen::VectorXd terminal_weights)
+    : CostTerm(std::move(name)),
+      q_(std::move(stage_weights)),
+      r_(std::move(terminal_weights)),
+      stage_idx_(Nonzero(q_)),
+      terminal_idx_(Nonzero(r_)) {}
+
+void TrackingTerm::SetReference(std::vector<Eigen::VectorXd> reference,
+                                Eigen::VectorXd terminal_reference) {
+  reference_ = std::move(reference);
+  terminal_reference_ = std::move(terminal_reference);
+}
+
+void TrackingTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
+                            Eigen::Ref<Eigen::MatrixXd> dr_dx,
+                            Eigen::Ref<Eigen::MatrixXd> /*dr_du*/) const {
+  const auto& idx = s.terminal ? terminal_idx_ : stage_idx_;
+  const Eigen::VectorXd& w = s.terminal ? r_ : q_;
+  const Eigen::VectorXd& ref = s.terminal ? terminal_reference_ : reference_[s.k];
+  for (size_t row = 0; row < idx.size(); ++row) {
+    const int i = idx[row];
+    const double scale = Scale(s, w[i]);
+    r[row] = scale * ((*s.x)[i] - ref[i]);
+    dr_dx(row, i) = scale;
+  }
+}
+
+DesiredAngleTerm::DesiredAngleTerm(std::string name, DesiredAngleMode mode, double stage_weight,
+                                   double terminal_weight, PositionIndex pos, int theta_index,
+                                   double lateral_scale_m)
+    : CostTerm(std::move(name)),
+      mode_(mode),
+      stage_weight_(stage_weight),
+      terminal_weight_(terminal_weight),
+      pos_(pos),
+      theta_(theta_index),
+      lateral_scale_m_(lateral_scale_m) {
+  if (stage_weight < 0 || terminal_weight < 0 || !(lateral_scale_m > 0)) {
+    throw std::invalid_argument("desired angle weights must be >= 0 and the scale > 0");
+  }
+}
+
+void DesiredAngleTerm::SetReference(std::vector<Eigen::Vector2d> reference,
+                                    Eigen::Vector2d terminal_reference) {
+  reference_ = std::move(reference);
+  terminal_reference_ = terminal_reference;
+}
+
+void DesiredAngleTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
+                                Eigen::Ref<Eigen::MatrixXd> dr_dx,
+                                Eigen::Ref<Eigen::MatrixXd> /*dr_du*/) const {
+  const double scale = Scale(s, s.terminal ? terminal_weight_ : stage_weight_);
+  const Eigen::Vector2d ref = s.terminal ? terminal_reference_ : reference_[s.k];
+  const Eigen::VectorXd& x = *s.x;
+  const double th = x[theta_];
+  switch (mode_) {
+    case DesiredAngleMode::kLiteral: {
+      // θ_D = atan2(dy, dx) with (dx, dy) = ref − p; ∂θ_D/∂p = (dy, −dx)/d².
+      const double dx = ref.x() - x[pos_.x], dy = ref.y() - x[pos_.y];
+      const double d2 = dx * dx + dy * dy + 1e-12;
+      r[0] = scale * WrapAngle(th - std::atan2(dy, dx));
+      dr_dx(0, theta_) = scale;
+      dr_dx(0, pos_.x) = -scale * dy / d2;
+      dr_dx(0, pos_.y) = scale * dx / d2;
+      break;
+    }
+    case DesiredAngleMode::kFrozen: {
+      const Eigen::VectorXd& x0 = *s.x0;
+      const double theta_d = std::atan2(ref.y() - x0[pos_.y], ref.x() - x0[pos_.x]);
+      r[0] = scale * WrapAngle(th - theta_d);
+      dr_dx(0, theta_) = scale;
+      break;
+    }
+    case DesiredAngleMode::kLateral: {
+      const double dx = ref.x() - x[pos_.x], dy = ref.y() - x[pos_.y];
+      const double c = std::cos(th), sn = std::sin(th);
+      const double k = scale / lateral_scale_m_;
+      r[0] = k * (c * dy - sn * dx);
+      dr_dx(0, theta_) = k * (-sn * dy - c * dx);
+      dr_dx(0, pos_.x) = k * sn;
+      dr_dx(0, pos_.y) = -k * c;
+      break;
+    }
+  }
+}
+
+InputEffortTerm::InputEffortTerm(std::string name, Eigen::VectorXd weights, int first_stage)
+    : CostTerm(std::move(name)), c_(std::move(weights)), first_stage_(first_stage) {
+  Nonzero(c_);
+}
+
+void InputEffortTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
+                               Eigen::Ref<Eigen::MatrixXd> /*dr_dx*/,
+                               Eigen::Ref<Eigen::MatrixXd> dr_du) const {
+  if (s.k < first_stage_) return;  // zero rows before the shifted window
+  for (int i = 0; i < c_.size(); ++i) {
+    const double scale = Scale(s, c_[i]);
+    r[i] = scale * (*s.u)[i];
+    dr_du(i, i) = scale;
+  }
+}
+
+FormationTerm::FormationTerm(std::string name, PositionIndex pos, double r_ij_m,
+                             double stage_weight, double terminal_weight, int first_stage,
+                             double smoothing_m)
+    : CostTerm(std::move(name)),
+      pos_(pos),
+      r_ij_(r_ij_m),
+      stage_weight_(stage_weight),
+      terminal_weight_(terminal_weight),
+      first_stage_(first_stage),
+      eps_(smoothing_m) {
+  if (r_ij_m < 0 || stage_weight < 0 || terminal_weight < 0) {
+    throw std::invalid_argument("formation r_ij and weights must be >= 0");
+  }
+}
+
+void FormationTerm::SetNeighbour(std::vector<Eigen::Vector2d> positions,
+                                 Eigen::Vector2d terminal_position) {
+  neighbour_ = std::move(positions);
+  terminal_neighbour_ = terminal_position;
+}
+
+void FormationTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
+                             Eigen::Ref<Eigen::MatrixXd> dr_dx,
+                             Eigen::Ref<Eigen::MatrixXd> /*dr_du*/) const {
+  if (!s.terminal && s.k < first_stage_) return;
+  const double scale = Scale(s, s.terminal ? terminal_weight_ : stage_weight_);
+  const Eigen::Vector2d pj = s.terminal ? terminal_neighbour_ : neighbour_[s.k];
+  const Eigen::Vector2d e((*s.x)[pos_.x] - pj.x(), (*s.x)[pos_.y] - pj.y());
+  const double d = std::sqrt(e.squaredNorm() + eps_ * eps_);
+  r[0] = scale * (d - r_ij_);
+  dr_dx(0, pos_.x) = scale * e.x() / d;
+  dr_dx(0, pos_.y) = scale * e.y() / d;
+}
+
+ObstacleTerm::ObstacleTerm(std::string name, PositionIndex pos, Eigen::Vector2d center,
+                           double radius_m, double weight, double barrier_switch_m)
+    : CostTerm(std::move(name)),
+      pos_(pos),
+      center_(center),
+      radius_(radius_m),
+      weight_(weight),
+      s0_(barrier_switch_m) {
+  if (!(radius_m > 0) || weight < 0 || !(barrier_switch_m > 0)) {
+    throw std::invalid_argument("obstacle needs radius > 0, weight >= 0, switch > 0");
+  }
+}
+
+void ObstacleTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
+                            Eigen::Ref<Eigen::MatrixXd> dr_dx,
+                            Eigen::Ref<Eigen::MatrixXd> /*dr_du*/) const {
+  const double scale = Scale(s, weight_);
+  const Eigen::Vector2d e((*s.x)[pos_.x] - center_.x(), (*s.x)[pos_.y] - center_.y());
+  const double d = std::sqrt(e.squaredNorm() + 1e-12);
+  const double clearance = d - radius_;
+  double phi, dphi;
+  if (clearance >= s0_) {
+    phi = 1.0 / clearance;
+    dphi = -1.0 / (clearance * clearance);
+  } else {  // tangent continuation: keeps growing inside the obstacle
+    phi = 2.0 / s0_ - clearance / (s0_ * s0_);
+    dphi = -1.0 / (s0_ * s0_);
+  }
+  r[0] = scale * phi;
+  dr_dx(0, pos_.x) = scale * dphi * e.x() / d;
+  dr_dx(0, pos_.y) = scale * dphi * e.y() / d;
+}
+
+}  // namespace drhc

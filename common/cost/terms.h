@@ -1,0 +1,181 @@
+// Cost terms of the local RHC problems, each a named block of weighted
+// residuals; the cost is Σ residual², so a term with weight w contributes
+// √(w·dt)·e per stage for an integral ∫ w e² dτ (rectangle rule over the N_i
+// samples) and √w·e for a terminal w·e².
+//
+// A term sees one stage at a time: stage k = 1..N uses the predicted state
+// x_k = x(t_k) and the input u_{k-1} applied just before it; the terminal
+// stage sees x_N = x(t + T). Rows per stage are fixed (structure never
+// changes during a run); a term that is inactive at some stage (the shifted
+// follower form (88)) writes zero rows there.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace drhc {
+
+struct Stage {
+  int k = 0;               // 1..N, or N for the terminal stage
+  bool terminal = false;
+  double t_s = 0.0;        // absolute (global) time of x_k
+  double dt_s = 0.0;       // sample spacing
+  const Eigen::VectorXd* x = nullptr;   // x_k
+  const Eigen::VectorXd* u = nullptr;   // u_{k-1} (stage) / u_{N-1} (terminal)
+  const Eigen::VectorXd* x0 = nullptr;  // the initial state of the horizon
+};
+
+class CostTerm {
+ public:
+  explicit CostTerm(std::string name) : name_(std::move(name)) {}
+  virtual ~CostTerm() = default;
+  const std::string& name() const { return name_; }
+
+  virtual int stage_rows() const = 0;
+  virtual int terminal_rows() const = 0;
+  // Writes rows() residuals and their Jacobians w.r.t. x_k and u_{k-1}; the
+  // Jacobian blocks arrive zeroed.
+  virtual void Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
+                        Eigen::Ref<Eigen::MatrixXd> dr_dx,
+                        Eigen::Ref<Eigen::MatrixXd> dr_du) const = 0;
+
+ private:
+  std::string name_;
+};
+
+// Positions of x and y inside a model's state vector.
+struct PositionIndex {
+  int x = 0;
+  int y = 1;
+};
+
+// Tracking (56)/(82): ∫ ‖x − x_D‖²_Q dτ + ‖x(t+T) − x_D(t+T)‖²_R with diagonal
+// Q and R. The reference per stage is set before each solve; it can also be a
+// neighbour's predicted state (the angle example (33)).
+class TrackingTerm : public CostTerm {
+ public:
+  TrackingTerm(std::string name, Eigen::VectorXd stage_weights, Eigen::VectorXd terminal_weights);
+  // reference[k] for k = 0..N (index 0 unused); terminal_reference for x_N.
+  void SetReference(std::vector<Eigen::VectorXd> reference, Eigen::VectorXd terminal_reference);
+
+  int stage_rows() const override { return static_cast<int>(stage_idx_.size()); }
+  int terminal_rows() const override { return static_cast<int>(terminal_idx_.size()); }
+  void Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::MatrixXd> dr_dx,
+                Eigen::Ref<Eigen::MatrixXd> dr_du) const override;
+
+ private:
+  Eigen::VectorXd q_, r_;
+  std::vector<int> stage_idx_, terminal_idx_;
+  std::vector<Eigen::VectorXd> reference_;
+  Eigen::VectorXd terminal_reference_;
+};
+
+// How the desired angle θ_D of (66) enters the cost.
+enum class DesiredAngleMode {
+  // (66) literally: θ_D = atan2(y_D − y, x_D − x) on the predicted positions,
+  // residual wrap(θ − θ_D). Singular where tracking is good (d → 0).
+  kLiteral,
+  // θ_D from the sampled position x(t) held over the horizon: smooth, but it
+  // points the vehicle at where the reference was.
+  kFrozen,
+  // The default: the body-frame lateral error cos θ (y_D − y) − sin θ (x_D − x)
+  // = d sin(θ_D − θ), divided by a length scale. Smooth everywhere.
+  kLateral,
+};
+
+class DesiredAngleTerm : public CostTerm {
+ public:
+  DesiredAngleTerm(std::string name, DesiredAngleMode mode, double stage_weight,
+                   double terminal_weight, PositionIndex pos, int theta_index,
+                   double lateral_scale_m = 0.1);
+  // Reference positions (x_D, y_D) per stage k = 0..N, and the terminal one.
+  void SetReference(std::vector<Eigen::Vector2d> reference, Eigen::Vector2d terminal_reference);
+
+  int stage_rows() const override { return stage_weight_ > 0 ? 1 : 0; }
+  int terminal_rows() const override { return terminal_weight_ > 0 ? 1 : 0; }
+  void Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::MatrixXd> dr_dx,
+                Eigen::Ref<Eigen::MatrixXd> dr_du) const override;
+  DesiredAngleMode mode() const { return mode_; }
+
+ private:
+  DesiredAngleMode mode_;
+  double stage_weight_, terminal_weight_;
+  PositionIndex pos_;
+  int theta_;
+  double lateral_scale_m_;
+  std::vector<Eigen::Vector2d> reference_;
+  Eigen::Vector2d terminal_reference_;
+};
+
+// Input effort (82) ∫ ‖u‖²_C dτ with diagonal C; with first_stage > 1 it
+// starts later in the horizon, as the σ-shifted follower form (88).
+class InputEffortTerm : public CostTerm {
+ public:
+  InputEffortTerm(std::string name, Eigen::VectorXd weights, int first_stage = 1);
+  int stage_rows() const override { return static_cast<int>(c_.size()); }
+  int terminal_rows() const override { return 0; }
+  void Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::MatrixXd> dr_dx,
+                Eigen::Ref<Eigen::MatrixXd> dr_du) const override;
+  void set_first_stage(int k) { first_stage_ = k; }
+
+ private:
+  Eigen::VectorXd c_;
+  int first_stage_;
+};
+
+// Formation (57) with one neighbour j:
+//   ∫ P (‖p_i − p_j‖ − r_ij)² dτ + K (‖p_i(t+T) − p_j(t)‖ − r_ij)²
+// The terminal term compares with the neighbour's position at t, as (57) is
+// written. ‖·‖ is smoothed as √(‖·‖² + ε²): (57)'s √ has no gradient at zero
+// distance, exactly where (77)/(78) start three vehicles. The σ-shifted
+// follower form (88) compares both trajectories at τ + (i−1)σ; over a finite
+// horizon that is the same integrand starting (i−1)σ into the horizon
+// (first_stage = 1 + round((i−1)σ/dt)), with the neighbour sampled by the
+// caller at those times.
+class FormationTerm : public CostTerm {
+ public:
+  FormationTerm(std::string name, PositionIndex pos, double r_ij_m, double stage_weight,
+                double terminal_weight, int first_stage = 1, double smoothing_m = 1e-3);
+  // Neighbour positions at the stage times k = 0..N, and p_j(t) for the terminal.
+  void SetNeighbour(std::vector<Eigen::Vector2d> positions, Eigen::Vector2d terminal_position);
+
+  int stage_rows() const override { return stage_weight_ > 0 ? 1 : 0; }
+  int terminal_rows() const override { return terminal_weight_ > 0 ? 1 : 0; }
+  void Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::MatrixXd> dr_dx,
+                Eigen::Ref<Eigen::MatrixXd> dr_du) const override;
+  void set_first_stage(int k) { first_stage_ = k; }
+  double r_ij_m() const { return r_ij_; }
+
+ private:
+  PositionIndex pos_;
+  double r_ij_, stage_weight_, terminal_weight_;
+  int first_stage_;
+  double eps_;
+  std::vector<Eigen::Vector2d> neighbour_;
+  Eigen::Vector2d terminal_neighbour_;
+};
+
+// Obstacle potential (85): ∫ P (‖p − z_o‖ − R_o)⁻² dτ, as the residual
+// √(P dt)·φ(d − R_o) with φ(s) = 1/s. (85) is symmetric about the boundary, so
+// a path that tunnels through the obstacle would see a finite, even falling
+// cost; below the clearance s₀ φ continues along its tangent instead
+// (φ = 2/s₀ − s/s₀²), so the cost keeps growing all the way to the centre.
+class ObstacleTerm : public CostTerm {
+ public:
+  ObstacleTerm(std::string name, PositionIndex pos, Eigen::Vector2d center, double radius_m,
+               double weight, double barrier_switch_m = 0.05);
+  int stage_rows() const override { return 1; }
+  int terminal_rows() const override { return 0; }
+  void Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::MatrixXd> dr_dx,
+                Eigen::Ref<Eigen::MatrixXd> dr_du) const override;
+  const Eigen::Vector2d& center() const { return center_; }
+  double radius_m() const { return radius_; }
+
+ private:
+  PositionIndex pos_;
+  Eigen::Vector2d center_;
+  double radius_, weight_, s0_;
+};
+
+}  // namespace drhc

@@ -1,0 +1,206 @@
+// The receding-horizon controller of one vehicle: Step(t_s, x(t_s), context)
+// -> plan. It never reads a clock and never touches a socket, so the node
+// process and the in-process closed loop run the same code.
+//
+// Each step: refresh the cost terms for the horizon [t_s, t_s + T], warm
+// start from the previous solution shifted to t_s (with Ipopt's multipliers),
+// solve within the time budget. An unusable solve keeps the previous plan
+// (which is in absolute time, so it is already "shifted"); after
+// failures_before_neutral unusable solves in a row the plan is neutral.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+
+#include "common/models/angle.h"
+#include "common/models/hovercraft.h"
+#include "common/models/wheeled.h"
+#include "common/rhc/cost_set.h"
+#include "common/rhc/flat_wheeled.h"
+#include "common/rhc/plan.h"
+#include "common/rhc/problem.h"
+#include "common/rhc/shooting.h"
+#include "common/solver/solver.h"
+
+namespace drhc {
+
+struct ControllerConfig {
+  HorizonConfig horizon;  // T, N_c, N_i (58)/(80)
+  double period_s = 0.1;  // δ
+  SolverOptions solver;
+  CostConfig cost;
+  int failures_before_neutral = 3;
+};
+
+struct StepResult {
+  Plan plan;               // what to apply from now on
+  SolveResult solve;
+  bool fallback = false;   // solve unusable: the previous plan is kept
+  bool neutral = false;    // repeated failures (or none yet): neutral inputs
+};
+
+// Where each model keeps its position and heading.
+template <class Model>
+struct ModelLayout;
+template <>
+struct ModelLayout<WheeledModel> {
+  static constexpr PositionIndex kPos{WheeledModel::kX, WheeledModel::kY};
+  static constexpr int kTheta = WheeledModel::kTheta;
+};
+template <>
+struct ModelLayout<HovercraftModel> {
+  static constexpr PositionIndex kPos{HovercraftModel::kX, HovercraftModel::kY};
+  static constexpr int kTheta = HovercraftModel::kTheta;
+};
+template <>
+struct ModelLayout<AngleModel> {
+  static constexpr PositionIndex kPos{AngleModel::kTheta, AngleModel::kTheta};  // no position
+  static constexpr int kTheta = AngleModel::kTheta;
+};
+
+// Warm-start policies: how each parameterization re-anchors a previous
+// decision vector at a later start time.
+template <class Model>
+struct ShootingPolicy {
+  using Param = ShootingParameterization<Model>;
+  static Param Make(const Model& m, const ControllerConfig& c) { return Param(m, c.horizon); }
+  static Eigen::VectorXd ColdGuess(const Param& p) {
+    Eigen::VectorXd lo, hi;
+    p.VariableBounds(&lo, &hi);
+    return Eigen::VectorXd::Zero(p.num_variables()).cwiseMax(lo).cwiseMin(hi);
+  }
+  static Eigen::VectorXd Shifted(const Param& p, const Eigen::VectorXd& prev, double prev_start,
+                                 const Plan& /*last_plan*/, double t_s) {
+    Eigen::VectorXd lo, hi;
+    p.VariableBounds(&lo, &hi);
+    const SplineTrajectory traj(p.basis(), prev_start, ValuesOf(p, prev));
+    return p.FromTrajectory(traj.ShiftedBy(t_s - prev_start)).cwiseMax(lo).cwiseMin(hi);
+  }
+  static Eigen::MatrixXd ValuesOf(const Param& p, const Eigen::VectorXd& v) {
+    const int nc = p.config().control_points;
+    Eigen::MatrixXd values(Model::kNu, nc);
+    for (int c = 0; c < Model::kNu; ++c) values.row(c) = v.segment(c * nc, nc).transpose();
+    return values;
+  }
+};
+
+struct FlatWheeledPolicy {
+  using Param = FlatWheeledParameterization;
+  static Param Make(const WheeledModel& m, const ControllerConfig& c) {
+    return Param(m, FlatWheeledConfig{c.horizon});
+  }
+  static Eigen::VectorXd ColdGuess(const Param& p) { return p.StraightLineGuess(); }
+  // The previous plan's predicted positions at the new knot times; past its
+  // end they are extended along its final velocity (a held position would
+  // mean stopping).
+  static Eigen::VectorXd Shifted(const Param& p, const Eigen::VectorXd& prev, double prev_start,
+                                 const Plan& last_plan, double t_s);
+};
+
+template <class Model, class Policy = ShootingPolicy<Model>>
+class RhcController {
+ public:
+  using State = typename Model::State;
+  using Param = typename Policy::Param;
+
+  RhcController(Model nominal, ControllerConfig cfg)
+      : cfg_(std::move(cfg)),
+        model_(nominal),
+        param_(Policy::Make(nominal, cfg_)),
+        costs_(cfg_.cost, Model::kNx, ModelLayout<Model>::kPos, ModelLayout<Model>::kTheta),
+        problem_(&param_, costs_.terms()),
+        solver_(cfg_.solver) {}
+  // The problem points into this object: neither copy nor move it.
+  RhcController(const RhcController&) = delete;
+  RhcController& operator=(const RhcController&) = delete;
+
+  StepResult Step(double t_s, const State& x, const StepContext& ctx) {
+    const int N = cfg_.horizon.interpolation_points;
+    const double dt = cfg_.horizon.horizon_s / N;
+    param_.set_initial_state(x, t_s);
+    costs_.Update(t_s, dt, N, ctx);
+    WarmStart start;
+    if (last_p_) {
+      start.p = Policy::Shifted(param_, *last_p_, last_start_s_, last_plan_, t_s);
+      start.z_lower = last_ws_.z_lower;
+      start.z_upper = last_ws_.z_upper;
+      start.lambda = last_ws_.lambda;
+    } else {
+      start.p = Policy::ColdGuess(param_);
+    }
+    StepResult out;
+    out.solve = solver_.Solve(problem_, start);
+    if (IsUsable(out.solve.status)) {
+      consecutive_failures_ = 0;
+      last_p_ = out.solve.solution.p;
+      last_start_s_ = t_s;
+      last_ws_ = out.solve.solution;
+      out.plan = MakePlan(out.solve.solution.p);
+      last_plan_ = out.plan;
+      return out;
+    }
+    ++consecutive_failures_;
+    if (consecutive_failures_ >= cfg_.failures_before_neutral || last_plan_.empty()) {
+      out.neutral = true;
+      out.plan = NeutralPlan(t_s, x);
+      last_p_.reset();  // re-start cold once it recovers
+    } else {
+      out.fallback = true;
+      out.plan = last_plan_;
+    }
+    return out;
+  }
+
+  const RhcProblem& problem() const { return problem_; }
+  const Param& parameterization() const { return param_; }
+  const ControllerConfig& config() const { return cfg_; }
+  int consecutive_failures() const { return consecutive_failures_; }
+  // For tests and overload experiments: change the per-solve budget.
+  void set_time_budget_s(double s) { solver_.set_time_budget_s(s); }
+
+ private:
+  Plan MakePlan(const Eigen::VectorXd& p) const {
+    TrajectorySamples s;
+    param_.Evaluate(p, false, &s);
+    Plan plan;
+    plan.start_time_s = s.start_time_s;
+    plan.dt_s = s.dt_s;
+    const int N = s.num_stages();
+    plan.inputs.resize(N, Model::kNu);
+    plan.states.resize(N + 1, Model::kNx);
+    for (int k = 0; k < N; ++k) {
+      plan.inputs.row(k) =
+          s.u[k].cwiseMax(model_.InputLower()).cwiseMin(model_.InputUpper()).transpose();
+    }
+    for (int k = 0; k <= N; ++k) plan.states.row(k) = s.x[k].transpose();
+    return plan;
+  }
+
+  // Neutral: zero inputs (inside the limits), state held.
+  Plan NeutralPlan(double t_s, const State& x) const {
+    Plan plan;
+    plan.start_time_s = t_s;
+    plan.dt_s = cfg_.horizon.horizon_s / cfg_.horizon.interpolation_points;
+    const typename Model::Input neutral =
+        Model::Input::Zero().cwiseMax(model_.InputLower()).cwiseMin(model_.InputUpper());
+    plan.inputs = neutral.transpose().replicate(cfg_.horizon.interpolation_points, 1);
+    plan.states = x.transpose().replicate(cfg_.horizon.interpolation_points + 1, 1);
+    return plan;
+  }
+
+  ControllerConfig cfg_;
+  Model model_;
+  Param param_;
+  CostTermSet costs_;
+  RhcProblem problem_;
+  Solver solver_;
+  std::optional<Eigen::VectorXd> last_p_;
+  double last_start_s_ = 0.0;
+  WarmStart last_ws_;
+  Plan last_plan_;
+  int consecutive_failures_ = 0;
+};
+
+using FlatWheeledController = RhcController<WheeledModel, FlatWheeledPolicy>;
+
+}  // namespace drhc

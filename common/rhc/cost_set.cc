@@ -1,0 +1,70 @@
+#include "common/rhc/cost_set.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace drhc {
+
+CostTermSet::CostTermSet(const CostConfig& cfg, int nx, PositionIndex pos, int theta_index)
+    : pos_(pos) {
+  if (cfg.tracking_q.size() > 0 || cfg.tracking_r.size() > 0) {
+    if (cfg.tracking_q.size() != nx || cfg.tracking_r.size() != nx) {
+      throw std::invalid_argument("tracking weights need " + std::to_string(nx) +
+                                  " entries (Q and R)");
+    }
+    tracking_ = std::make_unique<TrackingTerm>("tracking", cfg.tracking_q, cfg.tracking_r);
+    views_.push_back(tracking_.get());
+  }
+  if (cfg.angle_weight > 0.0 || cfg.angle_terminal_weight > 0.0) {
+    angle_ = std::make_unique<DesiredAngleTerm>("desired_angle", cfg.angle_mode, cfg.angle_weight,
+                                                cfg.angle_terminal_weight, pos, theta_index,
+                                                cfg.lateral_scale_m);
+    views_.push_back(angle_.get());
+  }
+  if (cfg.effort_c.size() > 0) {
+    effort_ = std::make_unique<InputEffortTerm>("input_effort", cfg.effort_c,
+                                                1 + cfg.shift_stages);
+    views_.push_back(effort_.get());
+  }
+  for (size_t i = 0; i < cfg.obstacles.size(); ++i) {
+    const ObstacleConfig& o = cfg.obstacles[i];
+    obstacles_.push_back(std::make_unique<ObstacleTerm>("obstacle_" + std::to_string(i), pos,
+                                                        o.center_m, o.radius_m, o.weight));
+    views_.push_back(obstacles_.back().get());
+  }
+  for (size_t i = 0; i < cfg.formation.size(); ++i) {
+    const FormationEdgeConfig& e = cfg.formation[i];
+    formation_.push_back(std::make_unique<FormationTerm>("formation_" + std::to_string(i), pos,
+                                                         e.r_ij_m, e.stage_weight,
+                                                         e.terminal_weight, 1 + cfg.shift_stages));
+    views_.push_back(formation_.back().get());
+  }
+}
+
+void CostTermSet::Update(double t0, double dt, int N, const StepContext& ctx) {
+  if (tracking_ || angle_) {
+    if (!ctx.reference) throw std::invalid_argument("this cost needs a reference trajectory");
+    std::vector<Eigen::VectorXd> ref(N + 1);
+    for (int k = 0; k <= N; ++k) ref[k] = ctx.reference(t0 + k * dt);
+    const Eigen::VectorXd terminal = ctx.terminal_reference.value_or(ref[N]);
+    if (angle_) {
+      std::vector<Eigen::Vector2d> pos(N + 1);
+      for (int k = 0; k <= N; ++k) pos[k] = Eigen::Vector2d(ref[k][pos_.x], ref[k][pos_.y]);
+      angle_->SetReference(std::move(pos), Eigen::Vector2d(terminal[pos_.x], terminal[pos_.y]));
+    }
+    if (tracking_) tracking_->SetReference(std::move(ref), terminal);
+  }
+  if (ctx.neighbours.size() != formation_.size()) {
+    throw std::invalid_argument("step has " + std::to_string(ctx.neighbours.size()) +
+                                " neighbour predictions for " + std::to_string(formation_.size()) +
+                                " formation edges");
+  }
+  for (size_t i = 0; i < formation_.size(); ++i) {
+    std::vector<Eigen::Vector2d> pos(N + 1);
+    for (int k = 0; k <= N; ++k) pos[k] = ctx.neighbours[i](t0 + k * dt);
+    // (57)'s terminal term compares with the neighbour at t (the start).
+    formation_[i]->SetNeighbour(pos, pos[0]);
+  }
+}
+
+}  // namespace drhc

@@ -1,0 +1,75 @@
+// Builds a vehicle's cost terms from its plain CostConfig and refreshes their
+// per-solve data (references, neighbour predictions) from a StepContext.
+// Leader (87) = tracking + desired angle + effort + obstacles; follower
+// (57)/(88) = formation per neighbour + effort; any mix is allowed.
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "common/cost/terms.h"
+
+namespace drhc {
+
+struct ObstacleConfig {
+  Eigen::Vector2d center_m = Eigen::Vector2d::Zero();
+  double radius_m = 0.4;
+  double weight = 1.0;  // P of (85)/(86)
+};
+
+struct FormationEdgeConfig {
+  double r_ij_m = 0.1;
+  double stage_weight = 1.0;     // P of (57), K of (88)
+  double terminal_weight = 1.0;  // K of (57); 0 for (88), which has none
+};
+
+struct CostConfig {
+  // Tracking (56)/(82): diagonal Q (stage) and R (terminal) over the state;
+  // empty for none.
+  Eigen::VectorXd tracking_q, tracking_r;
+  // Desired angle (66) on θ: weights (stage, terminal) and the form used.
+  DesiredAngleMode angle_mode = DesiredAngleMode::kLateral;
+  double angle_weight = 0.0, angle_terminal_weight = 0.0;
+  double lateral_scale_m = 0.1;
+  // Input effort C (82)/(88), diagonal over the inputs; empty for none.
+  Eigen::VectorXd effort_c;
+  std::vector<ObstacleConfig> obstacles;
+  std::vector<FormationEdgeConfig> formation;  // one per neighbour, in order
+  // (88): the follower's window starts (i−1)σ into the horizon, in samples.
+  int shift_stages = 0;
+};
+
+// What a controller needs to know at one step besides its own state.
+struct StepContext {
+  // Full-state reference x_D(t) at absolute time t (tracking and desired angle).
+  std::function<Eigen::VectorXd(double)> reference;
+  // Terminal reference; defaults to reference(t + T). The angle example (33)
+  // uses the neighbour's state at t, as (57) does.
+  std::optional<Eigen::VectorXd> terminal_reference;
+  // Predicted neighbour positions in absolute time, one per formation edge.
+  std::vector<std::function<Eigen::Vector2d(double)>> neighbours;
+};
+
+class CostTermSet {
+ public:
+  CostTermSet(const CostConfig& cfg, int num_states, PositionIndex pos, int theta_index);
+
+  // Refreshes every term for a horizon of N samples starting at t0.
+  void Update(double t0_s, double dt_s, int num_stages, const StepContext& ctx);
+  const std::vector<const CostTerm*>& terms() const { return views_; }
+  int num_formation_edges() const { return static_cast<int>(formation_.size()); }
+
+ private:
+  std::unique_ptr<TrackingTerm> tracking_;
+  std::unique_ptr<DesiredAngleTerm> angle_;
+  std::unique_ptr<InputEffortTerm> effort_;
+  std::vector<std::unique_ptr<ObstacleTerm>> obstacles_;
+  std::vector<std::unique_ptr<FormationTerm>> formation_;
+  std::vector<const CostTerm*> views_;
+  PositionIndex pos_;
+};
+
+}  // namespace drhc

@@ -1,0 +1,24 @@
+#include "common/rhc/plan.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace drhc {
+
+Eigen::VectorXd Plan::InputAt(double t) const {
+  const int n = static_cast<int>(inputs.rows());
+  const int k = std::clamp(static_cast<int>(std::floor((t - start_time_s) / dt_s + 1e-9)), 0, n - 1);
+  return inputs.row(k).transpose();
+}
+
+Eigen::VectorXd Plan::StateAt(double t) const {
+  const int n = static_cast<int>(states.rows());
+  const double s = (t - start_time_s) / dt_s;
+  if (s <= 0.0) return states.row(0).transpose();
+  if (s >= n - 1) return states.row(n - 1).transpose();
+  const int k = static_cast<int>(std::floor(s));
+  const double a = s - k;
+  return ((1.0 - a) * states.row(k) + a * states.row(k + 1)).transpose();
+}
+
+}  // namespace drhc

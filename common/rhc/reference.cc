@@ -1,0 +1,33 @@
+#include "common/rhc/reference.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace drhc {
+
+PositionReference CircleReference(Eigen::Vector2d c, double r, double w) {
+  return [c, r, w](double t) {
+    return Eigen::Vector2d(c.x() + r * std::cos(w * t), c.y() + r * std::sin(w * t));
+  };
+}
+
+PositionReference ThesisCircle76() { return CircleReference({1.6, 1.2}, 0.75, 1.0); }
+
+PositionReference ThesisLine63() {
+  return [](double t) {
+    return Eigen::Vector2d(0.25 + 0.05 * t, 0.6 + 0.05 * std::min(t, 25.0));
+  };
+}
+
+PositionReference ThesisLine91() {
+  return [](double t) {
+    const double tc = std::min(t, 20.0);
+    return Eigen::Vector2d(2.5 + 0.1 * tc, 2.75 + 0.1 * tc + std::max(t - 20.0, 0.0));
+  };
+}
+
+PositionReference ConstantReference(Eigen::Vector2d p) {
+  return [p](double) { return p; };
+}
+
+}  // namespace drhc

@@ -1,0 +1,21 @@
+// Reference position trajectories of the thesis, in global time t (s).
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+
+namespace drhc {
+
+using PositionReference = std::function<Eigen::Vector2d(double t_s)>;
+
+// (59)/(76): centre (1.6, 1.2) m, radius 0.75 m, 1 rad/s.
+PositionReference ThesisCircle76();
+// A circle c + r (cos ωt, sin ωt); (92) is centre (2.5, 2.5), r 1.5, ω 0.01.
+PositionReference CircleReference(Eigen::Vector2d center_m, double radius_m, double rate_rad_s);
+// (63): (0.25 + 0.05 t, 0.6 + 0.05 t) until 25 s, then y held.
+PositionReference ThesisLine63();
+// (91): (2.5 + 0.1 t, 2.75 + 0.1 t) until 20 s, then x held and y + (t − 20).
+PositionReference ThesisLine91();
+PositionReference ConstantReference(Eigen::Vector2d position_m);
+
+}  // namespace drhc

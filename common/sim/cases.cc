@@ -1,0 +1,169 @@
+#include "common/sim/cases.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "common/models/perturb.h"
+#include "common/rhc/reference.h"
+
+namespace drhc {
+namespace {
+
+ClosedLoopConfig LoopConfig(const CaseOptions& opt, double default_duration_s) {
+  ClosedLoopConfig c;
+  c.duration_s = opt.duration_s > 0.0 ? opt.duration_s : default_duration_s;
+  c.measured_compute_delay = opt.measured_compute_delay;
+  c.fixed_compute_delay_s = opt.fixed_compute_delay_s;
+  return c;
+}
+
+// Full-state reference with only the position filled in.
+template <int Nx>
+std::function<Eigen::VectorXd(double)> PositionStateReference(PositionReference ref,
+                                                              PositionIndex pos) {
+  return [ref, pos](double t) {
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(Nx);
+    const Eigen::Vector2d p = ref(t);
+    x[pos.x] = p.x();
+    x[pos.y] = p.y();
+    return x;
+  };
+}
+
+void Label(ClosedLoopLog* log, std::vector<std::string> states, std::vector<std::string> inputs) {
+  log->state_names = std::move(states);
+  log->input_names = std::move(inputs);
+}
+
+}  // namespace
+
+CaseResult RunAngleRegulation(const CaseOptions& opt) {
+  static constexpr double kThetaR = std::numbers::pi / 2.0;  // (38)
+  static constexpr double kTheta12 = 0.0;  // desired angle between H1 and H2
+  ControllerConfig c;
+  c.horizon = {1.0, 3, 50};  // (36)
+  c.cost.tracking_q = Eigen::Vector2d(0.0, 1.0);  // (θ − θ_ref)² of (32)/(33)
+  c.cost.tracking_r = Eigen::Vector2d(0.0, 1.0);
+  auto context = [&](int i, double /*t_s*/, const std::vector<Plan>& shared) {
+    StepContext ctx;
+    if (i == 0) {
+      ctx.reference = [](double) { return Eigen::VectorXd(Eigen::Vector2d(0.0, kThetaR)); };
+      return ctx;
+    }
+    // H2 tracks H1's shared plan (33); before the first plan arrives it
+    // knows H1's initial angle.
+    const Plan h1 = shared[0];
+    ctx.reference = [h1](double t) {
+      const double th1 = h1.empty() ? 0.5 : h1.StateAt(t)[AngleModel::kTheta];
+      return Eigen::VectorXd(Eigen::Vector2d(0.0, th1 - kTheta12));
+    };
+    return ctx;
+  };
+  ClosedLoop<AngleModel> loop(LoopConfig(opt, 10.0), context);
+  const AngleParams nominal;
+  loop.AddVehicle(AngleModel(PerturbWithinBounds(nominal, opt.seed)), AngleModel(nominal), c,
+                  AngleModel::State(0.0, 0.5));  // (37)
+  loop.AddVehicle(AngleModel(PerturbWithinBounds(nominal, opt.seed + 1)), AngleModel(nominal), c,
+                  AngleModel::State(0.0, 1.0));
+  CaseResult out;
+  out.log = loop.Run();
+  Label(&out.log, {"r", "theta"}, {"F"});
+  return out;
+}
+
+ControllerConfig WheeledCircleController(const CaseOptions& opt) {
+  ControllerConfig c;
+  c.horizon = {1.0, 4, 50};  // (58)
+  // (75): Q = R = diag(1.0, 1.2, 0.5, 0, 0); the 0.5 on θ goes to (66).
+  c.cost.tracking_q = (Eigen::VectorXd(5) << 1.0, 1.2, 0.0, 0.0, 0.0).finished();
+  c.cost.tracking_r = c.cost.tracking_q;
+  c.cost.angle_mode = opt.angle_mode;
+  c.cost.angle_weight = 0.5;
+  c.cost.angle_terminal_weight = 0.5;
+  return c;
+}
+
+CaseResult RunWheeledCircle(const CaseOptions& opt) {
+  const PositionReference ref = ThesisCircle76();
+  auto context = [ref](int, double, const std::vector<Plan>&) {
+    StepContext ctx;
+    ctx.reference = PositionStateReference<5>(ref, {WheeledModel::kX, WheeledModel::kY});
+    return ctx;
+  };
+  const WheeledParams nominal;
+  const WheeledModel plant(PerturbWithinBounds(nominal, opt.seed), Friction::kDiscontinuous);
+  const WheeledModel::State x0 = (WheeledModel::State() << 2.051, 0.815, 0, 0, 0).finished();  // (73)
+  CaseResult out;
+  if (opt.flat) {
+    ClosedLoop<WheeledModel, FlatWheeledPolicy> loop(LoopConfig(opt, 30.0), context);
+    loop.AddVehicle(plant, WheeledModel(nominal), WheeledCircleController(opt), x0);
+    out.log = loop.Run();
+  } else {
+    ClosedLoop<WheeledModel> loop(LoopConfig(opt, 30.0), context);
+    loop.AddVehicle(plant, WheeledModel(nominal), WheeledCircleController(opt), x0);
+    out.log = loop.Run();
+  }
+  Label(&out.log, {"x", "y", "theta", "omega_l", "omega_r"}, {"U_l", "U_r"});
+  return out;
+}
+
+ControllerConfig HovercraftObstacleController(const CaseOptions& opt) {
+  ControllerConfig c;
+  c.horizon = {1.0, 4, 50};  // (80)
+  // (84): Q = R = diag(0, 0, 0, 1, 1, 0); (86): P = 1; (90): obstacle.
+  c.cost.tracking_q = (Eigen::VectorXd(6) << 0, 0, 0, 1, 1, 0).finished();
+  c.cost.tracking_r = c.cost.tracking_q;
+  c.cost.effort_c = Eigen::Vector2d::Constant(opt.hovercraft_effort);
+  c.cost.obstacles.push_back({Eigen::Vector2d(1.5, 1.25), 0.4, 1.0});
+  return c;
+}
+
+CaseResult RunHovercraftObstacle(const CaseOptions& opt) {
+  const PositionReference ref = ThesisLine91();
+  auto context = [ref](int, double, const std::vector<Plan>&) {
+    StepContext ctx;
+    ctx.reference =
+        PositionStateReference<6>(ref, {HovercraftModel::kX, HovercraftModel::kY});
+    return ctx;
+  };
+  // The start lies on the line from (2.5, 2.75) through the obstacle centre
+  // (1.5, 1.25), 0.5 m beyond the obstacle's edge, heading at (2.5, 2.75):
+  // the straight approach crosses the obstacle.
+  const Eigen::Vector2d target(2.5, 2.75), center(1.5, 1.25);
+  const Eigen::Vector2d dir = (center - target).normalized();
+  const Eigen::Vector2d start = center + dir * 0.9;
+  const double heading = std::atan2(-dir.y(), -dir.x());
+  const HovercraftParams nominal;
+  ClosedLoop<HovercraftModel> loop(LoopConfig(opt, 20.0), context);
+  const ControllerConfig c = HovercraftObstacleController(opt);
+  loop.AddVehicle(HovercraftModel(PerturbWithinBounds(nominal, opt.seed)),
+                  HovercraftModel(nominal), c,
+                  (HovercraftModel::State() << 0, 0, 0, start.x(), start.y(), heading).finished());
+  CaseResult out;
+  out.log = loop.Run();
+  out.obstacles = c.cost.obstacles;
+  Label(&out.log, {"u", "v", "r", "x", "y", "theta"}, {"U_hM", "U_hT"});
+  return out;
+}
+
+void WriteCsv(const ClosedLoopLog& log, std::ostream& out) {
+  out << "t_s,vehicle";
+  for (const auto& n : log.state_names) out << ',' << n;
+  for (const auto& n : log.state_names) out << ",ref_" << n;
+  for (const auto& n : log.input_names) out << ',' << n;
+  out << ",solve_ms,compute_delay_s,iterations,status,cost,fallback,neutral\n";
+  out.precision(9);
+  for (const StepRecord& s : log.steps) {
+    out << s.t_s << ',' << s.vehicle;
+    for (int i = 0; i < s.x.size(); ++i) out << ',' << s.x[i];
+    for (size_t i = 0; i < log.state_names.size(); ++i) {
+      out << ',';
+      if (static_cast<Eigen::Index>(i) < s.ref.size()) out << s.ref[i];
+    }
+    for (int i = 0; i < s.u.size(); ++i) out << ',' << s.u[i];
+    out << ',' << s.solve_ms << ',' << s.compute_delay_s << ',' << s.iterations << ','
+        << ToString(s.status) << ',' << s.cost << ',' << s.fallback << ',' << s.neutral << '\n';
+  }
+}
+
+}  // namespace drhc

@@ -1,0 +1,53 @@
+// The closed-loop cases of the foundation, set up as the thesis writes them:
+//   (a) section 2.5: two angle-only hovercraft, θ_r = π/2 (38), start (37),
+//       N_c = 3 (36); H2 follows H1's shared plan with θ_12 = 0 (33).
+//   (b) wheeled circle (76) with the desired angle (66), weights (75), start
+//       (73), N_c = 4 (58).
+//   (c) one hovercraft leader with cost (87) along (91) past the obstacle
+//       (90), starting on the far side of the obstacle from (2.5, 2.75).
+// Plants use true parameters perturbed from nominal by the seed.
+#pragma once
+
+#include <cstdint>
+#include <ostream>
+#include <string>
+
+#include "common/cost/terms.h"
+#include "common/rhc/shooting.h"
+#include "common/sim/closed_loop.h"
+
+namespace drhc {
+
+struct CaseOptions {
+  std::uint64_t seed = 1;
+  double duration_s = 0.0;  // 0: the case's default
+  bool measured_compute_delay = true;
+  double fixed_compute_delay_s = 0.005;
+  DesiredAngleMode angle_mode = DesiredAngleMode::kLateral;  // case (b)
+  bool flat = false;  // case (b): flat outputs instead of input splines
+  // Case (c): input effort weight C = effort·I (V⁻²). (87)/(89) say C = I, but
+  // with inputs in volts that makes the leader trail the reference by metres
+  // (keeping pace needs ≈ 1 V all the time); 1e-3 keeps the thesis's
+  // structure with a lag of about a centimetre.
+  double hovercraft_effort = 1e-3;
+};
+
+struct CaseResult {
+  ClosedLoopLog log;
+  // Obstacles of the case, for plots and checks (empty if none).
+  std::vector<ObstacleConfig> obstacles;
+};
+
+CaseResult RunAngleRegulation(const CaseOptions& opt);
+CaseResult RunWheeledCircle(const CaseOptions& opt);
+CaseResult RunHovercraftObstacle(const CaseOptions& opt);
+
+// The controller configurations of the cases (also used by the benchmark).
+ControllerConfig WheeledCircleController(const CaseOptions& opt);
+ControllerConfig HovercraftObstacleController(const CaseOptions& opt);
+
+// One CSV row per control step and vehicle: t_s, vehicle, state, reference,
+// input, solver statistics.
+void WriteCsv(const ClosedLoopLog& log, std::ostream& out);
+
+}  // namespace drhc

@@ -1,0 +1,291 @@
+// The only file that includes Ipopt: a TNLP adapter over LeastSquaresNlp.
+#include <IpIpoptApplication.hpp>
+#include <IpTNLP.hpp>
+#include <chrono>
+#include <cmath>
+#include <exception>
+
+#include "common/solver/solver.h"
+
+namespace drhc {
+
+std::string_view ToString(SolveStatus status) {
+  switch (status) {
+    case SolveStatus::kSuccess: return "success";
+    case SolveStatus::kAcceptable: return "acceptable";
+    case SolveStatus::kMaxIterations: return "max_iterations";
+    case SolveStatus::kTimeBudgetExceeded: return "time_budget_exceeded";
+    case SolveStatus::kInfeasible: return "infeasible";
+    case SolveStatus::kNumericalError: return "numerical_error";
+    case SolveStatus::kInvalidProblem: return "invalid_problem";
+  }
+  return "unknown";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Ipopt::Index;
+using Ipopt::Number;
+
+SolveStatus FromIpopt(Ipopt::SolverReturn s) {
+  switch (s) {
+    case Ipopt::SUCCESS: return SolveStatus::kSuccess;
+    case Ipopt::STOP_AT_ACCEPTABLE_POINT: return SolveStatus::kAcceptable;
+    case Ipopt::MAXITER_EXCEEDED: return SolveStatus::kMaxIterations;
+    case Ipopt::CPUTIME_EXCEEDED:
+    case Ipopt::USER_REQUESTED_STOP:  // only our wall-clock deadline stops it
+      return SolveStatus::kTimeBudgetExceeded;
+    case Ipopt::LOCAL_INFEASIBILITY: return SolveStatus::kInfeasible;
+    case Ipopt::TOO_FEW_DEGREES_OF_FREEDOM:
+    case Ipopt::INVALID_NUMBER_DETECTED: return SolveStatus::kNumericalError;
+    default: return SolveStatus::kNumericalError;
+  }
+}
+
+// Presents the current LeastSquaresNlp to Ipopt. One adapter lives as long as
+// the Solver, so that Ipopt's ReOptimizeTNLP can reuse its structures.
+class Adapter : public Ipopt::TNLP {
+ public:
+  const LeastSquaresNlp* nlp = nullptr;
+  const WarmStart* start = nullptr;
+  bool use_multipliers = false;
+  Clock::time_point deadline = Clock::time_point::max();
+  // Outputs of the last solve.
+  SolveStatus status = SolveStatus::kInvalidProblem;
+  int iterations = 0;
+  double cost = 0.0;
+  WarmStart solution;
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
+                    IndexStyleEnum& index_style) override {
+    n = nlp->num_variables();
+    m = nlp->num_constraints();
+    nnz_jac_g = n * m;
+    nnz_h_lag = n * (n + 1) / 2;
+    index_style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
+                       Number* g_u) override {
+    Eigen::VectorXd lo(n), hi(n);
+    nlp->VariableBounds(&lo, &hi);
+    Eigen::Map<Eigen::VectorXd>(x_l, n) = lo;
+    Eigen::Map<Eigen::VectorXd>(x_u, n) = hi;
+    if (m > 0) {
+      Eigen::VectorXd glo(m), ghi(m);
+      nlp->ConstraintBounds(&glo, &ghi);
+      Eigen::Map<Eigen::VectorXd>(g_l, m) = glo;
+      Eigen::Map<Eigen::VectorXd>(g_u, m) = ghi;
+    }
+    return true;
+  }
+
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_L,
+                          Number* z_U, Index m, bool init_lambda, Number* lambda) override {
+    if (init_x) Eigen::Map<Eigen::VectorXd>(x, n) = start->p;
+    if (init_z) {
+      if (!use_multipliers) return false;
+      Eigen::Map<Eigen::VectorXd>(z_L, n) = start->z_lower;
+      Eigen::Map<Eigen::VectorXd>(z_U, n) = start->z_upper;
+    }
+    if (init_lambda && m > 0) {
+      if (start->lambda.size() == m) {
+        Eigen::Map<Eigen::VectorXd>(lambda, m) = start->lambda;
+      } else {
+        Eigen::Map<Eigen::VectorXd>(lambda, m).setZero();
+      }
+    }
+    return true;
+  }
+
+  bool eval_f(Index n, const Number* x, bool new_x, Number& obj) override {
+    if (!Update(n, x, new_x)) return false;
+    obj = r_.squaredNorm();
+    return std::isfinite(obj);
+  }
+
+  bool eval_grad_f(Index n, const Number* x, bool new_x, Number* grad) override {
+    if (!Update(n, x, new_x)) return false;
+    Eigen::Map<Eigen::VectorXd>(grad, n) = 2.0 * J_.transpose() * r_;
+    return true;
+  }
+
+  bool eval_g(Index n, const Number* x, bool /*new_x*/, Index m, Number* g) override {
+    if (m == 0) return true;
+    Eigen::VectorXd gv(m);
+    nlp->Constraints(Eigen::Map<const Eigen::VectorXd>(x, n), &gv, nullptr);
+    Eigen::Map<Eigen::VectorXd>(g, m) = gv;
+    return gv.allFinite();
+  }
+
+  bool eval_jac_g(Index n, const Number* x, bool /*new_x*/, Index m, Index /*nele*/, Index* iRow,
+                  Index* jCol, Number* values) override {
+    if (values == nullptr) {
+      Index k = 0;
+      for (Index i = 0; i < m; ++i) {
+        for (Index j = 0; j < n; ++j, ++k) {
+          iRow[k] = i;
+          jCol[k] = j;
+        }
+      }
+      return true;
+    }
+    Eigen::VectorXd gv(m);
+    Eigen::MatrixXd dg(m, n);
+    nlp->Constraints(Eigen::Map<const Eigen::VectorXd>(x, n), &gv, &dg);
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(values, m,
+                                                                                     n) = dg;
+    return dg.allFinite();
+  }
+
+  // Gauss-Newton: ∇²L ≈ obj_factor · 2 JᵀJ. The constraints' curvature is left
+  // out (an inexact Hessian is allowed by Ipopt; here it is zero for the
+  // spline problems, whose constraints are bounds only).
+  bool eval_h(Index n, const Number* x, bool new_x, Number obj_factor, Index /*m*/,
+              const Number* /*lambda*/, bool /*new_lambda*/, Index /*nele*/, Index* iRow,
+              Index* jCol, Number* values) override {
+    if (values == nullptr) {
+      Index k = 0;
+      for (Index i = 0; i < n; ++i) {
+        for (Index j = 0; j <= i; ++j, ++k) {
+          iRow[k] = i;
+          jCol[k] = j;
+        }
+      }
+      return true;
+    }
+    if (!Update(n, x, new_x)) return false;
+    const Eigen::MatrixXd H = 2.0 * obj_factor * (J_.transpose() * J_);
+    Index k = 0;
+    for (Index i = 0; i < n; ++i) {
+      for (Index j = 0; j <= i; ++j) values[k++] = H(i, j);
+    }
+    return true;
+  }
+
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number, Number, Number,
+                             Number, Number, Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    iterations = iter;
+    return Clock::now() < deadline;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn s, Index n, const Number* x, const Number* z_L,
+                         const Number* z_U, Index m, const Number*, const Number* lambda,
+                         Number obj, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    status = FromIpopt(s);
+    cost = obj;
+    solution.p = Eigen::Map<const Eigen::VectorXd>(x, n);
+    solution.z_lower = Eigen::Map<const Eigen::VectorXd>(z_L, n);
+    solution.z_upper = Eigen::Map<const Eigen::VectorXd>(z_U, n);
+    solution.lambda = Eigen::Map<const Eigen::VectorXd>(lambda, m);
+  }
+
+  void ResetCache() { cached_ = false; }
+
+ private:
+  bool Update(Index n, const Number* x, bool new_x) {
+    if (new_x || !cached_) {
+      const Eigen::Map<const Eigen::VectorXd> p(x, n);
+      nlp->Residuals(p, &r_, &J_);
+      cached_ = r_.allFinite() && J_.allFinite();
+      if (!cached_) return false;
+    }
+    return true;
+  }
+
+  bool cached_ = false;
+  Eigen::VectorXd r_;
+  Eigen::MatrixXd J_;
+};
+
+}  // namespace
+
+struct Solver::Impl {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  Ipopt::SmartPtr<Adapter> adapter;
+  int last_n = -1, last_m = -1;  // structure of the last solve, for ReOptimizeTNLP
+  bool initialized = false;
+};
+
+Solver::Solver(SolverOptions options) : options_(options), impl_(std::make_unique<Impl>()) {
+  impl_->app = IpoptApplicationFactory();
+  impl_->adapter = new Adapter();
+  Ipopt::OptionsList& o = *impl_->app->Options();
+  o.SetStringValue("sb", "yes");  // no banner
+  o.SetIntegerValue("print_level", options_.print_level);
+  o.SetStringValue("hessian_approximation",
+                   options_.hessian == HessianMode::kGaussNewton ? "exact" : "limited-memory");
+  if (!options_.defaults_only) {
+    o.SetIntegerValue("max_iter", options_.max_iterations);
+    o.SetNumericValue("tol", options_.tolerance);
+    o.SetNumericValue("acceptable_tol", options_.acceptable_tolerance);
+    o.SetIntegerValue("acceptable_iter", options_.acceptable_iterations);
+    o.SetStringValue("mu_strategy", "adaptive");
+  }
+  impl_->initialized = impl_->app->Initialize() == Ipopt::Solve_Succeeded;
+}
+
+Solver::~Solver() = default;
+
+SolveResult Solver::Solve(const LeastSquaresNlp& nlp, const WarmStart& start) {
+  SolveResult result;
+  const auto t0 = Clock::now();
+  const int n = nlp.num_variables(), m = nlp.num_constraints();
+  if (!impl_->initialized || n <= 0 || start.p.size() != n) {
+    result.status = SolveStatus::kInvalidProblem;
+    return result;
+  }
+  Adapter& a = *impl_->adapter;
+  a.nlp = &nlp;
+  a.start = &start;
+  a.status = SolveStatus::kNumericalError;
+  a.iterations = 0;
+  a.ResetCache();
+  a.use_multipliers = options_.warm_start && !options_.defaults_only &&
+                      start.z_lower.size() == n && start.z_upper.size() == n;
+  a.deadline = options_.time_budget_s > 0.0
+                   ? t0 + std::chrono::duration_cast<Clock::duration>(
+                              std::chrono::duration<double>(options_.time_budget_s))
+                   : Clock::time_point::max();
+
+  Ipopt::OptionsList& o = *impl_->app->Options();
+  o.SetNumericValue("max_cpu_time", options_.time_budget_s > 0.0 ? options_.time_budget_s : 1e6);
+  if (!options_.defaults_only) {
+    // A warm start with multipliers begins close to the central path: small
+    // barrier parameter and small pushes away from the bounds.
+    o.SetStringValue("warm_start_init_point", a.use_multipliers ? "yes" : "no");
+    o.SetNumericValue("mu_init", a.use_multipliers ? 1e-4 : 0.1);
+    o.SetNumericValue("warm_start_bound_push", 1e-6);
+    o.SetNumericValue("warm_start_mult_bound_push", 1e-6);
+  }
+
+  Ipopt::ApplicationReturnStatus ret;
+  try {
+    const bool same_structure = impl_->last_n == n && impl_->last_m == m;
+    ret = same_structure ? impl_->app->ReOptimizeTNLP(impl_->adapter)
+                         : impl_->app->OptimizeTNLP(impl_->adapter);
+    impl_->last_n = n;
+    impl_->last_m = m;
+  } catch (const std::exception&) {
+    ret = Ipopt::Internal_Error;
+  }
+  result.solve_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  result.iterations = a.iterations;
+  if (ret == Ipopt::Invalid_Problem_Definition || ret == Ipopt::Invalid_Option ||
+      ret == Ipopt::Not_Enough_Degrees_Of_Freedom) {
+    result.status = SolveStatus::kInvalidProblem;
+    impl_->last_n = impl_->last_m = -1;
+    return result;
+  }
+  result.status = a.status;
+  result.cost = a.cost;
+  result.solution = a.solution;
+  if (result.solution.p.size() != n) result.solution = start;
+  return result;
+}
+
+}  // namespace drhc

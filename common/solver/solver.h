@@ -1,0 +1,85 @@
+// The solver facade: options, a warm start and the result of one solve.
+// Expected failures (no convergence, time budget exceeded, bad numbers) are a
+// SolveStatus, never an exception.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <string_view>
+
+#include "common/solver/nlp.h"
+
+namespace drhc {
+
+enum class HessianMode {
+  kGaussNewton,   // 2 JᵀJ: exact for zero residuals, cheap, positive semidefinite.
+  kLimitedMemory  // Ipopt's L-BFGS; only for the naive baseline.
+};
+
+struct SolverOptions {
+  HessianMode hessian = HessianMode::kGaussNewton;
+  int max_iterations = 50;
+  double tolerance = 1e-6;             // Ipopt tol (scaled NLP error)
+  double acceptable_tolerance = 1e-4;  // accepted after acceptable_iterations
+  int acceptable_iterations = 3;
+  // Wall-clock budget per solve; checked every iteration (Ipopt 3.11 has no
+  // max_wall_time) and also passed as max_cpu_time. ≤ 0 means none.
+  double time_budget_s = 0.05;
+  bool warm_start = true;  // use the given multipliers and a small barrier
+  bool defaults_only = false;  // the naive baseline: Ipopt's own defaults
+  int print_level = 0;
+};
+
+enum class SolveStatus {
+  kSuccess,             // converged to tolerance
+  kAcceptable,          // converged to the acceptable tolerance
+  kMaxIterations,       // iteration limit: the last iterate is returned
+  kTimeBudgetExceeded,  // wall or CPU budget hit: the last iterate is returned
+  kInfeasible,          // the constraints cannot be met
+  kNumericalError,      // NaN/Inf, restoration failure, too few degrees of freedom
+  kInvalidProblem,      // sizes or bounds inconsistent
+};
+
+std::string_view ToString(SolveStatus status);
+// Success or acceptable: the solution can be applied.
+inline bool IsUsable(SolveStatus s) {
+  return s == SolveStatus::kSuccess || s == SolveStatus::kAcceptable;
+}
+
+// Primal point plus the multipliers Ipopt needs to warm start well.
+struct WarmStart {
+  Eigen::VectorXd p;
+  Eigen::VectorXd z_lower, z_upper;  // bound multipliers (empty: none)
+  Eigen::VectorXd lambda;            // constraint multipliers (empty: none)
+};
+
+struct SolveResult {
+  SolveStatus status = SolveStatus::kInvalidProblem;
+  int iterations = 0;
+  double solve_time_s = 0.0;  // wall clock
+  double cost = 0.0;          // Σ r² at the returned point
+  WarmStart solution;         // the returned point and its multipliers
+};
+
+// One Ipopt application, reused for every solve of a run (Ipopt's setup and
+// MUMPS's symbolic analysis are paid once while the structure stays fixed).
+// Not thread-safe: MUMPS in Ipopt 3.11 is not, so use one solve at a time per
+// process.
+class Solver {
+ public:
+  explicit Solver(SolverOptions options = {});
+  ~Solver();
+  Solver(const Solver&) = delete;
+  Solver& operator=(const Solver&) = delete;
+
+  SolveResult Solve(const LeastSquaresNlp& nlp, const WarmStart& start);
+  const SolverOptions& options() const { return options_; }
+  void set_time_budget_s(double s) { options_.time_budget_s = s; }
+
+ private:
+  struct Impl;
+  SolverOptions options_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace drhc

@@ -1,0 +1,2 @@
+add_executable(lockstep main.cc)
+target_link_libraries(lockstep PRIVATE common)

@@ -1,0 +1,113 @@
+// lockstep: runs one of the in-process closed-loop cases in virtual time and
+// writes its step log (CSV) and a summary (metrics.txt) into a folder.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include "common/sim/cases.h"
+#include "common/sim/metrics.h"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: lockstep --case NAME [--out DIR] [--seed N] [--duration S] [--flat]\n"
+    "                [--angle-mode lateral|literal|frozen] [--fixed-delay S]\n"
+    "  NAME: angle_regulation | wheeled_circle | hovercraft_obstacle\n"
+    "  Writes DIR/closed_loop.csv and DIR/metrics.txt (DIR defaults to .).\n";
+
+int Fail(const std::string& msg) {
+  std::cerr << "lockstep: " << msg << "\n" << kUsage;
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace drhc;
+  std::string name, out_dir = ".";
+  CaseOptions opt;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      auto value = [&]() -> std::string {
+        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+        return argv[++i];
+      };
+      if (a == "--help" || a == "-h") {
+        std::cout << kUsage;
+        return 0;
+      } else if (a == "--case") {
+        name = value();
+      } else if (a == "--out") {
+        out_dir = value();
+      } else if (a == "--seed") {
+        opt.seed = std::stoull(value());
+      } else if (a == "--duration") {
+        opt.duration_s = std::stod(value());
+        if (!(opt.duration_s > 0)) throw std::invalid_argument("--duration must be > 0");
+      } else if (a == "--flat") {
+        opt.flat = true;
+      } else if (a == "--fixed-delay") {
+        opt.measured_compute_delay = false;
+        opt.fixed_compute_delay_s = std::stod(value());
+      } else if (a == "--angle-mode") {
+        const std::string m = value();
+        if (m == "lateral") opt.angle_mode = DesiredAngleMode::kLateral;
+        else if (m == "literal") opt.angle_mode = DesiredAngleMode::kLiteral;
+        else if (m == "frozen") opt.angle_mode = DesiredAngleMode::kFrozen;
+        else throw std::invalid_argument("unknown --angle-mode '" + m + "'");
+      } else {
+        throw std::invalid_argument("unknown argument '" + a + "'");
+      }
+    }
+  } catch (const std::exception& e) {
+    return Fail(e.what());
+  }
+  if (name.empty()) return Fail("--case is required");
+
+  CaseResult result;
+  PositionIndex pos{0, 1};
+  double window_start = 0.0;
+  if (name == "angle_regulation") {
+    result = RunAngleRegulation(opt);
+    pos = {AngleModel::kTheta, AngleModel::kTheta};
+  } else if (name == "wheeled_circle") {
+    result = RunWheeledCircle(opt);
+    window_start = (opt.duration_s > 0 ? opt.duration_s : 30.0) - 10.0;
+  } else if (name == "hovercraft_obstacle") {
+    result = RunHovercraftObstacle(opt);
+    pos = {HovercraftModel::kX, HovercraftModel::kY};
+  } else {
+    return Fail("unknown case '" + name + "'");
+  }
+
+  std::filesystem::create_directories(out_dir);
+  const std::filesystem::path csv = std::filesystem::path(out_dir) / "closed_loop.csv";
+  std::ofstream f(csv);
+  WriteCsv(result.log, f);
+  f.close();
+  if (!f) {
+    std::cerr << "lockstep: could not write " << csv << "\n";
+    return 1;
+  }
+  const RunMetrics m = ComputeMetrics(result.log, pos, window_start, result.obstacles);
+  std::ofstream mf(std::filesystem::path(out_dir) / "metrics.txt");
+  auto print = [&](std::ostream& o) {
+    o << "case " << name << "\n"
+      << "steps " << result.log.steps.size() << "\n"
+      << "tracking_rms_m " << m.tracking_rms_m << "\n"
+      << "tracking_rms_window_m " << m.tracking_rms_window_m << " (from t = " << window_start
+      << " s)\n"
+      << "final_tracking_error_m " << m.final_tracking_error_m << "\n"
+      << "min_obstacle_clearance_m " << m.min_obstacle_clearance_m << "\n"
+      << "solve_ms p50 " << m.solve_ms_p50 << " p99 " << m.solve_ms_p99 << " max "
+      << m.solve_ms_max << "\n"
+      << "unusable_solves " << m.unusable_solves << "\n";
+  };
+  print(mf);
+  print(std::cout);
+  std::cout << "wrote " << csv.string() << "\n";
+  return 0;
+}

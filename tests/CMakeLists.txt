@@ -1,0 +1,16 @@
+include(GoogleTest)
+
+function(drhc_test name)
+  add_executable(${name} ${name}.cc)
+  target_link_libraries(${name} PRIVATE common GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+drhc_test(models_test)
+drhc_test(spline_test)
+drhc_test(cost_test)
+drhc_test(flat_test)
+drhc_test(solver_test)
+drhc_test(closed_loop_test)
+
+# add_subdirectory(bench)

@@ -1,0 +1,204 @@
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <random>
+
+#include "common/cost/terms.h"
+#include "common/models/hovercraft.h"
+#include "common/models/wheeled.h"
+#include "common/rhc/problem.h"
+#include "common/rhc/shooting.h"
+#include "tests/test_util.h"
+
+namespace drhc {
+namespace {
+
+using testing::NumericJacobian;
+using testing::RelativeError;
+
+// Evaluates one term at (x, u) as a function, for finite differences.
+Eigen::VectorXd EvalTerm(const CostTerm& t, bool terminal, const Eigen::VectorXd& x,
+                         const Eigen::VectorXd& u, const Eigen::VectorXd& x0,
+                         Eigen::MatrixXd* dx = nullptr, Eigen::MatrixXd* du = nullptr) {
+  Stage s;
+  s.k = 3;
+  s.terminal = terminal;
+  s.dt_s = 0.02;
+  s.x = &x;
+  s.u = &u;
+  s.x0 = &x0;
+  const int rows = terminal ? t.terminal_rows() : t.stage_rows();
+  Eigen::VectorXd r = Eigen::VectorXd::Zero(rows);
+  Eigen::MatrixXd jx = Eigen::MatrixXd::Zero(rows, x.size());
+  Eigen::MatrixXd ju = Eigen::MatrixXd::Zero(rows, u.size());
+  t.Evaluate(s, r, jx, ju);
+  if (dx) *dx = jx;
+  if (du) *du = ju;
+  return r;
+}
+
+std::vector<std::unique_ptr<CostTerm>> AllTerms(int nx, int nu, PositionIndex pos, int theta) {
+  std::vector<std::unique_ptr<CostTerm>> terms;
+  auto tracking = std::make_unique<TrackingTerm>("tracking", Eigen::VectorXd::LinSpaced(nx, 0.5, 2),
+                                                 Eigen::VectorXd::LinSpaced(nx, 1, 0.2));
+  std::vector<Eigen::VectorXd> ref(51, Eigen::VectorXd::Constant(nx, 0.3));
+  tracking->SetReference(ref, Eigen::VectorXd::Constant(nx, -0.2));
+  terms.push_back(std::move(tracking));
+  for (DesiredAngleMode mode :
+       {DesiredAngleMode::kLiteral, DesiredAngleMode::kFrozen, DesiredAngleMode::kLateral}) {
+    auto angle = std::make_unique<DesiredAngleTerm>("angle", mode, 0.5, 0.7, pos, theta, 0.1);
+    angle->SetReference(std::vector<Eigen::Vector2d>(51, Eigen::Vector2d(1.9, -1.7)),
+                        Eigen::Vector2d(2.1, 1.4));
+    terms.push_back(std::move(angle));
+  }
+  terms.push_back(std::make_unique<InputEffortTerm>("effort", Eigen::VectorXd::Constant(nu, 0.3)));
+  terms.push_back(std::make_unique<ObstacleTerm>("obstacle_out", pos, Eigen::Vector2d(5.0, 5.0),
+                                                 0.4, 1.0));
+  terms.push_back(std::make_unique<ObstacleTerm>("obstacle_in", pos, Eigen::Vector2d(0.1, 0.1),
+                                                 1.5, 1.0));
+  auto formation = std::make_unique<FormationTerm>("formation", pos, 0.1, 1.5, 1.2);
+  formation->SetNeighbour(std::vector<Eigen::Vector2d>(51, Eigen::Vector2d(0.4, -0.3)),
+                          Eigen::Vector2d(-0.5, 0.2));
+  terms.push_back(std::move(formation));
+  return terms;
+}
+
+TEST(CostTest, EveryTermsJacobianMatchesFiniteDifferences) {
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  const auto terms = AllTerms(5, 2, {0, 1}, 2);
+  for (int trial = 0; trial < 30; ++trial) {
+    Eigen::VectorXd x(5), u(2), x0(5);
+    for (int i = 0; i < 5; ++i) x[i] = U(rng), x0[i] = U(rng);
+    for (int i = 0; i < 2; ++i) u[i] = U(rng);
+    for (const auto& t : terms) {
+      for (bool terminal : {false, true}) {
+        Eigen::MatrixXd jx, ju;
+        EvalTerm(*t, terminal, x, u, x0, &jx, &ju);
+        const auto fx = [&](const Eigen::VectorXd& xv) { return EvalTerm(*t, terminal, xv, u, x0); };
+        const auto fu = [&](const Eigen::VectorXd& uv) { return EvalTerm(*t, terminal, x, uv, x0); };
+        if (jx.rows() == 0) continue;
+        EXPECT_LT(RelativeError(jx, NumericJacobian(fx, x)), 1e-6) << t->name() << " " << terminal;
+        EXPECT_LT(RelativeError(ju, NumericJacobian(fu, u)), 1e-6) << t->name() << " " << terminal;
+      }
+    }
+  }
+}
+
+TEST(CostTest, ObstacleCostGrowsAllTheWayToTheCentre) {
+  // (85) alone would fall again inside the obstacle; ours keeps growing.
+  const ObstacleTerm t("obstacle", {0, 1}, Eigen::Vector2d(0, 0), 0.4, 1.0);
+  double previous = 0.0;
+  for (double d = 2.0; d >= 0.0; d -= 0.01) {
+    Eigen::VectorXd x(2), u(0), x0(2);
+    x << d, 0.0;
+    const double cost = EvalTerm(t, false, x, u, x0).squaredNorm();
+    EXPECT_GT(cost, previous) << "at distance " << d;
+    previous = cost;
+  }
+}
+
+TEST(CostTest, FormationTermHasAGradientAtZeroDistance) {
+  FormationTerm t("formation", {0, 1}, 0.1, 1.0, 1.0);
+  t.SetNeighbour(std::vector<Eigen::Vector2d>(51, Eigen::Vector2d(1.0, 2.0)),
+                 Eigen::Vector2d(1.0, 2.0));
+  Eigen::VectorXd x(2), u(0), x0(2);
+  x << 1.0, 2.0;  // exactly on the neighbour, as (77)/(78) start
+  Eigen::MatrixXd jx, ju;
+  const Eigen::VectorXd r = EvalTerm(t, false, x, u, x0, &jx, &ju);
+  EXPECT_TRUE(r.allFinite());
+  EXPECT_TRUE(jx.allFinite());
+}
+
+TEST(CostTest, ShiftedTermsStartLaterInTheHorizon) {
+  // (88): the shifted window starts at first_stage.
+  InputEffortTerm effort("effort", Eigen::Vector2d(1, 1), 5);
+  Eigen::VectorXd x = Eigen::VectorXd::Ones(5), u = Eigen::Vector2d(1, 1), x0 = x;
+  Stage s;
+  s.dt_s = 0.02;
+  s.x = &x;
+  s.u = &u;
+  s.x0 = &x0;
+  Eigen::VectorXd r = Eigen::VectorXd::Zero(2);
+  Eigen::MatrixXd jx = Eigen::MatrixXd::Zero(2, 5), ju = Eigen::MatrixXd::Zero(2, 2);
+  s.k = 4;
+  effort.Evaluate(s, r, jx, ju);
+  EXPECT_EQ(r.squaredNorm(), 0.0);
+  s.k = 5;
+  effort.Evaluate(s, r, jx, ju);
+  EXPECT_GT(r.squaredNorm(), 0.0);
+}
+
+template <class Model>
+void CheckProblemDerivatives(std::uint64_t seed, const typename Model::State& x0,
+                             PositionIndex pos, int theta) {
+  ShootingParameterization<Model> param(Model(), HorizonConfig{1.0, 4, 50});
+  param.set_initial_state(x0, 2.0);
+  const auto terms = AllTerms(Model::kNx, Model::kNu, pos, theta);
+  std::vector<const CostTerm*> views;
+  for (const auto& t : terms) views.push_back(t.get());
+  const RhcProblem problem(&param, views);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (int trial = 0; trial < 5; ++trial) {
+    Eigen::VectorXd p(param.num_variables());
+    for (int i = 0; i < p.size(); ++i) p[i] = U(rng);
+    Eigen::VectorXd r;
+    Eigen::MatrixXd J;
+    problem.Residuals(p, &r, &J);
+    const auto res = [&](const Eigen::VectorXd& pv) {
+      Eigen::VectorXd rv;
+      problem.Residuals(pv, &rv, nullptr);
+      return rv;
+    };
+    EXPECT_LT(RelativeError(J, NumericJacobian(res, p)), 1e-6);
+    // The gradient the solver uses, 2 Jᵀ r, against finite differences of Σ r².
+    const auto cost = [&](const Eigen::VectorXd& pv) {
+      return Eigen::VectorXd::Constant(1, problem.Cost(pv));
+    };
+    const Eigen::RowVectorXd grad = (2.0 * J.transpose() * r).transpose();
+    EXPECT_LT(RelativeError(grad, NumericJacobian(cost, p)), 1e-6);
+  }
+}
+
+TEST(CostTest, WheeledProblemJacobianAndGradientMatchFiniteDifferences) {
+  CheckProblemDerivatives<WheeledModel>(31, (WheeledModel::State() << 0.2, -0.1, 0.4, 3, 5).finished(),
+                                        {WheeledModel::kX, WheeledModel::kY}, WheeledModel::kTheta);
+}
+
+TEST(CostTest, HovercraftProblemJacobianAndGradientMatchFiniteDifferences) {
+  CheckProblemDerivatives<HovercraftModel>(
+      32, (HovercraftModel::State() << 0.1, 0.02, 0.3, 0.5, 0.4, 1.0).finished(),
+      {HovercraftModel::kX, HovercraftModel::kY}, HovercraftModel::kTheta);
+}
+
+TEST(CostTest, GaussNewtonHessianIsExactAtAZeroResidualSolution) {
+  // Track a trajectory the model can follow exactly: the residuals vanish at
+  // p*, where 2 JᵀJ equals the true Hessian of Σ r².
+  ShootingParameterization<WheeledModel> param(WheeledModel(), HorizonConfig{1.0, 4, 50});
+  const WheeledModel::State x0 = (WheeledModel::State() << 0.5, 0.5, 0.3, 4.0, 6.0).finished();
+  param.set_initial_state(x0, 0.0);
+  Eigen::VectorXd p_star(8);
+  p_star << 1.0, 2.0, 1.5, 0.5, 2.0, 1.0, 3.0, 2.5;
+  TrajectorySamples s;
+  param.Evaluate(p_star, false, &s);
+  const Eigen::VectorXd w = Eigen::VectorXd::Ones(5);
+  TrackingTerm tracking("tracking", w, w);
+  tracking.SetReference(s.x, s.x.back());
+  const RhcProblem problem(&param, {&tracking});
+  Eigen::VectorXd r;
+  Eigen::MatrixXd J;
+  problem.Residuals(p_star, &r, &J);
+  EXPECT_LT(r.norm(), 1e-12);
+  const Eigen::MatrixXd gn = 2.0 * J.transpose() * J;
+  const auto grad = [&](const Eigen::VectorXd& pv) {
+    Eigen::VectorXd rv;
+    Eigen::MatrixXd Jv;
+    problem.Residuals(pv, &rv, &Jv);
+    return Eigen::VectorXd(2.0 * Jv.transpose() * rv);
+  };
+  EXPECT_LT(RelativeError(gn, NumericJacobian(grad, p_star, 1e-5)), 1e-6);
+}
+
+}  // namespace
+}  // namespace drhc

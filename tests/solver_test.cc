@@ -1,0 +1,164 @@
+#include <gtest/gtest.h>
+
+#include "common/solver/solver.h"
+
+namespace drhc {
+namespace {
+
+// min Σ (p_i − a_i)² s.t. lo ≤ p ≤ hi: the answer is clamp(a, lo, hi).
+class BoxedDistance : public LeastSquaresNlp {
+ public:
+  BoxedDistance(Eigen::VectorXd a, Eigen::VectorXd lo, Eigen::VectorXd hi)
+      : a_(std::move(a)), lo_(std::move(lo)), hi_(std::move(hi)) {}
+  int num_variables() const override { return static_cast<int>(a_.size()); }
+  int num_residuals() const override { return static_cast<int>(a_.size()); }
+  void VariableBounds(Eigen::VectorXd* lo, Eigen::VectorXd* hi) const override {
+    *lo = lo_;
+    *hi = hi_;
+  }
+  void Residuals(const Eigen::VectorXd& p, Eigen::VectorXd* r, Eigen::MatrixXd* J) const override {
+    *r = p - a_;
+    if (J) *J = Eigen::MatrixXd::Identity(a_.size(), a_.size());
+  }
+
+ private:
+  Eigen::VectorXd a_, lo_, hi_;
+};
+
+// Rosenbrock as residuals (10 (p2 − p1²), 1 − p1): minimum 0 at (1, 1).
+class Rosenbrock : public LeastSquaresNlp {
+ public:
+  int num_variables() const override { return 2; }
+  int num_residuals() const override { return 2; }
+  void VariableBounds(Eigen::VectorXd* lo, Eigen::VectorXd* hi) const override {
+    *lo = Eigen::Vector2d::Constant(-5);
+    *hi = Eigen::Vector2d::Constant(5);
+  }
+  void Residuals(const Eigen::VectorXd& p, Eigen::VectorXd* r, Eigen::MatrixXd* J) const override {
+    *r = Eigen::Vector2d(10 * (p[1] - p[0] * p[0]), 1 - p[0]);
+    if (J) *J = (Eigen::Matrix2d() << -20 * p[0], 10, -1, 0).finished();
+  }
+};
+
+// min p1² + p2² s.t. p1 + p2 = 1: the answer is (0.5, 0.5), cost 0.5.
+class OnALine : public LeastSquaresNlp {
+ public:
+  int num_variables() const override { return 2; }
+  int num_residuals() const override { return 2; }
+  int num_constraints() const override { return 1; }
+  void VariableBounds(Eigen::VectorXd* lo, Eigen::VectorXd* hi) const override {
+    *lo = Eigen::Vector2d::Constant(-1e19);
+    *hi = Eigen::Vector2d::Constant(1e19);
+  }
+  void ConstraintBounds(Eigen::VectorXd* lo, Eigen::VectorXd* hi) const override {
+    *lo = Eigen::VectorXd::Constant(1, rhs);
+    *hi = Eigen::VectorXd::Constant(1, rhs);
+  }
+  void Residuals(const Eigen::VectorXd& p, Eigen::VectorXd* r, Eigen::MatrixXd* J) const override {
+    *r = p;
+    if (J) *J = Eigen::Matrix2d::Identity();
+  }
+  void Constraints(const Eigen::VectorXd& p, Eigen::VectorXd* g,
+                   Eigen::MatrixXd* G) const override {
+    *g = Eigen::VectorXd::Constant(1, p.sum());
+    if (G) *G = Eigen::RowVector2d(1, 1);
+  }
+  double rhs = 1.0;
+};
+
+TEST(SolverTest, ReachesTheClosedFormOptimumOfABoxedProblem) {
+  Eigen::VectorXd a(4), lo(4), hi(4);
+  a << 0.3, -2.0, 5.0, 1.0;
+  lo << -1, -1, -1, -1;
+  hi << 1, 1, 1, 1;
+  const BoxedDistance nlp(a, lo, hi);
+  Solver solver;
+  const SolveResult r = solver.Solve(nlp, WarmStart{Eigen::VectorXd::Zero(4), {}, {}, {}});
+  ASSERT_TRUE(IsUsable(r.status)) << ToString(r.status);
+  const Eigen::VectorXd expected = a.cwiseMax(lo).cwiseMin(hi);
+  EXPECT_LT((r.solution.p - expected).cwiseAbs().maxCoeff(), 1e-5);
+  EXPECT_NEAR(r.cost, (expected - a).squaredNorm(), 1e-4);
+  EXPECT_GT(r.iterations, 0);
+}
+
+TEST(SolverTest, SolvesRosenbrockToItsMinimum) {
+  const Rosenbrock nlp;
+  SolverOptions o;
+  o.max_iterations = 200;
+  o.tolerance = 1e-10;
+  Solver solver(o);
+  const SolveResult r = solver.Solve(nlp, WarmStart{Eigen::Vector2d(-1.2, 1.0), {}, {}, {}});
+  ASSERT_EQ(r.status, SolveStatus::kSuccess) << ToString(r.status);
+  EXPECT_NEAR(r.solution.p[0], 1.0, 1e-5);
+  EXPECT_NEAR(r.solution.p[1], 1.0, 1e-5);
+}
+
+TEST(SolverTest, HandlesEqualityConstraints) {
+  const OnALine nlp;
+  Solver solver;
+  const SolveResult r = solver.Solve(nlp, WarmStart{Eigen::Vector2d(3, -1), {}, {}, {}});
+  ASSERT_TRUE(IsUsable(r.status)) << ToString(r.status);
+  EXPECT_NEAR(r.solution.p[0], 0.5, 1e-6);
+  EXPECT_NEAR(r.solution.p[1], 0.5, 1e-6);
+  EXPECT_NEAR(r.cost, 0.5, 1e-6);
+}
+
+TEST(SolverTest, ReportsAnImpossibleTimeBudgetAsAStatus) {
+  const Rosenbrock nlp;
+  SolverOptions o;
+  o.time_budget_s = 1e-9;
+  Solver solver(o);
+  SolveResult r;
+  EXPECT_NO_THROW(r = solver.Solve(nlp, WarmStart{Eigen::Vector2d(-1.2, 1.0), {}, {}, {}}));
+  EXPECT_EQ(r.status, SolveStatus::kTimeBudgetExceeded) << ToString(r.status);
+  EXPECT_FALSE(IsUsable(r.status));
+  EXPECT_EQ(r.solution.p.size(), 2);  // the last iterate comes back
+}
+
+TEST(SolverTest, ReportsAnIterationLimitAsAStatus) {
+  const Rosenbrock nlp;
+  SolverOptions o;
+  o.max_iterations = 2;
+  Solver solver(o);
+  const SolveResult r = solver.Solve(nlp, WarmStart{Eigen::Vector2d(-1.2, 1.0), {}, {}, {}});
+  EXPECT_EQ(r.status, SolveStatus::kMaxIterations) << ToString(r.status);
+}
+
+TEST(SolverTest, RejectsAStartOfTheWrongSize) {
+  const Rosenbrock nlp;
+  Solver solver;
+  const SolveResult r = solver.Solve(nlp, WarmStart{Eigen::Vector3d(0, 0, 0), {}, {}, {}});
+  EXPECT_EQ(r.status, SolveStatus::kInvalidProblem);
+}
+
+TEST(SolverTest, ReusesItsStructureAcrossSolvesAndWarmStartsFaster) {
+  // Same structure solved again from the previous solution and multipliers
+  // (the receding-horizon pattern) converges in fewer iterations.
+  OnALine nlp;
+  Solver solver;
+  const SolveResult cold = solver.Solve(nlp, WarmStart{Eigen::Vector2d(3, -1), {}, {}, {}});
+  ASSERT_TRUE(IsUsable(cold.status));
+  nlp.rhs = 1.01;
+  const SolveResult warm = solver.Solve(nlp, cold.solution);
+  ASSERT_TRUE(IsUsable(warm.status)) << ToString(warm.status);
+  EXPECT_NEAR(warm.solution.p[0], 0.505, 1e-6);
+  EXPECT_LE(warm.iterations, cold.iterations);
+}
+
+TEST(SolverTest, SurvivesResidualsThatTurnNonFinite) {
+  class Bad : public Rosenbrock {
+    void Residuals(const Eigen::VectorXd& p, Eigen::VectorXd* r,
+                   Eigen::MatrixXd* J) const override {
+      Rosenbrock::Residuals(p, r, J);
+      (*r)[0] = std::numeric_limits<double>::quiet_NaN();
+    }
+  };
+  const Bad nlp;
+  Solver solver;
+  SolveResult r;
+  EXPECT_NO_THROW(r = solver.Solve(nlp, WarmStart{Eigen::Vector2d(0.5, 0.5), {}, {}, {}}));
+  EXPECT_FALSE(IsUsable(r.status)) << ToString(r.status);
+}
+
+}  // namespace
+}  // namespace drhc

@@ -1,0 +1,116 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "common/spline/cubic_spline.h"
+
+namespace drhc {
+namespace {
+
+Eigen::VectorXd RandomPoints(int n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> U(-2.0, 2.0);
+  Eigen::VectorXd c(n);
+  for (int i = 0; i < n; ++i) c[i] = U(rng);
+  return c;
+}
+
+TEST(SplineTest, PassesThroughItsControlPoints) {
+  for (int n : {2, 3, 4, 7, 10}) {
+    const SplineBasis b(n, 1.0);
+    const Eigen::VectorXd c = RandomPoints(n, n);
+    for (int j = 0; j < n; ++j) EXPECT_NEAR(b.Row(b.knot_time_s(j)).dot(c), c[j], 1e-12);
+  }
+}
+
+TEST(SplineTest, HasNaturalEndsAndContinuousCurvature) {
+  const SplineBasis b(5, 1.0);
+  const Eigen::VectorXd c = RandomPoints(5, 3);
+  EXPECT_NEAR(b.Row(0.0, 2).dot(c), 0.0, 1e-10);
+  EXPECT_NEAR(b.Row(1.0, 2).dot(c), 0.0, 1e-10);
+  for (int j = 1; j < 4; ++j) {  // first and second derivative continuous at interior knots
+    const double t = b.knot_time_s(j);
+    for (int d : {0, 1, 2}) {
+      EXPECT_NEAR(b.Row(t - 1e-9, d).dot(c), b.Row(t + 1e-9, d).dot(c), 1e-6) << "d=" << d;
+    }
+  }
+}
+
+TEST(SplineTest, SampleMatrixEqualsDirectEvaluation) {
+  const SplineBasis b(4, 1.0);
+  const Eigen::VectorXd c = RandomPoints(4, 5);
+  Eigen::VectorXd times = Eigen::VectorXd::LinSpaced(50, 0.0, 0.98);
+  const Eigen::VectorXd samples = b.SampleMatrix(times) * c;
+  // Direct evaluation: the spline built by SplineTrajectory from the values.
+  Eigen::MatrixXd values = c.transpose();
+  const SplineTrajectory traj(b, 3.0, values);
+  for (int k = 0; k < times.size(); ++k) {
+    EXPECT_NEAR(samples[k], traj.At(3.0 + times[k])[0], 1e-12);
+    // And against a textbook natural-spline evaluation from the second derivatives.
+    const Eigen::VectorXd M = b.SecondDerivativeMap() * c;
+    const double h = b.knot_spacing_s();
+    const int i = std::min(static_cast<int>(times[k] / h), 2);
+    const double a = ((i + 1) * h - times[k]) / h, bb = 1 - a;
+    const double direct = a * c[i] + bb * c[i + 1] +
+                          ((a * a * a - a) * M[i] + (bb * bb * bb - bb) * M[i + 1]) * h * h / 6;
+    EXPECT_NEAR(samples[k], direct, 1e-12);
+  }
+}
+
+TEST(SplineTest, DerivativeRowsMatchFiniteDifferences) {
+  const SplineBasis b(6, 1.0);
+  const Eigen::VectorXd c = RandomPoints(6, 9);
+  const double h = 1e-5;
+  for (double t = 0.03; t < 0.97; t += 0.07) {
+    for (int d = 1; d <= 3; ++d) {
+      const double fd = (b.Row(t + h, d - 1).dot(c) - b.Row(t - h, d - 1).dot(c)) / (2 * h);
+      EXPECT_NEAR(b.Row(t, d).dot(c), fd, 1e-4 * std::max(1.0, std::abs(fd))) << "d=" << d;
+    }
+  }
+}
+
+TEST(SplineTest, ReproducesALineExactly) {
+  const SplineBasis b(5, 2.0);
+  Eigen::VectorXd c(5);
+  for (int j = 0; j < 5; ++j) c[j] = 1.0 + 3.0 * b.knot_time_s(j);
+  for (double t = 0.0; t <= 2.0; t += 0.13) {
+    EXPECT_NEAR(b.Row(t).dot(c), 1.0 + 3.0 * t, 1e-12);
+    EXPECT_NEAR(b.Row(t, 1).dot(c), 3.0, 1e-12);
+  }
+}
+
+TEST(SplineTest, HoldsEndValuesOutsideTheHorizon) {
+  const SplineBasis b(4, 1.0);
+  const Eigen::VectorXd c = RandomPoints(4, 2);
+  EXPECT_DOUBLE_EQ(b.Row(-0.5).dot(c), c[0]);
+  EXPECT_DOUBLE_EQ(b.Row(1.5).dot(c), c[3]);
+  EXPECT_DOUBLE_EQ(b.Row(1.5, 1).dot(c), 0.0);
+}
+
+TEST(SplineTest, ShiftedTrajectoryAgreesWithTheOriginalOnTheOverlap) {
+  const SplineBasis b(11, 1.0);
+  Eigen::MatrixXd values(2, 11);
+  for (int j = 0; j < 11; ++j) {
+    const double t = b.knot_time_s(j);
+    values(0, j) = std::sin(2 * t);
+    values(1, j) = t * t;
+  }
+  const SplineTrajectory traj(b, 5.0, values);
+  const SplineTrajectory shifted = traj.ShiftedBy(0.1);
+  EXPECT_DOUBLE_EQ(shifted.start_time_s(), 5.1);
+  for (double t = 5.1; t <= 6.0; t += 0.1) {
+    EXPECT_NEAR(shifted.At(t)[0], traj.At(t)[0], 1e-3);
+    EXPECT_NEAR(shifted.At(t)[1], traj.At(t)[1], 1e-3);
+  }
+}
+
+TEST(SplineTest, RejectsBadArguments) {
+  EXPECT_THROW(SplineBasis(1, 1.0), std::invalid_argument);
+  EXPECT_THROW(SplineBasis(4, 0.0), std::invalid_argument);
+  EXPECT_THROW(SplineBasis(4, 1.0).Row(0.5, 4), std::invalid_argument);
+  EXPECT_THROW(SplineTrajectory(SplineBasis(4, 1.0), 0.0, Eigen::MatrixXd::Zero(2, 3)),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace drhc
