@@ -19,7 +19,9 @@ using testing::RelativeError;
 // Evaluates one term at (x, u) as a function, for finite differences.
 Eigen::VectorXd EvalTerm(const CostTerm& t, bool terminal, const Eigen::VectorXd& x,
                          const Eigen::VectorXd& u, const Eigen::VectorXd& x0,
-                         Eigen::MatrixXd* dx = nullptr, Eigen::MatrixXd* du = nullptr) {
+                         Eigen::MatrixXd* dx = nullptr, Eigen::MatrixXd* du = nullptr,
+                         const Eigen::VectorXd* u_prev = nullptr,
+                         Eigen::MatrixXd* du_prev = nullptr) {
   Stage s;
   s.k = 3;
   s.terminal = terminal;
@@ -27,13 +29,16 @@ Eigen::VectorXd EvalTerm(const CostTerm& t, bool terminal, const Eigen::VectorXd
   s.x = &x;
   s.u = &u;
   s.x0 = &x0;
+  s.u_prev = u_prev;
   const int rows = terminal ? t.terminal_rows() : t.stage_rows();
   Eigen::VectorXd r = Eigen::VectorXd::Zero(rows);
   Eigen::MatrixXd jx = Eigen::MatrixXd::Zero(rows, x.size());
   Eigen::MatrixXd ju = Eigen::MatrixXd::Zero(rows, u.size());
-  t.Evaluate(s, r, jx, ju);
+  Eigen::MatrixXd jup = Eigen::MatrixXd::Zero(rows, u.size());
+  t.Evaluate(s, r, jx, ju, jup);
   if (dx) *dx = jx;
   if (du) *du = ju;
+  if (du_prev) *du_prev = jup;
   return r;
 }
 
@@ -52,6 +57,7 @@ std::vector<std::unique_ptr<CostTerm>> AllTerms(int nx, int nu, PositionIndex po
     terms.push_back(std::move(angle));
   }
   terms.push_back(std::make_unique<InputEffortTerm>("effort", Eigen::VectorXd::Constant(nu, 0.3)));
+  terms.push_back(std::make_unique<InputRateTerm>("rate", Eigen::VectorXd::Constant(nu, 0.01)));
   terms.push_back(std::make_unique<ObstacleTerm>("obstacle_out", pos, Eigen::Vector2d(5.0, 5.0),
                                                  0.4, 1.0));
   terms.push_back(std::make_unique<ObstacleTerm>("obstacle_in", pos, Eigen::Vector2d(0.1, 0.1),
@@ -68,16 +74,24 @@ TEST(CostTest, EveryTermsJacobianMatchesFiniteDifferences) {
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   const auto terms = AllTerms(5, 2, {0, 1}, 2);
   for (int trial = 0; trial < 30; ++trial) {
-    Eigen::VectorXd x(5), u(2), x0(5);
+    Eigen::VectorXd x(5), u(2), up(2), x0(5);
     for (int i = 0; i < 5; ++i) x[i] = U(rng), x0[i] = U(rng);
-    for (int i = 0; i < 2; ++i) u[i] = U(rng);
+    for (int i = 0; i < 2; ++i) u[i] = U(rng), up[i] = U(rng);
     for (const auto& t : terms) {
       for (bool terminal : {false, true}) {
-        Eigen::MatrixXd jx, ju;
-        EvalTerm(*t, terminal, x, u, x0, &jx, &ju);
-        const auto fx = [&](const Eigen::VectorXd& xv) { return EvalTerm(*t, terminal, xv, u, x0); };
-        const auto fu = [&](const Eigen::VectorXd& uv) { return EvalTerm(*t, terminal, x, uv, x0); };
-        if (jx.rows() == 0) continue;
+        if ((terminal ? t->terminal_rows() : t->stage_rows()) == 0) continue;
+        Eigen::MatrixXd jx, ju, jup;
+        EvalTerm(*t, terminal, x, u, x0, &jx, &ju, &up, &jup);
+        const auto fx = [&](const Eigen::VectorXd& xv) {
+          return EvalTerm(*t, terminal, xv, u, x0, nullptr, nullptr, &up);
+        };
+        const auto fu = [&](const Eigen::VectorXd& uv) {
+          return EvalTerm(*t, terminal, x, uv, x0, nullptr, nullptr, &up);
+        };
+        const auto fup = [&](const Eigen::VectorXd& uv) {
+          return EvalTerm(*t, terminal, x, u, x0, nullptr, nullptr, &uv);
+        };
+        EXPECT_LT(RelativeError(jup, NumericJacobian(fup, up)), 1e-6) << t->name() << " " << terminal;
         EXPECT_LT(RelativeError(jx, NumericJacobian(fx, x)), 1e-6) << t->name() << " " << terminal;
         EXPECT_LT(RelativeError(ju, NumericJacobian(fu, u)), 1e-6) << t->name() << " " << terminal;
       }
@@ -120,12 +134,12 @@ TEST(CostTest, ShiftedTermsStartLaterInTheHorizon) {
   s.u = &u;
   s.x0 = &x0;
   Eigen::VectorXd r = Eigen::VectorXd::Zero(2);
-  Eigen::MatrixXd jx = Eigen::MatrixXd::Zero(2, 5), ju = Eigen::MatrixXd::Zero(2, 2);
+  Eigen::MatrixXd jx = Eigen::MatrixXd::Zero(2, 5), ju = Eigen::MatrixXd::Zero(2, 2), jup = ju;
   s.k = 4;
-  effort.Evaluate(s, r, jx, ju);
+  effort.Evaluate(s, r, jx, ju, jup);
   EXPECT_EQ(r.squaredNorm(), 0.0);
   s.k = 5;
-  effort.Evaluate(s, r, jx, ju);
+  effort.Evaluate(s, r, jx, ju, jup);
   EXPECT_GT(r.squaredNorm(), 0.0);
 }
 

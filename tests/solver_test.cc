@@ -68,16 +68,20 @@ class OnALine : public LeastSquaresNlp {
 
 TEST(SolverTest, ReachesTheClosedFormOptimumOfABoxedProblem) {
   Eigen::VectorXd a(4), lo(4), hi(4);
-  a << 0.3, -2.0, 5.0, 1.0;
+  a << 0.3, -2.0, 5.0, 0.9;
   lo << -1, -1, -1, -1;
   hi << 1, 1, 1, 1;
   const BoxedDistance nlp(a, lo, hi);
-  Solver solver;
+  SolverOptions o;
+  o.tolerance = 1e-9;
+  o.acceptable_iterations = 0;  // no early stop at the acceptable level
+  Solver solver(o);
   const SolveResult r = solver.Solve(nlp, WarmStart{Eigen::VectorXd::Zero(4), {}, {}, {}});
   ASSERT_TRUE(IsUsable(r.status)) << ToString(r.status);
   const Eigen::VectorXd expected = a.cwiseMax(lo).cwiseMin(hi);
+  EXPECT_EQ(r.status, SolveStatus::kSuccess) << ToString(r.status);
   EXPECT_LT((r.solution.p - expected).cwiseAbs().maxCoeff(), 1e-5);
-  EXPECT_NEAR(r.cost, (expected - a).squaredNorm(), 1e-4);
+  EXPECT_NEAR(r.cost, (expected - a).squaredNorm(), 1e-6);
   EXPECT_GT(r.iterations, 0);
 }
 

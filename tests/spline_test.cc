@@ -61,7 +61,7 @@ TEST(SplineTest, DerivativeRowsMatchFiniteDifferences) {
   const SplineBasis b(6, 1.0);
   const Eigen::VectorXd c = RandomPoints(6, 9);
   const double h = 1e-5;
-  for (double t = 0.03; t < 0.97; t += 0.07) {
+  for (double t = 0.05; t < 0.97; t += 0.1) {  // away from the knots (0.2 apart)
     for (int d = 1; d <= 3; ++d) {
       const double fd = (b.Row(t + h, d - 1).dot(c) - b.Row(t - h, d - 1).dot(c)) / (2 * h);
       EXPECT_NEAR(b.Row(t, d).dot(c), fd, 1e-4 * std::max(1.0, std::abs(fd))) << "d=" << d;

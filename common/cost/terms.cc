@@ -41,7 +41,8 @@ void TrackingTerm::SetReference(std::vector<Eigen::VectorXd> reference,
 
 void TrackingTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
                             Eigen::Ref<Eigen::MatrixXd> dr_dx,
-                            Eigen::Ref<Eigen::MatrixXd> /*dr_du*/) const {
+                            Eigen::Ref<Eigen::MatrixXd> /*dr_du*/,
+                Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const {
   const auto& idx = s.terminal ? terminal_idx_ : stage_idx_;
   const Eigen::VectorXd& w = s.terminal ? r_ : q_;
   const Eigen::VectorXd& ref = s.terminal ? terminal_reference_ : reference_[s.k];
@@ -76,7 +77,8 @@ void DesiredAngleTerm::SetReference(std::vector<Eigen::Vector2d> reference,
 
 void DesiredAngleTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
                                 Eigen::Ref<Eigen::MatrixXd> dr_dx,
-                                Eigen::Ref<Eigen::MatrixXd> /*dr_du*/) const {
+                                Eigen::Ref<Eigen::MatrixXd> /*dr_du*/,
+                Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const {
   const double scale = Scale(s, s.terminal ? terminal_weight_ : stage_weight_);
   const Eigen::Vector2d ref = s.terminal ? terminal_reference_ : reference_[s.k];
   const Eigen::VectorXd& x = *s.x;
@@ -119,12 +121,31 @@ InputEffortTerm::InputEffortTerm(std::string name, Eigen::VectorXd weights, int 
 
 void InputEffortTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
                                Eigen::Ref<Eigen::MatrixXd> /*dr_dx*/,
-                               Eigen::Ref<Eigen::MatrixXd> dr_du) const {
+                               Eigen::Ref<Eigen::MatrixXd> dr_du,
+                Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const {
   if (s.k < first_stage_) return;  // zero rows before the shifted window
   for (int i = 0; i < c_.size(); ++i) {
     const double scale = Scale(s, c_[i]);
     r[i] = scale * (*s.u)[i];
     dr_du(i, i) = scale;
+  }
+}
+
+InputRateTerm::InputRateTerm(std::string name, Eigen::VectorXd weights)
+    : CostTerm(std::move(name)), w_(std::move(weights)) {
+  Nonzero(w_);
+}
+
+void InputRateTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
+                             Eigen::Ref<Eigen::MatrixXd> /*dr_dx*/,
+                             Eigen::Ref<Eigen::MatrixXd> dr_du,
+                             Eigen::Ref<Eigen::MatrixXd> dr_du_prev) const {
+  if (s.terminal || s.u_prev == nullptr) return;
+  for (int i = 0; i < w_.size(); ++i) {
+    const double scale = std::sqrt(w_[i] * s.dt_s) / s.dt_s;
+    r[i] = scale * ((*s.u)[i] - (*s.u_prev)[i]);
+    dr_du(i, i) = scale;
+    dr_du_prev(i, i) = -scale;
   }
 }
 
@@ -151,7 +172,8 @@ void FormationTerm::SetNeighbour(std::vector<Eigen::Vector2d> positions,
 
 void FormationTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
                              Eigen::Ref<Eigen::MatrixXd> dr_dx,
-                             Eigen::Ref<Eigen::MatrixXd> /*dr_du*/) const {
+                             Eigen::Ref<Eigen::MatrixXd> /*dr_du*/,
+                Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const {
   if (!s.terminal && s.k < first_stage_) return;
   const double scale = Scale(s, s.terminal ? terminal_weight_ : stage_weight_);
   const Eigen::Vector2d pj = s.terminal ? terminal_neighbour_ : neighbour_[s.k];
@@ -177,7 +199,8 @@ ObstacleTerm::ObstacleTerm(std::string name, PositionIndex pos, Eigen::Vector2d 
 
 void ObstacleTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
                             Eigen::Ref<Eigen::MatrixXd> dr_dx,
-                            Eigen::Ref<Eigen::MatrixXd> /*dr_du*/) const {
+                            Eigen::Ref<Eigen::MatrixXd> /*dr_du*/,
+                Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const {
   const double scale = Scale(s, weight_);
   const Eigen::Vector2d e((*s.x)[pos_.x] - center_.x(), (*s.x)[pos_.y] - center_.y());
   const double d = std::sqrt(e.squaredNorm() + 1e-12);

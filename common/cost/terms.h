@@ -23,6 +23,7 @@ struct Stage {
   double dt_s = 0.0;       // sample spacing
   const Eigen::VectorXd* x = nullptr;   // x_k
   const Eigen::VectorXd* u = nullptr;   // u_{k-1} (stage) / u_{N-1} (terminal)
+  const Eigen::VectorXd* u_prev = nullptr;  // u_{k-2}; null at k = 1
   const Eigen::VectorXd* x0 = nullptr;  // the initial state of the horizon
 };
 
@@ -34,11 +35,11 @@ class CostTerm {
 
   virtual int stage_rows() const = 0;
   virtual int terminal_rows() const = 0;
-  // Writes rows() residuals and their Jacobians w.r.t. x_k and u_{k-1}; the
-  // Jacobian blocks arrive zeroed.
+  // Writes rows() residuals and their Jacobians w.r.t. x_k, u_{k-1} and
+  // u_{k-2} (the last only for input-rate terms); the blocks arrive zeroed.
   virtual void Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
-                        Eigen::Ref<Eigen::MatrixXd> dr_dx,
-                        Eigen::Ref<Eigen::MatrixXd> dr_du) const = 0;
+                        Eigen::Ref<Eigen::MatrixXd> dr_dx, Eigen::Ref<Eigen::MatrixXd> dr_du,
+                        Eigen::Ref<Eigen::MatrixXd> dr_du_prev) const = 0;
 
  private:
   std::string name_;
@@ -62,7 +63,8 @@ class TrackingTerm : public CostTerm {
   int stage_rows() const override { return static_cast<int>(stage_idx_.size()); }
   int terminal_rows() const override { return static_cast<int>(terminal_idx_.size()); }
   void Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::MatrixXd> dr_dx,
-                Eigen::Ref<Eigen::MatrixXd> dr_du) const override;
+                Eigen::Ref<Eigen::MatrixXd> dr_du,
+                Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const override;
 
  private:
   Eigen::VectorXd q_, r_;
@@ -95,7 +97,8 @@ class DesiredAngleTerm : public CostTerm {
   int stage_rows() const override { return stage_weight_ > 0 ? 1 : 0; }
   int terminal_rows() const override { return terminal_weight_ > 0 ? 1 : 0; }
   void Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::MatrixXd> dr_dx,
-                Eigen::Ref<Eigen::MatrixXd> dr_du) const override;
+                Eigen::Ref<Eigen::MatrixXd> dr_du,
+                Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const override;
   DesiredAngleMode mode() const { return mode_; }
 
  private:
@@ -116,12 +119,31 @@ class InputEffortTerm : public CostTerm {
   int stage_rows() const override { return static_cast<int>(c_.size()); }
   int terminal_rows() const override { return 0; }
   void Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::MatrixXd> dr_dx,
-                Eigen::Ref<Eigen::MatrixXd> dr_du) const override;
+                Eigen::Ref<Eigen::MatrixXd> dr_du,
+                Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const override;
   void set_first_stage(int k) { first_stage_ = k; }
 
  private:
   Eigen::VectorXd c_;
   int first_stage_;
+};
+
+// Beyond the thesis: input rate ∫ w ‖du/dτ‖² dτ, as √(w dt)(u_{k-1} − u_{k-2})/dt
+// inside the horizon. Without any input cost the inputs late in the horizon
+// barely move the cost, the optimum goes bang-bang there, and Ipopt needs
+// ~10 iterations per step; a rate cost keeps them smooth and, unlike effort
+// (82), costs nothing for the constant inputs of a steady motion.
+class InputRateTerm : public CostTerm {
+ public:
+  InputRateTerm(std::string name, Eigen::VectorXd weights);
+  int stage_rows() const override { return static_cast<int>(w_.size()); }
+  int terminal_rows() const override { return 0; }
+  void Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::MatrixXd> dr_dx,
+                Eigen::Ref<Eigen::MatrixXd> dr_du,
+                Eigen::Ref<Eigen::MatrixXd> dr_du_prev) const override;
+
+ private:
+  Eigen::VectorXd w_;
 };
 
 // Formation (57) with one neighbour j:
@@ -143,7 +165,8 @@ class FormationTerm : public CostTerm {
   int stage_rows() const override { return stage_weight_ > 0 ? 1 : 0; }
   int terminal_rows() const override { return terminal_weight_ > 0 ? 1 : 0; }
   void Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::MatrixXd> dr_dx,
-                Eigen::Ref<Eigen::MatrixXd> dr_du) const override;
+                Eigen::Ref<Eigen::MatrixXd> dr_du,
+                Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const override;
   void set_first_stage(int k) { first_stage_ = k; }
   double r_ij_m() const { return r_ij_; }
 
@@ -168,7 +191,8 @@ class ObstacleTerm : public CostTerm {
   int stage_rows() const override { return 1; }
   int terminal_rows() const override { return 0; }
   void Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::MatrixXd> dr_dx,
-                Eigen::Ref<Eigen::MatrixXd> dr_du) const override;
+                Eigen::Ref<Eigen::MatrixXd> dr_du,
+                Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const override;
   const Eigen::Vector2d& center() const { return center_; }
   double radius_m() const { return radius_; }
 

@@ -107,7 +107,8 @@ class RhcController {
       : cfg_(std::move(cfg)),
         model_(nominal),
         param_(Policy::Make(nominal, cfg_)),
-        costs_(cfg_.cost, Model::kNx, ModelLayout<Model>::kPos, ModelLayout<Model>::kTheta),
+        costs_(cfg_.cost, Model::kNx, Model::kNu, ModelLayout<Model>::kPos,
+               ModelLayout<Model>::kTheta),
         problem_(&param_, costs_.terms()),
         solver_(cfg_.solver) {}
   // The problem points into this object: neither copy nor move it.

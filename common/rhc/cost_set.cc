@@ -5,7 +5,8 @@
 
 namespace drhc {
 
-CostTermSet::CostTermSet(const CostConfig& cfg, int nx, PositionIndex pos, int theta_index)
+CostTermSet::CostTermSet(const CostConfig& cfg, int nx, int nu, PositionIndex pos,
+                         int theta_index)
     : pos_(pos) {
   if (cfg.tracking_q.size() > 0 || cfg.tracking_r.size() > 0) {
     if (cfg.tracking_q.size() != nx || cfg.tracking_r.size() != nx) {
@@ -25,6 +26,11 @@ CostTermSet::CostTermSet(const CostConfig& cfg, int nx, PositionIndex pos, int t
     effort_ = std::make_unique<InputEffortTerm>("input_effort", cfg.effort_c,
                                                 1 + cfg.shift_stages);
     views_.push_back(effort_.get());
+  }
+  if (cfg.input_rate_weight > 0.0) {
+    rate_ = std::make_unique<InputRateTerm>("input_rate",
+                                            Eigen::VectorXd::Constant(nu, cfg.input_rate_weight));
+    views_.push_back(rate_.get());
   }
   for (size_t i = 0; i < cfg.obstacles.size(); ++i) {
     const ObstacleConfig& o = cfg.obstacles[i];

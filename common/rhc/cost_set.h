@@ -33,9 +33,13 @@ struct CostConfig {
   // Desired angle (66) on θ: weights (stage, terminal) and the form used.
   DesiredAngleMode angle_mode = DesiredAngleMode::kLateral;
   double angle_weight = 0.0, angle_terminal_weight = 0.0;
-  double lateral_scale_m = 0.1;
+  // Length scale of the lateral form (m): 1 m makes its residual the lateral
+  // error itself, d·sin(θ_D − θ), weighted by the thesis's θ weight.
+  double lateral_scale_m = 1.0;
   // Input effort C (82)/(88), diagonal over the inputs; empty for none.
   Eigen::VectorXd effort_c;
+  // Beyond the thesis: input-rate weight (V⁻² s), see InputRateTerm; 0: off.
+  double input_rate_weight = 0.0;
   std::vector<ObstacleConfig> obstacles;
   std::vector<FormationEdgeConfig> formation;  // one per neighbour, in order
   // (88): the follower's window starts (i−1)σ into the horizon, in samples.
@@ -55,7 +59,8 @@ struct StepContext {
 
 class CostTermSet {
  public:
-  CostTermSet(const CostConfig& cfg, int num_states, PositionIndex pos, int theta_index);
+  CostTermSet(const CostConfig& cfg, int num_states, int num_inputs, PositionIndex pos,
+              int theta_index);
 
   // Refreshes every term for a horizon of N samples starting at t0.
   void Update(double t0_s, double dt_s, int num_stages, const StepContext& ctx);
@@ -66,6 +71,7 @@ class CostTermSet {
   std::unique_ptr<TrackingTerm> tracking_;
   std::unique_ptr<DesiredAngleTerm> angle_;
   std::unique_ptr<InputEffortTerm> effort_;
+  std::unique_ptr<InputRateTerm> rate_;
   std::vector<std::unique_ptr<ObstacleTerm>> obstacles_;
   std::vector<std::unique_ptr<FormationTerm>> formation_;
   std::vector<const CostTerm*> views_;

@@ -6,6 +6,7 @@ RhcProblem::RhcProblem(const Parameterization* parameterization,
                        std::vector<const CostTerm*> terms)
     : param_(parameterization), terms_(std::move(terms)) {
   for (const CostTerm* t : terms_) {
+    has_rate_ = has_rate_ || dynamic_cast<const InputRateTerm*>(t) != nullptr;
     stage_rows_ += t->stage_rows();
     terminal_rows_ += t->terminal_rows();
   }
@@ -13,6 +14,7 @@ RhcProblem::RhcProblem(const Parameterization* parameterization,
   const int rows = std::max(stage_rows_, terminal_rows_);
   rx_.resize(rows, param_->num_states());
   ru_.resize(rows, param_->num_inputs());
+  rup_.resize(rows, param_->num_inputs());
 }
 
 void RhcProblem::Residuals(const Eigen::VectorXd& p, Eigen::VectorXd* r,
@@ -32,20 +34,25 @@ void RhcProblem::Residuals(const Eigen::VectorXd& p, Eigen::VectorXd* r,
     s.t_s = samples_.time_s(s.k);
     s.x = &samples_.x[s.k];
     s.u = &samples_.u[s.k - 1];
+    s.u_prev = s.k >= 2 ? &samples_.u[s.k - 2] : nullptr;
     const int rows = s.terminal ? terminal_rows_ : stage_rows_;
     rx_.topRows(rows).setZero();
     ru_.topRows(rows).setZero();
+    rup_.topRows(rows).setZero();
     int offset = 0;
     for (const CostTerm* t : terms_) {
       const int n = s.terminal ? t->terminal_rows() : t->stage_rows();
       if (n == 0) continue;
       t->Evaluate(s, r->segment(row0 + offset, n), rx_.middleRows(offset, n),
-                  ru_.middleRows(offset, n));
+                  ru_.middleRows(offset, n), rup_.middleRows(offset, n));
       offset += n;
     }
     if (jac && rows > 0) {
       dr_dp->middleRows(row0, rows).noalias() =
           rx_.topRows(rows) * samples_.dx_dp[s.k] + ru_.topRows(rows) * samples_.du_dp[s.k - 1];
+      if (s.u_prev != nullptr && has_rate_) {
+        dr_dp->middleRows(row0, rows).noalias() += rup_.topRows(rows) * samples_.du_dp[s.k - 2];
+      }
     }
     row0 += rows;
   }

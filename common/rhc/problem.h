@@ -41,9 +41,10 @@ class RhcProblem : public LeastSquaresNlp {
   const Parameterization* param_;
   std::vector<const CostTerm*> terms_;
   int stage_rows_ = 0, terminal_rows_ = 0, num_residuals_ = 0;
+  bool has_rate_ = false;  // some term depends on u_{k-2}
   // Scratch reused by every evaluation (the solver calls from one thread).
   mutable TrajectorySamples samples_;
-  mutable Eigen::MatrixXd rx_, ru_;
+  mutable Eigen::MatrixXd rx_, ru_, rup_;
 };
 
 }  // namespace drhc

@@ -80,6 +80,11 @@ ControllerConfig WheeledCircleController(const CaseOptions& opt) {
   c.cost.angle_mode = opt.angle_mode;
   c.cost.angle_weight = 0.5;
   c.cost.angle_terminal_weight = 0.5;
+  // Beyond (56): a small effort weight (V⁻²). Without any input cost the
+  // inputs late in the horizon barely move the cost; the optimum goes
+  // bang-bang there, Ipopt needs 10-17 iterations a step and the loop can
+  // settle into lagging the circle by 30 cm. 1e-4 keeps 2-3 iterations.
+  c.cost.effort_c = Eigen::Vector2d::Constant(1e-4);
   return c;
 }
 
@@ -114,7 +119,11 @@ ControllerConfig HovercraftObstacleController(const CaseOptions& opt) {
   c.cost.tracking_q = (Eigen::VectorXd(6) << 0, 0, 0, 1, 1, 0).finished();
   c.cost.tracking_r = c.cost.tracking_q;
   c.cost.effort_c = Eigen::Vector2d::Constant(opt.hovercraft_effort);
-  c.cost.obstacles.push_back({Eigen::Vector2d(1.5, 1.25), 0.4, 1.0});
+  // Far from the reference (2.7 m at the start) the residuals are large and
+  // Gauss-Newton needs 10-40 iterations a step; the full Hessian from
+  // differences of the exact gradient needs 2-3.
+  c.solver.hessian = HessianMode::kGradientDifferences;
+  c.cost.obstacles.push_back({Eigen::Vector2d(1.5, 1.25), 0.4, opt.obstacle_weight});
   return c;
 }
 
@@ -126,15 +135,19 @@ CaseResult RunHovercraftObstacle(const CaseOptions& opt) {
         PositionStateReference<6>(ref, {HovercraftModel::kX, HovercraftModel::kY});
     return ctx;
   };
-  // The start lies on the line from (2.5, 2.75) through the obstacle centre
-  // (1.5, 1.25), 0.5 m beyond the obstacle's edge, heading at (2.5, 2.75):
-  // the straight approach crosses the obstacle.
+  // The start lies behind the obstacle as seen from (2.5, 2.75): 0.9 m past
+  // its centre on the line from (2.5, 2.75) through it, then offset_m to the
+  // side, at rest and heading at (2.5, 2.75). The straight approach still
+  // crosses the obstacle (it passes ≈ 0.67·offset from the centre); exactly
+  // on the line (offset 0) the potential field has a saddle there.
   const Eigen::Vector2d target(2.5, 2.75), center(1.5, 1.25);
   const Eigen::Vector2d dir = (center - target).normalized();
-  const Eigen::Vector2d start = center + dir * 0.9;
-  const double heading = std::atan2(-dir.y(), -dir.x());
+  const Eigen::Vector2d side(-dir.y(), dir.x());
+  const Eigen::Vector2d start = center + dir * 0.9 + side * opt.start_offset_m;
+  const Eigen::Vector2d to_target = target - start;
+  const double heading = std::atan2(to_target.y(), to_target.x());
   const HovercraftParams nominal;
-  ClosedLoop<HovercraftModel> loop(LoopConfig(opt, 20.0), context);
+  ClosedLoop<HovercraftModel> loop(LoopConfig(opt, 19.0), context);
   const ControllerConfig c = HovercraftObstacleController(opt);
   loop.AddVehicle(HovercraftModel(PerturbWithinBounds(nominal, opt.seed)),
                   HovercraftModel(nominal), c,

@@ -4,7 +4,9 @@
 //   (b) wheeled circle (76) with the desired angle (66), weights (75), start
 //       (73), N_c = 4 (58).
 //   (c) one hovercraft leader with cost (87) along (91) past the obstacle
-//       (90), starting on the far side of the obstacle from (2.5, 2.75).
+//       (90), starting on the far side of the obstacle from (2.5, 2.75). It
+//       runs 19 s: at 20 s (91) turns into a 1 m/s climb that leaves a 5 m
+//       arena in two seconds, and a 1 s horizon starts chasing it at 19 s.
 // Plants use true parameters perturbed from nominal by the seed.
 #pragma once
 
@@ -30,6 +32,8 @@ struct CaseOptions {
   // (keeping pace needs ≈ 1 V all the time); 1e-3 keeps the thesis's
   // structure with a lag of about a centimetre.
   double hovercraft_effort = 1e-3;
+  double obstacle_weight = 1.0;  // case (c): P of (85)/(86)
+  double start_offset_m = 0.15;  // case (c): sideways offset of the start
 };
 
 struct CaseResult {

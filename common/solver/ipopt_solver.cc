@@ -49,6 +49,7 @@ class Adapter : public Ipopt::TNLP {
  public:
   const LeastSquaresNlp* nlp = nullptr;
   const WarmStart* start = nullptr;
+  HessianMode hessian = HessianMode::kGaussNewton;
   bool use_multipliers = false;
   Clock::time_point deadline = Clock::time_point::max();
   // Outputs of the last solve.
@@ -157,7 +158,25 @@ class Adapter : public Ipopt::TNLP {
       return true;
     }
     if (!Update(n, x, new_x)) return false;
-    const Eigen::MatrixXd H = 2.0 * obj_factor * (J_.transpose() * J_);
+    Eigen::MatrixXd H;
+    if (hessian == HessianMode::kGradientDifferences) {
+      H.resize(n, n);
+      Eigen::VectorXd p = x_, r;
+      Eigen::MatrixXd J;
+      for (Index j = 0; j < n; ++j) {
+        const double h = 1e-6 * std::max(1.0, std::abs(x_[j]));
+        p[j] = x_[j] + h;
+        nlp->Residuals(p, &r, &J);
+        Eigen::VectorXd g_plus = J.transpose() * r;
+        p[j] = x_[j] - h;
+        nlp->Residuals(p, &r, &J);
+        H.col(j) = (g_plus - J.transpose() * r) / h;  // 2 (g+ − g−)/(2h)
+        p[j] = x_[j];
+      }
+      H = 0.5 * obj_factor * (H + H.transpose());
+    } else {
+      H = 2.0 * obj_factor * (J_.transpose() * J_);
+    }
     Index k = 0;
     for (Index i = 0; i < n; ++i) {
       for (Index j = 0; j <= i; ++j) values[k++] = H(i, j);
@@ -187,10 +206,13 @@ class Adapter : public Ipopt::TNLP {
   void ResetCache() { cached_ = false; }
 
  private:
-  bool Update(Index n, const Number* x, bool new_x) {
-    if (new_x || !cached_) {
-      const Eigen::Map<const Eigen::VectorXd> p(x, n);
-      nlp->Residuals(p, &r_, &J_);
+  // Ipopt's new_x flag goes to whichever callback comes first (often eval_g),
+  // so the residual cache is keyed on the point itself.
+  bool Update(Index n, const Number* x, bool /*new_x*/) {
+    const Eigen::Map<const Eigen::VectorXd> p(x, n);
+    if (!cached_ || p != x_) {
+      x_ = p;
+      nlp->Residuals(x_, &r_, &J_);
       cached_ = r_.allFinite() && J_.allFinite();
       if (!cached_) return false;
     }
@@ -198,7 +220,7 @@ class Adapter : public Ipopt::TNLP {
   }
 
   bool cached_ = false;
-  Eigen::VectorXd r_;
+  Eigen::VectorXd x_, r_;
   Eigen::MatrixXd J_;
 };
 
@@ -218,7 +240,7 @@ Solver::Solver(SolverOptions options) : options_(options), impl_(std::make_uniqu
   o.SetStringValue("sb", "yes");  // no banner
   o.SetIntegerValue("print_level", options_.print_level);
   o.SetStringValue("hessian_approximation",
-                   options_.hessian == HessianMode::kGaussNewton ? "exact" : "limited-memory");
+                   options_.hessian == HessianMode::kLimitedMemory ? "limited-memory" : "exact");
   if (!options_.defaults_only) {
     o.SetIntegerValue("max_iter", options_.max_iterations);
     o.SetNumericValue("tol", options_.tolerance);
@@ -242,6 +264,7 @@ SolveResult Solver::Solve(const LeastSquaresNlp& nlp, const WarmStart& start) {
   Adapter& a = *impl_->adapter;
   a.nlp = &nlp;
   a.start = &start;
+  a.hessian = options_.hessian;
   a.status = SolveStatus::kNumericalError;
   a.iterations = 0;
   a.ResetCache();
@@ -253,7 +276,6 @@ SolveResult Solver::Solve(const LeastSquaresNlp& nlp, const WarmStart& start) {
                    : Clock::time_point::max();
 
   Ipopt::OptionsList& o = *impl_->app->Options();
-  o.SetNumericValue("max_cpu_time", options_.time_budget_s > 0.0 ? options_.time_budget_s : 1e6);
   if (!options_.defaults_only) {
     // A warm start with multipliers begins close to the central path: small
     // barrier parameter and small pushes away from the bounds.

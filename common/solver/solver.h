@@ -13,6 +13,10 @@ namespace drhc {
 
 enum class HessianMode {
   kGaussNewton,   // 2 JᵀJ: exact for zero residuals, cheap, positive semidefinite.
+  // Central differences of the exact gradient 2 Jᵀr (2n extra evaluations):
+  // the full Hessian, for problems whose residuals stay large (far from the
+  // reference), where Gauss-Newton converges slowly.
+  kGradientDifferences,
   kLimitedMemory  // Ipopt's L-BFGS; only for the naive baseline.
 };
 
@@ -22,8 +26,9 @@ struct SolverOptions {
   double tolerance = 1e-6;             // Ipopt tol (scaled NLP error)
   double acceptable_tolerance = 1e-4;  // accepted after acceptable_iterations
   int acceptable_iterations = 3;
-  // Wall-clock budget per solve; checked every iteration (Ipopt 3.11 has no
-  // max_wall_time) and also passed as max_cpu_time. ≤ 0 means none.
+  // Wall-clock budget per solve, checked after every iteration (Ipopt 3.11
+  // has no max_wall_time, and its max_cpu_time counts from the first of
+  // repeated ReOptimizeTNLP solves, so it is not used). ≤ 0 means none.
   double time_budget_s = 0.05;
   bool warm_start = true;  // use the given multipliers and a small barrier
   bool defaults_only = false;  // the naive baseline: Ipopt's own defaults
