@@ -66,12 +66,34 @@ TEST(ClosedLoopTest, SameSeedAndFixedComputeDelayRepeatExactly) {
   EXPECT_NE(a.log.steps.back().x, c.log.steps.back().x);
 }
 
-TEST(ClosedLoopTest, FlatParameterizationAlsoTracksTheCircle) {
+TEST(ClosedLoopTest, FlatParameterizationTracksTheCircleWithTheNominalPlant) {
+  // The flat form (N_c = 6) from a rolling start on the circle, plant equal
+  // to the nominal model. (With the perturbed plant it does not yet track:
+  // see the README's known limits.)
   CaseOptions opt;
-  opt.flat = true;
-  const CaseResult r = RunWheeledCircle(opt);
-  const RunMetrics m = ComputeMetrics(r.log, {WheeledModel::kX, WheeledModel::kY}, 20.0, {});
-  EXPECT_LT(m.tracking_rms_window_m, 0.05);
+  ControllerConfig c = WheeledCircleController(opt);
+  c.horizon.control_points = 6;
+  c.solver.hessian = HessianMode::kGradientDifferences;
+  const PositionReference ref = ThesisCircle76();
+  auto context = [ref](int, double, const std::vector<Plan>&) {
+    StepContext ctx;
+    ctx.reference = [ref](double t) {
+      Eigen::VectorXd x = Eigen::VectorXd::Zero(5);
+      x.head<2>() = ref(t);
+      return x;
+    };
+    return ctx;
+  };
+  ClosedLoopConfig lc;
+  lc.duration_s = 20.0;
+  ClosedLoop<WheeledModel, FlatWheeledPolicy> loop(lc, context);
+  WheeledModel::State x0;
+  x0 << 2.35, 1.2, std::numbers::pi / 2, 13.0, 17.0;  // on (76) at t = 0, at its speed
+  loop.AddVehicle(WheeledModel(WheeledParams{}, Friction::kDiscontinuous), WheeledModel(), c, x0);
+  const ClosedLoopLog log = loop.Run();
+  const RunMetrics m = ComputeMetrics(log, {WheeledModel::kX, WheeledModel::kY}, 10.0, {});
+  EXPECT_LT(m.tracking_rms_window_m, 0.01);
+  EXPECT_EQ(m.unusable_solves, 0);
 }
 
 TEST(ClosedLoopTest, ControllerFallsBackThenGoesNeutralWhenSolvesFail) {

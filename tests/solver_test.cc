@@ -90,6 +90,7 @@ TEST(SolverTest, SolvesRosenbrockToItsMinimum) {
   SolverOptions o;
   o.max_iterations = 200;
   o.tolerance = 1e-10;
+  o.acceptable_iterations = 0;
   Solver solver(o);
   const SolveResult r = solver.Solve(nlp, WarmStart{Eigen::Vector2d(-1.2, 1.0), {}, {}, {}});
   ASSERT_EQ(r.status, SolveStatus::kSuccess) << ToString(r.status);
@@ -99,7 +100,10 @@ TEST(SolverTest, SolvesRosenbrockToItsMinimum) {
 
 TEST(SolverTest, HandlesEqualityConstraints) {
   const OnALine nlp;
-  Solver solver;
+  SolverOptions o;
+  o.tolerance = 1e-9;
+  o.acceptable_iterations = 0;
+  Solver solver(o);
   const SolveResult r = solver.Solve(nlp, WarmStart{Eigen::Vector2d(3, -1), {}, {}, {}});
   ASSERT_TRUE(IsUsable(r.status)) << ToString(r.status);
   EXPECT_NEAR(r.solution.p[0], 0.5, 1e-6);
@@ -139,7 +143,10 @@ TEST(SolverTest, ReusesItsStructureAcrossSolvesAndWarmStartsFaster) {
   // Same structure solved again from the previous solution and multipliers
   // (the receding-horizon pattern) converges in fewer iterations.
   OnALine nlp;
-  Solver solver;
+  SolverOptions o;
+  o.tolerance = 1e-9;
+  o.acceptable_iterations = 0;
+  Solver solver(o);
   const SolveResult cold = solver.Solve(nlp, WarmStart{Eigen::Vector2d(3, -1), {}, {}, {}});
   ASSERT_TRUE(IsUsable(cold.status));
   nlp.rhs = 1.01;

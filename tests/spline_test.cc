@@ -79,6 +79,24 @@ TEST(SplineTest, ReproducesALineExactly) {
   }
 }
 
+TEST(SplineTest, NotAKnotEndsReproduceACubicExactly) {
+  // With not-a-knot ends the spline is exact for cubics (natural ends are
+  // not: they force zero curvature at both ends).
+  const auto cubic = [](double t) { return 0.5 - t + 2.0 * t * t - 1.5 * t * t * t; };
+  for (int n : {4, 5, 8}) {
+    const SplineBasis b(n, 1.0, SplineEnds::kNotAKnot);
+    Eigen::VectorXd c(n);
+    for (int j = 0; j < n; ++j) c[j] = cubic(b.knot_time_s(j));
+    for (double t = 0.0; t <= 1.0; t += 0.05) {
+      EXPECT_NEAR(b.Row(t).dot(c), cubic(t), 1e-12) << "n=" << n;
+      EXPECT_NEAR(b.Row(t, 2).dot(c), 4.0 - 9.0 * t, 1e-9) << "n=" << n;
+    }
+  }
+  const SplineBasis parabola(3, 2.0, SplineEnds::kNotAKnot);
+  const Eigen::Vector3d c(1.0, 2.0, 5.0);  // 1 + 0 t + 1 t² at t = 0, 1, 2
+  EXPECT_NEAR(parabola.Row(0.5).dot(c), 1.25, 1e-12);
+}
+
 TEST(SplineTest, HoldsEndValuesOutsideTheHorizon) {
   const SplineBasis b(4, 1.0);
   const Eigen::VectorXd c = RandomPoints(4, 2);

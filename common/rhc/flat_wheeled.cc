@@ -49,7 +49,7 @@ FlatWheeledParameterization::FlatWheeledParameterization(WheeledModel model,
     : model_(model),
       cfg_(cfg),
       nc_(cfg.horizon.control_points),
-      basis_(cfg.horizon.control_points, cfg.horizon.horizon_s),
+      basis_(cfg.horizon.control_points, cfg.horizon.horizon_s, SplineEnds::kNotAKnot),
       dt_(cfg.horizon.horizon_s / cfg.horizon.interpolation_points) {
   const int N = cfg_.horizon.interpolation_points;
   Eigen::VectorXd times(N + 1);

@@ -144,8 +144,12 @@ class Adapter : public Ipopt::TNLP {
   // Gauss-Newton: ∇²L ≈ obj_factor · 2 JᵀJ. The constraints' curvature is left
   // out (an inexact Hessian is allowed by Ipopt; here it is zero for the
   // spline problems, whose constraints are bounds only).
-  bool eval_h(Index n, const Number* x, bool new_x, Number obj_factor, Index /*m*/,
-              const Number* /*lambda*/, bool /*new_lambda*/, Index /*nele*/, Index* iRow,
+  // kGaussNewton: ∇²L ≈ obj_factor · 2 JᵀJ, constraint curvature left out
+  // (Ipopt accepts an inexact Hessian; the spline problems have bounds only).
+  // kGradientDifferences: central differences of the exact Lagrangian
+  // gradient obj_factor · 2 Jᵀr + Σ λ_i ∇g_i, constraint curvature included.
+  bool eval_h(Index n, const Number* x, bool new_x, Number obj_factor, Index m,
+              const Number* lambda, bool /*new_lambda*/, Index /*nele*/, Index* iRow,
               Index* jCol, Number* values) override {
     if (values == nullptr) {
       Index k = 0;
@@ -160,20 +164,29 @@ class Adapter : public Ipopt::TNLP {
     if (!Update(n, x, new_x)) return false;
     Eigen::MatrixXd H;
     if (hessian == HessianMode::kGradientDifferences) {
+      const Eigen::Map<const Eigen::VectorXd> lam(lambda, m);
+      auto lagrangian_gradient = [&](const Eigen::VectorXd& p) {
+        Eigen::VectorXd r, g;
+        Eigen::MatrixXd J, G;
+        nlp->Residuals(p, &r, &J);
+        Eigen::VectorXd grad = 2.0 * obj_factor * (J.transpose() * r);
+        if (m > 0) {
+          nlp->Constraints(p, &g, &G);
+          grad += G.transpose() * lam;
+        }
+        return grad;
+      };
       H.resize(n, n);
-      Eigen::VectorXd p = x_, r;
-      Eigen::MatrixXd J;
+      Eigen::VectorXd p = x_;
       for (Index j = 0; j < n; ++j) {
         const double h = 1e-6 * std::max(1.0, std::abs(x_[j]));
         p[j] = x_[j] + h;
-        nlp->Residuals(p, &r, &J);
-        Eigen::VectorXd g_plus = J.transpose() * r;
+        const Eigen::VectorXd g_plus = lagrangian_gradient(p);
         p[j] = x_[j] - h;
-        nlp->Residuals(p, &r, &J);
-        H.col(j) = (g_plus - J.transpose() * r) / h;  // 2 (g+ − g−)/(2h)
+        H.col(j) = (g_plus - lagrangian_gradient(p)) / (2.0 * h);
         p[j] = x_[j];
       }
-      H = 0.5 * obj_factor * (H + H.transpose());
+      H = 0.5 * (H + H.transpose());
     } else {
       H = 2.0 * obj_factor * (J_.transpose() * J_);
     }
@@ -181,7 +194,7 @@ class Adapter : public Ipopt::TNLP {
     for (Index i = 0; i < n; ++i) {
       for (Index j = 0; j <= i; ++j) values[k++] = H(i, j);
     }
-    return true;
+    return H.allFinite();
   }
 
   bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number, Number, Number,

@@ -23,9 +23,13 @@ enum class HessianMode {
 struct SolverOptions {
   HessianMode hessian = HessianMode::kGaussNewton;
   int max_iterations = 50;
-  double tolerance = 1e-6;             // Ipopt tol (scaled NLP error)
-  double acceptable_tolerance = 1e-4;  // accepted after acceptable_iterations
-  int acceptable_iterations = 3;
+  // Ipopt's tol (scaled NLP error). For the warm-started RHC steps 1e-4, with
+  // any iterate below acceptable_tolerance accepted, ends most steps after one
+  // iteration with the same closed-loop tracking as 1e-6 (which needs 2-3);
+  // see README. Tests of exact optima tighten both.
+  double tolerance = 1e-4;
+  double acceptable_tolerance = 1e-3;  // accepted after acceptable_iterations
+  int acceptable_iterations = 1;       // 0 disables the acceptable stop
   // Wall-clock budget per solve, checked after every iteration (Ipopt 3.11
   // has no max_wall_time, and its max_cpu_time counts from the first of
   // repeated ReOptimizeTNLP solves, so it is not used). ≤ 0 means none.

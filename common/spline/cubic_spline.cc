@@ -8,7 +8,7 @@
 
 namespace drhc {
 
-SplineBasis::SplineBasis(int num_control_points, double duration_s)
+SplineBasis::SplineBasis(int num_control_points, double duration_s, SplineEnds ends)
     : n_(num_control_points), duration_(duration_s) {
   if (n_ < 2) {
     throw std::invalid_argument("spline needs at least 2 control points, got " +
@@ -19,23 +19,30 @@ SplineBasis::SplineBasis(int num_control_points, double duration_s)
                                 std::to_string(duration_s));
   }
   h_ = duration_ / (n_ - 1);
-  // Natural end conditions M_0 = M_{n-1} = 0; interior knots satisfy
-  // M_{j-1} + 4 M_j + M_{j+1} = 6/h² (c_{j-1} − 2 c_j + c_{j+1}).
-  G_ = Eigen::MatrixXd::Zero(n_, n_);
-  const int interior = n_ - 2;
-  if (interior > 0) {
-    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(interior, interior);
-    Eigen::MatrixXd D = Eigen::MatrixXd::Zero(interior, n_);
-    for (int i = 0; i < interior; ++i) {
-      A(i, i) = 4.0;
-      if (i > 0) A(i, i - 1) = 1.0;
-      if (i + 1 < interior) A(i, i + 1) = 1.0;
-      D(i, i) = 6.0 / (h_ * h_);
-      D(i, i + 1) = -12.0 / (h_ * h_);
-      D(i, i + 2) = 6.0 / (h_ * h_);
-    }
-    G_.middleRows(1, interior) = A.partialPivLu().solve(D);
+  // Second derivatives M at the knots solve A M = D c: interior knots satisfy
+  // M_{j-1} + 4 M_j + M_{j+1} = 6/h² (c_{j-1} − 2 c_j + c_{j+1}); the first and
+  // last rows are the end conditions.
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n_, n_);
+  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(n_, n_);
+  for (int j = 1; j + 1 < n_; ++j) {
+    A(j, j - 1) = 1.0;
+    A(j, j) = 4.0;
+    A(j, j + 1) = 1.0;
+    D(j, j - 1) = 6.0 / (h_ * h_);
+    D(j, j) = -12.0 / (h_ * h_);
+    D(j, j + 1) = 6.0 / (h_ * h_);
   }
+  if (ends == SplineEnds::kNatural || n_ == 2) {
+    A(0, 0) = A(n_ - 1, n_ - 1) = 1.0;  // M_0 = M_{n-1} = 0
+  } else if (n_ == 3) {
+    A(0, 0) = 1.0, A(0, 1) = -1.0;  // one parabola: M_0 = M_1 = M_2
+    A(2, 1) = 1.0, A(2, 2) = -1.0;
+  } else {
+    // M_0 − 2 M_1 + M_2 = 0 and M_{n-3} − 2 M_{n-2} + M_{n-1} = 0.
+    A(0, 0) = 1.0, A(0, 1) = -2.0, A(0, 2) = 1.0;
+    A(n_ - 1, n_ - 3) = 1.0, A(n_ - 1, n_ - 2) = -2.0, A(n_ - 1, n_ - 1) = 1.0;
+  }
+  G_ = A.fullPivLu().solve(D);
 }
 
 Eigen::RowVectorXd SplineBasis::Row(double t, int derivative) const {

@@ -1,8 +1,11 @@
-// Natural cubic splines on uniform knots over a horizon [0, T]: the input
-// parameterization of the thesis (section 2.3.2, Fig.2).
+// Cubic splines on uniform knots over a horizon [0, T]: the parameterization
+// of the thesis (section 2.3.2, Fig.2).
 //
 // N_c control points c_j sit at the knots τ_j = j·T/(N_c − 1); the spline
-// passes through them with zero curvature at both ends. Every value or
+// passes through them. Ends are natural (zero curvature; used for inputs) or
+// not-a-knot (third derivative continuous at the second and last-but-one
+// knots; used for flat outputs, whose curvature at t is the vehicle's
+// measured acceleration and yaw rate and must not be forced to zero). Every value or
 // derivative of the spline is linear in c, so SplineBasis builds, once per
 // problem, the rows that map control points to samples (Row, SampleMatrix).
 // Outside [0, T] the spline holds its end value (derivatives are zero there).
@@ -12,10 +15,13 @@
 
 namespace drhc {
 
+enum class SplineEnds { kNatural, kNotAKnot };
+
 class SplineBasis {
  public:
-  // num_control_points ≥ 2, duration_s > 0; throws std::invalid_argument otherwise.
-  SplineBasis(int num_control_points, double duration_s);
+  // num_control_points ≥ 2, duration_s > 0; throws std::invalid_argument
+  // otherwise. With kNotAKnot, 3 points give a parabola and 4 one cubic.
+  SplineBasis(int num_control_points, double duration_s, SplineEnds ends = SplineEnds::kNatural);
 
   int num_control_points() const { return n_; }
   double duration_s() const { return duration_; }
