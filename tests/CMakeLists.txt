@@ -13,4 +13,4 @@ drhc_test(flat_test)
 drhc_test(solver_test)
 drhc_test(closed_loop_test)
 
-# add_subdirectory(bench)
+add_subdirectory(bench)

@@ -30,6 +30,9 @@ struct ControllerConfig {
   SolverOptions solver;
   CostConfig cost;
   int failures_before_neutral = 3;
+  // Start each solve from the previous plan shifted by δ (and Ipopt's
+  // multipliers). false: every solve starts cold, as a naive baseline.
+  bool warm_start = true;
 };
 
 struct StepResult {
@@ -121,7 +124,7 @@ class RhcController {
     param_.set_initial_state(x, t_s);
     costs_.Update(t_s, dt, N, ctx);
     WarmStart start;
-    if (last_p_) {
+    if (last_p_ && cfg_.warm_start) {
       start.p = Policy::Shifted(param_, *last_p_, last_start_s_, last_plan_, t_s);
       start.z_lower = last_ws_.z_lower;
       start.z_upper = last_ws_.z_upper;

@@ -164,7 +164,7 @@ void WriteCsv(const ClosedLoopLog& log, std::ostream& out) {
   for (const auto& n : log.state_names) out << ',' << n;
   for (const auto& n : log.state_names) out << ",ref_" << n;
   for (const auto& n : log.input_names) out << ',' << n;
-  out << ",solve_ms,compute_delay_s,iterations,status,cost,fallback,neutral\n";
+  out << ",solve_ms,step_ms,compute_delay_s,iterations,status,cost,fallback,neutral\n";
   out.precision(9);
   for (const StepRecord& s : log.steps) {
     out << s.t_s << ',' << s.vehicle;
@@ -174,7 +174,7 @@ void WriteCsv(const ClosedLoopLog& log, std::ostream& out) {
       if (static_cast<Eigen::Index>(i) < s.ref.size()) out << s.ref[i];
     }
     for (int i = 0; i < s.u.size(); ++i) out << ',' << s.u[i];
-    out << ',' << s.solve_ms << ',' << s.compute_delay_s << ',' << s.iterations << ','
+    out << ',' << s.solve_ms << ',' << s.step_ms << ',' << s.compute_delay_s << ',' << s.iterations << ','
         << ToString(s.status) << ',' << s.cost << ',' << s.fallback << ',' << s.neutral << '\n';
   }
 }

@@ -5,12 +5,13 @@
 // t_s + t_c, then the new plan takes over. Neighbours see each other's plans
 // from the previous step (what they would have received over the network).
 //
-// t_c is the measured solve time (as on the testbed) or a fixed value, for
+// t_c is the measured controller step time (as on the testbed) or a fixed value, for
 // runs that must repeat bit for bit. This is the seed of the lockstep mode.
 #pragma once
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <string>
@@ -36,7 +37,8 @@ struct StepRecord {
   Eigen::VectorXd x;      // true state at t_s (what the controller sampled)
   Eigen::VectorXd ref;    // reference state at t_s (empty if none)
   Eigen::VectorXd u;      // first input of the plan it produced
-  double solve_ms = 0.0;
+  double solve_ms = 0.0;   // Ipopt's solve, wall clock
+  double step_ms = 0.0;    // the whole controller step (cost refresh, warm start, solve)
   double compute_delay_s = 0.0;  // t_c used by the on-the-fly switch
   int iterations = 0;
   SolveStatus status = SolveStatus::kSuccess;
@@ -95,9 +97,12 @@ class ClosedLoop {
       for (size_t i = 0; i < n; ++i) {
         Vehicle& v = *vehicles_[i];
         const StepContext ctx = context_(static_cast<int>(i), t_s, shared);
+        const auto t0 = std::chrono::steady_clock::now();
         StepResult r = v.controller.Step(t_s, v.x, ctx);
+        const double step_s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const double t_c =
-            std::clamp(cfg_.measured_compute_delay ? r.solve.solve_time_s
+            std::clamp(cfg_.measured_compute_delay ? step_s
                                                    : cfg_.fixed_compute_delay_s,
                        0.0, cfg_.period_s);
         StepRecord rec;
@@ -107,6 +112,7 @@ class ClosedLoop {
         if (ctx.reference) rec.ref = ctx.reference(t_s);
         rec.u = r.plan.InputAt(t_s);
         rec.solve_ms = 1e3 * r.solve.solve_time_s;
+        rec.step_ms = 1e3 * step_s;
         rec.compute_delay_s = t_c;
         rec.iterations = r.solve.iterations;
         rec.status = r.solve.status;

@@ -50,6 +50,7 @@ class Adapter : public Ipopt::TNLP {
   const LeastSquaresNlp* nlp = nullptr;
   const WarmStart* start = nullptr;
   HessianMode hessian = HessianMode::kGaussNewton;
+  double damping = 0.0;
   bool use_multipliers = false;
   Clock::time_point deadline = Clock::time_point::max();
   // Outputs of the last solve.
@@ -188,7 +189,12 @@ class Adapter : public Ipopt::TNLP {
       }
       H = 0.5 * (H + H.transpose());
     } else {
+      // A little Levenberg-Marquardt damping keeps 2 JᵀJ nonsingular in
+      // directions the cost does not see (a follower's free bearing around a
+      // single neighbour), which would otherwise make Ipopt refactorize for
+      // inertia correction.
       H = 2.0 * obj_factor * (J_.transpose() * J_);
+      H.diagonal().array() += obj_factor * damping;
     }
     Index k = 0;
     for (Index i = 0; i < n; ++i) {
@@ -278,6 +284,7 @@ SolveResult Solver::Solve(const LeastSquaresNlp& nlp, const WarmStart& start) {
   a.nlp = &nlp;
   a.start = &start;
   a.hessian = options_.hessian;
+  a.damping = options_.gauss_newton_damping;
   a.status = SolveStatus::kNumericalError;
   a.iterations = 0;
   a.ResetCache();

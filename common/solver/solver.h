@@ -22,6 +22,11 @@ enum class HessianMode {
 
 struct SolverOptions {
   HessianMode hessian = HessianMode::kGaussNewton;
+  // Levenberg-Marquardt damping added to the Gauss-Newton Hessian's diagonal
+  // (cost per variable²). It keeps 2 JᵀJ nonsingular where the cost has flat
+  // directions (a follower's bearing around one neighbour); without it Ipopt
+  // spends 13 iterations a step on such followers instead of 5.
+  double gauss_newton_damping = 1e-4;
   int max_iterations = 50;
   // Ipopt's tol (scaled NLP error). For the warm-started RHC steps 1e-4, with
   // any iterate below acceptable_tolerance accepted, ends most steps after one
