@@ -28,12 +28,12 @@ struct SolverOptions {
   // spends 13 iterations a step on such followers instead of 5.
   double gauss_newton_damping = 1e-4;
   int max_iterations = 50;
-  // Ipopt's tol (scaled NLP error). For the warm-started RHC steps 1e-4, with
-  // any iterate below acceptable_tolerance accepted, ends most steps after one
-  // iteration with the same closed-loop tracking as 1e-6 (which needs 2-3);
-  // see README. Tests of exact optima tighten both.
-  double tolerance = 1e-4;
-  double acceptable_tolerance = 1e-3;  // accepted after acceptable_iterations
+  // Ipopt's tol (scaled NLP error). For warm-started RHC steps, 1e-3 with any
+  // iterate below acceptable_tolerance accepted ends most steps after one
+  // iteration, with the same closed-loop tracking as 1e-6 (which needs 2-5
+  // iterations a step); see README. Tests of exact optima tighten both.
+  double tolerance = 1e-3;
+  double acceptable_tolerance = 1e-2;  // accepted after acceptable_iterations
   int acceptable_iterations = 1;       // 0 disables the acceptable stop
   // Wall-clock budget per solve, checked after every iteration (Ipopt 3.11
   // has no max_wall_time, and its max_cpu_time counts from the first of

@@ -1,7 +1,8 @@
 // solver_bench: warm-started closed-loop step sequences, timed per controller
 // step (cost refresh + warm start + Ipopt solve). Each benchmark runs one
-// closed loop and reports the per-step median_ms, p99_ms and max_ms, the mean
-// Ipopt iterations, and the tracking RMS as counters.
+// closed loop and reports the per-step median_ms, p99_ms and max_ms, the p99
+// after the first 5 s (steady_p99_ms: without the start-up transient), the
+// mean Ipopt iterations, and the tracking RMS over the second half.
 //
 //   build/bin/solver_bench --benchmark_format=json
 #include <benchmark/benchmark.h>
@@ -18,14 +19,17 @@ namespace drhc {
 namespace {
 
 constexpr double kDuration = 30.0;  // s of closed loop per benchmark (300 steps)
+constexpr double kSettle = 5.0;     // s: steps after this count as steady state
 
 void Report(benchmark::State& state, const ClosedLoopLog& log, PositionIndex pos) {
-  std::vector<double> ms;
+  std::vector<double> ms, steady_ms;
   double iterations = 0.0;
   for (const StepRecord& s : log.steps) {
     ms.push_back(s.step_ms);
+    if (s.t_s >= kSettle) steady_ms.push_back(s.step_ms);
     iterations += s.iterations;
   }
+  state.counters["steady_p99_ms"] = Percentile(steady_ms, 0.99);
   state.counters["median_ms"] = Percentile(ms, 0.5);
   state.counters["p99_ms"] = Percentile(ms, 0.99);
   state.counters["max_ms"] = *std::max_element(ms.begin(), ms.end());
