@@ -1,6 +1,9 @@
 // lockstep: runs one of the in-process closed-loop cases in virtual time and
 // writes its step log (CSV) and a summary (metrics.txt) into a folder.
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
+#include <numbers>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -16,6 +19,21 @@ constexpr const char* kUsage =
     "                [--angle-mode lateral|literal|frozen] [--fixed-delay S]\n"
     "  NAME: angle_regulation | wheeled_circle | hovercraft_obstacle\n"
     "  Writes DIR/closed_loop.csv and DIR/metrics.txt (DIR defaults to .).\n";
+
+// The whole text must be a number; the error names the flag and the value.
+double ParseNumber(const std::string& flag, const std::string& text) {
+  size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(v)) {
+    throw std::invalid_argument(flag + " needs a number, got '" + text + "'");
+  }
+  return v;
+}
 
 int Fail(const std::string& msg) {
   std::cerr << "lockstep: " << msg << "\n" << kUsage;
@@ -43,15 +61,20 @@ int main(int argc, char** argv) {
       } else if (a == "--out") {
         out_dir = value();
       } else if (a == "--seed") {
-        opt.seed = std::stoull(value());
+        const double seed = ParseNumber(a, value());
+        if (seed < 0 || seed != std::floor(seed)) {
+          throw std::invalid_argument("--seed needs a non-negative integer");
+        }
+        opt.seed = static_cast<std::uint64_t>(seed);
       } else if (a == "--duration") {
-        opt.duration_s = std::stod(value());
+        opt.duration_s = ParseNumber(a, value());
         if (!(opt.duration_s > 0)) throw std::invalid_argument("--duration must be > 0");
       } else if (a == "--flat") {
         opt.flat = true;
       } else if (a == "--fixed-delay") {
         opt.measured_compute_delay = false;
-        opt.fixed_compute_delay_s = std::stod(value());
+        opt.fixed_compute_delay_s = ParseNumber(a, value());
+        if (opt.fixed_compute_delay_s < 0) throw std::invalid_argument("--fixed-delay must be >= 0");
       } else if (a == "--angle-mode") {
         const std::string m = value();
         if (m == "lateral") opt.angle_mode = DesiredAngleMode::kLateral;
@@ -93,16 +116,27 @@ int main(int argc, char** argv) {
     return 1;
   }
   const RunMetrics m = ComputeMetrics(result.log, pos, window_start, result.obstacles);
+  // The angle example has no positions: its figure of merit is the angle error.
+  double max_angle_error_after_5s = 0.0;
+  for (const StepRecord& s : result.log.steps) {
+    if (name == "angle_regulation" && s.t_s >= 5.0) {
+      max_angle_error_after_5s = std::max(
+          max_angle_error_after_5s, std::abs(s.x[AngleModel::kTheta] - std::numbers::pi / 2));
+    }
+  }
   std::ofstream mf(std::filesystem::path(out_dir) / "metrics.txt");
   auto print = [&](std::ostream& o) {
-    o << "case " << name << "\n"
-      << "steps " << result.log.steps.size() << "\n"
-      << "tracking_rms_m " << m.tracking_rms_m << "\n"
-      << "tracking_rms_window_m " << m.tracking_rms_window_m << " (from t = " << window_start
-      << " s)\n"
-      << "final_tracking_error_m " << m.final_tracking_error_m << "\n"
-      << "min_obstacle_clearance_m " << m.min_obstacle_clearance_m << "\n"
-      << "solve_ms p50 " << m.solve_ms_p50 << " p99 " << m.solve_ms_p99 << " max "
+    o << "case " << name << "\n" << "steps " << result.log.steps.size() << "\n";
+    if (name == "angle_regulation") {
+      o << "max_angle_error_after_5s_rad " << max_angle_error_after_5s << "\n";
+    } else {
+      o << "tracking_rms_m " << m.tracking_rms_m << "\n"
+        << "tracking_rms_window_m " << m.tracking_rms_window_m << " (from t = " << window_start
+        << " s)\n"
+        << "final_tracking_error_m " << m.final_tracking_error_m << "\n"
+        << "min_obstacle_clearance_m " << m.min_obstacle_clearance_m << "\n";
+    }
+    o << "solve_ms p50 " << m.solve_ms_p50 << " p99 " << m.solve_ms_p99 << " max "
       << m.solve_ms_max << "\n"
       << "unusable_solves " << m.unusable_solves << "\n";
   };
