@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <numbers>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <numbers>
 #include <string>
 
 #include "common/sim/cases.h"
@@ -74,13 +74,18 @@ int main(int argc, char** argv) {
       } else if (a == "--fixed-delay") {
         opt.measured_compute_delay = false;
         opt.fixed_compute_delay_s = ParseNumber(a, value());
-        if (opt.fixed_compute_delay_s < 0) throw std::invalid_argument("--fixed-delay must be >= 0");
+        if (opt.fixed_compute_delay_s < 0)
+          throw std::invalid_argument("--fixed-delay must be >= 0");
       } else if (a == "--angle-mode") {
         const std::string m = value();
-        if (m == "lateral") opt.angle_mode = DesiredAngleMode::kLateral;
-        else if (m == "literal") opt.angle_mode = DesiredAngleMode::kLiteral;
-        else if (m == "frozen") opt.angle_mode = DesiredAngleMode::kFrozen;
-        else throw std::invalid_argument("unknown --angle-mode '" + m + "'");
+        if (m == "lateral")
+          opt.angle_mode = DesiredAngleMode::kLateral;
+        else if (m == "literal")
+          opt.angle_mode = DesiredAngleMode::kLiteral;
+        else if (m == "frozen")
+          opt.angle_mode = DesiredAngleMode::kFrozen;
+        else
+          throw std::invalid_argument("unknown --angle-mode '" + m + "'");
       } else {
         throw std::invalid_argument("unknown argument '" + a + "'");
       }
@@ -120,13 +125,14 @@ int main(int argc, char** argv) {
   double max_angle_error_after_5s = 0.0;
   for (const StepRecord& s : result.log.steps) {
     if (name == "angle_regulation" && s.t_s >= 5.0) {
-      max_angle_error_after_5s = std::max(
-          max_angle_error_after_5s, std::abs(s.x[AngleModel::kTheta] - std::numbers::pi / 2));
+      max_angle_error_after_5s = std::max(max_angle_error_after_5s,
+                                          std::abs(s.x[AngleModel::kTheta] - std::numbers::pi / 2));
     }
   }
   std::ofstream mf(std::filesystem::path(out_dir) / "metrics.txt");
   auto print = [&](std::ostream& o) {
-    o << "case " << name << "\n" << "steps " << result.log.steps.size() << "\n";
+    o << "case " << name << "\n"
+      << "steps " << result.log.steps.size() << "\n";
     if (name == "angle_regulation") {
       o << "max_angle_error_after_5s_rad " << max_angle_error_after_5s << "\n";
     } else {
@@ -136,8 +142,8 @@ int main(int argc, char** argv) {
         << "final_tracking_error_m " << m.final_tracking_error_m << "\n"
         << "min_obstacle_clearance_m " << m.min_obstacle_clearance_m << "\n";
     }
-    o << "solve_ms p50 " << m.solve_ms_p50 << " p99 " << m.solve_ms_p99 << " max "
-      << m.solve_ms_max << "\n"
+    o << "solve_ms p50 " << m.solve_ms_p50 << " p99 " << m.solve_ms_p99 << " max " << m.solve_ms_max
+      << "\n"
       << "unusable_solves " << m.unusable_solves << "\n";
   };
   print(mf);

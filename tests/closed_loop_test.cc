@@ -11,9 +11,18 @@
 namespace drhc {
 namespace {
 
+// The closed-loop assertions use a fixed t_c of 10 ms (about five times the
+// measured median step) so that a loaded test machine cannot change them.
+CaseOptions Fixed() {
+  CaseOptions opt;
+  opt.measured_compute_delay = false;
+  opt.fixed_compute_delay_s = 0.01;
+  return opt;
+}
+
 TEST(ClosedLoopTest, AngleRegulationSettlesBothHovercraftByFiveSeconds) {
   // (a): section 2.5, θ_r = π/2 (38) from (37).
-  CaseOptions opt;
+  CaseOptions opt = Fixed();
   opt.duration_s = 8.0;
   const CaseResult r = RunAngleRegulation(opt);
   for (int v = 0; v < 2; ++v) {
@@ -27,7 +36,7 @@ TEST(ClosedLoopTest, AngleRegulationSettlesBothHovercraftByFiveSeconds) {
 
 TEST(ClosedLoopTest, WheeledCircleTracksWithinThreeCentimetres) {
   // (b): circle (76) with (66), weights (75), start (73), 30 s.
-  CaseOptions opt;
+  CaseOptions opt = Fixed();
   const CaseResult r = RunWheeledCircle(opt);
   const RunMetrics m = ComputeMetrics(r.log, {WheeledModel::kX, WheeledModel::kY}, 20.0, {});
   EXPECT_LT(m.tracking_rms_window_m, 0.03);
@@ -36,7 +45,7 @@ TEST(ClosedLoopTest, WheeledCircleTracksWithinThreeCentimetres) {
 
 TEST(ClosedLoopTest, HovercraftLeaderPassesTheObstacleAndEndsOnTheReference) {
   // (c): cost (87) along (91) past the obstacle (90).
-  CaseOptions opt;
+  CaseOptions opt = Fixed();
   const CaseResult r = RunHovercraftObstacle(opt);
   const PositionIndex pos{HovercraftModel::kX, HovercraftModel::kY};
   const RunMetrics m = ComputeMetrics(r.log, pos, 0.0, r.obstacles);
@@ -53,9 +62,8 @@ TEST(ClosedLoopTest, HovercraftLeaderPassesTheObstacleAndEndsOnTheReference) {
 }
 
 TEST(ClosedLoopTest, SameSeedAndFixedComputeDelayRepeatExactly) {
-  CaseOptions opt;
+  CaseOptions opt = Fixed();
   opt.duration_s = 3.0;
-  opt.measured_compute_delay = false;
   const CaseResult a = RunWheeledCircle(opt), b = RunWheeledCircle(opt);
   ASSERT_EQ(a.log.steps.size(), b.log.steps.size());
   for (size_t i = 0; i < a.log.steps.size(); ++i) {
@@ -74,18 +82,15 @@ TEST(ClosedLoopTest, FlatParameterizationTracksTheCircleWithTheNominalPlant) {
   ControllerConfig c = WheeledCircleController(opt);
   c.horizon.control_points = 6;
   c.solver.hessian = HessianMode::kGradientDifferences;
-  const PositionReference ref = ThesisCircle76();
-  auto context = [ref](int, double, const std::vector<Plan>&) {
+  auto context = [](int, double, const std::vector<Plan>&) {
     StepContext ctx;
-    ctx.reference = [ref](double t) {
-      Eigen::VectorXd x = Eigen::VectorXd::Zero(5);
-      x.head<2>() = ref(t);
-      return x;
-    };
+    ctx.reference = PositionStateReference(ThesisCircle76(), WheeledModel::kNx);
     return ctx;
   };
   ClosedLoopConfig lc;
   lc.duration_s = 20.0;
+  lc.measured_compute_delay = false;
+  lc.fixed_compute_delay_s = 0.01;
   ClosedLoop<WheeledModel, FlatWheeledPolicy> loop(lc, context);
   WheeledModel::State x0;
   x0 << 2.35, 1.2, std::numbers::pi / 2, 13.0, 17.0;  // on (76) at t = 0, at its speed
@@ -101,12 +106,7 @@ TEST(ClosedLoopTest, ControllerFallsBackThenGoesNeutralWhenSolvesFail) {
   ControllerConfig c = WheeledCircleController(opt);
   RhcController<WheeledModel> ok(WheeledModel(), c);
   StepContext ctx;
-  const PositionReference ref = ThesisCircle76();
-  ctx.reference = [ref](double t) {
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(5);
-    x.head<2>() = ref(t);
-    return x;
-  };
+  ctx.reference = PositionStateReference(ThesisCircle76(), WheeledModel::kNx);
   WheeledModel::State x0;
   x0 << 2.051, 0.815, 0, 0, 0;
   // With no plan yet, a failed solve gives neutral at once.

@@ -58,10 +58,10 @@ std::vector<std::unique_ptr<CostTerm>> AllTerms(int nx, int nu, PositionIndex po
   }
   terms.push_back(std::make_unique<InputEffortTerm>("effort", Eigen::VectorXd::Constant(nu, 0.3)));
   terms.push_back(std::make_unique<InputRateTerm>("rate", Eigen::VectorXd::Constant(nu, 0.01)));
-  terms.push_back(std::make_unique<ObstacleTerm>("obstacle_out", pos, Eigen::Vector2d(5.0, 5.0),
-                                                 0.4, 1.0));
-  terms.push_back(std::make_unique<ObstacleTerm>("obstacle_in", pos, Eigen::Vector2d(0.1, 0.1),
-                                                 1.5, 1.0));
+  terms.push_back(
+      std::make_unique<ObstacleTerm>("obstacle_out", pos, Eigen::Vector2d(5.0, 5.0), 0.4, 1.0));
+  terms.push_back(
+      std::make_unique<ObstacleTerm>("obstacle_in", pos, Eigen::Vector2d(0.1, 0.1), 1.5, 1.0));
   auto formation = std::make_unique<FormationTerm>("formation", pos, 0.1, 1.5, 1.2);
   formation->SetNeighbour(std::vector<Eigen::Vector2d>(51, Eigen::Vector2d(0.4, -0.3)),
                           Eigen::Vector2d(-0.5, 0.2));
@@ -91,7 +91,8 @@ TEST(CostTest, EveryTermsJacobianMatchesFiniteDifferences) {
         const auto fup = [&](const Eigen::VectorXd& uv) {
           return EvalTerm(*t, terminal, x, u, x0, nullptr, nullptr, &uv);
         };
-        EXPECT_LT(RelativeError(jup, NumericJacobian(fup, up)), 1e-6) << t->name() << " " << terminal;
+        EXPECT_LT(RelativeError(jup, NumericJacobian(fup, up)), 1e-6)
+            << t->name() << " " << terminal;
         EXPECT_LT(RelativeError(jx, NumericJacobian(fx, x)), 1e-6) << t->name() << " " << terminal;
         EXPECT_LT(RelativeError(ju, NumericJacobian(fu, u)), 1e-6) << t->name() << " " << terminal;
       }
@@ -144,8 +145,8 @@ TEST(CostTest, ShiftedTermsStartLaterInTheHorizon) {
 }
 
 template <class Model>
-void CheckProblemDerivatives(std::uint64_t seed, const typename Model::State& x0,
-                             PositionIndex pos, int theta) {
+void CheckProblemDerivatives(std::uint64_t seed, const typename Model::State& x0, PositionIndex pos,
+                             int theta) {
   ShootingParameterization<Model> param(Model(), HorizonConfig{1.0, 4, 50});
   param.set_initial_state(x0, 2.0);
   const auto terms = AllTerms(Model::kNx, Model::kNu, pos, theta);
@@ -176,7 +177,8 @@ void CheckProblemDerivatives(std::uint64_t seed, const typename Model::State& x0
 }
 
 TEST(CostTest, WheeledProblemJacobianAndGradientMatchFiniteDifferences) {
-  CheckProblemDerivatives<WheeledModel>(31, (WheeledModel::State() << 0.2, -0.1, 0.4, 3, 5).finished(),
+  CheckProblemDerivatives<WheeledModel>(31,
+                                        (WheeledModel::State() << 0.2, -0.1, 0.4, 3, 5).finished(),
                                         {WheeledModel::kX, WheeledModel::kY}, WheeledModel::kTheta);
 }
 

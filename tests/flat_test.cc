@@ -108,8 +108,8 @@ TEST_F(FlatParamTest, TrajectoryStartsAtTheStateAndObeysTheDynamics) {
     for (int j = 0; j < 20; ++j) {
       // Interpolate the input inside the sample for a fair comparison.
       const double a = j / 20.0;
-      const Eigen::VectorXd u = k + 1 < 50 ? Eigen::VectorXd((1 - a) * s.u[k] + a * s.u[k + 1])
-                                           : s.u[k];
+      const Eigen::VectorXd u =
+          k + 1 < 50 ? Eigen::VectorXd((1 - a) * s.u[k] + a * s.u[k + 1]) : s.u[k];
       x = Rk4Step(m, x, WheeledModel::Input(u), s.dt_s / 20);
     }
   }

@@ -1,6 +1,6 @@
-#include <gtest/gtest.h>
-
 #include "common/solver/solver.h"
+
+#include <gtest/gtest.h>
 
 namespace drhc {
 namespace {

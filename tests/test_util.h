@@ -7,8 +7,9 @@
 namespace drhc::testing {
 
 // Central-difference Jacobian of f at x (rows = f's size).
-inline Eigen::MatrixXd NumericJacobian(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f,
-                                       const Eigen::VectorXd& x, double h = 1e-6) {
+inline Eigen::MatrixXd NumericJacobian(
+    const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f, const Eigen::VectorXd& x,
+    double h = 1e-6) {
   const Eigen::VectorXd f0 = f(x);
   Eigen::MatrixXd J(f0.size(), x.size());
   for (int j = 0; j < x.size(); ++j) {

@@ -42,7 +42,7 @@ void TrackingTerm::SetReference(std::vector<Eigen::VectorXd> reference,
 void TrackingTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
                             Eigen::Ref<Eigen::MatrixXd> dr_dx,
                             Eigen::Ref<Eigen::MatrixXd> /*dr_du*/,
-                Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const {
+                            Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const {
   const auto& idx = s.terminal ? terminal_idx_ : stage_idx_;
   const Eigen::VectorXd& w = s.terminal ? r_ : q_;
   const Eigen::VectorXd& ref = s.terminal ? terminal_reference_ : reference_[s.k];
@@ -78,7 +78,7 @@ void DesiredAngleTerm::SetReference(std::vector<Eigen::Vector2d> reference,
 void DesiredAngleTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
                                 Eigen::Ref<Eigen::MatrixXd> dr_dx,
                                 Eigen::Ref<Eigen::MatrixXd> /*dr_du*/,
-                Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const {
+                                Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const {
   const double scale = Scale(s, s.terminal ? terminal_weight_ : stage_weight_);
   const Eigen::Vector2d ref = s.terminal ? terminal_reference_ : reference_[s.k];
   const Eigen::VectorXd& x = *s.x;
@@ -122,7 +122,7 @@ InputEffortTerm::InputEffortTerm(std::string name, Eigen::VectorXd weights, int 
 void InputEffortTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
                                Eigen::Ref<Eigen::MatrixXd> /*dr_dx*/,
                                Eigen::Ref<Eigen::MatrixXd> dr_du,
-                Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const {
+                               Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const {
   if (s.k < first_stage_) return;  // zero rows before the shifted window
   for (int i = 0; i < c_.size(); ++i) {
     const double scale = Scale(s, c_[i]);
@@ -173,7 +173,7 @@ void FormationTerm::SetNeighbour(std::vector<Eigen::Vector2d> positions,
 void FormationTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
                              Eigen::Ref<Eigen::MatrixXd> dr_dx,
                              Eigen::Ref<Eigen::MatrixXd> /*dr_du*/,
-                Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const {
+                             Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const {
   if (!s.terminal && s.k < first_stage_) return;
   const double scale = Scale(s, s.terminal ? terminal_weight_ : stage_weight_);
   const Eigen::Vector2d pj = s.terminal ? terminal_neighbour_ : neighbour_[s.k];
@@ -200,7 +200,7 @@ ObstacleTerm::ObstacleTerm(std::string name, PositionIndex pos, Eigen::Vector2d 
 void ObstacleTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
                             Eigen::Ref<Eigen::MatrixXd> dr_dx,
                             Eigen::Ref<Eigen::MatrixXd> /*dr_du*/,
-                Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const {
+                            Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const {
   const double scale = Scale(s, weight_);
   const Eigen::Vector2d e((*s.x)[pos_.x] - center_.x(), (*s.x)[pos_.y] - center_.y());
   const double d = std::sqrt(e.squaredNorm() + 1e-12);

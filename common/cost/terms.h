@@ -17,14 +17,14 @@
 namespace drhc {
 
 struct Stage {
-  int k = 0;               // 1..N, or N for the terminal stage
+  int k = 0;  // 1..N, or N for the terminal stage
   bool terminal = false;
-  double t_s = 0.0;        // absolute (global) time of x_k
-  double dt_s = 0.0;       // sample spacing
-  const Eigen::VectorXd* x = nullptr;   // x_k
-  const Eigen::VectorXd* u = nullptr;   // u_{k-1} (stage) / u_{N-1} (terminal)
+  double t_s = 0.0;                         // absolute (global) time of x_k
+  double dt_s = 0.0;                        // sample spacing
+  const Eigen::VectorXd* x = nullptr;       // x_k
+  const Eigen::VectorXd* u = nullptr;       // u_{k-1} (stage) / u_{N-1} (terminal)
   const Eigen::VectorXd* u_prev = nullptr;  // u_{k-2}; null at k = 1
-  const Eigen::VectorXd* x0 = nullptr;  // the initial state of the horizon
+  const Eigen::VectorXd* x0 = nullptr;      // the initial state of the horizon
 };
 
 class CostTerm {

@@ -11,8 +11,7 @@ void AngleModel::Jacobians(const State&, const Input&, StateJacobian* A, InputJa
   *B << params_.a, 0.0;
 }
 
-void AngleModel::FlatToStateInput(double z, double z_dot, double z_ddot, State* x,
-                                  Input* u) const {
+void AngleModel::FlatToStateInput(double z, double z_dot, double z_ddot, State* x, Input* u) const {
   *x = State(z_dot, z);
   (*u)[0] = (z_ddot + params_.b * z_dot) / params_.a;
 }

@@ -11,12 +11,12 @@ namespace drhc {
 // Wheeled vehicle (42)/(43): per motor dω/dt = a1·U − a2·ω − a3·sgn(ω).
 struct WheeledParams {
   // Table 3, mean of the IC#3 and IC#4 columns (motors mounted on the vehicle).
-  double a1_left = 59.3325;    // rad/s² per V
-  double a2_left = 21.533;     // 1/s
-  double a3_left = 0.0094;     // rad/s²
-  double a1_right = 52.6285;   // rad/s² per V
-  double a2_right = 21.5575;   // 1/s
-  double a3_right = 0.00965;   // rad/s²
+  double a1_left = 59.3325;   // rad/s² per V
+  double a2_left = 21.533;    // 1/s
+  double a3_left = 0.0094;    // rad/s²
+  double a1_right = 52.6285;  // rad/s² per V
+  double a2_right = 21.5575;  // 1/s
+  double a3_right = 0.00965;  // rad/s²
   // Not in the thesis. R_wheel = 5 cm and half axle l_w = 10 cm (a 20 cm track)
   // fit the vehicle of Fig.12-16 and make the fastest thesis reference, the
   // circle (59)/(76) at 0.75 m/s and 1 rad/s, need about 7.0 V on the outer
@@ -53,12 +53,12 @@ struct WheeledParamBounds {
 //   1.0891 makes the reference (91) (0.14 m/s) need ≈ 1 V, inside the range of
 //   the thesis's own step tests.
 struct HovercraftParams {
-  double p1 = 1.568;    // rad/s² per V
-  double p2 = 2.556;    // 1/s
-  double p3 = 0.4;      // rad/s² per V
-  double p4 = 0.1523;   // m/s² per V
-  double p5 = 1.0891;   // 1/s
-  double p6 = 2.650;    // 1/s
+  double p1 = 1.568;   // rad/s² per V
+  double p2 = 2.556;   // 1/s
+  double p3 = 0.4;     // rad/s² per V
+  double p4 = 0.1523;  // m/s² per V
+  double p5 = 1.0891;  // 1/s
+  double p6 = 2.650;   // 1/s
   // Not in the thesis. The main fans only push forward (section 4.2.1); 3 V
   // gives a top speed of 0.42 m/s, the tail fan ±3 V a top yaw rate of 1.8 rad/s.
   double main_min_v = 0.0;

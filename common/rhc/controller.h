@@ -36,10 +36,10 @@ struct ControllerConfig {
 };
 
 struct StepResult {
-  Plan plan;               // what to apply from now on
+  Plan plan;  // what to apply from now on
   SolveResult solve;
-  bool fallback = false;   // solve unusable: the previous plan is kept
-  bool neutral = false;    // repeated failures (or none yet): neutral inputs
+  bool fallback = false;  // solve unusable: the previous plan is kept
+  bool neutral = false;   // repeated failures (or none yet): neutral inputs
 };
 
 // Where each model keeps its position and heading.

@@ -5,8 +5,7 @@
 
 namespace drhc {
 
-CostTermSet::CostTermSet(const CostConfig& cfg, int nx, int nu, PositionIndex pos,
-                         int theta_index)
+CostTermSet::CostTermSet(const CostConfig& cfg, int nx, int nu, PositionIndex pos, int theta_index)
     : pos_(pos) {
   if (cfg.tracking_q.size() > 0 || cfg.tracking_r.size() > 0) {
     if (cfg.tracking_q.size() != nx || cfg.tracking_r.size() != nx) {
@@ -23,8 +22,7 @@ CostTermSet::CostTermSet(const CostConfig& cfg, int nx, int nu, PositionIndex po
     views_.push_back(angle_.get());
   }
   if (cfg.effort_c.size() > 0) {
-    effort_ = std::make_unique<InputEffortTerm>("input_effort", cfg.effort_c,
-                                                1 + cfg.shift_stages);
+    effort_ = std::make_unique<InputEffortTerm>("input_effort", cfg.effort_c, 1 + cfg.shift_stages);
     views_.push_back(effort_.get());
   }
   if (cfg.input_rate_weight > 0.0) {

@@ -1,7 +1,7 @@
 #include "common/rhc/flat_wheeled.h"
 
-#include <unsupported/Eigen/AutoDiff>
 #include <algorithm>
+#include <unsupported/Eigen/AutoDiff>
 
 namespace drhc {
 namespace {
@@ -12,8 +12,7 @@ using AD = Eigen::AutoDiffScalar<Deriv6>;
 
 }  // namespace
 
-WheeledFlatOutputs WheeledStateInputToFlat(const WheeledModel& model,
-                                           const WheeledModel::State& x,
+WheeledFlatOutputs WheeledStateInputToFlat(const WheeledModel& model, const WheeledModel::State& x,
                                            const WheeledModel::Input& u, double v_ddot) {
   const WheeledParams& p = model.params();
   const double R = p.wheel_radius_m, l = p.half_axle_m;
@@ -38,14 +37,13 @@ WheeledFlatOutputs WheeledStateInputToFlat(const WheeledModel& model,
 void WheeledFlatToStateInput(const WheeledModel& model, const WheeledFlatOutputs& z,
                              WheeledModel::State* x, WheeledModel::Input* u) {
   double th, wl, wr, ul, ur;
-  WheeledFlatMap<double>(model.params(), kSgnEps, z.d[1].x(), z.d[1].y(), z.d[2].x(),
-                         z.d[2].y(), z.d[3].x(), z.d[3].y(), &th, &wl, &wr, &ul, &ur);
+  WheeledFlatMap<double>(model.params(), kSgnEps, z.d[1].x(), z.d[1].y(), z.d[2].x(), z.d[2].y(),
+                         z.d[3].x(), z.d[3].y(), &th, &wl, &wr, &ul, &ur);
   *x << z.d[0].x(), z.d[0].y(), th, wl, wr;
   *u << ul, ur;
 }
 
-FlatWheeledParameterization::FlatWheeledParameterization(WheeledModel model,
-                                                         FlatWheeledConfig cfg)
+FlatWheeledParameterization::FlatWheeledParameterization(WheeledModel model, FlatWheeledConfig cfg)
     : model_(model),
       cfg_(cfg),
       nc_(cfg.horizon.control_points),
@@ -58,7 +56,8 @@ FlatWheeledParameterization::FlatWheeledParameterization(WheeledModel model,
   // come from the last piece rather than the hold-outside rule.
   times[N] = cfg_.horizon.horizon_s * (1.0 - 1e-12);
   for (int d = 0; d < 4; ++d) D_.push_back(basis_.SampleMatrix(times, d));
-  for (int k = 0; k < N; k += std::max(1, cfg_.constraint_stride)) constrained_samples_.push_back(k);
+  for (int k = 0; k < N; k += std::max(1, cfg_.constraint_stride))
+    constrained_samples_.push_back(k);
 }
 
 void FlatWheeledParameterization::set_initial_state(const WheeledModel::State& x0,
@@ -114,8 +113,8 @@ void FlatWheeledParameterization::Evaluate(const Eigen::VectorXd& p, bool with_s
       vy[d].derivatives()[2 * (d - 1) + 1] = 1.0;
     }
     AD th, wl, wr, ul, ur;
-    WheeledFlatMap<AD>(model_.params(), kSgnEps, vx[1], vy[1], vx[2], vy[2], vx[3], vy[3], &th,
-                       &wl, &wr, &ul, &ur);
+    WheeledFlatMap<AD>(model_.params(), kSgnEps, vx[1], vy[1], vx[2], vy[2], vx[3], vy[3], &th, &wl,
+                       &wr, &ul, &ur);
     Eigen::VectorXd x(5);
     x << D_[0].row(k).dot(cx), D_[0].row(k).dot(cy), th.value(), wl.value(), wr.value();
     out->x[k] = x;
@@ -198,7 +197,8 @@ Eigen::VectorXd FlatWheeledParameterization::StraightLineGuess() const {
   return FromKnotPositions(knots);
 }
 
-Eigen::VectorXd FlatWheeledParameterization::FromKnotPositions(const Eigen::MatrixXd& knot_xy) const {
+Eigen::VectorXd FlatWheeledParameterization::FromKnotPositions(
+    const Eigen::MatrixXd& knot_xy) const {
   Eigen::VectorXd p(num_variables());
   p.head(nc_ - 1) = knot_xy.row(0).tail(nc_ - 1).transpose();
   p.tail(nc_ - 1) = knot_xy.row(1).tail(nc_ - 1).transpose();

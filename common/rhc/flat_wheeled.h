@@ -31,9 +31,9 @@ struct WheeledFlatOutputs {
 // The flat map for any scalar type (double, or autodiff for the Jacobians).
 // Outputs θ, ω_L, ω_R, U_L, U_R.
 template <class S>
-void WheeledFlatMap(const WheeledParams& p, double sgn_eps, const S& xd, const S& yd,
-                    const S& xdd, const S& ydd, const S& xddd, const S& yddd, S* theta,
-                    S* omega_l, S* omega_r, S* u_l, S* u_r) {
+void WheeledFlatMap(const WheeledParams& p, double sgn_eps, const S& xd, const S& yd, const S& xdd,
+                    const S& ydd, const S& xddd, const S& yddd, S* theta, S* omega_l, S* omega_r,
+                    S* u_l, S* u_r) {
   using std::atan2;
   using std::sqrt;
   using std::tanh;
@@ -54,8 +54,7 @@ void WheeledFlatMap(const WheeledParams& p, double sgn_eps, const S& xd, const S
 
 // z, ż, z̈, z⃛ from a state and input (smooth friction). The component of z⃛
 // along the velocity (v̈) is not set by (x, u); it is given.
-WheeledFlatOutputs WheeledStateInputToFlat(const WheeledModel& model,
-                                           const WheeledModel::State& x,
+WheeledFlatOutputs WheeledStateInputToFlat(const WheeledModel& model, const WheeledModel::State& x,
                                            const WheeledModel::Input& u, double v_ddot = 0.0);
 void WheeledFlatToStateInput(const WheeledModel& model, const WheeledFlatOutputs& z,
                              WheeledModel::State* x, WheeledModel::Input* u);

@@ -7,7 +7,8 @@ namespace drhc {
 
 Eigen::VectorXd Plan::InputAt(double t) const {
   const int n = static_cast<int>(inputs.rows());
-  const int k = std::clamp(static_cast<int>(std::floor((t - start_time_s) / dt_s + 1e-9)), 0, n - 1);
+  const int k =
+      std::clamp(static_cast<int>(std::floor((t - start_time_s) / dt_s + 1e-9)), 0, n - 1);
   return inputs.row(k).transpose();
 }
 

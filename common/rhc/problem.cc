@@ -2,8 +2,7 @@
 
 namespace drhc {
 
-RhcProblem::RhcProblem(const Parameterization* parameterization,
-                       std::vector<const CostTerm*> terms)
+RhcProblem::RhcProblem(const Parameterization* parameterization, std::vector<const CostTerm*> terms)
     : param_(parameterization), terms_(std::move(terms)) {
   for (const CostTerm* t : terms_) {
     has_rate_ = has_rate_ || dynamic_cast<const InputRateTerm*>(t) != nullptr;

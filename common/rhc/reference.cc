@@ -14,9 +14,7 @@ PositionReference CircleReference(Eigen::Vector2d c, double r, double w) {
 PositionReference ThesisCircle76() { return CircleReference({1.6, 1.2}, 0.75, 1.0); }
 
 PositionReference ThesisLine63() {
-  return [](double t) {
-    return Eigen::Vector2d(0.25 + 0.05 * t, 0.6 + 0.05 * std::min(t, 25.0));
-  };
+  return [](double t) { return Eigen::Vector2d(0.25 + 0.05 * t, 0.6 + 0.05 * std::min(t, 25.0)); };
 }
 
 PositionReference ThesisLine91() {
@@ -28,6 +26,17 @@ PositionReference ThesisLine91() {
 
 PositionReference ConstantReference(Eigen::Vector2d p) {
   return [p](double) { return p; };
+}
+
+std::function<Eigen::VectorXd(double)> PositionStateReference(PositionReference ref, int num_states,
+                                                              int pos_x, int pos_y) {
+  return [ref = std::move(ref), num_states, pos_x, pos_y](double t) {
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(num_states);
+    const Eigen::Vector2d p = ref(t);
+    x[pos_x] = p.x();
+    x[pos_y] = p.y();
+    return x;
+  };
 }
 
 }  // namespace drhc

@@ -18,4 +18,9 @@ PositionReference ThesisLine63();
 PositionReference ThesisLine91();
 PositionReference ConstantReference(Eigen::Vector2d position_m);
 
+// A full-state reference x_D(t) of num_states entries with only the position
+// (at pos_x, pos_y) filled in from ref, the rest zero, as (59)/(76)/(84).
+std::function<Eigen::VectorXd(double)> PositionStateReference(PositionReference ref, int num_states,
+                                                              int pos_x = 0, int pos_y = 1);
+
 }  // namespace drhc

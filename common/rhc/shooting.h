@@ -18,8 +18,8 @@
 namespace drhc {
 
 struct HorizonConfig {
-  double horizon_s = 1.0;      // T
-  int control_points = 4;      // N_c per input channel
+  double horizon_s = 1.0;         // T
+  int control_points = 4;         // N_c per input channel
   int interpolation_points = 50;  // N_i
 };
 

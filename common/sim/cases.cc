@@ -17,19 +17,6 @@ ClosedLoopConfig LoopConfig(const CaseOptions& opt, double default_duration_s) {
   return c;
 }
 
-// Full-state reference with only the position filled in.
-template <int Nx>
-std::function<Eigen::VectorXd(double)> PositionStateReference(PositionReference ref,
-                                                              PositionIndex pos) {
-  return [ref, pos](double t) {
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(Nx);
-    const Eigen::Vector2d p = ref(t);
-    x[pos.x] = p.x();
-    x[pos.y] = p.y();
-    return x;
-  };
-}
-
 void Label(ClosedLoopLog* log, std::vector<std::string> states, std::vector<std::string> inputs) {
   log->state_names = std::move(states);
   log->input_names = std::move(inputs);
@@ -39,9 +26,9 @@ void Label(ClosedLoopLog* log, std::vector<std::string> states, std::vector<std:
 
 CaseResult RunAngleRegulation(const CaseOptions& opt) {
   static constexpr double kThetaR = std::numbers::pi / 2.0;  // (38)
-  static constexpr double kTheta12 = 0.0;  // desired angle between H1 and H2
+  static constexpr double kTheta12 = 0.0;                    // desired angle between H1 and H2
   ControllerConfig c;
-  c.horizon = {1.0, 3, 50};  // (36)
+  c.horizon = {1.0, 3, 50};                       // (36)
   c.cost.tracking_q = Eigen::Vector2d(0.0, 1.0);  // (θ − θ_ref)² of (32)/(33)
   c.cost.tracking_r = Eigen::Vector2d(0.0, 1.0);
   auto context = [&](int i, double /*t_s*/, const std::vector<Plan>& shared) {
@@ -92,12 +79,13 @@ CaseResult RunWheeledCircle(const CaseOptions& opt) {
   const PositionReference ref = ThesisCircle76();
   auto context = [ref](int, double, const std::vector<Plan>&) {
     StepContext ctx;
-    ctx.reference = PositionStateReference<5>(ref, {WheeledModel::kX, WheeledModel::kY});
+    ctx.reference = PositionStateReference(ref, WheeledModel::kNx);
     return ctx;
   };
   const WheeledParams nominal;
   const WheeledModel plant(PerturbWithinBounds(nominal, opt.seed), Friction::kDiscontinuous);
-  const WheeledModel::State x0 = (WheeledModel::State() << 2.051, 0.815, 0, 0, 0).finished();  // (73)
+  const WheeledModel::State x0 =
+      (WheeledModel::State() << 2.051, 0.815, 0, 0, 0).finished();  // (73)
   CaseResult out;
   if (opt.flat) {
     ClosedLoop<WheeledModel, FlatWheeledPolicy> loop(LoopConfig(opt, 30.0), context);
@@ -132,7 +120,7 @@ CaseResult RunHovercraftObstacle(const CaseOptions& opt) {
   auto context = [ref](int, double, const std::vector<Plan>&) {
     StepContext ctx;
     ctx.reference =
-        PositionStateReference<6>(ref, {HovercraftModel::kX, HovercraftModel::kY});
+        PositionStateReference(ref, HovercraftModel::kNx, HovercraftModel::kX, HovercraftModel::kY);
     return ctx;
   };
   // The start lies behind the obstacle as seen from (2.5, 2.75): 0.9 m past
@@ -149,8 +137,8 @@ CaseResult RunHovercraftObstacle(const CaseOptions& opt) {
   const HovercraftParams nominal;
   ClosedLoop<HovercraftModel> loop(LoopConfig(opt, 19.0), context);
   const ControllerConfig c = HovercraftObstacleController(opt);
-  loop.AddVehicle(HovercraftModel(PerturbWithinBounds(nominal, opt.seed)),
-                  HovercraftModel(nominal), c,
+  loop.AddVehicle(HovercraftModel(PerturbWithinBounds(nominal, opt.seed)), HovercraftModel(nominal),
+                  c,
                   (HovercraftModel::State() << 0, 0, 0, start.x(), start.y(), heading).finished());
   CaseResult out;
   out.log = loop.Run();
@@ -174,8 +162,9 @@ void WriteCsv(const ClosedLoopLog& log, std::ostream& out) {
       if (static_cast<Eigen::Index>(i) < s.ref.size()) out << s.ref[i];
     }
     for (int i = 0; i < s.u.size(); ++i) out << ',' << s.u[i];
-    out << ',' << s.solve_ms << ',' << s.step_ms << ',' << s.compute_delay_s << ',' << s.iterations << ','
-        << ToString(s.status) << ',' << s.cost << ',' << s.fallback << ',' << s.neutral << '\n';
+    out << ',' << s.solve_ms << ',' << s.step_ms << ',' << s.compute_delay_s << ',' << s.iterations
+        << ',' << ToString(s.status) << ',' << s.cost << ',' << s.fallback << ',' << s.neutral
+        << '\n';
   }
 }
 

@@ -34,11 +34,11 @@ struct ClosedLoopConfig {
 struct StepRecord {
   double t_s = 0.0;
   int vehicle = 0;
-  Eigen::VectorXd x;      // true state at t_s (what the controller sampled)
-  Eigen::VectorXd ref;    // reference state at t_s (empty if none)
-  Eigen::VectorXd u;      // first input of the plan it produced
-  double solve_ms = 0.0;   // Ipopt's solve, wall clock
-  double step_ms = 0.0;    // the whole controller step (cost refresh, warm start, solve)
+  Eigen::VectorXd x;             // true state at t_s (what the controller sampled)
+  Eigen::VectorXd ref;           // reference state at t_s (empty if none)
+  Eigen::VectorXd u;             // first input of the plan it produced
+  double solve_ms = 0.0;         // Ipopt's solve, wall clock
+  double step_ms = 0.0;          // the whole controller step (cost refresh, warm start, solve)
   double compute_delay_s = 0.0;  // t_c used by the on-the-fly switch
   int iterations = 0;
   SolveStatus status = SolveStatus::kSuccess;
@@ -90,7 +90,8 @@ class ClosedLoop {
     std::vector<Plan> active(n), shared(n), next(n);
     std::vector<double> switch_time(n, 0.0);
     const int steps = static_cast<int>(std::llround(cfg_.duration_s / cfg_.period_s));
-    const int substeps = std::max(1, static_cast<int>(std::llround(cfg_.period_s / cfg_.plant_step_s)));
+    const int substeps =
+        std::max(1, static_cast<int>(std::llround(cfg_.period_s / cfg_.plant_step_s)));
     const double h = cfg_.period_s / substeps;
     for (int k = 0; k < steps; ++k) {
       const double t_s = k * cfg_.period_s;
@@ -101,10 +102,8 @@ class ClosedLoop {
         StepResult r = v.controller.Step(t_s, v.x, ctx);
         const double step_s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const double t_c =
-            std::clamp(cfg_.measured_compute_delay ? step_s
-                                                   : cfg_.fixed_compute_delay_s,
-                       0.0, cfg_.period_s);
+        const double t_c = std::clamp(
+            cfg_.measured_compute_delay ? step_s : cfg_.fixed_compute_delay_s, 0.0, cfg_.period_s);
         StepRecord rec;
         rec.t_s = t_s;
         rec.vehicle = static_cast<int>(i);

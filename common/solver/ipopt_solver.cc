@@ -11,13 +11,20 @@ namespace drhc {
 
 std::string_view ToString(SolveStatus status) {
   switch (status) {
-    case SolveStatus::kSuccess: return "success";
-    case SolveStatus::kAcceptable: return "acceptable";
-    case SolveStatus::kMaxIterations: return "max_iterations";
-    case SolveStatus::kTimeBudgetExceeded: return "time_budget_exceeded";
-    case SolveStatus::kInfeasible: return "infeasible";
-    case SolveStatus::kNumericalError: return "numerical_error";
-    case SolveStatus::kInvalidProblem: return "invalid_problem";
+    case SolveStatus::kSuccess:
+      return "success";
+    case SolveStatus::kAcceptable:
+      return "acceptable";
+    case SolveStatus::kMaxIterations:
+      return "max_iterations";
+    case SolveStatus::kTimeBudgetExceeded:
+      return "time_budget_exceeded";
+    case SolveStatus::kInfeasible:
+      return "infeasible";
+    case SolveStatus::kNumericalError:
+      return "numerical_error";
+    case SolveStatus::kInvalidProblem:
+      return "invalid_problem";
   }
   return "unknown";
 }
@@ -30,16 +37,22 @@ using Ipopt::Number;
 
 SolveStatus FromIpopt(Ipopt::SolverReturn s) {
   switch (s) {
-    case Ipopt::SUCCESS: return SolveStatus::kSuccess;
-    case Ipopt::STOP_AT_ACCEPTABLE_POINT: return SolveStatus::kAcceptable;
-    case Ipopt::MAXITER_EXCEEDED: return SolveStatus::kMaxIterations;
+    case Ipopt::SUCCESS:
+      return SolveStatus::kSuccess;
+    case Ipopt::STOP_AT_ACCEPTABLE_POINT:
+      return SolveStatus::kAcceptable;
+    case Ipopt::MAXITER_EXCEEDED:
+      return SolveStatus::kMaxIterations;
     case Ipopt::CPUTIME_EXCEEDED:
     case Ipopt::USER_REQUESTED_STOP:  // only our wall-clock deadline stops it
       return SolveStatus::kTimeBudgetExceeded;
-    case Ipopt::LOCAL_INFEASIBILITY: return SolveStatus::kInfeasible;
+    case Ipopt::LOCAL_INFEASIBILITY:
+      return SolveStatus::kInfeasible;
     case Ipopt::TOO_FEW_DEGREES_OF_FREEDOM:
-    case Ipopt::INVALID_NUMBER_DETECTED: return SolveStatus::kNumericalError;
-    default: return SolveStatus::kNumericalError;
+    case Ipopt::INVALID_NUMBER_DETECTED:
+      return SolveStatus::kNumericalError;
+    default:
+      return SolveStatus::kNumericalError;
   }
 }
 
@@ -84,8 +97,8 @@ class Adapter : public Ipopt::TNLP {
     return true;
   }
 
-  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_L,
-                          Number* z_U, Index m, bool init_lambda, Number* lambda) override {
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_L, Number* z_U,
+                          Index m, bool init_lambda, Number* lambda) override {
     if (init_x) Eigen::Map<Eigen::VectorXd>(x, n) = start->p;
     if (init_z) {
       if (!use_multipliers) return false;
@@ -138,7 +151,7 @@ class Adapter : public Ipopt::TNLP {
     Eigen::MatrixXd dg(m, n);
     nlp->Constraints(Eigen::Map<const Eigen::VectorXd>(x, n), &gv, &dg);
     Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(values, m,
-                                                                                     n) = dg;
+                                                                                       n) = dg;
     return dg.allFinite();
   }
 
@@ -150,8 +163,8 @@ class Adapter : public Ipopt::TNLP {
   // kGradientDifferences: central differences of the exact Lagrangian
   // gradient obj_factor · 2 Jᵀr + Σ λ_i ∇g_i, constraint curvature included.
   bool eval_h(Index n, const Number* x, bool new_x, Number obj_factor, Index m,
-              const Number* lambda, bool /*new_lambda*/, Index /*nele*/, Index* iRow,
-              Index* jCol, Number* values) override {
+              const Number* lambda, bool /*new_lambda*/, Index /*nele*/, Index* iRow, Index* jCol,
+              Number* values) override {
     if (values == nullptr) {
       Index k = 0;
       for (Index i = 0; i < n; ++i) {
@@ -288,8 +301,8 @@ SolveResult Solver::Solve(const LeastSquaresNlp& nlp, const WarmStart& start) {
   a.status = SolveStatus::kNumericalError;
   a.iterations = 0;
   a.ResetCache();
-  a.use_multipliers = options_.warm_start && !options_.defaults_only &&
-                      start.z_lower.size() == n && start.z_upper.size() == n;
+  a.use_multipliers = options_.warm_start && !options_.defaults_only && start.z_lower.size() == n &&
+                      start.z_upper.size() == n;
   a.deadline = options_.time_budget_s > 0.0
                    ? t0 + std::chrono::duration_cast<Clock::duration>(
                               std::chrono::duration<double>(options_.time_budget_s))

@@ -12,7 +12,7 @@
 namespace drhc {
 
 enum class HessianMode {
-  kGaussNewton,   // 2 JᵀJ: exact for zero residuals, cheap, positive semidefinite.
+  kGaussNewton,  // 2 JᵀJ: exact for zero residuals, cheap, positive semidefinite.
   // Central differences of the exact gradient 2 Jᵀr (2n extra evaluations):
   // the full Hessian, for problems whose residuals stay large (far from the
   // reference), where Gauss-Newton converges slowly.
@@ -39,7 +39,7 @@ struct SolverOptions {
   // has no max_wall_time, and its max_cpu_time counts from the first of
   // repeated ReOptimizeTNLP solves, so it is not used). ≤ 0 means none.
   double time_budget_s = 0.05;
-  bool warm_start = true;  // use the given multipliers and a small barrier
+  bool warm_start = true;      // use the given multipliers and a small barrier
   bool defaults_only = false;  // the naive baseline: Ipopt's own defaults
   int print_level = 0;
 };

@@ -15,8 +15,7 @@ SplineBasis::SplineBasis(int num_control_points, double duration_s, SplineEnds e
                                 std::to_string(n_));
   }
   if (!(duration_s > 0.0)) {
-    throw std::invalid_argument("spline duration must be > 0 s, got " +
-                                std::to_string(duration_s));
+    throw std::invalid_argument("spline duration must be > 0 s, got " + std::to_string(duration_s));
   }
   h_ = duration_ / (n_ - 1);
   // Second derivatives M at the knots solve A M = D c: interior knots satisfy
@@ -64,7 +63,8 @@ Eigen::RowVectorXd SplineBasis::Row(double t, int derivative) const {
     case 1:
       row[i] -= 1.0 / h_;
       row[i + 1] += 1.0 / h_;
-      row += -(3.0 * a * a - 1.0) * h_ / 6.0 * G_.row(i) + (3.0 * b * b - 1.0) * h_ / 6.0 * G_.row(i + 1);
+      row += -(3.0 * a * a - 1.0) * h_ / 6.0 * G_.row(i) +
+             (3.0 * b * b - 1.0) * h_ / 6.0 * G_.row(i + 1);
       break;
     case 2:
       row = a * G_.row(i) + b * G_.row(i + 1);

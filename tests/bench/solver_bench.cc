@@ -41,13 +41,8 @@ void Report(benchmark::State& state, const ClosedLoopLog& log, PositionIndex pos
 }
 
 StepContext CircleContext() {
-  const PositionReference ref = ThesisCircle76();
   StepContext ctx;
-  ctx.reference = [ref](double t) {
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(5);
-    x.head<2>() = ref(t);
-    return x;
-  };
+  ctx.reference = PositionStateReference(ThesisCircle76(), WheeledModel::kNx);
   return ctx;
 }
 
@@ -68,8 +63,8 @@ const WheeledModel::State kStart73 = (WheeledModel::State() << 2.051, 0.815, 0, 
 
 void BM_WheeledLeader(benchmark::State& state) {
   for (auto _ : state) {
-    const ClosedLoopLog log =
-        RunWheeled<ShootingPolicy<WheeledModel>>(WheeledCircleController({}), kStart73, false, kDuration);
+    const ClosedLoopLog log = RunWheeled<ShootingPolicy<WheeledModel>>(WheeledCircleController({}),
+                                                                       kStart73, false, kDuration);
     Report(state, log, {0, 1});
   }
 }
@@ -130,7 +125,8 @@ void BM_Follower(benchmark::State& state) {
   const Eigen::Vector2d c(1.6, 1.2);
   auto on_circle = [c](double radius, double lag_rad) {
     return [c, radius, lag_rad](double t) {
-      return Eigen::Vector2d(c + radius * Eigen::Vector2d(std::cos(t - lag_rad), std::sin(t - lag_rad)));
+      return Eigen::Vector2d(c + radius *
+                                     Eigen::Vector2d(std::cos(t - lag_rad), std::sin(t - lag_rad)));
     };
   };
   const auto slot = on_circle(0.75, 0.2);
@@ -162,14 +158,18 @@ void BM_Follower(benchmark::State& state) {
     const StepRecord& last = log.steps.back();
     double e = 0.0;
     for (int j = 0; j < n; ++j) {
-      e += std::abs((last.x.head<2>() - neighbours[j](last.t_s)).norm() - cfg.cost.formation[j].r_ij_m);
+      e += std::abs((last.x.head<2>() - neighbours[j](last.t_s)).norm() -
+                    cfg.cost.formation[j].r_ij_m);
     }
     state.counters["formation_error_m"] = e / n;
   }
 }
 
 BENCHMARK(BM_WheeledLeader)->Name("WheeledLeader")->Iterations(1)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_WheeledLeaderFlat)->Name("WheeledLeaderFlat")->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WheeledLeaderFlat)
+    ->Name("WheeledLeaderFlat")
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WheeledLeaderRollingStart)
     ->Name("WheeledLeaderRollingStart")
     ->Iterations(1)
@@ -178,7 +178,13 @@ BENCHMARK(BM_HovercraftLeaderObstacle)
     ->Name("HovercraftLeaderObstacle")
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Follower)->Name("Follower")->Arg(1)->Arg(2)->Arg(4)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Follower)
+    ->Name("Follower")
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(4)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NaiveIpopt)->Name("NaiveIpopt")->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
