@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace drhc {
 namespace {
 
@@ -65,6 +67,54 @@ class OnALine : public LeastSquaresNlp {
   }
   double rhs = 1.0;
 };
+
+// min ‖p − (2, 2)‖² on the unit circle p1² + p2² = 1: the answer is (1, 1)/√2.
+// The constraint is curved, so the Lagrangian Hessian needs its λ ∇²g part.
+class OnACircle : public LeastSquaresNlp {
+ public:
+  int num_variables() const override { return 2; }
+  int num_residuals() const override { return 2; }
+  int num_constraints() const override { return 1; }
+  void VariableBounds(Eigen::VectorXd* lo, Eigen::VectorXd* hi) const override {
+    *lo = Eigen::Vector2d::Constant(-1e19);
+    *hi = Eigen::Vector2d::Constant(1e19);
+  }
+  void ConstraintBounds(Eigen::VectorXd* lo, Eigen::VectorXd* hi) const override {
+    *lo = *hi = Eigen::VectorXd::Constant(1, 1.0);
+  }
+  void Residuals(const Eigen::VectorXd& p, Eigen::VectorXd* r, Eigen::MatrixXd* J) const override {
+    *r = p - Eigen::Vector2d(2, 2);
+    if (J) *J = Eigen::Matrix2d::Identity();
+  }
+  void Constraints(const Eigen::VectorXd& p, Eigen::VectorXd* g,
+                   Eigen::MatrixXd* G) const override {
+    *g = Eigen::VectorXd::Constant(1, p.squaredNorm());
+    if (G) *G = 2.0 * p.transpose();
+  }
+};
+
+SolveResult SolveOnACircle(HessianMode mode) {
+  SolverOptions o;
+  o.hessian = mode;
+  o.tolerance = 1e-9;
+  o.acceptable_iterations = 0;
+  o.gauss_newton_damping = 0.0;
+  o.max_iterations = 100;
+  o.time_budget_s = 0.0;
+  Solver solver(o);
+  return solver.Solve(OnACircle(), WarmStart{Eigen::Vector2d(0.2, -0.9), {}, {}, {}});
+}
+
+TEST(SolverTest, GradientDifferenceHessianHandlesCurvedConstraints) {
+  const SolveResult r = SolveOnACircle(HessianMode::kGradientDifferences);
+  ASSERT_EQ(r.status, SolveStatus::kSuccess) << ToString(r.status);
+  EXPECT_NEAR(r.solution.p[0], std::sqrt(0.5), 1e-6);
+  EXPECT_NEAR(r.solution.p[1], std::sqrt(0.5), 1e-6);
+  EXPECT_LT(r.iterations, 20);
+  // Gauss-Newton leaves out λ∇²g and stalls here: it is meant for the
+  // bound-constrained spline problems, not for curved constraints.
+  EXPECT_EQ(SolveOnACircle(HessianMode::kGaussNewton).status, SolveStatus::kMaxIterations);
+}
 
 TEST(SolverTest, ReachesTheClosedFormOptimumOfABoxedProblem) {
   Eigen::VectorXd a(4), lo(4), hi(4);

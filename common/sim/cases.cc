@@ -88,8 +88,12 @@ CaseResult RunWheeledCircle(const CaseOptions& opt) {
       (WheeledModel::State() << 2.051, 0.815, 0, 0, 0).finished();  // (73)
   CaseResult out;
   if (opt.flat) {
+    // The flat form's input limits are curved constraints: Gauss-Newton,
+    // which leaves out their curvature, stalls on them.
+    ControllerConfig c = WheeledCircleController(opt);
+    c.solver.hessian = HessianMode::kGradientDifferences;
     ClosedLoop<WheeledModel, FlatWheeledPolicy> loop(LoopConfig(opt, 30.0), context);
-    loop.AddVehicle(plant, WheeledModel(nominal), WheeledCircleController(opt), x0);
+    loop.AddVehicle(plant, WheeledModel(nominal), c, x0);
     out.log = loop.Run();
   } else {
     ClosedLoop<WheeledModel> loop(LoopConfig(opt, 30.0), context);

@@ -171,7 +171,7 @@ BENCHMARK(BM_WheeledLeaderFlat)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WheeledLeaderRollingStart)
-    ->Name("WheeledLeaderRollingStart")
+    ->Name("WheeledSplineRollingStart")
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_HovercraftLeaderObstacle)
