@@ -23,6 +23,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+find_package(OpenSSL REQUIRED)
 
 # Repository root on the include path: #include "common/models/wheeled.h".
 include_directories(${CMAKE_SOURCE_DIR})

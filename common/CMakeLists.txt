@@ -15,8 +15,9 @@ add_library(common
   solver/ipopt_solver.cc
   sim/cases.cc
   sim/metrics.cc
+  wire/codec.cc
 )
-target_link_libraries(common PUBLIC Eigen3::Eigen)
+target_link_libraries(common PUBLIC Eigen3::Eigen PRIVATE OpenSSL::Crypto)
 # Ipopt is private: only solver/ipopt_solver.cc includes it. Debian's 3.11
 # headers need HAVE_CSTDDEF to find <cstddef>.
 target_link_libraries(common PRIVATE PkgConfig::IPOPT)

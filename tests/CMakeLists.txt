@@ -12,5 +12,6 @@ drhc_test(cost_test)
 drhc_test(flat_test)
 drhc_test(solver_test)
 drhc_test(closed_loop_test)
+drhc_test(wire_test)
 
 add_subdirectory(bench)

@@ -1,0 +1,115 @@
+// Message kinds of the wire protocol (DESIGN.md section 7). Plain structs; the
+// codec (codec.h) turns them into datagrams and back. Times are global time in
+// µs (int64); positions in m, angles in rad, voltages in V.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <variant>
+#include <vector>
+
+namespace drhc::wire {
+
+enum class MessageType : std::uint8_t {
+  kTimeBeacon = 1,
+  kTimeSyncRequest = 2,
+  kTimeSyncReply = 3,
+  kTruth = 4,
+  kMeasurement = 5,
+  kStatePlan = 6,
+  kCommand = 7,
+  kActuation = 8,
+  kHeartbeat = 9,
+  kPing = 10,
+  kPong = 11,
+};
+
+inline constexpr int kMaxStateSize = 8;     // entries of a state vector
+inline constexpr int kMaxInputSize = 4;     // entries of an input vector
+inline constexpr int kMaxPlanSamples = 64;  // samples in a plan or command
+
+// The master's clock, broadcast at a fixed rate (the leader's clock in 6.1).
+struct TimeBeacon {
+  std::int64_t master_time_us = 0;
+  bool operator==(const TimeBeacon&) const = default;
+};
+// 4-timestamp exchange: T1 (client send), T2 (master receive), T3 (master send).
+struct TimeSyncRequest {
+  std::int64_t t1_us = 0;
+  bool operator==(const TimeSyncRequest&) const = default;
+};
+struct TimeSyncReply {
+  std::int64_t t1_us = 0, t2_us = 0, t3_us = 0;
+  bool operator==(const TimeSyncReply&) const = default;
+};
+// Ground truth of one vehicle from the plant.
+struct Truth {
+  std::uint16_t vehicle = 0;
+  std::int64_t time_us = 0;
+  std::vector<double> state;  // ≤ kMaxStateSize
+  std::vector<double> input;  // applied, ≤ kMaxInputSize
+  bool operator==(const Truth&) const = default;
+};
+// One camera frame of one vehicle, stamped with its capture time.
+struct Measurement {
+  std::uint16_t vehicle = 0;
+  std::int64_t capture_time_us = 0;
+  std::array<double, 3> pose{};      // x, y, θ
+  std::array<double, 3> velocity{};  // ẋ, ẏ, θ̇ by finite differences
+  bool operator==(const Measurement&) const = default;
+};
+// A node's state and planned positions, shared with its neighbours.
+struct StatePlan {
+  std::uint16_t vehicle = 0;
+  std::int64_t state_time_us = 0;
+  std::vector<double> state;  // ≤ kMaxStateSize
+  std::int64_t plan_start_us = 0;
+  std::uint32_t plan_dt_us = 0;
+  std::vector<std::array<float, 2>> positions;  // planned (x, y), ≤ kMaxPlanSamples
+  float solve_ms = 0.0f;
+  std::uint16_t iterations = 0;
+  std::uint8_t status = 0;
+  bool operator==(const StatePlan&) const = default;
+};
+// An input trajectory over global time for the radio to play out.
+struct Command {
+  std::uint16_t vehicle = 0;
+  std::int64_t start_us = 0;
+  std::uint32_t dt_us = 0;
+  std::uint8_t num_inputs = 0;  // 1..kMaxInputSize
+  std::vector<float> inputs;    // samples × num_inputs, ≤ kMaxPlanSamples samples
+  bool operator==(const Command&) const = default;
+};
+// Voltages the radio applied, for the plant.
+struct Actuation {
+  std::uint16_t vehicle = 0;
+  std::int64_t time_us = 0;
+  std::vector<double> voltages;  // ≤ kMaxInputSize
+  bool operator==(const Actuation&) const = default;
+};
+struct Heartbeat {
+  std::uint8_t role = 0;
+  std::uint8_t health = 0;
+  bool operator==(const Heartbeat&) const = default;
+};
+struct Ping {
+  std::uint32_t id = 0;
+  std::int64_t sent_us = 0;
+  bool operator==(const Ping&) const = default;
+};
+struct Pong {
+  std::uint32_t id = 0;
+  std::int64_t ping_sent_us = 0;
+  std::int64_t pong_sent_us = 0;
+  bool operator==(const Pong&) const = default;
+};
+
+using Payload = std::variant<TimeBeacon, TimeSyncRequest, TimeSyncReply, Truth, Measurement,
+                             StatePlan, Command, Actuation, Heartbeat, Ping, Pong>;
+
+// The type byte of a payload (the variant index + 1).
+inline MessageType TypeOf(const Payload& p) {
+  return static_cast<MessageType>(p.index() + 1);
+}
+
+}  // namespace drhc::wire
