@@ -15,3 +15,6 @@ drhc_test(closed_loop_test)
 drhc_test(wire_test)
 
 add_subdirectory(bench)
+add_subdirectory(fuzz)
+target_compile_definitions(wire_test PRIVATE
+  DRHC_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus")

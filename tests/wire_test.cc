@@ -355,5 +355,26 @@ TEST(WireTest, LoadsAKeyFileAndNamesTheProblemWithABadOne) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(WireTest, DecodesTheCommittedFuzzSeedCorpus) {
+  // Every seed is a valid datagram (see tests/fuzz/make_corpus.cc): the plain
+  // decoder takes the unsigned ones, the keyed one (all-zero key) the signed.
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(DRHC_CORPUS_DIR)) {
+    std::ifstream f(entry.path(), std::ios::binary);
+    const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(f)),
+                                          std::istreambuf_iterator<char>());
+    const bool is_signed = entry.path().filename().string().find("_signed") != std::string::npos;
+    Decoder plain, keyed({Key{}, {}});
+    EXPECT_EQ(plain.Decode(bytes).has_value(), !is_signed) << entry.path();
+    EXPECT_EQ(keyed.Decode(bytes).has_value(), is_signed) << entry.path();
+    // And every prefix of it is rejected, never trusted.
+    for (std::size_t n = 0; n < bytes.size(); ++n) {
+      EXPECT_FALSE(plain.Decode(std::span(bytes).first(n))) << entry.path() << " prefix " << n;
+    }
+    ++files;
+  }
+  EXPECT_EQ(files, 22);
+}
+
 }  // namespace
 }  // namespace drhc::wire

@@ -1,0 +1,17 @@
+// libFuzzer target: Decode must never crash, hang or read out of bounds on any
+// bytes, with signing off and on. Build with -DDRHC_FUZZ=ON and clang, then
+//   build-fuzz/bin/wire_decode_fuzzer tests/fuzz/corpus
+#include <cstddef>
+#include <cstdint>
+
+#include "common/wire/codec.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace drhc::wire;
+  static Decoder plain;
+  static Decoder keyed(DecoderConfig{Key{}, {}});
+  const std::span<const std::uint8_t> d(data, size);
+  plain.Decode(d);
+  keyed.Decode(d);
+  return 0;
+}
