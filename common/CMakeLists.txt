@@ -5,6 +5,7 @@ add_library(common
   models/nominal_params.cc
   models/wheeled.cc
   spline/cubic_spline.cc
+  clock/clock_estimator.cc
   cost/terms.cc
   rhc/controller.cc
   rhc/cost_set.cc

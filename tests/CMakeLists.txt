@@ -13,6 +13,7 @@ drhc_test(flat_test)
 drhc_test(solver_test)
 drhc_test(closed_loop_test)
 drhc_test(wire_test)
+drhc_test(clock_test)
 
 add_subdirectory(bench)
 add_subdirectory(fuzz)

@@ -1,0 +1,130 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "common/clock/clock_estimator.h"
+
+namespace drhc {
+namespace {
+
+// A follower clock L(t) = (1 + skew) t + offset against the master's t, and a
+// network whose round trip jitters by 0-30 ms (uniform one-way delays in
+// [0, 15 ms] each way) with independent loss in each direction, all in
+// virtual time (µs).
+struct VirtualLink {
+  double offset_us = 0.5e6;
+  double skew_ppm = 200.0;
+  double jitter_us = 15e3;  // per direction
+  double loss = 0.2;
+  double master_step_us = 0.0;  // added to the master clock from step_at_us on
+  double step_at_us = 1e18;
+  std::mt19937_64 rng{7};
+
+  double Local(double t) const { return (1.0 + skew_ppm * 1e-6) * t + offset_us; }
+  double Master(double t) const { return t + (t >= step_at_us ? master_step_us : 0.0); }
+  // One exchange started at true time t; nullopt when lost.
+  std::optional<SyncSample> Exchange(double t) {
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    if (U(rng) < loss || U(rng) < loss) return std::nullopt;
+    const double up = jitter_us * U(rng), down = jitter_us * U(rng), turn = 50.0;
+    SyncSample s;
+    s.t1_us = std::llround(Local(t));
+    s.t2_us = std::llround(Master(t + up));
+    s.t3_us = std::llround(Master(t + up + turn));
+    s.t4_us = std::llround(Local(t + up + turn + down));
+    return s;
+  }
+};
+
+// Error of the estimate at true time t: estimated global − master time.
+double Error(const ClockEstimator& e, const VirtualLink& link, double t) {
+  return static_cast<double>(*e.ToGlobal(std::llround(link.Local(t)))) - link.Master(t);
+}
+
+TEST(ClockTest, ConvergesUnderOffsetSkewJitterAndLoss) {
+  // +0.5 s offset, +200 ppm skew, 0-30 ms jitter, 20 % loss, 10 exchanges/s.
+  VirtualLink link;
+  ClockEstimator est;
+  std::vector<double> errors;
+  for (double t = 0; t < 300e6; t += 100e3) {
+    if (auto s = link.Exchange(t)) est.AddSample(*s);
+    if (t >= 10e6) {
+      ASSERT_EQ(est.Status(std::llround(link.Local(t))), SyncStatus::kSynced) << t;
+      errors.push_back(std::abs(Error(est, link, t)));
+    }
+  }
+  std::sort(errors.begin(), errors.end());
+  std::printf("p50 %.0f p99 %.0f max %.0f µs, drift %.2f ppm\n", errors[errors.size() / 2],
+              errors[errors.size() * 99 / 100], errors.back(), est.drift_ppm());
+  EXPECT_LE(errors[errors.size() * 99 / 100], 1000.0) << "p99 |error| µs";
+  // The estimated drift of global against local time is −skew/(1 + skew).
+  EXPECT_NEAR(est.drift_ppm(), -200.0 / (1 + 200e-6), 5.0);
+}
+
+TEST(ClockTest, DetectsAMasterStepAndResyncsWithinFiveSamples) {
+  VirtualLink link;
+  link.master_step_us = 1e6;
+  link.step_at_us = 40e6;
+  link.loss = 0.0;
+  ClockEstimator est;
+  int samples_after_step = 0;
+  bool resynced = false;
+  for (double t = 0; t < 60e6; t += 100e3) {
+    if (auto s = link.Exchange(t)) {
+      est.AddSample(*s);
+      if (t >= link.step_at_us && !resynced) {
+        ++samples_after_step;
+        resynced = std::abs(Error(est, link, t)) < 20e3;
+      }
+    }
+  }
+  EXPECT_EQ(est.steps_detected(), 1);
+  EXPECT_TRUE(resynced);
+  EXPECT_LE(samples_after_step, 5);
+  EXPECT_LT(std::abs(Error(est, link, 59.9e6)), 1000.0);
+}
+
+TEST(ClockTest, GoesUnsyncedWhenHoldoverExceedsItsBound) {
+  VirtualLink link;
+  ClockEstimator est;  // 10 ppm assumed holdover drift, 2 ms limit
+  double t = 0;
+  for (; t < 30e6; t += 100e3) {
+    if (auto s = link.Exchange(t)) est.AddSample(*s);
+  }
+  const auto local = [&](double tt) { return std::llround(link.Local(tt)); };
+  ASSERT_EQ(est.Status(local(t)), SyncStatus::kSynced);
+  const double bound_at_loss = est.ErrorBound(local(t));
+  // The master is gone: the bound grows with time since the last sample.
+  double unsynced_at = -1;
+  for (double tt = t; tt < t + 1000e6; tt += 1e6) {
+    if (est.Status(local(tt)) == SyncStatus::kUnsynced) {
+      unsynced_at = tt;
+      break;
+    }
+    EXPECT_LE(est.ErrorBound(local(tt)), 2000.0);
+  }
+  ASSERT_GT(unsynced_at, 0);
+  EXPECT_GT(est.ErrorBound(local(unsynced_at)), 2000.0);
+  // The bound grows at the assumed 10 ppm: (2 ms − bound at loss) / 10 ppm.
+  EXPECT_NEAR((unsynced_at - t) / 1e6, (2000.0 - bound_at_loss) / 10.0, 2.0);
+}
+
+TEST(ClockTest, IsUnsyncedBeforeAnySampleAndDropsImpossibleOnes) {
+  ClockEstimator est;
+  EXPECT_EQ(est.Status(0), SyncStatus::kUnsynced);
+  EXPECT_FALSE(est.ToGlobal(0));
+  EXPECT_FALSE(est.AddSample({100, 50, 60, 90}));  // T4 − T1 < T3 − T2: negative delay
+}
+
+TEST(ClockTest, MonotonicGlobalTimeNeverRunsBackwards) {
+  MonotonicGlobalClock clock;
+  EXPECT_EQ(clock.Now(1000), 1000);
+  EXPECT_EQ(clock.Now(900), 1000);  // the estimate moved back: hold
+  EXPECT_EQ(clock.Now(1100), 1100);
+}
+
+}  // namespace
+}  // namespace drhc
