@@ -30,6 +30,8 @@ include_directories(${CMAKE_SOURCE_DIR})
 
 add_subdirectory(common)
 add_subdirectory(lockstep)
+add_subdirectory(clock_master)
+add_subdirectory(comm_probe)
 
 enable_testing()
 add_subdirectory(tests)

@@ -7,6 +7,8 @@ add_library(common
   spline/cubic_spline.cc
   clock/clock_estimator.cc
   cost/terms.cc
+  net/peer_stats.cc
+  net/udp_endpoint.cc
   rhc/controller.cc
   rhc/cost_set.cc
   rhc/flat_wheeled.cc
@@ -18,7 +20,8 @@ add_library(common
   sim/metrics.cc
   wire/codec.cc
 )
-target_link_libraries(common PUBLIC Eigen3::Eigen PRIVATE OpenSSL::Crypto)
+find_package(Threads REQUIRED)
+target_link_libraries(common PUBLIC Eigen3::Eigen Threads::Threads PRIVATE OpenSSL::Crypto)
 # Ipopt is private: only solver/ipopt_solver.cc includes it. Debian's 3.11
 # headers need HAVE_CSTDDEF to find <cstddef>.
 target_link_libraries(common PRIVATE PkgConfig::IPOPT)

@@ -3,7 +3,7 @@ include(GoogleTest)
 function(drhc_test name)
   add_executable(${name} ${name}.cc)
   target_link_libraries(${name} PRIVATE common GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 ${ARGN})
 endfunction()
 
 drhc_test(models_test)
@@ -14,6 +14,13 @@ drhc_test(solver_test)
 drhc_test(closed_loop_test)
 drhc_test(wire_test)
 drhc_test(clock_test)
+# Timing-sensitive process tests run alone (no other test competing for the 2 cores).
+drhc_test(net_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 120)
+target_compile_definitions(net_test PRIVATE
+  DRHC_CLOCK_MASTER="$<TARGET_FILE:clock_master>"
+  DRHC_CLOCK_CLIENT="$<TARGET_FILE:clock_client>"
+  DRHC_COMM_PROBE="$<TARGET_FILE:comm_probe>")
+add_dependencies(net_test clock_master clock_client comm_probe)
 
 add_subdirectory(bench)
 add_subdirectory(fuzz)

@@ -140,8 +140,8 @@ std::vector<BadCase> BadDatagrams() {
   };
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  std::vector<std::uint8_t> measurement_nan, actuation_inf, truth_nine, cmd_zero_inputs, cmd_zero_dt,
-      too_short_payload, extra_payload, huge_value, plan_zero_dt;
+  std::vector<std::uint8_t> measurement_nan, actuation_inf, truth_nine, cmd_zero_inputs,
+      cmd_zero_dt, too_short_payload, extra_payload, huge_value, plan_zero_dt;
   Append<std::uint16_t>(&measurement_nan, 1);
   Append<std::int64_t>(&measurement_nan, 5);
   for (double x : {1.0, nan, 3.0, 0.0, 0.0, 0.0}) Append(&measurement_nan, x);
@@ -201,8 +201,10 @@ std::vector<BadCase> BadDatagrams() {
   std::vector<BadCase> c;
   c.push_back({"empty", {}, Reject::kShort});
   c.push_back({"one byte", {0xC3}, Reject::kShort});
-  c.push_back({"header only", std::vector<std::uint8_t>(good.begin(), good.begin() + 36), Reject::kShort});
-  c.push_back({"39 bytes", std::vector<std::uint8_t>(good.begin(), good.begin() + 39), Reject::kShort});
+  c.push_back(
+      {"header only", std::vector<std::uint8_t>(good.begin(), good.begin() + 36), Reject::kShort});
+  c.push_back(
+      {"39 bytes", std::vector<std::uint8_t>(good.begin(), good.begin() + 39), Reject::kShort});
   c.push_back({"kernel truncated", good, Reject::kTruncated, true});
   c.push_back({"oversize", std::vector<std::uint8_t>(kMaxDatagramSize + 1, 0), Reject::kOversize});
   c.push_back({"magic low", edit([](auto& d) { d[0] ^= 1; }), Reject::kBadMagic});
@@ -223,14 +225,16 @@ std::vector<BadCase> BadDatagrams() {
   c.push_back({"sequence bit flip", edit([](auto& d) { d[16] ^= 1; }), Reject::kBadCrc});
   c.push_back({"sender bit flip", edit([](auto& d) { d[6] ^= 4; }), Reject::kBadCrc});
   c.push_back({"unsigned to signing receiver", good, Reject::kMissingTag, false, true});
-  c.push_back({"tag bit flip", [&] {
+  c.push_back({"tag bit flip",
+               [&] {
                  auto d = signed_good;
                  d.back() ^= 1;
                  return d;
                }(),
                Reject::kBadTag, false, true});
   c.push_back({"wrong key", wrong_key.Encode(Heartbeat{1, 1}, 10), Reject::kBadTag, false, true});
-  c.push_back({"forged payload, CRC fixed", [&] {
+  c.push_back({"forged payload, CRC fixed",
+               [&] {
                  auto d = signed_good;
                  d[kHeaderSize] ^= 1;  // role byte
                  const std::uint32_t crc = Crc32c({d.data(), kHeaderSize + 2});

@@ -46,10 +46,11 @@ void ClockEstimator::Refit() {
   // The lowest-delay samples carry the least asymmetry error.
   std::vector<const SyncSample*> best;
   for (const SyncSample& s : window_) best.push_back(&s);
-  const int keep = std::max(std::min(n, cfg_.min_samples),
-                            static_cast<int>(std::ceil(cfg_.best_fraction * n)));
-  std::nth_element(best.begin(), best.begin() + (keep - 1), best.end(),
-                   [](const SyncSample* a, const SyncSample* b) { return a->delay_us() < b->delay_us(); });
+  const int keep =
+      std::max(std::min(n, cfg_.min_samples), static_cast<int>(std::ceil(cfg_.best_fraction * n)));
+  std::nth_element(
+      best.begin(), best.begin() + (keep - 1), best.end(),
+      [](const SyncSample* a, const SyncSample* b) { return a->delay_us() < b->delay_us(); });
   best.resize(keep);
   // Least squares line offset = a + b (t − t̄), weighted by 1/(δ/2 + 50 µs)².
   double sw = 0, st = 0, so = 0;
@@ -95,7 +96,8 @@ double ClockEstimator::ErrorBound(std::int64_t local_us) const {
 }
 
 SyncStatus ClockEstimator::Status(std::int64_t local_us) const {
-  if (!fitted_ || static_cast<int>(window_.size()) < std::min(cfg_.min_samples, cfg_.step_samples)) {
+  if (!fitted_ ||
+      static_cast<int>(window_.size()) < std::min(cfg_.min_samples, cfg_.step_samples)) {
     return SyncStatus::kUnsynced;
   }
   return ErrorBound(local_us) <= cfg_.max_error_us ? SyncStatus::kSynced : SyncStatus::kUnsynced;

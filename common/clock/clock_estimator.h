@@ -29,13 +29,13 @@ struct SyncSample {
 };
 
 struct ClockEstimatorConfig {
-  double window_s = 120.0;            // samples older than this are forgotten
-  int min_samples = 4;                // before the first fit
-  double best_fraction = 0.3;         // of the window, by delay, used in the fit
+  double window_s = 120.0;               // samples older than this are forgotten
+  int min_samples = 4;                   // before the first fit
+  double best_fraction = 0.3;            // of the window, by delay, used in the fit
   double consistency_margin_us = 500.0;  // slack on a sample's ±δ/2 interval
-  int step_samples = 3;               // contradicting samples in a row = master step
-  double holdover_drift_ppm = 10.0;   // assumed drift error once samples stop
-  double max_error_us = 2000.0;       // UNSYNCED above this error bound
+  int step_samples = 3;                  // contradicting samples in a row = master step
+  double holdover_drift_ppm = 10.0;      // assumed drift error once samples stop
+  double max_error_us = 2000.0;          // UNSYNCED above this error bound
 };
 
 enum class SyncStatus { kUnsynced, kSynced };
@@ -67,7 +67,7 @@ class ClockEstimator {
   std::deque<SyncSample> contradicting_;
   bool fitted_ = false;
   double ref_us_ = 0.0, offset_ = 0.0, drift_ = 0.0;  // offset(t) = offset_ + drift_ (t − ref)
-  double fit_error_us_ = 0.0;  // standard error of the fitted offset
+  double fit_error_us_ = 0.0;                         // standard error of the fitted offset
   double last_sample_us_ = 0.0;
   int steps_ = 0;
 };

@@ -251,8 +251,8 @@ bool KnownType(std::uint8_t t) {
 std::array<std::uint8_t, kTagSize> Tag(const Key& key, std::span<const std::uint8_t> data) {
   std::array<std::uint8_t, EVP_MAX_MD_SIZE> mac{};
   unsigned int len = 0;
-  HMAC(EVP_sha256(), key.data(), static_cast<int>(key.size()), data.data(), data.size(),
-       mac.data(), &len);
+  HMAC(EVP_sha256(), key.data(), static_cast<int>(key.size()), data.data(), data.size(), mac.data(),
+       &len);
   std::array<std::uint8_t, kTagSize> tag{};
   std::copy_n(mac.begin(), kTagSize, tag.begin());
   return tag;
@@ -309,21 +309,36 @@ Key LoadKeyFile(const std::string& path) {
 
 std::string_view ToString(Reject r) {
   switch (r) {
-    case Reject::kTruncated: return "truncated";
-    case Reject::kShort: return "short";
-    case Reject::kOversize: return "oversize";
-    case Reject::kBadMagic: return "bad_magic";
-    case Reject::kBadVersion: return "bad_version";
-    case Reject::kBadFlags: return "bad_flags";
-    case Reject::kUnknownType: return "unknown_type";
-    case Reject::kLengthMismatch: return "length_mismatch";
-    case Reject::kBadCrc: return "bad_crc";
-    case Reject::kMissingTag: return "missing_tag";
-    case Reject::kBadTag: return "bad_tag";
-    case Reject::kUnexpectedTag: return "unexpected_tag";
-    case Reject::kUnknownSender: return "unknown_sender";
-    case Reject::kReplay: return "replay";
-    case Reject::kBadField: return "bad_field";
+    case Reject::kTruncated:
+      return "truncated";
+    case Reject::kShort:
+      return "short";
+    case Reject::kOversize:
+      return "oversize";
+    case Reject::kBadMagic:
+      return "bad_magic";
+    case Reject::kBadVersion:
+      return "bad_version";
+    case Reject::kBadFlags:
+      return "bad_flags";
+    case Reject::kUnknownType:
+      return "unknown_type";
+    case Reject::kLengthMismatch:
+      return "length_mismatch";
+    case Reject::kBadCrc:
+      return "bad_crc";
+    case Reject::kMissingTag:
+      return "missing_tag";
+    case Reject::kBadTag:
+      return "bad_tag";
+    case Reject::kUnexpectedTag:
+      return "unexpected_tag";
+    case Reject::kUnknownSender:
+      return "unknown_sender";
+    case Reject::kReplay:
+      return "replay";
+    case Reject::kBadField:
+      return "bad_field";
   }
   return "unknown";
 }

@@ -82,21 +82,21 @@ class Encoder {
 };
 
 enum class Reject : std::uint8_t {
-  kTruncated,      // the kernel cut the datagram (MSG_TRUNC)
-  kShort,          // shorter than header + CRC
-  kOversize,       // longer than kMaxDatagramSize
+  kTruncated,  // the kernel cut the datagram (MSG_TRUNC)
+  kShort,      // shorter than header + CRC
+  kOversize,   // longer than kMaxDatagramSize
   kBadMagic,
   kBadVersion,
-  kBadFlags,       // unknown flag bits
+  kBadFlags,  // unknown flag bits
   kUnknownType,
   kLengthMismatch,  // header's payload size disagrees with the datagram
   kBadCrc,
-  kMissingTag,     // signing is on and the datagram is not signed
+  kMissingTag,  // signing is on and the datagram is not signed
   kBadTag,
   kUnexpectedTag,  // signed, but this receiver has no key to check it
   kUnknownSender,
-  kReplay,         // duplicate, older than the window, or an earlier epoch
-  kBadField,       // payload malformed, non-finite or out of range
+  kReplay,    // duplicate, older than the window, or an earlier epoch
+  kBadField,  // payload malformed, non-finite or out of range
 };
 inline constexpr int kRejectReasons = static_cast<int>(Reject::kBadField) + 1;
 std::string_view ToString(Reject r);
@@ -109,7 +109,7 @@ struct DecodeStats {
 };
 
 struct DecoderConfig {
-  std::optional<Key> key;                   // signing on when set
+  std::optional<Key> key;                    // signing on when set
   std::vector<std::uint16_t> known_senders;  // empty: any sender
 };
 

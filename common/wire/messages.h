@@ -108,8 +108,6 @@ using Payload = std::variant<TimeBeacon, TimeSyncRequest, TimeSyncReply, Truth, 
                              StatePlan, Command, Actuation, Heartbeat, Ping, Pong>;
 
 // The type byte of a payload (the variant index + 1).
-inline MessageType TypeOf(const Payload& p) {
-  return static_cast<MessageType>(p.index() + 1);
-}
+inline MessageType TypeOf(const Payload& p) { return static_cast<MessageType>(p.index() + 1); }
 
 }  // namespace drhc::wire

@@ -35,7 +35,8 @@ int main(int argc, char** argv) {
       const auto name = dir / ("type" + std::to_string(static_cast<int>(TypeOf(p))) +
                                (sign ? "_signed" : "") + ".bin");
       std::ofstream(name, std::ios::binary)
-          .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+          .write(reinterpret_cast<const char*>(bytes.data()),
+                 static_cast<std::streamsize>(bytes.size()));
     }
   }
   std::cout << "wrote " << 2 * std::size(all) << " datagrams to " << dir << "\n";

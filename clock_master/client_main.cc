@@ -1,0 +1,130 @@
+// clock_client: a sync client for checking clock_master. Sends 4-timestamp
+// requests at a fixed rate, feeds the estimator, and at the end prints the
+// status, the estimated drift and, with --same-host (both clocks are this
+// host's monotonic clock, so the true offset is the master's --offset-us), the
+// sync error |estimate − truth| p50/p99/max in µs. Optional CSV of samples.
+#include <algorithm>
+#include <boost/asio/signal_set.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <fstream>
+#include <iostream>
+
+#include "common/clock/clock_estimator.h"
+#include "common/net/cli.h"
+#include "common/net/udp_endpoint.h"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: clock_client --master HOST:PORT [--bind HOST:PORT] [--rate-hz HZ] [--duration S]\n"
+    "                    [--key FILE] [--same-host OFFSET_US] [--csv FILE] [--id N]\n";
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(q * (v.size() - 1))];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace drhc;
+  net::EndpointConfig cfg;
+  cfg.sender_id = 1;
+  std::optional<net::udp::endpoint> master;
+  double rate_hz = 20.0, duration_s = 5.0;
+  std::optional<double> same_host_offset;
+  std::string csv_path;
+  try {
+    cli::Args a(argc, argv);
+    while (a.Next()) {
+      const std::string f = a.flag();
+      if (f == "--help" || f == "-h") {
+        std::cout << kUsage;
+        return 0;
+      } else if (f == "--master") {
+        master = net::ParseEndpoint(a.Value());
+      } else if (f == "--bind") {
+        const auto e = net::ParseEndpoint(a.Value());
+        cfg.bind_address = e.address().to_string();
+        cfg.port = e.port();
+      } else if (f == "--rate-hz") {
+        rate_hz = cli::Positive(f, a.Value());
+      } else if (f == "--duration") {
+        duration_s = cli::Positive(f, a.Value());
+      } else if (f == "--key") {
+        cfg.key = wire::LoadKeyFile(a.Value());
+      } else if (f == "--same-host") {
+        same_host_offset = cli::Number(f, a.Value());
+      } else if (f == "--csv") {
+        csv_path = a.Value();
+      } else if (f == "--id") {
+        cfg.sender_id = static_cast<std::uint16_t>(cli::Positive(f, a.Value()));
+      } else {
+        throw std::invalid_argument("unknown argument '" + f + "'");
+      }
+    }
+    if (!master) throw std::invalid_argument("--master is required");
+  } catch (const std::exception& e) {
+    std::cerr << "clock_client: " << e.what() << "\n" << kUsage;
+    return 2;
+  }
+  try {
+    boost::asio::io_context io;
+    net::UdpEndpoint ep(io, cfg);
+    ClockEstimator est;
+    std::vector<double> errors;
+    std::ofstream csv;
+    if (!csv_path.empty()) {
+      csv.open(csv_path);
+      csv << "t1_us,t2_us,t3_us,t4_us,offset_us,delay_us,error_us\n";
+    }
+    const std::int64_t start = net::MonotonicNowUs();
+    ep.Start([&](const wire::Message& m, const net::udp::endpoint&, std::int64_t rx) {
+      const auto* rep = std::get_if<wire::TimeSyncReply>(&m.payload);
+      if (rep == nullptr) return;
+      const SyncSample s{rep->t1_us, rep->t2_us, rep->t3_us, rx};
+      est.AddSample(s);
+      double error = 0.0;
+      if (same_host_offset && est.Status(rx) == SyncStatus::kSynced) {
+        error = static_cast<double>(*est.ToGlobal(rx) - rx) - *same_host_offset;
+        if (rx - start > 1'000'000) errors.push_back(std::abs(error));  // after 1 s
+      }
+      if (csv) {
+        csv << s.t1_us << ',' << s.t2_us << ',' << s.t3_us << ',' << s.t4_us << ',' << s.offset_us()
+            << ',' << s.delay_us() << ',' << error << '\n';
+      }
+    });
+    boost::asio::steady_timer timer(io);
+    const auto period = std::chrono::microseconds(static_cast<std::int64_t>(1e6 / rate_hz));
+    std::function<void()> tick = [&] {
+      ep.Send(wire::TimeSyncRequest{net::MonotonicNowUs()}, net::MonotonicNowUs(), *master);
+      timer.expires_after(period);
+      timer.async_wait([&](const boost::system::error_code& ec) {
+        if (!ec) tick();
+      });
+    };
+    tick();
+    boost::asio::steady_timer stop(io);
+    stop.expires_after(std::chrono::microseconds(static_cast<std::int64_t>(duration_s * 1e6)));
+    stop.async_wait([&](const boost::system::error_code&) { io.stop(); });
+    boost::asio::signal_set signals(io, SIGINT, SIGTERM);
+    signals.async_wait([&](const boost::system::error_code&, int) { io.stop(); });
+    io.run();
+    const std::int64_t now = net::MonotonicNowUs();
+    const bool synced = est.Status(now) == SyncStatus::kSynced;
+    std::cout << "status " << (synced ? "SYNCED" : "UNSYNCED") << "\n"
+              << "samples " << est.samples() << "\n"
+              << "drift_ppm " << est.drift_ppm() << "\n"
+              << "error_bound_us " << est.ErrorBound(now) << "\n";
+    if (same_host_offset) {
+      std::cout << "sync_error_us p50 " << Percentile(errors, 0.5) << " p99 "
+                << Percentile(errors, 0.99) << " max " << Percentile(errors, 1.0) << " n "
+                << errors.size() << "\n";
+    }
+    return synced ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::cerr << "clock_client: " << e.what() << "\n";
+    return 1;
+  }
+}

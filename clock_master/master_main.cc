@@ -1,0 +1,101 @@
+// clock_master: the global time source. Answers 4-timestamp sync requests
+// with its monotonic clock (T2 at receive, T3 at send) and broadcasts
+// TimeBeacons to the given addresses.
+#include <boost/asio/signal_set.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <iostream>
+
+#include "common/net/cli.h"
+#include "common/net/udp_endpoint.h"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: clock_master --bind HOST:PORT [--beacon-to HOST:PORT ...] [--beacon-hz HZ]\n"
+    "                    [--key FILE] [--offset-us US] [--duration S]\n"
+    "  Serves global time (this host's monotonic clock + offset-us) until SIGINT/SIGTERM\n"
+    "  or --duration seconds.\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace drhc;
+  net::EndpointConfig cfg;
+  cfg.sender_id = 0xFFFF;  // the master
+  std::vector<net::udp::endpoint> beacon_to;
+  double beacon_hz = 10.0, duration_s = 0.0;
+  std::int64_t offset_us = 0;
+  bool have_bind = false;
+  try {
+    cli::Args a(argc, argv);
+    while (a.Next()) {
+      const std::string f = a.flag();
+      if (f == "--help" || f == "-h") {
+        std::cout << kUsage;
+        return 0;
+      } else if (f == "--bind") {
+        const auto e = net::ParseEndpoint(a.Value());
+        cfg.bind_address = e.address().to_string();
+        cfg.port = e.port();
+        have_bind = true;
+      } else if (f == "--beacon-to") {
+        beacon_to.push_back(net::ParseEndpoint(a.Value()));
+      } else if (f == "--beacon-hz") {
+        beacon_hz = cli::Positive(f, a.Value());
+      } else if (f == "--key") {
+        cfg.key = wire::LoadKeyFile(a.Value());
+      } else if (f == "--offset-us") {
+        offset_us = static_cast<std::int64_t>(cli::Number(f, a.Value()));
+      } else if (f == "--duration") {
+        duration_s = cli::Positive(f, a.Value());
+      } else {
+        throw std::invalid_argument("unknown argument '" + f + "'");
+      }
+    }
+    if (!have_bind) throw std::invalid_argument("--bind is required");
+  } catch (const std::exception& e) {
+    std::cerr << "clock_master: " << e.what() << "\n" << kUsage;
+    return 2;
+  }
+  try {
+    boost::asio::io_context io;
+    net::UdpEndpoint ep(io, cfg);
+    const auto global_now = [offset_us] { return net::MonotonicNowUs() + offset_us; };
+    ep.Start([&](const wire::Message& m, const net::udp::endpoint& from, std::int64_t rx_local) {
+      if (const auto* req = std::get_if<wire::TimeSyncRequest>(&m.payload)) {
+        const std::int64_t t2 = rx_local + offset_us;
+        ep.Send(wire::TimeSyncReply{req->t1_us, t2, global_now()}, global_now(), from,
+                m.header.sender);
+      }
+    });
+    boost::asio::steady_timer beacon(io);
+    const auto period = std::chrono::microseconds(static_cast<std::int64_t>(1e6 / beacon_hz));
+    std::function<void()> tick = [&] {
+      if (!beacon_to.empty()) ep.SendToAll(wire::TimeBeacon{global_now()}, global_now(), beacon_to);
+      beacon.expires_after(period);
+      beacon.async_wait([&](const boost::system::error_code& ec) {
+        if (!ec) tick();
+      });
+    };
+    tick();
+    boost::asio::signal_set signals(io, SIGINT, SIGTERM);
+    signals.async_wait([&](const boost::system::error_code&, int) { io.stop(); });
+    boost::asio::steady_timer stop(io);
+    if (duration_s > 0) {
+      stop.expires_after(std::chrono::microseconds(static_cast<std::int64_t>(duration_s * 1e6)));
+      stop.async_wait([&](const boost::system::error_code& ec) {
+        if (!ec) io.stop();
+      });
+    }
+    std::cout << "clock_master: serving on " << cfg.bind_address << ":" << ep.local_port()
+              << std::endl;
+    io.run();
+    const auto& d = ep.decode_stats();
+    std::cout << "clock_master: accepted " << d.accepted << " rejected " << d.total_rejected()
+              << std::endl;
+  } catch (const std::exception& e) {
+    std::cerr << "clock_master: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,87 @@
+#include "common/net/udp_endpoint.h"
+
+#include <cstring>
+#include <stdexcept>
+
+namespace drhc::net {
+
+UdpEndpoint::UdpEndpoint(boost::asio::io_context& io, EndpointConfig cfg)
+    : socket_(io),
+      encoder_(cfg.sender_id,
+               static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::microseconds>(
+                                              std::chrono::system_clock::now().time_since_epoch())
+                                              .count()),
+               cfg.key),
+      decoder_(wire::DecoderConfig{cfg.key, cfg.known_senders}),
+      buffer_(wire::kMaxDatagramSize + 1) {
+  const udp::endpoint local(boost::asio::ip::make_address(cfg.bind_address), cfg.port);
+  socket_.open(local.protocol());
+  socket_.set_option(boost::asio::socket_base::receive_buffer_size(cfg.receive_buffer_bytes));
+  socket_.bind(local);
+}
+
+void UdpEndpoint::Send(const wire::Payload& payload, std::int64_t send_time_us,
+                       const udp::endpoint& to, std::uint16_t peer_id) {
+  const std::vector<std::uint8_t> bytes = encoder_.Encode(payload, send_time_us);
+  boost::system::error_code ec;
+  socket_.send_to(boost::asio::buffer(bytes), to, 0, ec);  // UDP: never assume delivery
+  if (!ec) stats_.OnSent(peer_id);
+}
+
+void UdpEndpoint::SendToAll(const wire::Payload& payload, std::int64_t send_time_us,
+                            const std::vector<udp::endpoint>& to) {
+  const std::vector<std::uint8_t> bytes = encoder_.Encode(payload, send_time_us);
+  for (const udp::endpoint& e : to) {
+    boost::system::error_code ec;
+    socket_.send_to(boost::asio::buffer(bytes), e, 0, ec);
+  }
+}
+
+void UdpEndpoint::Start(Handler handler) {
+  handler_ = std::move(handler);
+  Receive();
+}
+
+void UdpEndpoint::Receive() {
+  socket_.async_receive_from(boost::asio::buffer(buffer_), from_,
+                             [this](const boost::system::error_code& ec, std::size_t n) {
+                               if (ec == boost::asio::error::operation_aborted) return;
+                               if (!ec) {
+                                 const std::int64_t now = MonotonicNowUs();
+                                 // A full buffer (one byte beyond the largest valid datagram) means
+                                 // the datagram did not fit: the kernel truncated it.
+                                 const bool truncated = n == buffer_.size();
+                                 const auto msg =
+                                     decoder_.Decode(std::span(buffer_.data(), n), truncated);
+                                 if (msg) {
+                                   stats_.OnAccepted(msg->header, now);
+                                   handler_(*msg, from_, now);
+                                 } else {
+                                   std::uint16_t sender = 0;
+                                   if (n >= 8) std::memcpy(&sender, buffer_.data() + 6, 2);
+                                   stats_.OnRejected(sender, decoder_.last_reject());
+                                 }
+                               }
+                               Receive();
+                             });
+}
+
+udp::endpoint ParseEndpoint(const std::string& host_port) {
+  const auto colon = host_port.rfind(':');
+  if (colon == std::string::npos) {
+    throw std::invalid_argument("address '" + host_port + "' needs the form host:port");
+  }
+  boost::system::error_code ec;
+  const auto address = boost::asio::ip::make_address(host_port.substr(0, colon), ec);
+  int port = -1;
+  try {
+    port = std::stoi(host_port.substr(colon + 1));
+  } catch (const std::exception&) {
+  }
+  if (ec || port <= 0 || port > 65535) {
+    throw std::invalid_argument("address '" + host_port + "' is not a numeric host:port");
+  }
+  return udp::endpoint(address, static_cast<std::uint16_t>(port));
+}
+
+}  // namespace drhc::net

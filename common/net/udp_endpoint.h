@@ -1,0 +1,73 @@
+// A UDP socket over Boost.Asio that speaks the wire protocol: asynchronous
+// receive into a buffer one byte larger than the largest valid datagram (a
+// full buffer means the kernel truncated it), decode, per-peer statistics,
+// send to one or many peers. The receive buffer size is configurable; the
+// kernel drops silently when it overflows.
+#pragma once
+
+#include <boost/asio.hpp>
+#include <chrono>
+#include <functional>
+#include <string>
+#include <utility>  // before Asio: Boost 1.74 uses std::exchange without it in C++20
+#include <vector>
+
+#include "common/net/peer_stats.h"
+#include "common/wire/codec.h"
+
+namespace drhc::net {
+
+using boost::asio::ip::udp;
+
+struct EndpointConfig {
+  std::string bind_address = "127.0.0.1";
+  std::uint16_t port = 0;  // 0: any free port
+  int receive_buffer_bytes = 1 << 20;
+  std::uint16_t sender_id = 0;
+  std::optional<wire::Key> key;
+  std::vector<std::uint16_t> known_senders;
+};
+
+// Local monotonic time in µs (CLOCK_MONOTONIC): the local clock of every process.
+inline std::int64_t MonotonicNowUs() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+class UdpEndpoint {
+ public:
+  using Handler = std::function<void(const wire::Message&, const udp::endpoint& from,
+                                     std::int64_t receive_local_us)>;
+
+  UdpEndpoint(boost::asio::io_context& io, EndpointConfig cfg);
+  std::uint16_t local_port() const { return socket_.local_endpoint().port(); }
+
+  // Encodes with this endpoint's sender id, sequence and key, and sends.
+  void Send(const wire::Payload& payload, std::int64_t send_time_us, const udp::endpoint& to,
+            std::uint16_t peer_id = 0);
+  void SendToAll(const wire::Payload& payload, std::int64_t send_time_us,
+                 const std::vector<udp::endpoint>& to);
+  // Starts the receive loop; handler runs on the io_context for every
+  // accepted message.
+  void Start(Handler handler);
+
+  const PeerStatsTable& stats() const { return stats_; }
+  const wire::DecodeStats& decode_stats() const { return decoder_.stats(); }
+
+ private:
+  void Receive();
+
+  udp::socket socket_;
+  wire::Encoder encoder_;
+  wire::Decoder decoder_;
+  PeerStatsTable stats_;
+  Handler handler_;
+  std::vector<std::uint8_t> buffer_;
+  udp::endpoint from_;
+};
+
+// Resolves "host:port" (numeric IPv4). Throws std::invalid_argument naming it.
+udp::endpoint ParseEndpoint(const std::string& host_port);
+
+}  // namespace drhc::net
