@@ -4,14 +4,12 @@
 // host's monotonic clock, so the true offset is the master's --offset-us), the
 // sync error |estimate − truth| p50/p99/max in µs. Optional CSV of samples.
 #include <algorithm>
-#include <boost/asio/signal_set.hpp>
-#include <boost/asio/steady_timer.hpp>
 #include <fstream>
 #include <iostream>
 
 #include "common/clock/clock_estimator.h"
 #include "common/net/cli.h"
-#include "common/net/udp_endpoint.h"
+#include "common/net/udp_endpoint.h"  // brings Boost.Asio
 
 namespace {
 

@@ -1,12 +1,10 @@
 // clock_master: the global time source. Answers 4-timestamp sync requests
 // with its monotonic clock (T2 at receive, T3 at send) and broadcasts
 // TimeBeacons to the given addresses.
-#include <boost/asio/signal_set.hpp>
-#include <boost/asio/steady_timer.hpp>
 #include <iostream>
 
 #include "common/net/cli.h"
-#include "common/net/udp_endpoint.h"
+#include "common/net/udp_endpoint.h"  // brings Boost.Asio
 
 namespace {
 

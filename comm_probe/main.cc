@@ -3,14 +3,12 @@
 // one-way delay is the round trip / 2. Prints p50, p90, p99 and max in µs and
 // can write every sample to a CSV. Works on loopback or between hosts.
 #include <algorithm>
-#include <boost/asio/signal_set.hpp>
-#include <boost/asio/steady_timer.hpp>
 #include <fstream>
 #include <iostream>
 #include <map>
 
 #include "common/net/cli.h"
-#include "common/net/udp_endpoint.h"
+#include "common/net/udp_endpoint.h"  // brings Boost.Asio
 
 namespace {
 

@@ -9,7 +9,7 @@
 #include <chrono>
 #include <functional>
 #include <string>
-#include <utility>  // before Asio: Boost 1.74 uses std::exchange without it in C++20
+#include <utility>  // Boost 1.74's Asio uses std::exchange without including <utility>
 #include <vector>
 
 #include "common/net/peer_stats.h"
