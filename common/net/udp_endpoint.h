@@ -5,12 +5,13 @@
 // kernel drops silently when it overflows.
 #pragma once
 
-#include <boost/asio.hpp>
 #include <chrono>
 #include <functional>
 #include <string>
 #include <utility>  // Boost 1.74's Asio uses std::exchange without including <utility>
 #include <vector>
+
+#include <boost/asio.hpp>
 
 #include "common/net/peer_stats.h"
 #include "common/wire/codec.h"
