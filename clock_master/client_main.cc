@@ -9,19 +9,15 @@
 
 #include "common/clock/clock_estimator.h"
 #include "common/net/cli.h"
-#include "common/net/udp_endpoint.h"  // brings Boost.Asio
+#include "common/net/event_loop.h"
+#include "common/net/udp_endpoint.h"
+#include "common/sim/metrics.h"
 
 namespace {
 
 constexpr const char* kUsage =
     "usage: clock_client --master HOST:PORT [--bind HOST:PORT] [--rate-hz HZ] [--duration S]\n"
     "                    [--key FILE] [--same-host OFFSET_US] [--csv FILE] [--id N]\n";
-
-double Percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(q * (v.size() - 1))];
-}
 
 }  // namespace
 
@@ -68,8 +64,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    boost::asio::io_context io;
-    net::UdpEndpoint ep(io, cfg);
+    net::EventLoop loop;
+    net::UdpEndpoint ep(loop.io(), cfg);
     ClockEstimator est;
     std::vector<double> errors;
     std::ofstream csv;
@@ -93,22 +89,10 @@ int main(int argc, char** argv) {
             << ',' << s.delay_us() << ',' << error << '\n';
       }
     });
-    boost::asio::steady_timer timer(io);
-    const auto period = std::chrono::microseconds(static_cast<std::int64_t>(1e6 / rate_hz));
-    std::function<void()> tick = [&] {
+    loop.Every(std::chrono::microseconds(static_cast<std::int64_t>(1e6 / rate_hz)), [&] {
       ep.Send(wire::TimeSyncRequest{net::MonotonicNowUs()}, net::MonotonicNowUs(), *master);
-      timer.expires_after(period);
-      timer.async_wait([&](const boost::system::error_code& ec) {
-        if (!ec) tick();
-      });
-    };
-    tick();
-    boost::asio::steady_timer stop(io);
-    stop.expires_after(std::chrono::microseconds(static_cast<std::int64_t>(duration_s * 1e6)));
-    stop.async_wait([&](const boost::system::error_code&) { io.stop(); });
-    boost::asio::signal_set signals(io, SIGINT, SIGTERM);
-    signals.async_wait([&](const boost::system::error_code&, int) { io.stop(); });
-    io.run();
+    });
+    loop.Run(duration_s);
     const std::int64_t now = net::MonotonicNowUs();
     const bool synced = est.Status(now) == SyncStatus::kSynced;
     std::cout << "status " << (synced ? "SYNCED" : "UNSYNCED") << "\n"

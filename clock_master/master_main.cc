@@ -4,7 +4,8 @@
 #include <iostream>
 
 #include "common/net/cli.h"
-#include "common/net/udp_endpoint.h"  // brings Boost.Asio
+#include "common/net/event_loop.h"
+#include "common/net/udp_endpoint.h"
 
 namespace {
 
@@ -56,8 +57,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    boost::asio::io_context io;
-    net::UdpEndpoint ep(io, cfg);
+    net::EventLoop loop;
+    net::UdpEndpoint ep(loop.io(), cfg);
     const auto global_now = [offset_us] { return net::MonotonicNowUs() + offset_us; };
     ep.Start([&](const wire::Message& m, const net::udp::endpoint& from, std::int64_t rx_local) {
       if (const auto* req = std::get_if<wire::TimeSyncRequest>(&m.payload)) {
@@ -66,28 +67,13 @@ int main(int argc, char** argv) {
                 m.header.sender);
       }
     });
-    boost::asio::steady_timer beacon(io);
-    const auto period = std::chrono::microseconds(static_cast<std::int64_t>(1e6 / beacon_hz));
-    std::function<void()> tick = [&] {
-      if (!beacon_to.empty()) ep.SendToAll(wire::TimeBeacon{global_now()}, global_now(), beacon_to);
-      beacon.expires_after(period);
-      beacon.async_wait([&](const boost::system::error_code& ec) {
-        if (!ec) tick();
-      });
-    };
-    tick();
-    boost::asio::signal_set signals(io, SIGINT, SIGTERM);
-    signals.async_wait([&](const boost::system::error_code&, int) { io.stop(); });
-    boost::asio::steady_timer stop(io);
-    if (duration_s > 0) {
-      stop.expires_after(std::chrono::microseconds(static_cast<std::int64_t>(duration_s * 1e6)));
-      stop.async_wait([&](const boost::system::error_code& ec) {
-        if (!ec) io.stop();
-      });
+    if (!beacon_to.empty()) {
+      loop.Every(std::chrono::microseconds(static_cast<std::int64_t>(1e6 / beacon_hz)),
+                 [&] { ep.SendToAll(wire::TimeBeacon{global_now()}, global_now(), beacon_to); });
     }
     std::cout << "clock_master: serving on " << cfg.bind_address << ":" << ep.local_port()
               << std::endl;
-    io.run();
+    loop.Run(duration_s);
     const auto& d = ep.decode_stats();
     std::cout << "clock_master: accepted " << d.accepted << " rejected " << d.total_rejected()
               << std::endl;

@@ -8,7 +8,9 @@
 #include <map>
 
 #include "common/net/cli.h"
-#include "common/net/udp_endpoint.h"  // brings Boost.Asio
+#include "common/net/event_loop.h"
+#include "common/net/udp_endpoint.h"
+#include "common/sim/metrics.h"
 
 namespace {
 
@@ -17,12 +19,6 @@ constexpr const char* kUsage =
     "       comm_probe --ping HOST:PORT [--bind HOST:PORT] [--count N] [--rate HZ] [--csv FILE]\n"
     "  --serve answers every Ping with a Pong; --ping sends N Pings at HZ and reports\n"
     "  the one-way delay (round trip / 2) p50/p90/p99/max in µs.\n";
-
-double Percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(q * (v.size() - 1))];
-}
 
 }  // namespace
 
@@ -68,34 +64,25 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    boost::asio::io_context io;
-    boost::asio::signal_set signals(io, SIGINT, SIGTERM);
-    signals.async_wait([&](const boost::system::error_code&, int) { io.stop(); });
-    boost::asio::steady_timer timer(io);
+    net::EventLoop loop;
     if (serve) {
       cfg.bind_address = serve->address().to_string();
       cfg.port = serve->port();
       cfg.sender_id = 2;
-      net::UdpEndpoint ep(io, cfg);
+      net::UdpEndpoint ep(loop.io(), cfg);
       ep.Start([&](const wire::Message& m, const net::udp::endpoint& from, std::int64_t) {
         if (const auto* p = std::get_if<wire::Ping>(&m.payload)) {
           ep.Send(wire::Pong{p->id, p->sent_us, net::MonotonicNowUs()}, net::MonotonicNowUs(),
                   from);
         }
       });
-      if (duration_s > 0) {
-        timer.expires_after(std::chrono::microseconds(static_cast<std::int64_t>(duration_s * 1e6)));
-        timer.async_wait([&](const boost::system::error_code& ec) {
-          if (!ec) io.stop();
-        });
-      }
       std::cout << "comm_probe: serving on " << cfg.bind_address << ":" << ep.local_port()
                 << std::endl;
-      io.run();
+      loop.Run(duration_s);
       return 0;
     }
     cfg.sender_id = 1;
-    net::UdpEndpoint ep(io, cfg);
+    net::UdpEndpoint ep(loop.io(), cfg);
     std::map<std::uint32_t, std::int64_t> sent;
     std::vector<double> one_way;
     std::ofstream csv;
@@ -110,29 +97,25 @@ int main(int argc, char** argv) {
       sent.erase(p->id);
       one_way.push_back(d);
       if (csv) csv << p->id << ',' << p->ping_sent_us << ',' << rx << ',' << d << '\n';
-      if (static_cast<int>(one_way.size()) == count) io.stop();
+      if (static_cast<int>(one_way.size()) == count) loop.Stop();
     });
-    const auto period = std::chrono::microseconds(static_cast<std::int64_t>(1e6 / rate));
+    // Sends count pings at rate, then allows one more second for the last replies.
     std::uint32_t next = 0;
-    std::function<void()> tick = [&] {
-      if (static_cast<int>(next) >= count) {
-        // All sent: allow one more second for the last replies, then stop.
-        timer.expires_after(std::chrono::seconds(1));
-        timer.async_wait([&](const boost::system::error_code& ec) {
-          if (!ec) io.stop();
-        });
-        return;
+    boost::asio::steady_timer grace(loop.io());
+    loop.Every(std::chrono::microseconds(static_cast<std::int64_t>(1e6 / rate)), [&] {
+      if (static_cast<int>(next) < count) {
+        const std::int64_t now = net::MonotonicNowUs();
+        sent[next] = now;
+        ep.Send(wire::Ping{next++, now}, now, *ping);
+        if (static_cast<int>(next) == count) {
+          grace.expires_after(std::chrono::seconds(1));
+          grace.async_wait([&](const boost::system::error_code& ec) {
+            if (!ec) loop.Stop();
+          });
+        }
       }
-      const std::int64_t now = net::MonotonicNowUs();
-      sent[next] = now;
-      ep.Send(wire::Ping{next++, now}, now, *ping);
-      timer.expires_after(period);
-      timer.async_wait([&](const boost::system::error_code& ec) {
-        if (!ec) tick();
-      });
-    };
-    tick();
-    io.run();
+    });
+    loop.Run();
     std::cout << "samples " << one_way.size() << " of " << count << " (lost " << sent.size()
               << ")\n"
               << "one_way_us p50 " << Percentile(one_way, 0.5) << " p90 "

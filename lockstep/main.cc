@@ -9,6 +9,7 @@
 #include <numbers>
 #include <string>
 
+#include "common/net/cli.h"
 #include "common/sim/cases.h"
 #include "common/sim/metrics.h"
 
@@ -19,21 +20,6 @@ constexpr const char* kUsage =
     "                [--angle-mode lateral|literal|frozen] [--fixed-delay S]\n"
     "  NAME: angle_regulation | wheeled_circle | hovercraft_obstacle\n"
     "  Writes DIR/closed_loop.csv and DIR/metrics.txt (DIR defaults to .).\n";
-
-// The whole text must be a number; the error names the flag and the value.
-double ParseNumber(const std::string& flag, const std::string& text) {
-  size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(v)) {
-    throw std::invalid_argument(flag + " needs a number, got '" + text + "'");
-  }
-  return v;
-}
 
 int Fail(const std::string& msg) {
   std::cerr << "lockstep: " << msg << "\n" << kUsage;
@@ -61,19 +47,19 @@ int main(int argc, char** argv) {
       } else if (a == "--out") {
         out_dir = value();
       } else if (a == "--seed") {
-        const double seed = ParseNumber(a, value());
+        const double seed = cli::Number(a, value());
         if (seed < 0 || seed != std::floor(seed)) {
           throw std::invalid_argument("--seed needs a non-negative integer");
         }
         opt.seed = static_cast<std::uint64_t>(seed);
       } else if (a == "--duration") {
-        opt.duration_s = ParseNumber(a, value());
+        opt.duration_s = cli::Number(a, value());
         if (!(opt.duration_s > 0)) throw std::invalid_argument("--duration must be > 0");
       } else if (a == "--flat") {
         opt.flat = true;
       } else if (a == "--fixed-delay") {
         opt.measured_compute_delay = false;
-        opt.fixed_compute_delay_s = ParseNumber(a, value());
+        opt.fixed_compute_delay_s = cli::Number(a, value());
         if (opt.fixed_compute_delay_s < 0)
           throw std::invalid_argument("--fixed-delay must be >= 0");
       } else if (a == "--angle-mode") {
