@@ -33,9 +33,7 @@ int main(int argc, char** argv) {
         std::cout << kUsage;
         return 0;
       } else if (f == "--bind") {
-        const auto e = net::ParseEndpoint(a.Value());
-        cfg.bind_address = e.address().to_string();
-        cfg.port = e.port();
+        net::SetBind(&cfg, a.Value());
         have_bind = true;
       } else if (f == "--beacon-to") {
         beacon_to.push_back(net::ParseEndpoint(a.Value()));

@@ -41,9 +41,7 @@ int main(int argc, char** argv) {
       } else if (f == "--ping") {
         ping = net::ParseEndpoint(a.Value());
       } else if (f == "--bind") {
-        const auto e = net::ParseEndpoint(a.Value());
-        cfg.bind_address = e.address().to_string();
-        cfg.port = e.port();
+        net::SetBind(&cfg, a.Value());
       } else if (f == "--count") {
         count = static_cast<int>(cli::Positive(f, a.Value()));
       } else if (f == "--rate") {
