@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <regex>
 #include <thread>
 
@@ -96,6 +98,31 @@ TEST(NetTest, ClockClientSyncsToAClockMasterProcessWithin100Microseconds) {
   EXPECT_GE(p99, 0.0) << out;
   EXPECT_LE(p99, 100.0) << out;
   master.Kill();
+}
+
+TEST(NetTest, SignedSyncWorksWithTheKeyAndFailsWithAnother) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("drhc_net_test_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string key = (dir / "fleet.key").string(), other = (dir / "other.key").string();
+  std::ofstream(key) << std::string(64, 'a');
+  std::ofstream(other) << std::string(64, 'b');
+  const std::string port = std::to_string(TestPort(3));
+  Process master(
+      {DRHC_CLOCK_MASTER, "--bind", "127.0.0.1:" + port, "--key", key, "--duration", "20"});
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  Process good({DRHC_CLOCK_CLIENT, "--master", "127.0.0.1:" + port, "--key", key, "--duration",
+                "1.5", "--same-host", "0"});
+  EXPECT_EQ(good.Wait(std::chrono::seconds(10)), 0) << good.output();
+  // The master rejects the forged requests (bad tag), so this client never syncs.
+  Process forged({DRHC_CLOCK_CLIENT, "--master", "127.0.0.1:" + port, "--key", other, "--duration",
+                  "1.5", "--id", "2"});
+  EXPECT_EQ(forged.Wait(std::chrono::seconds(10)), 1) << forged.output();
+  EXPECT_NE(forged.output().find("status UNSYNCED"), std::string::npos) << forged.output();
+  master.Kill();
+  const std::string out = master.output();
+  EXPECT_GT(Field(out, "rejected (\\d+)"), 20.0) << out;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(NetTest, CommProbeMeasuresLoopbackDelay) {
