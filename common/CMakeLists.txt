@@ -18,6 +18,9 @@ add_library(common
   solver/ipopt_solver.cc
   sim/cases.cc
   sim/metrics.cc
+  sim/plant.cc
+  sim/radio.cc
+  sim/vision.cc
   wire/codec.cc
 )
 find_package(Threads REQUIRED)

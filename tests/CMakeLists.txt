@@ -15,6 +15,7 @@ drhc_test(closed_loop_test)
 drhc_test(wire_test)
 drhc_test(clock_test)
 # Timing-sensitive process tests run alone (no other test competing for the 2 cores).
+drhc_test(testbed_test)
 drhc_test(net_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 120)
 target_compile_definitions(net_test PRIVATE
   DRHC_CLOCK_MASTER="$<TARGET_FILE:clock_master>"

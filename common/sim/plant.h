@@ -1,0 +1,48 @@
+// The physical world of the testbed, socket-free: every vehicle of a fleet
+// (wheeled and hovercraft mixed) integrated with RK4 at a fixed step from the
+// voltages last applied to it (zero before the first), with its true
+// parameters and the discontinuous Coulomb friction. plant_sim wraps this in
+// real time; tests drive it in virtual time.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <variant>
+#include <vector>
+
+#include "common/models/hovercraft.h"
+#include "common/models/wheeled.h"
+
+namespace drhc {
+
+using VehicleModel = std::variant<WheeledModel, HovercraftModel>;
+
+struct PlantVehicle {
+  VehicleModel model;  // true parameters
+  Eigen::VectorXd x;   // state
+  Eigen::VectorXd u;   // applied input (V)
+};
+
+class Plant {
+ public:
+  explicit Plant(double step_s = 1e-3);
+
+  // Adds a vehicle with its true model and initial state; returns its index.
+  int AddVehicle(VehicleModel model, Eigen::VectorXd x0);
+  // Voltages to apply from now on, clamped to the model's limits; non-finite
+  // entries are ignored (the previous value stays).
+  void SetInput(int vehicle, const Eigen::VectorXd& u);
+  // Integrates every vehicle over duration_s in steps of step_s.
+  void Advance(double duration_s);
+
+  double time_s() const { return static_cast<double>(steps_) * step_s_; }
+  const PlantVehicle& vehicle(int i) const { return vehicles_[i]; }
+  int num_vehicles() const { return static_cast<int>(vehicles_.size()); }
+
+ private:
+  double step_s_;
+  std::int64_t steps_ = 0;  // time = steps × step (no accumulated rounding)
+  std::vector<PlantVehicle> vehicles_;
+};
+
+}  // namespace drhc

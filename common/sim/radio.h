@@ -1,0 +1,64 @@
+// One channel of the radio link (D/A board + FM transmitter), socket-free:
+// it plays out the latest valid Command (an input trajectory over global
+// time) at the radio frame rate, saturates, rate-limits, quantizes to the D/A
+// resolution, and fails safe.
+//
+// Fail-safe rules: the output is the configured neutral at start until K valid
+// fresh commands have arrived; after the last valid command it is neutral no
+// later than T_cmd plus one frame, whatever the cause (silence, stale
+// timestamps, bad signatures, garbage: anything that is not a valid command
+// simply does not count). Neutral bypasses the rate limit. NaN/Inf never
+// leave: a command with any non-finite sample is invalid.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "common/wire/messages.h"
+
+namespace drhc {
+
+struct RadioConfig {
+  double frame_hz = 50.0;  // RC PPM frames
+  int dac_bits = 12;
+  double range_min_v = -10.0;  // D/A output range
+  double range_max_v = 10.0;
+  double rate_limit_v_per_s = 200.0;  // per channel
+  Eigen::VectorXd neutral_v;          // the safe command (not necessarily 0 V)
+  int valid_commands_to_arm = 3;      // K
+  double command_timeout_s = 0.1;     // T_cmd
+  double max_command_age_s = 0.1;     // a command starting longer ago than this is stale
+};
+
+class RadioChannel {
+ public:
+  explicit RadioChannel(RadioConfig cfg);
+
+  // A decoded command received at now_us (global time). Returns whether it
+  // was valid (right size, finite, in time); invalid ones change nothing.
+  bool OnCommand(const wire::Command& cmd, std::int64_t now_us);
+  // The output for the radio frame at now_us (global time), in V. Call once
+  // per frame.
+  Eigen::VectorXd Frame(std::int64_t now_us);
+
+  bool armed() const { return armed_; }
+  bool neutral() const { return neutral_; }
+  double frame_period_s() const { return 1.0 / cfg_.frame_hz; }
+  // The value the D/A produces for v (after saturation).
+  double Quantize(double v) const;
+  double Lsb() const;  // one D/A step, V
+
+ private:
+  RadioConfig cfg_;
+  int nu_;
+  std::optional<wire::Command> command_;
+  std::int64_t last_valid_us_ = INT64_MIN;
+  int valid_count_ = 0;
+  bool armed_ = false;
+  bool neutral_ = true;
+  Eigen::VectorXd output_;
+};
+
+}  // namespace drhc
