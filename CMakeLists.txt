@@ -24,6 +24,7 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(OpenSSL REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
 # Repository root on the include path: #include "common/models/wheeled.h".
 include_directories(${CMAKE_SOURCE_DIR})
@@ -32,6 +33,9 @@ add_subdirectory(common)
 add_subdirectory(lockstep)
 add_subdirectory(clock_master)
 add_subdirectory(comm_probe)
+add_subdirectory(plant_sim)
+add_subdirectory(vision_emulator)
+add_subdirectory(radio_bridge)
 
 enable_testing()
 add_subdirectory(tests)

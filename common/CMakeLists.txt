@@ -6,6 +6,8 @@ add_library(common
   models/wheeled.cc
   spline/cubic_spline.cc
   clock/clock_estimator.cc
+  config/testbed_config.cc
+  config/yaml_config.cc
   cost/terms.cc
   net/peer_stats.cc
   net/udp_endpoint.cc
@@ -24,7 +26,7 @@ add_library(common
   wire/codec.cc
 )
 find_package(Threads REQUIRED)
-target_link_libraries(common PUBLIC Eigen3::Eigen Threads::Threads PRIVATE OpenSSL::Crypto)
+target_link_libraries(common PUBLIC Eigen3::Eigen Threads::Threads yaml-cpp PRIVATE OpenSSL::Crypto)
 # Ipopt is private: only solver/ipopt_solver.cc includes it. Debian's 3.11
 # headers need HAVE_CSTDDEF to find <cstddef>.
 target_link_libraries(common PRIVATE PkgConfig::IPOPT)

@@ -16,12 +16,20 @@ drhc_test(wire_test)
 drhc_test(clock_test)
 # Timing-sensitive process tests run alone (no other test competing for the 2 cores).
 drhc_test(testbed_test)
+drhc_test(config_test)
 drhc_test(net_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 120)
 target_compile_definitions(net_test PRIVATE
   DRHC_CLOCK_MASTER="$<TARGET_FILE:clock_master>"
   DRHC_CLOCK_CLIENT="$<TARGET_FILE:clock_client>"
   DRHC_COMM_PROBE="$<TARGET_FILE:comm_probe>")
 add_dependencies(net_test clock_master clock_client comm_probe)
+drhc_test(testbed_process_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 120)
+target_compile_definitions(testbed_process_test PRIVATE
+  DRHC_CLOCK_MASTER="$<TARGET_FILE:clock_master>"
+  DRHC_PLANT_SIM="$<TARGET_FILE:plant_sim>"
+  DRHC_VISION_EMULATOR="$<TARGET_FILE:vision_emulator>"
+  DRHC_RADIO_BRIDGE="$<TARGET_FILE:radio_bridge>")
+add_dependencies(testbed_process_test clock_master plant_sim vision_emulator radio_bridge)
 
 add_subdirectory(bench)
 add_subdirectory(fuzz)

@@ -1,0 +1,108 @@
+#include "common/config/testbed_config.h"
+
+#include "common/config/yaml_config.h"
+#include "common/net/udp_endpoint.h"
+
+namespace drhc {
+namespace {
+
+std::string Address(const ConfigNode& n, const std::string& key) {
+  const std::string a = n.String(key);
+  try {
+    net::ParseEndpoint(a);
+  } catch (const std::invalid_argument& e) {
+    n.Fail(key, e.what());
+  }
+  return a;
+}
+
+}  // namespace
+
+TestbedConfig LoadTestbedConfig(const std::string& path) {
+  const ConfigNode root = ConfigNode::Load(path);
+  TestbedConfig c;
+  c.file = path;
+  if (root.Has("key_file")) {
+    try {
+      c.key = wire::LoadKeyFile(root.String("key_file"));
+    } catch (const std::runtime_error& e) {
+      root.Fail("key_file", e.what());
+    }
+  }
+  c.clock_master_address = Address(root["clock_master"], "address");
+
+  const ConfigNode p = root["plant_sim"];
+  c.plant.address = Address(p, "address");
+  c.plant.log = p.String("log", "plant.csv");
+  c.plant.step_s = p.Number("step_s", 0.001, 1e-5, 1e-3);  // ≥ 1 kHz
+  c.plant.truth_hz = p.Number("truth_hz", 100.0, 100.0, 1000.0);
+  const ConfigNode vs = p["vehicles"];
+  if (vs.size() == 0) p.Fail("vehicles", "needs at least one vehicle");
+  for (std::size_t i = 0; i < vs.size(); ++i) {
+    const ConfigNode v = vs[i];
+    VehicleConfig vc;
+    vc.id = static_cast<int>(v.Integer("id", 0, 0, 65534));
+    vc.model = v.String("model");
+    if (vc.model != "wheeled" && vc.model != "hovercraft") {
+      v.Fail("model", "expected wheeled or hovercraft, got '" + vc.model + "'");
+    }
+    vc.initial_state = v.Numbers("initial_state");
+    const std::size_t nx = vc.model == "wheeled" ? 5 : 6;
+    if (vc.initial_state.size() != nx) {
+      v.Fail("initial_state", "a " + vc.model + " state has " + std::to_string(nx) +
+                                  " entries, got " + std::to_string(vc.initial_state.size()));
+    }
+    vc.parameter_seed = static_cast<std::uint64_t>(v.Integer("parameter_seed", 1, 0, 1LL << 52));
+    c.plant.vehicles.push_back(vc);
+  }
+
+  const ConfigNode v = root["vision_emulator"];
+  c.vision.address = Address(v, "address");
+  c.vision.log = v.String("log", "vision.csv");
+  VisionConfig& cam = c.vision.camera;
+  cam.rate_hz = v.Number("rate_hz", 25.0, 1.0, 200.0);
+  cam.sigma_position_m = v.Number("sigma_position_m", 0.002, 0.0, 1.0);
+  cam.sigma_angle_rad = v.Number("sigma_angle_rad", 0.01, 0.0, 1.0);
+  const std::string diff = v.String("differencing", "central");
+  if (diff != "central" && diff != "backward") {
+    v.Fail("differencing", "expected central or backward, got '" + diff + "'");
+  }
+  cam.differencing = diff == "central" ? Differencing::kCentral : Differencing::kBackward;
+  cam.delay_max_s = v.Number("delay_max_s", 0.06, 0.0, 1.0);
+  cam.delay_min_s = v.Number("delay_min_s", 0.02, 0.0, cam.delay_max_s);
+  cam.drop_probability = v.Number("drop_probability", 0.0, 0.0, 1.0);
+  cam.seed = static_cast<std::uint64_t>(v.Integer("seed", 1, 0, 1LL << 52));
+  const ConfigNode nodes = v["nodes"];
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    c.vision.nodes.emplace_back(static_cast<int>(nodes[i].Integer("id", 0, 0, 65534)),
+                                Address(nodes[i], "address"));
+  }
+
+  const ConfigNode r = root["radio_bridge"];
+  c.radio.address = Address(r, "address");
+  c.radio.log = r.String("log", "radio.csv");
+  RadioConfig& ch = c.radio.channel;
+  ch.frame_hz = r.Number("frame_hz", 50.0, 1.0, 1000.0);
+  ch.dac_bits = static_cast<int>(r.Integer("dac_bits", 12, 1, 24));
+  ch.range_min_v = r.Number("range_min_v", -10.0);
+  ch.range_max_v = r.Number("range_max_v", 10.0);
+  if (!(ch.range_max_v > ch.range_min_v)) r.Fail("range_max_v", "must exceed range_min_v");
+  ch.rate_limit_v_per_s = r.Number("rate_limit_v_per_s", 200.0, 1e-3, 1e6);
+  ch.valid_commands_to_arm = static_cast<int>(r.Integer("valid_commands_to_arm", 3, 1, 1000));
+  ch.command_timeout_s = r.Number("command_timeout_s", 0.1, 1e-3, 10.0);
+  ch.max_command_age_s = r.Number("max_command_age_s", ch.command_timeout_s, 1e-3, 10.0);
+  c.radio.latency_s = r.Number("latency_s", 0.005, 0.0, 1.0);
+  c.radio.loss_probability = r.Number("loss_probability", 0.0, 0.0, 1.0);
+  c.radio.seed = static_cast<std::uint64_t>(r.Integer("seed", 1, 0, 1LL << 52));
+  const ConfigNode chans = r["channels"];
+  for (std::size_t i = 0; i < chans.size(); ++i) {
+    const std::vector<double> neutral = chans[i].Numbers("neutral_v");
+    if (neutral.empty() || neutral.size() > wire::kMaxInputSize) {
+      chans[i].Fail("neutral_v", "needs 1-4 voltages");
+    }
+    c.radio.channels.emplace_back(static_cast<int>(chans[i].Integer("id", 0, 0, 65534)), neutral);
+  }
+  return c;
+}
+
+}  // namespace drhc

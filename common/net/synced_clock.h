@@ -1,0 +1,45 @@
+// Global time inside a process: sends sync requests to clock_master at a
+// fixed rate on the process's endpoint, feeds the replies to a ClockEstimator,
+// and hands out global time that never runs backwards once synced.
+#pragma once
+
+#include <optional>
+
+#include "common/clock/clock_estimator.h"
+#include "common/net/event_loop.h"
+#include "common/net/udp_endpoint.h"
+
+namespace drhc::net {
+
+class SyncedClock {
+ public:
+  SyncedClock(EventLoop* loop, UdpEndpoint* ep, udp::endpoint master, double rate_hz = 10.0)
+      : ep_(ep), master_(master) {
+    loop->Every(std::chrono::microseconds(static_cast<std::int64_t>(1e6 / rate_hz)), [this] {
+      const std::int64_t now = MonotonicNowUs();
+      ep_->Send(wire::TimeSyncRequest{now}, GlobalNow().value_or(0), master_);
+    });
+  }
+  // Consumes TimeSyncReplies; returns whether m was one.
+  bool Handle(const wire::Message& m, std::int64_t receive_local_us) {
+    const auto* r = std::get_if<wire::TimeSyncReply>(&m.payload);
+    if (r == nullptr) return false;
+    estimator_.AddSample({r->t1_us, r->t2_us, r->t3_us, receive_local_us});
+    return true;
+  }
+  // Global µs for a local µs; nullopt until synced (and when holdover ran out).
+  std::optional<std::int64_t> ToGlobal(std::int64_t local_us) {
+    if (estimator_.Status(local_us) != SyncStatus::kSynced) return std::nullopt;
+    return monotonic_.Now(*estimator_.ToGlobal(local_us));
+  }
+  std::optional<std::int64_t> GlobalNow() { return ToGlobal(MonotonicNowUs()); }
+  const ClockEstimator& estimator() const { return estimator_; }
+
+ private:
+  UdpEndpoint* ep_;
+  udp::endpoint master_;
+  ClockEstimator estimator_;
+  MonotonicGlobalClock monotonic_;
+};
+
+}  // namespace drhc::net

@@ -1,0 +1,133 @@
+// plant_sim: the physical world in real time. Integrates every vehicle of the
+// config with RK4 at step_s from the latest Actuation (zero before the first),
+// publishes Truth to vision_emulator at truth_hz, logs ground truth as CSV,
+// counts real-time overruns, and exits cleanly (log flushed) on SIGINT/SIGTERM.
+#include <fstream>
+#include <iostream>
+
+#include "common/config/testbed_config.h"
+#include "common/config/yaml_config.h"
+#include "common/models/perturb.h"
+#include "common/net/cli.h"
+#include "common/net/synced_clock.h"
+#include "common/sim/plant.h"
+
+namespace {
+constexpr const char* kUsage = "usage: plant_sim --config FILE [--duration S]\n";
+}
+
+int main(int argc, char** argv) {
+  using namespace drhc;
+  std::string config_path;
+  double duration_s = 0.0;
+  try {
+    cli::Args a(argc, argv);
+    while (a.Next()) {
+      const std::string f = a.flag();
+      if (f == "--help" || f == "-h") {
+        std::cout << kUsage;
+        return 0;
+      } else if (f == "--config") {
+        config_path = a.Value();
+      } else if (f == "--duration") {
+        duration_s = cli::Positive(f, a.Value());
+      } else {
+        throw std::invalid_argument("unknown argument '" + f + "'");
+      }
+    }
+    if (config_path.empty()) throw std::invalid_argument("--config is required");
+  } catch (const std::exception& e) {
+    std::cerr << "plant_sim: " << e.what() << "\n" << kUsage;
+    return 2;
+  }
+  TestbedConfig cfg;
+  try {
+    cfg = LoadTestbedConfig(config_path);
+  } catch (const std::exception& e) {
+    std::cerr << "plant_sim: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    net::EventLoop loop;
+    net::EndpointConfig ec;
+    net::SetBind(&ec, cfg.plant.address);
+    ec.sender_id = 0xFF01;
+    ec.key = cfg.key;
+    net::UdpEndpoint ep(loop.io(), ec);
+    net::SyncedClock clock(&loop, &ep, net::ParseEndpoint(cfg.clock_master_address));
+    const net::udp::endpoint vision = net::ParseEndpoint(cfg.vision.address);
+
+    Plant plant(cfg.plant.step_s);
+    std::map<int, int> index;  // vehicle id → plant index
+    for (const VehicleConfig& v : cfg.plant.vehicles) {
+      const Eigen::VectorXd x0 =
+          Eigen::Map<const Eigen::VectorXd>(v.initial_state.data(), v.initial_state.size());
+      VehicleModel m =
+          v.model == "wheeled"
+              ? VehicleModel(WheeledModel(PerturbWithinBounds(WheeledParams{}, v.parameter_seed),
+                                          Friction::kDiscontinuous))
+              : VehicleModel(
+                    HovercraftModel(PerturbWithinBounds(HovercraftParams{}, v.parameter_seed)));
+      index[v.id] = plant.AddVehicle(m, x0);
+    }
+    std::ofstream log(cfg.plant.log);
+    // One row per vehicle per Truth: the state padded to 6 columns (wheeled:
+    // x y θ ω_L ω_R; hovercraft: u v r x y θ), then the applied input.
+    log << "t_us,vehicle,s0,s1,s2,s3,s4,s5,u0,u1\n";
+    log.precision(9);
+    ep.Start([&](const wire::Message& m, const net::udp::endpoint&, std::int64_t rx) {
+      if (clock.Handle(m, rx)) return;
+      if (const auto* a = std::get_if<wire::Actuation>(&m.payload)) {
+        const auto it = index.find(a->vehicle);
+        if (it == index.end() ||
+            static_cast<int>(a->voltages.size()) != plant.vehicle(it->second).u.size()) {
+          return;  // not ours, or the wrong size: ignored (and never trusted)
+        }
+        plant.SetInput(it->second,
+                       Eigen::Map<const Eigen::VectorXd>(a->voltages.data(), a->voltages.size()));
+      }
+    });
+    // Real time: advance in step_s increments against the monotonic clock; a
+    // tick that finds itself more than a step behind counts as an overrun.
+    const std::int64_t step_us = static_cast<std::int64_t>(std::llround(cfg.plant.step_s * 1e6));
+    const std::int64_t truth_every = std::max<std::int64_t>(
+        1, static_cast<std::int64_t>(std::llround(1e6 / cfg.plant.truth_hz)) / step_us);
+    std::int64_t sim_local_us = net::MonotonicNowUs(), steps = 0, overruns = 0;
+    loop.Every(std::chrono::microseconds(step_us), [&] {
+      const std::int64_t now = net::MonotonicNowUs();
+      if (now - sim_local_us > 2 * step_us) ++overruns;
+      while (sim_local_us + step_us <= now) {
+        plant.Advance(cfg.plant.step_s);
+        sim_local_us += step_us;
+        if (++steps % truth_every != 0) continue;
+        const auto global = clock.ToGlobal(sim_local_us);
+        if (!global) continue;  // publish only in global time
+        for (const auto& [id, i] : index) {
+          const PlantVehicle& v = plant.vehicle(i);
+          wire::Truth t;
+          t.vehicle = static_cast<std::uint16_t>(id);
+          t.time_us = *global;
+          t.state.assign(v.x.data(), v.x.data() + v.x.size());
+          t.input.assign(v.u.data(), v.u.data() + v.u.size());
+          ep.Send(t, *global, vision);
+          log << *global << ',' << id;
+          for (std::size_t k = 0; k < 6; ++k) {
+            log << ',';
+            if (k < t.state.size()) log << t.state[k];
+          }
+          for (double s : t.input) log << ',' << s;
+          log << '\n';
+        }
+      }
+    });
+    std::cout << "plant_sim: " << cfg.plant.vehicles.size() << " vehicles on " << cfg.plant.address
+              << std::endl;
+    loop.Run(duration_s);
+    log.flush();
+    std::cout << "plant_sim: steps " << steps << " overruns " << overruns << std::endl;
+  } catch (const std::exception& e) {
+    std::cerr << "plant_sim: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,122 @@
+// radio_bridge: the D/A board and FM transmitter. One RadioChannel per
+// vehicle (common/sim/radio.h: playout at the frame rate, saturation, rate
+// limit, D/A quantization, fail-safe neutral); a seeded link latency and loss
+// between the channel and plant_sim; Actuation to plant_sim. Logs every frame.
+#include <deque>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <random>
+
+#include "common/config/testbed_config.h"
+#include "common/net/cli.h"
+#include "common/net/synced_clock.h"
+#include "common/sim/radio.h"
+
+namespace {
+constexpr const char* kUsage = "usage: radio_bridge --config FILE [--duration S]\n";
+}
+
+int main(int argc, char** argv) {
+  using namespace drhc;
+  std::string config_path;
+  double duration_s = 0.0;
+  try {
+    cli::Args a(argc, argv);
+    while (a.Next()) {
+      const std::string f = a.flag();
+      if (f == "--help" || f == "-h") {
+        std::cout << kUsage;
+        return 0;
+      } else if (f == "--config") {
+        config_path = a.Value();
+      } else if (f == "--duration") {
+        duration_s = cli::Positive(f, a.Value());
+      } else {
+        throw std::invalid_argument("unknown argument '" + f + "'");
+      }
+    }
+    if (config_path.empty()) throw std::invalid_argument("--config is required");
+  } catch (const std::exception& e) {
+    std::cerr << "radio_bridge: " << e.what() << "\n" << kUsage;
+    return 2;
+  }
+  TestbedConfig cfg;
+  try {
+    cfg = LoadTestbedConfig(config_path);
+  } catch (const std::exception& e) {
+    std::cerr << "radio_bridge: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    net::EventLoop loop;
+    net::EndpointConfig ec;
+    net::SetBind(&ec, cfg.radio.address);
+    ec.sender_id = 0xFF03;
+    ec.key = cfg.key;
+    net::UdpEndpoint ep(loop.io(), ec);
+    net::SyncedClock clock(&loop, &ep, net::ParseEndpoint(cfg.clock_master_address));
+    const net::udp::endpoint plant = net::ParseEndpoint(cfg.plant.address);
+    std::map<int, RadioChannel> channels;
+    for (const auto& [id, neutral] : cfg.radio.channels) {
+      RadioConfig rc = cfg.radio.channel;
+      rc.neutral_v = Eigen::Map<const Eigen::VectorXd>(neutral.data(), neutral.size());
+      channels.emplace(id, RadioChannel(rc));
+    }
+    std::mt19937_64 rng(cfg.radio.seed);
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    struct InFlight {
+      std::int64_t deliver_us;
+      wire::Actuation actuation;
+    };
+    std::deque<InFlight> link;  // FIFO: the latency is constant, so no reordering
+    std::ofstream log(cfg.radio.log);
+    log << "t_us,vehicle,neutral,armed,lost,v0,v1,v2,v3\n";
+    log.precision(9);
+    ep.Start([&](const wire::Message& m, const net::udp::endpoint&, std::int64_t rx) {
+      if (clock.Handle(m, rx)) return;
+      const auto* c = std::get_if<wire::Command>(&m.payload);
+      const auto now = clock.ToGlobal(rx);
+      if (c == nullptr || !now) return;
+      const auto ch = channels.find(c->vehicle);
+      if (ch != channels.end()) ch->second.OnCommand(*c, *now);
+    });
+    const auto frame_us = std::chrono::microseconds(
+        static_cast<std::int64_t>(std::llround(1e6 / cfg.radio.channel.frame_hz)));
+    const auto latency_us = static_cast<std::int64_t>(std::llround(cfg.radio.latency_s * 1e6));
+    loop.Every(frame_us, [&] {
+      const auto now = clock.GlobalNow();
+      if (!now) return;  // before sync nothing is sent: the plant holds zero input
+      for (auto& [id, ch] : channels) {
+        const Eigen::VectorXd v = ch.Frame(*now);
+        const bool lost = U(rng) < cfg.radio.loss_probability;
+        log << *now << ',' << id << ',' << ch.neutral() << ',' << ch.armed() << ',' << lost;
+        for (int k = 0; k < 4; ++k) {
+          log << ',';
+          if (k < v.size()) log << v[k];
+        }
+        log << '\n';
+        if (!lost) {
+          link.push_back({*now + latency_us,
+                          wire::Actuation{static_cast<std::uint16_t>(id), *now,
+                                          std::vector<double>(v.data(), v.data() + v.size())}});
+        }
+      }
+    });
+    loop.Every(std::chrono::milliseconds(1), [&] {
+      const auto now = clock.GlobalNow();
+      while (now && !link.empty() && link.front().deliver_us <= *now) {
+        ep.Send(link.front().actuation, *now, plant);
+        link.pop_front();
+      }
+    });
+    std::cout << "radio_bridge: " << channels.size() << " channels on " << cfg.radio.address
+              << std::endl;
+    loop.Run(duration_s);
+    log.flush();
+  } catch (const std::exception& e) {
+    std::cerr << "radio_bridge: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,93 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "common/config/testbed_config.h"
+#include "common/config/yaml_config.h"
+
+namespace drhc {
+namespace {
+
+const char* kGood = R"(clock_master: {address: 127.0.0.1:9100}
+plant_sim:
+  address: 127.0.0.1:9101
+  vehicles:
+    - {id: 1, model: wheeled, initial_state: [1, 1, 0, 0, 0], parameter_seed: 11}
+    - {id: 2, model: hovercraft, initial_state: [0, 0, 0, 2, 2, 0]}
+vision_emulator:
+  address: 127.0.0.1:9102
+  differencing: backward
+  nodes: [{id: 1, address: 127.0.0.1:9110}]
+radio_bridge:
+  address: 127.0.0.1:9103
+  channels: [{id: 1, neutral_v: [0, 0]}]
+)";
+
+std::string Write(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / ("drhc_config_" + name + ".yaml");
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+std::string Replace(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return s.replace(at, from.size(), to);
+}
+
+TEST(ConfigTest, LoadsTheTestbedSectionsWithDefaults) {
+  const TestbedConfig c = LoadTestbedConfig(Write("good", kGood));
+  EXPECT_EQ(c.plant.vehicles.size(), 2u);
+  EXPECT_EQ(c.plant.vehicles[1].model, "hovercraft");
+  EXPECT_DOUBLE_EQ(c.plant.step_s, 0.001);
+  EXPECT_EQ(c.vision.camera.differencing, Differencing::kBackward);
+  EXPECT_DOUBLE_EQ(c.vision.camera.delay_max_s, 0.06);  // T_SD (41)
+  EXPECT_EQ(c.radio.channel.dac_bits, 12);
+  EXPECT_FALSE(c.key.has_value());
+}
+
+TEST(ConfigTest, BadValuesNameTheFileTheKeyAndTheValue) {
+  struct Case {
+    std::string from, to, key, value;
+  };
+  const Case cases[] = {
+      {"address: 127.0.0.1:9101", "address: nowhere", "plant_sim.address", "nowhere"},
+      {"model: hovercraft", "model: boat", "plant_sim.vehicles[1].model", "boat"},
+      {"initial_state: [1, 1, 0, 0, 0]", "initial_state: [1, 1]", "initial_state", "got 2"},
+      {"differencing: backward", "differencing: sideways", "vision_emulator.differencing",
+       "sideways"},
+      {"neutral_v: [0, 0]", "neutral_v: [0, x]", "neutral_v[1]", "x"},
+      {"address: 127.0.0.1:9103", "address: 127.0.0.1:9103\n  dac_bits: 40",
+       "radio_bridge.dac_bits", "40"},
+      {"address: 127.0.0.1:9102", "address: 127.0.0.1:9102\n  delay_max_s: -1",
+       "vision_emulator.delay_max_s", "-1"},
+      {"radio_bridge:", "radio_bridgex:", "radio_bridge", "missing"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = Write("bad", Replace(kGood, c.from, c.to));
+    try {
+      LoadTestbedConfig(path);
+      ADD_FAILURE() << "accepted: " << c.to;
+    } catch (const ConfigError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(path), std::string::npos) << msg;
+      EXPECT_NE(msg.find(c.key), std::string::npos) << msg;
+      EXPECT_NE(msg.find(c.value), std::string::npos) << msg;
+    }
+  }
+}
+
+TEST(ConfigTest, MissingOrBrokenFilesAreNamed) {
+  EXPECT_THROW(LoadTestbedConfig("/nonexistent/testbed.yaml"), ConfigError);
+  const std::string path = Write("broken", "plant_sim: [unclosed");
+  try {
+    LoadTestbedConfig(path);
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace drhc
