@@ -17,6 +17,8 @@ drhc_test(clock_test)
 # Timing-sensitive process tests run alone (no other test competing for the 2 cores).
 drhc_test(testbed_test)
 drhc_test(config_test)
+target_compile_definitions(config_test PRIVATE
+  DRHC_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scripts/scenarios")
 drhc_test(net_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 120)
 target_compile_definitions(net_test PRIVATE
   DRHC_CLOCK_MASTER="$<TARGET_FILE:clock_master>"

@@ -78,6 +78,13 @@ TEST(ConfigTest, BadValuesNameTheFileTheKeyAndTheValue) {
   }
 }
 
+TEST(ConfigTest, TheCommittedTestbedConfigLoads) {
+  const TestbedConfig c = LoadTestbedConfig(DRHC_SCENARIO_DIR "/testbed_wheeled.yaml");
+  EXPECT_EQ(c.plant.vehicles.size(), 1u);
+  EXPECT_EQ(c.vision.nodes.size(), 1u);
+  EXPECT_EQ(c.radio.channels.size(), 1u);
+}
+
 TEST(ConfigTest, MissingOrBrokenFilesAreNamed) {
   EXPECT_THROW(LoadTestbedConfig("/nonexistent/testbed.yaml"), ConfigError);
   const std::string path = Write("broken", "plant_sim: [unclosed");
