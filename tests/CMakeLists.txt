@@ -32,6 +32,15 @@ target_compile_definitions(testbed_process_test PRIVATE
   DRHC_VISION_EMULATOR="$<TARGET_FILE:vision_emulator>"
   DRHC_RADIO_BRIDGE="$<TARGET_FILE:radio_bridge>")
 add_dependencies(testbed_process_test clock_master plant_sim vision_emulator radio_bridge)
+drhc_test(node_process_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 120)
+target_compile_definitions(node_process_test PRIVATE
+  DRHC_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scripts/scenarios"
+  DRHC_CLOCK_MASTER="$<TARGET_FILE:clock_master>"
+  DRHC_PLANT_SIM="$<TARGET_FILE:plant_sim>"
+  DRHC_VISION_EMULATOR="$<TARGET_FILE:vision_emulator>"
+  DRHC_RADIO_BRIDGE="$<TARGET_FILE:radio_bridge>"
+  DRHC_NODE="$<TARGET_FILE:node>")
+add_dependencies(node_process_test clock_master plant_sim vision_emulator radio_bridge node)
 
 add_subdirectory(bench)
 add_subdirectory(fuzz)

@@ -1,0 +1,82 @@
+// The thinnest closed loop with real processes: clock_master, plant_sim,
+// vision_emulator, radio_bridge and one node (wheeled leader on the circle
+// (76)), all on loopback.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "tests/process_util.h"
+
+namespace drhc {
+namespace {
+
+using drhc::testing::Process;
+using drhc::testing::TestPort;
+
+TEST(NodeProcessTest, WheeledLeaderTracksTheCircleThroughCameraAndRadio) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("drhc_node_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  // The committed testbed config with this test's ports and log folder.
+  std::ifstream in(DRHC_SCENARIO_DIR "/testbed_wheeled.yaml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  for (int p = 9100; p <= 9110; ++p) {
+    const std::string from = "127.0.0.1:" + std::to_string(p);
+    for (auto at = text.find(from); at != std::string::npos; at = text.find(from)) {
+      text.replace(at, from.size(), "127.0.0.1:" + std::to_string(TestPort(p - 9100 + 1)));
+    }
+  }
+  for (const char* log : {"plant.csv", "vision.csv", "radio.csv"}) {
+    const auto at = text.find(std::string("log: ") + log);
+    text.replace(at, 5 + std::string(log).size(), "log: " + (dir / log).string());
+  }
+  const std::string config = (dir / "testbed.yaml").string();
+  std::ofstream(config) << text;
+  const std::string master_address = "127.0.0.1:" + std::to_string(TestPort(1));
+  Process master({DRHC_CLOCK_MASTER, "--bind", master_address, "--duration", "60"});
+  Process plant({DRHC_PLANT_SIM, "--config", config, "--duration", "60"});
+  Process vision({DRHC_VISION_EMULATOR, "--config", config, "--duration", "60"});
+  Process radio({DRHC_RADIO_BRIDGE, "--config", config, "--duration", "60"});
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const std::string node_log = (dir / "node.csv").string();
+  Process node(
+      {DRHC_NODE, "--config", config, "--vehicle", "1", "--duration", "20", "--log", node_log});
+  ASSERT_EQ(node.Wait(std::chrono::seconds(40)), 0) << node.output();
+  EXPECT_NE(node.output().find("missed 0"), std::string::npos) << node.output();
+  radio.Kill();
+  vision.Kill();
+  plant.Kill();
+  master.Kill();
+  // Tracking error of the node's own estimate against (76) over the last 8 s.
+  std::ifstream f(node_log);
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::pair<double, double>> err;  // (t, |p − p_D|)
+  while (std::getline(f, line)) {
+    std::vector<double> v;
+    std::stringstream row(line);
+    std::string cell;
+    while (std::getline(row, cell, ',')) v.push_back(std::atof(cell.c_str()));
+    err.emplace_back(v[0], std::hypot(v[1] - v[6], v[2] - v[7]));
+  }
+  ASSERT_GT(err.size(), 150u);  // ≈ 10 steps/s for ≈ 19 s once synced
+  double sum = 0;
+  int n = 0;
+  for (const auto& [t, e] : err) {
+    if (t > err.back().first - 8.0) sum += e * e, ++n;
+  }
+  const double rms = std::sqrt(sum / n);
+  std::printf("steps %zu, tracking RMS over the last 8 s: %.4f m\n", err.size(), rms);
+  EXPECT_LT(rms, 0.06);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace drhc
