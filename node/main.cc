@@ -139,7 +139,7 @@ int main(int argc, char** argv) {
       log << ',' << ref[0] << ',' << ref[1] << ',' << *estimator.measurement_age_us(t_s) * 1e-3
           << ',' << r.solve.solve_time_s * 1e3 << ',' << r.solve.iterations << ','
           << ToString(r.solve.status) << ',' << r.solve.cost << ',' << r.fallback << ','
-          << r.neutral << ',' << r.plan.inputs(0, 0) << ',' << r.plan.inputs(0, 1) << '\n';
+          << r.neutral << ',' << r.plan.inputs(0, 0) << ',' << r.plan.inputs(0, 1) << std::endl;
     });
     std::cout << "node " << vehicle << ": on " << bind << std::endl;
     loop.Run(duration_s);
