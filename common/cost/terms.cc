@@ -174,7 +174,7 @@ void FormationTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
                              Eigen::Ref<Eigen::MatrixXd> dr_dx,
                              Eigen::Ref<Eigen::MatrixXd> /*dr_du*/,
                              Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const {
-  if (!s.terminal && s.k < first_stage_) return;
+  if (!active_ || (!s.terminal && s.k < first_stage_)) return;
   const double scale = Scale(s, s.terminal ? terminal_weight_ : stage_weight_);
   const Eigen::Vector2d pj = s.terminal ? terminal_neighbour_ : neighbour_[s.k];
   const Eigen::Vector2d e((*s.x)[pos_.x] - pj.x(), (*s.x)[pos_.y] - pj.y());

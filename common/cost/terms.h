@@ -168,6 +168,8 @@ class FormationTerm : public CostTerm {
                 Eigen::Ref<Eigen::MatrixXd> dr_du,
                 Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const override;
   void set_first_stage(int k) { first_stage_ = k; }
+  // A LOST neighbour's term is switched off (zero rows: the structure stays).
+  void set_active(bool active) { active_ = active; }
   double r_ij_m() const { return r_ij_; }
 
  private:
@@ -175,6 +177,7 @@ class FormationTerm : public CostTerm {
   double r_ij_, stage_weight_, terminal_weight_;
   int first_stage_;
   double eps_;
+  bool active_ = true;
   std::vector<Eigen::Vector2d> neighbour_;
   Eigen::Vector2d terminal_neighbour_;
 };

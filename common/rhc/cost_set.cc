@@ -64,6 +64,7 @@ void CostTermSet::Update(double t0, double dt, int N, const StepContext& ctx) {
                                 " formation edges");
   }
   for (size_t i = 0; i < formation_.size(); ++i) {
+    formation_[i]->set_active(ctx.neighbour_active.empty() || ctx.neighbour_active[i]);
     std::vector<Eigen::Vector2d> pos(N + 1);
     for (int k = 0; k <= N; ++k) pos[k] = ctx.neighbours[i](t0 + k * dt);
     // (57)'s terminal term compares with the neighbour at t (the start).

@@ -55,6 +55,8 @@ struct StepContext {
   std::optional<Eigen::VectorXd> terminal_reference;
   // Predicted neighbour positions in absolute time, one per formation edge.
   std::vector<std::function<Eigen::Vector2d(double)>> neighbours;
+  // Per edge: false drops that edge's term (a LOST neighbour). Empty: all on.
+  std::vector<bool> neighbour_active;
 };
 
 class CostTermSet {

@@ -1,0 +1,43 @@
+# Two wheeled vehicles (Fig.84): the leader tracks the circle (76), the follower
+# keeps r_ij = 0.1 m from it (57)/(61), both through the emulated camera and radio.
+#   scripts/experiment wheeled_formation_2 --duration 30
+clock_master: {address: 127.0.0.1:9100}
+plant_sim:
+  address: 127.0.0.1:9101
+  step_s: 0.001          # RK4 at 1 kHz
+  truth_hz: 100
+  log: plant.csv
+  vehicles:
+    # (73): the start of the circle experiments
+    - {id: 1, model: wheeled, initial_state: [2.051, 0.815, 0, 0, 0], parameter_seed: 1}
+    - {id: 2, model: wheeled, initial_state: [1.951, 0.815, 0, 0, 0], parameter_seed: 2}
+vision_emulator:
+  address: 127.0.0.1:9102
+  rate_hz: 25            # the 9-camera system (section 3.1.3)
+  sigma_position_m: 0.002
+  sigma_angle_rad: 0.01
+  differencing: central
+  delay_min_s: 0.02
+  delay_max_s: 0.06      # T_SD (41)
+  drop_probability: 0.0
+  seed: 1
+  log: vision.csv
+  nodes: [{id: 1, address: 127.0.0.1:9110}, {id: 2, address: 127.0.0.1:9111}]
+radio_bridge:
+  address: 127.0.0.1:9103
+  frame_hz: 50
+  dac_bits: 12
+  range_min_v: -10
+  range_max_v: 10
+  rate_limit_v_per_s: 200
+  valid_commands_to_arm: 3
+  command_timeout_s: 0.1  # T_cmd
+  latency_s: 0.005
+  loss_probability: 0.0
+  seed: 1
+  log: radio.csv
+  channels: [{id: 1, neutral_v: [0, 0]}, {id: 2, neutral_v: [0, 0]}]
+fleet:
+  vehicles:
+    - {id: 1, role: leader}
+    - {id: 2, role: follower, neighbours: [{id: 1, r_ij: 0.1}]}
