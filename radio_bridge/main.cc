@@ -8,46 +8,15 @@
 #include <map>
 #include <random>
 
-#include "common/config/testbed_config.h"
-#include "common/net/cli.h"
+#include "common/config/testbed_args.h"
 #include "common/net/synced_clock.h"
 #include "common/sim/radio.h"
 
-namespace {
-constexpr const char* kUsage = "usage: radio_bridge --config FILE [--duration S]\n";
-}
-
 int main(int argc, char** argv) {
   using namespace drhc;
-  std::string config_path;
-  double duration_s = 0.0;
-  try {
-    cli::Args a(argc, argv);
-    while (a.Next()) {
-      const std::string f = a.flag();
-      if (f == "--help" || f == "-h") {
-        std::cout << kUsage;
-        return 0;
-      } else if (f == "--config") {
-        config_path = a.Value();
-      } else if (f == "--duration") {
-        duration_s = cli::Positive(f, a.Value());
-      } else {
-        throw std::invalid_argument("unknown argument '" + f + "'");
-      }
-    }
-    if (config_path.empty()) throw std::invalid_argument("--config is required");
-  } catch (const std::exception& e) {
-    std::cerr << "radio_bridge: " << e.what() << "\n" << kUsage;
-    return 2;
-  }
-  TestbedConfig cfg;
-  try {
-    cfg = LoadTestbedConfig(config_path);
-  } catch (const std::exception& e) {
-    std::cerr << "radio_bridge: " << e.what() << "\n";
-    return 2;
-  }
+  TestbedArgs args;
+  if (const auto rc = ParseTestbedArgs(argc, argv, "radio_bridge", &args)) return *rc;
+  const TestbedConfig& cfg = args.config;
   try {
     net::EventLoop loop;
     net::EndpointConfig ec;
@@ -112,7 +81,7 @@ int main(int argc, char** argv) {
     });
     std::cout << "radio_bridge: " << channels.size() << " channels on " << cfg.radio.address
               << std::endl;
-    loop.Run(duration_s);
+    loop.Run(args.duration_s);
     log.flush();
   } catch (const std::exception& e) {
     std::cerr << "radio_bridge: " << e.what() << "\n";
