@@ -16,6 +16,7 @@ drhc_test(wire_test)
 drhc_test(clock_test)
 # Timing-sensitive process tests run alone (no other test competing for the 2 cores).
 drhc_test(testbed_test)
+drhc_test(node_logic_test)
 drhc_test(config_test)
 target_compile_definitions(config_test PRIVATE
   DRHC_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scripts/scenarios")

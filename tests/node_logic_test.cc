@@ -1,0 +1,86 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "common/models/integrate.h"
+#include "common/rhc/neighbours.h"
+#include "common/rhc/state_estimate.h"
+
+namespace drhc {
+namespace {
+
+wire::StatePlan PlanOf(int vehicle, std::int64_t start_us, Eigen::Vector2d p0, Eigen::Vector2d v) {
+  wire::StatePlan p;
+  p.vehicle = static_cast<std::uint16_t>(vehicle);
+  p.state_time_us = start_us;
+  p.plan_start_us = start_us;
+  p.plan_dt_us = 20'000;
+  for (int k = 0; k <= 50; ++k) {
+    const Eigen::Vector2d q = p0 + v * (0.02 * k);
+    p.positions.push_back({static_cast<float>(q.x()), static_cast<float>(q.y())});
+  }
+  return p;
+}
+
+TEST(NodeLogicTest, NeighbourPlansAreReadAtTheirAgeAndGoStaleThenLost) {
+  NeighbourTable t(0.1);
+  EXPECT_EQ(t.State(1, 0), NeighbourState::kUnknown);
+  t.OnStatePlan(PlanOf(1, 1'000'000, {0, 0}, {1.0, 0.5}), 1'000'100);
+  // The plan is in global time: 0.25 s into it the neighbour is at 0.25 (1, 0.5).
+  const Eigen::Vector2d p = *t.PositionAt(1, 1'250'000);
+  EXPECT_NEAR(p.x(), 0.25, 1e-6);
+  EXPECT_NEAR(p.y(), 0.125, 1e-6);
+  EXPECT_NEAR(t.PositionAt(1, 5'000'000)->x(), 1.0, 1e-6);  // held after the plan's end
+  EXPECT_EQ(t.State(1, 1'200'000), NeighbourState::kFresh);
+  EXPECT_EQ(t.State(1, 1'350'000), NeighbourState::kStale);  // > 3 periods
+  EXPECT_EQ(t.State(1, 1'600'200), NeighbourState::kLost);   // > 500 ms
+  EXPECT_EQ(t.lost_events(), 1);
+  EXPECT_EQ(t.State(1, 1'700'000), NeighbourState::kLost);
+  EXPECT_EQ(t.lost_events(), 1);  // counted once per loss
+  // An older plan arriving late changes nothing; a newer one revives it.
+  t.OnStatePlan(PlanOf(1, 900'000, {5, 5}, {0, 0}), 1'700'000);
+  EXPECT_EQ(t.State(1, 1'700'000), NeighbourState::kLost);
+  t.OnStatePlan(PlanOf(1, 1'700'000, {2, 2}, {0, 0}), 1'700'000);
+  EXPECT_EQ(t.State(1, 1'700'000), NeighbourState::kFresh);
+}
+
+TEST(NodeLogicTest, StateEstimatePredictsFromCaptureToStepStartWithTheSentInputs) {
+  const WheeledModel model;
+  // The vehicle runs at constant wheel speeds under constant inputs.
+  const WheeledModel::Input u(3.0, 4.0);
+  const WheeledParams& p = model.params();
+  const double wl = (p.a1_left * u[0] - p.a3_left) / p.a2_left;
+  const double wr = (p.a1_right * u[1] - p.a3_right) / p.a2_right;
+  WheeledModel::State x0;
+  x0 << 1.0, 2.0, 0.3, wl, wr;
+  const double v = 0.5 * p.wheel_radius_m * (wl + wr);
+  const double w = p.wheel_radius_m * (wr - wl) / (2 * p.half_axle_m);
+  wire::Measurement m;
+  m.capture_time_us = 10'000'000;
+  m.pose = {x0[0], x0[1], x0[2]};
+  m.velocity = {v * std::cos(x0[2]), v * std::sin(x0[2]), w};
+  Plan sent;
+  sent.start_time_s = 9.9;
+  sent.dt_s = 0.02;
+  sent.inputs = u.transpose().replicate(50, 1);
+  sent.states = Eigen::MatrixXd::Zero(51, 5);
+  WheeledStateEstimator with(model, true), without(model, false);
+  for (auto* e : {&with, &without}) {
+    e->OnMeasurement(m);
+    e->OnCommanded(sent, 9.9);
+  }
+  // 80 ms after the capture.
+  WheeledModel::State truth = x0;
+  for (int i = 0; i < 80; ++i) truth = Rk4Step(model, truth, u, 1e-3);
+  const WheeledModel::State est = *with.At(10'080'000);
+  EXPECT_LT((est - truth).head<3>().cwiseAbs().maxCoeff(), 1e-4);
+  EXPECT_NEAR(est[3], wl, 0.05);  // wheel speeds rebuilt from v and θ̇
+  EXPECT_NEAR(est[4], wr, 0.05);
+  // Uncompensated: the measurement as it is, 80 ms behind.
+  EXPECT_NEAR((*without.At(10'080'000) - x0).head<3>().norm(), 0.0, 1e-9);
+  EXPECT_GT((truth - x0).head<2>().norm(), 0.03);  // 80 ms at 0.45 m/s
+  EXPECT_EQ(*with.measurement_age_us(10'080'000), 80'000);
+}
+
+}  // namespace
+}  // namespace drhc
