@@ -22,19 +22,20 @@ UdpEndpoint::UdpEndpoint(boost::asio::io_context& io, EndpointConfig cfg)
 
 void UdpEndpoint::Send(const wire::Payload& payload, std::int64_t send_time_us,
                        const udp::endpoint& to, std::uint16_t peer_id) {
-  const std::vector<std::uint8_t> bytes = encoder_.Encode(payload, send_time_us);
-  boost::system::error_code ec;
-  socket_.send_to(boost::asio::buffer(bytes), to, 0, ec);  // UDP: never assume delivery
-  if (!ec) stats_.OnSent(peer_id);
+  if (Transmit(encoder_.Encode(payload, send_time_us), to)) stats_.OnSent(peer_id);
 }
 
 void UdpEndpoint::SendToAll(const wire::Payload& payload, std::int64_t send_time_us,
                             const std::vector<udp::endpoint>& to) {
+  // One encoding (one sequence number) for every destination.
   const std::vector<std::uint8_t> bytes = encoder_.Encode(payload, send_time_us);
-  for (const udp::endpoint& e : to) {
-    boost::system::error_code ec;
-    socket_.send_to(boost::asio::buffer(bytes), e, 0, ec);
-  }
+  for (const udp::endpoint& e : to) Transmit(bytes, e);
+}
+
+bool UdpEndpoint::Transmit(const std::vector<std::uint8_t>& bytes, const udp::endpoint& to) {
+  boost::system::error_code ec;
+  socket_.send_to(boost::asio::buffer(bytes), to, 0, ec);  // UDP: never assume delivery
+  return !ec;
 }
 
 void UdpEndpoint::Start(Handler handler) {

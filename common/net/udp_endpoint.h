@@ -58,6 +58,7 @@ class UdpEndpoint {
 
  private:
   void Receive();
+  bool Transmit(const std::vector<std::uint8_t>& bytes, const udp::endpoint& to);
 
   udp::socket socket_;
   wire::Encoder encoder_;

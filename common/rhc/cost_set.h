@@ -67,7 +67,6 @@ class CostTermSet {
   // Refreshes every term for a horizon of N samples starting at t0.
   void Update(double t0_s, double dt_s, int num_stages, const StepContext& ctx);
   const std::vector<const CostTerm*>& terms() const { return views_; }
-  int num_formation_edges() const { return static_cast<int>(formation_.size()); }
 
  private:
   std::unique_ptr<TrackingTerm> tracking_;

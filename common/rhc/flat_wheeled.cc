@@ -91,9 +91,53 @@ Eigen::VectorXd FlatWheeledParameterization::FullY(const Eigen::VectorXd& p) con
   return c;
 }
 
+void FlatWheeledParameterization::Sample(int k, const Eigen::VectorXd& cx,
+                                         const Eigen::VectorXd& cy, Eigen::VectorXd* x,
+                                         Eigen::VectorXd* u, Eigen::MatrixXd* dx_dp,
+                                         Eigen::MatrixXd* du_dp) const {
+  const int n = num_variables(), m = nc_ - 1;
+  // Derivative values with their gradients w.r.t. (ẋ, ẏ, ẍ, ÿ, x⃛, y⃛).
+  AD vx[4], vy[4];
+  for (int d = 1; d < 4; ++d) {
+    vx[d] = AD(D_[d].row(k).dot(cx), Deriv6::Zero());
+    vy[d] = AD(D_[d].row(k).dot(cy), Deriv6::Zero());
+    vx[d].derivatives()[2 * (d - 1)] = 1.0;
+    vy[d].derivatives()[2 * (d - 1) + 1] = 1.0;
+  }
+  AD th, wl, wr, ul, ur;
+  WheeledFlatMap<AD>(model_.params(), kSgnEps, vx[1], vy[1], vx[2], vy[2], vx[3], vy[3], &th, &wl,
+                     &wr, &ul, &ur);
+  if (x != nullptr) {
+    x->resize(5);
+    *x << D_[0].row(k).dot(cx), D_[0].row(k).dot(cy), th.value(), wl.value(), wr.value();
+  }
+  if (u != nullptr) *u = Eigen::Vector2d(ul.value(), ur.value());
+  if (dx_dp == nullptr && du_dp == nullptr) return;
+  // ∂(derivative values)/∂p: 6 × n, x part then y part.
+  Eigen::Matrix<double, 6, Eigen::Dynamic> dz(6, n);
+  dz.setZero();
+  for (int d = 1; d < 4; ++d) {
+    dz.block(2 * (d - 1), 0, 1, m) = D_[d].row(k).tail(m);
+    dz.block(2 * (d - 1) + 1, m, 1, m) = D_[d].row(k).tail(m);
+  }
+  if (dx_dp != nullptr) {
+    dx_dp->setZero(5, n);
+    dx_dp->block(0, 0, 1, m) = D_[0].row(k).tail(m);
+    dx_dp->block(1, m, 1, m) = D_[0].row(k).tail(m);
+    dx_dp->row(2) = th.derivatives().transpose() * dz;
+    dx_dp->row(3) = wl.derivatives().transpose() * dz;
+    dx_dp->row(4) = wr.derivatives().transpose() * dz;
+  }
+  if (du_dp != nullptr) {
+    du_dp->resize(2, n);
+    du_dp->row(0) = ul.derivatives().transpose() * dz;
+    du_dp->row(1) = ur.derivatives().transpose() * dz;
+  }
+}
+
 void FlatWheeledParameterization::Evaluate(const Eigen::VectorXd& p, bool with_sensitivities,
                                            TrajectorySamples* out) const {
-  const int N = cfg_.horizon.interpolation_points, n = num_variables(), m = nc_ - 1;
+  const int N = cfg_.horizon.interpolation_points;
   const Eigen::VectorXd cx = FullX(p), cy = FullY(p);
   out->start_time_s = start_time_s_;
   out->dt_s = dt_;
@@ -104,42 +148,10 @@ void FlatWheeledParameterization::Evaluate(const Eigen::VectorXd& p, bool with_s
     out->du_dp.resize(N);
   }
   for (int k = 0; k <= N; ++k) {
-    // Derivative values and their gradients w.r.t. p (x part, then y part).
-    AD vx[4], vy[4];
-    for (int d = 1; d < 4; ++d) {
-      vx[d] = AD(D_[d].row(k).dot(cx), Deriv6::Zero());
-      vy[d] = AD(D_[d].row(k).dot(cy), Deriv6::Zero());
-      vx[d].derivatives()[2 * (d - 1)] = 1.0;
-      vy[d].derivatives()[2 * (d - 1) + 1] = 1.0;
-    }
-    AD th, wl, wr, ul, ur;
-    WheeledFlatMap<AD>(model_.params(), kSgnEps, vx[1], vy[1], vx[2], vy[2], vx[3], vy[3], &th, &wl,
-                       &wr, &ul, &ur);
-    Eigen::VectorXd x(5);
-    x << D_[0].row(k).dot(cx), D_[0].row(k).dot(cy), th.value(), wl.value(), wr.value();
-    out->x[k] = x;
-    if (k < N) out->u[k] = Eigen::Vector2d(ul.value(), ur.value());
-    if (!with_sensitivities) continue;
-    // ∂(derivative values)/∂p: 6 × n, ordered (ẋ, ẏ, ẍ, ÿ, x⃛, y⃛).
-    Eigen::Matrix<double, 6, Eigen::Dynamic> dz(6, n);
-    dz.setZero();
-    for (int d = 1; d < 4; ++d) {
-      dz.block(2 * (d - 1), 0, 1, m) = D_[d].row(k).tail(m);
-      dz.block(2 * (d - 1) + 1, m, 1, m) = D_[d].row(k).tail(m);
-    }
-    Eigen::MatrixXd& Sx = out->dx_dp[k];
-    Sx.setZero(5, n);
-    Sx.block(0, 0, 1, m) = D_[0].row(k).tail(m);
-    Sx.block(1, m, 1, m) = D_[0].row(k).tail(m);
-    Sx.row(2) = th.derivatives().transpose() * dz;
-    Sx.row(3) = wl.derivatives().transpose() * dz;
-    Sx.row(4) = wr.derivatives().transpose() * dz;
-    if (k < N) {
-      Eigen::MatrixXd& Su = out->du_dp[k];
-      Su.resize(2, n);
-      Su.row(0) = ul.derivatives().transpose() * dz;
-      Su.row(1) = ur.derivatives().transpose() * dz;
-    }
+    const bool input = k < N;  // the last sample is a state only
+    Sample(k, cx, cy, &out->x[k], input ? &out->u[k] : nullptr,
+           with_sensitivities ? &out->dx_dp[k] : nullptr,
+           with_sensitivities && input ? &out->du_dp[k] : nullptr);
   }
 }
 
@@ -178,12 +190,13 @@ void FlatWheeledParameterization::Constraints(const Eigen::VectorXd& p, Eigen::V
     dg_dp->block(2, 0, 1, m) = -yd0 * D_[2].row(0).tail(m);
     dg_dp->block(2, m, 1, m) = xd0 * D_[2].row(0).tail(m);
   }
-  TrajectorySamples s;
-  Evaluate(p, dg_dp != nullptr, &s);
+  // Only the constrained samples: the whole trajectory is not needed here.
+  Eigen::VectorXd u;
+  Eigen::MatrixXd du;
   for (size_t i = 0; i < constrained_samples_.size(); ++i) {
-    const int k = constrained_samples_[i];
-    g->segment<2>(3 + 2 * i) = s.u[k];
-    if (dg_dp != nullptr) dg_dp->middleRows(3 + 2 * i, 2) = s.du_dp[k];
+    Sample(constrained_samples_[i], cx, cy, nullptr, &u, nullptr, dg_dp != nullptr ? &du : nullptr);
+    g->segment<2>(3 + 2 * i) = u;
+    if (dg_dp != nullptr) dg_dp->middleRows(3 + 2 * i, 2) = du;
   }
 }
 

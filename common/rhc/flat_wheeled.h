@@ -96,6 +96,9 @@ class FlatWheeledParameterization : public Parameterization {
   const SplineBasis& basis() const { return basis_; }
 
  private:
+  // State, input and their sensitivities at sample k (each output optional).
+  void Sample(int k, const Eigen::VectorXd& cx, const Eigen::VectorXd& cy, Eigen::VectorXd* x,
+              Eigen::VectorXd* u, Eigen::MatrixXd* dx_dp, Eigen::MatrixXd* du_dp) const;
   Eigen::VectorXd FullX(const Eigen::VectorXd& p) const;
   Eigen::VectorXd FullY(const Eigen::VectorXd& p) const;
 

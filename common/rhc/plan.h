@@ -15,7 +15,6 @@ struct Plan {
   Eigen::MatrixXd states;  // (N + 1) × n_x, row k = x(t_k)
 
   bool empty() const { return inputs.rows() == 0; }
-  double end_time_s() const { return start_time_s + inputs.rows() * dt_s; }
   // Input at t; the first/last row outside the plan.
   Eigen::VectorXd InputAt(double t) const;
   // State at t, linearly interpolated; held outside the plan.

@@ -45,7 +45,6 @@ class RadioChannel {
 
   bool armed() const { return armed_; }
   bool neutral() const { return neutral_; }
-  double frame_period_s() const { return 1.0 / cfg_.frame_hz; }
   // The value the D/A produces for v (after saturation).
   double Quantize(double v) const;
   double Lsb() const;  // one D/A step, V

@@ -55,7 +55,6 @@ class SplineTrajectory {
   SplineTrajectory ShiftedBy(double delta_s) const;
 
   double start_time_s() const { return start_time_s_; }
-  double end_time_s() const { return start_time_s_ + basis_.duration_s(); }
   const Eigen::MatrixXd& values() const { return values_; }
   const SplineBasis& basis() const { return basis_; }
 
