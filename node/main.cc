@@ -121,16 +121,16 @@ int main(int argc, char** argv) {
     net::SyncedClock clock(&loop, &ep, net::ParseEndpoint(cfg.clock_master_address));
     const net::udp::endpoint radio = net::ParseEndpoint(cfg.radio.address);
 
-    ControllerConfig cc = WheeledCircleController({});
+    std::vector<double> r_ij;
+    for (const auto& n : neighbours) r_ij.push_back(n.second);
+    const ControllerConfig cc =
+        leader ? WheeledCircleController({}) : WheeledFollowerController(r_ij);
     NeighbourTable table(cc.period_s);
     StepContext ctx;
     if (leader) {
       ctx.reference = PositionStateReference(ThesisCircle76(), WheeledModel::kNx);
     } else {
-      cc.cost = CostConfig{};
-      cc.cost.effort_c = Eigen::Vector2d::Constant(1e-4);
-      for (const auto& [id, r_ij] : neighbours) {
-        cc.cost.formation.push_back({r_ij, 1.0, 1.0});  // (61): P = K = 1
+      for (const auto& [id, r] : neighbours) {
         ctx.neighbours.push_back([&table, id = id](double t) {
           return table.PositionAt(id, static_cast<std::int64_t>(t * 1e6))
               .value_or(Eigen::Vector2d::Zero());

@@ -104,6 +104,14 @@ CaseResult RunWheeledCircle(const CaseOptions& opt) {
   return out;
 }
 
+ControllerConfig WheeledFollowerController(const std::vector<double>& r_ij_m) {
+  ControllerConfig c = WheeledCircleController({});
+  c.cost = CostConfig{};
+  c.cost.effort_c = Eigen::Vector2d::Constant(1e-4);
+  for (double r : r_ij_m) c.cost.formation.push_back({r, 1.0, 1.0});
+  return c;
+}
+
 ControllerConfig HovercraftObstacleController(const CaseOptions& opt) {
   ControllerConfig c;
   c.horizon = {1.0, 4, 50};  // (80)

@@ -49,6 +49,9 @@ CaseResult RunHovercraftObstacle(const CaseOptions& opt);
 // The controller configurations of the cases (also used by the benchmark).
 ControllerConfig WheeledCircleController(const CaseOptions& opt);
 ControllerConfig HovercraftObstacleController(const CaseOptions& opt);
+// A wheeled follower (57) with (61) P = K = 1 to neighbours at these r_ij (m),
+// with the leader's small effort weight; horizon and solver as the leader's.
+ControllerConfig WheeledFollowerController(const std::vector<double>& r_ij_m);
 
 // One CSV row per control step and vehicle: t_s, vehicle, state, reference,
 // input, solver statistics.

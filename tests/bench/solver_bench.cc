@@ -133,12 +133,9 @@ void BM_Follower(benchmark::State& state) {
   const std::vector<std::function<Eigen::Vector2d(double)>> all = {
       on_circle(0.75, 0.0), on_circle(0.9, 0.25), on_circle(0.75, 0.4), on_circle(0.6, 0.15)};
   std::vector<std::function<Eigen::Vector2d(double)>> neighbours(all.begin(), all.begin() + n);
-  ControllerConfig cfg = WheeledCircleController({});
-  cfg.cost = CostConfig{};
-  cfg.cost.effort_c = Eigen::Vector2d::Constant(1e-4);
-  for (const auto& nb : neighbours) {
-    cfg.cost.formation.push_back({(slot(0.0) - nb(0.0)).norm(), 1.0, 1.0});  // (61): P = K = 1
-  }
+  std::vector<double> r_ij;
+  for (const auto& nb : neighbours) r_ij.push_back((slot(0.0) - nb(0.0)).norm());
+  const ControllerConfig cfg = WheeledFollowerController(r_ij);
   ClosedLoopConfig lc;
   lc.duration_s = kDuration;
   for (auto _ : state) {
