@@ -11,9 +11,10 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: clock_master --bind HOST:PORT [--beacon-to HOST:PORT ...] [--beacon-hz HZ]\n"
-    "                    [--key FILE] [--offset-us US] [--duration S]\n"
+    "                    [--key FILE] [--offset-us US | --zero-in S] [--duration S]\n"
     "  Serves global time (this host's monotonic clock + offset-us) until SIGINT/SIGTERM\n"
-    "  or --duration seconds.\n";
+    "  or --duration seconds. --zero-in S sets the offset so that global time is 0 s\n"
+    "  S seconds after start: an experiment's t = 0, as references like (91) expect.\n";
 
 }  // namespace
 
@@ -43,6 +44,9 @@ int main(int argc, char** argv) {
         cfg.key = wire::LoadKeyFile(a.Value());
       } else if (f == "--offset-us") {
         offset_us = static_cast<std::int64_t>(cli::Number(f, a.Value()));
+      } else if (f == "--zero-in") {
+        offset_us = -net::MonotonicNowUs() -
+                    static_cast<std::int64_t>(std::llround(cli::Number(f, a.Value()) * 1e6));
       } else if (f == "--duration") {
         duration_s = cli::Positive(f, a.Value());
       } else {

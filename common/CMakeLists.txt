@@ -6,6 +6,7 @@ add_library(common
   models/wheeled.cc
   spline/cubic_spline.cc
   clock/clock_estimator.cc
+  config/scenario.cc
   config/testbed_config.cc
   config/yaml_config.cc
   cost/terms.cc

@@ -1,7 +1,8 @@
 // radio_bridge: the D/A board and FM transmitter. One RadioChannel per
 // vehicle (common/sim/radio.h: playout at the frame rate, saturation, rate
 // limit, D/A quantization, fail-safe neutral); a seeded link latency and loss
-// between the channel and plant_sim; Actuation to plant_sim. Logs every frame.
+// between the channel and plant_sim; Actuation to plant_sim. Logs every frame
+// and every received command.
 #include <deque>
 #include <fstream>
 #include <iostream>
@@ -42,13 +43,21 @@ int main(int argc, char** argv) {
     std::ofstream log(cfg.radio.log);
     log << "t_us,vehicle,neutral,armed,lost,v0,v1,v2,v3\n";
     log.precision(9);
+    // Every decoded Command: when it arrived, when it starts, whether the
+    // channel took it (next to the frame log: LOG with _commands).
+    std::string commands_path = cfg.radio.log;
+    const auto dot = commands_path.rfind('.');
+    commands_path.insert(dot == std::string::npos ? commands_path.size() : dot, "_commands");
+    std::ofstream commands(commands_path);
+    commands << "t_us,vehicle,start_us,valid\n";
     ep.Start([&](const wire::Message& m, const net::udp::endpoint&, std::int64_t rx) {
       if (clock.Handle(m, rx)) return;
       const auto* c = std::get_if<wire::Command>(&m.payload);
       const auto now = clock.ToGlobal(rx);
       if (c == nullptr || !now) return;
       const auto ch = channels.find(c->vehicle);
-      if (ch != channels.end()) ch->second.OnCommand(*c, *now);
+      const bool valid = ch != channels.end() && ch->second.OnCommand(*c, *now);
+      commands << *now << ',' << c->vehicle << ',' << c->start_us << ',' << valid << '\n';
     });
     const auto frame_us = std::chrono::microseconds(
         static_cast<std::int64_t>(std::llround(1e6 / cfg.radio.channel.frame_hz)));
@@ -83,6 +92,7 @@ int main(int argc, char** argv) {
               << std::endl;
     loop.Run(args.duration_s);
     log.flush();
+    commands.flush();
   } catch (const std::exception& e) {
     std::cerr << "radio_bridge: " << e.what() << "\n";
     return 1;

@@ -47,7 +47,7 @@ TEST(NodeProcessTest, WheeledLeaderTracksTheCircleThroughCameraAndRadio) {
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const std::string node_log = (dir / "node.csv").string();
   Process node(
-      {DRHC_NODE, "--config", config, "--vehicle", "1", "--duration", "20", "--log", node_log});
+      {DRHC_NODE, "--scenario", config, "--vehicle", "1", "--duration", "20", "--log", node_log});
   ASSERT_EQ(node.Wait(std::chrono::seconds(40)), 0) << node.output();
   // Step deadlines: at most a couple missed on a busy 2-core machine.
   const auto at = node.output().find("missed ");
@@ -67,7 +67,7 @@ TEST(NodeProcessTest, WheeledLeaderTracksTheCircleThroughCameraAndRadio) {
     std::stringstream row(line);
     std::string cell;
     while (std::getline(row, cell, ',')) v.push_back(std::atof(cell.c_str()));
-    err.emplace_back(v[0], std::hypot(v[1] - v[6], v[2] - v[7]));
+    err.emplace_back(v[0], std::hypot(v[1] - v[4], v[2] - v[5]));
   }
   ASSERT_GT(err.size(), 150u);  // ≈ 10 steps/s for ≈ 19 s once synced
   double sum = 0;

@@ -195,6 +195,26 @@ TEST(RadioTest, StartsNeutralAndArmsAfterKValidCommands) {
   EXPECT_GT(out[0], 0.5);
 }
 
+// Retarded actuation (17): a command that starts one period later waits for
+// its start while the current one keeps playing.
+TEST(RadioTest, ACommandStartingLaterWaitsForItsStart) {
+  RadioConfig cfg = TestRadio();
+  cfg.rate_limit_v_per_s = 1e6;  // see the step itself
+  RadioChannel r(cfg);
+  for (int k = 0; k < 3; ++k) ASSERT_TRUE(r.OnCommand(Cmd(k * 20'000, 2.0f, 2.0f), k * 20'000));
+  EXPECT_DOUBLE_EQ(r.Frame(60'000)[0], r.Quantize(2.0));
+  ASSERT_TRUE(r.OnCommand(Cmd(160'000, -3.0f, -3.0f), 60'000));  // starts in 100 ms
+  for (std::int64_t t = 80'000; t < 160'000; t += 20'000) {
+    EXPECT_DOUBLE_EQ(r.Frame(t)[0], r.Quantize(2.0)) << t;
+  }
+  // The next one arrives after the pending one's start, before a frame
+  // promoted it: the pending one still takes over, then waits its turn.
+  ASSERT_TRUE(r.OnCommand(Cmd(260'000, 1.0f, 1.0f), 165'000));
+  EXPECT_DOUBLE_EQ(r.Frame(180'000)[0], r.Quantize(-3.0));
+  EXPECT_DOUBLE_EQ(r.Frame(260'000)[0], r.Quantize(1.0));
+  EXPECT_FALSE(r.neutral());
+}
+
 // Arms the channel, then feeds commands every 10 ms until a random instant,
 // after which 'cause' stops any valid command reaching it; returns how long
 // after the last valid command the output was neutral.

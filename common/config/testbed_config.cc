@@ -53,6 +53,7 @@ TestbedConfig LoadTestbedConfig(const std::string& path) {
                                   " entries, got " + std::to_string(vc.initial_state.size()));
     }
     vc.parameter_seed = static_cast<std::uint64_t>(v.Integer("parameter_seed", 1, 0, 1LL << 52));
+    vc.simulated = v.Bool("simulated", false);
     c.plant.vehicles.push_back(vc);
   }
 

@@ -10,7 +10,8 @@
 //     truth_hz: 100
 //     log: plant.csv
 //     vehicles:
-//       - {id: 1, model: wheeled, initial_state: [1, 1, 0, 0, 0], parameter_seed: 11}
+//       - {id: 1, model: wheeled, initial_state: [1, 1, 0, 0, 0], parameter_seed: 11,
+//          simulated: false}
 //   vision_emulator:
 //     address: 127.0.0.1:9102
 //     rate_hz: 25, sigma_position_m: 0.002, sigma_angle_rad: 0.01,
@@ -40,6 +41,10 @@ struct VehicleConfig {
   std::string model = "wheeled";  // wheeled | hovercraft
   std::vector<double> initial_state;
   std::uint64_t parameter_seed = 1;
+  // Mixed reality (thesis Fig.96-99): a simulated vehicle bypasses the camera
+  // and the radio; plant_sim sends its exact state to its node and plays out
+  // the node's Commands itself.
+  bool simulated = false;
 };
 
 struct TestbedConfig {

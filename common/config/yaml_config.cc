@@ -79,6 +79,17 @@ std::string ConfigNode::String(const std::string& key, const std::string& fallba
   return Has(key) ? String(key) : fallback;
 }
 
+bool ConfigNode::Bool(const std::string& key, bool fallback) const {
+  if (!Has(key)) return fallback;
+  const YAML::Node n = node_[key];
+  bool v = false;
+  if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) {
+    Fail(key, "expected true or false, got '" +
+                  (n.IsScalar() ? n.Scalar() : std::string("a list or map")) + "'");
+  }
+  return v;
+}
+
 std::vector<double> ConfigNode::Numbers(const std::string& key) const {
   if (!Has(key)) Fail(key, "is missing");
   const YAML::Node n = node_[key];

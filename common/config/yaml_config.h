@@ -35,6 +35,8 @@ class ConfigNode {
   std::string String(const std::string& key) const;
   std::string String(const std::string& key, const std::string& fallback) const;
   std::vector<double> Numbers(const std::string& key) const;
+  // true or false (YAML's spelling of them); fallback when missing.
+  bool Bool(const std::string& key, bool fallback) const;
 
   // "FILE: key 'a.b.c'" prefix for errors about this node's children.
   [[noreturn]] void Fail(const std::string& key, const std::string& what) const;

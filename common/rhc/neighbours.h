@@ -1,7 +1,5 @@
-// What a node knows of its neighbours: their latest StatePlan, predicted as
-// the shared plan shifted by its age (the plan is in global time, so its
-// position at time t is read off directly; before it starts, its first
-// sample; after it ends, its last). FRESH while plans keep coming, STALE after
+// What a node knows of its neighbours: their latest StatePlan, and their
+// predicted positions from it (NeighbourPrediction). FRESH while plans keep coming, STALE after
 // 3 periods without one (the last plan keeps being used), LOST after 500 ms
 // (its cost term is dropped; counted).
 #pragma once
@@ -16,6 +14,21 @@
 namespace drhc {
 
 enum class NeighbourState { kUnknown, kFresh, kStale, kLost };
+
+inline const char* ToString(NeighbourState s) {
+  constexpr const char* kNames[] = {"unknown", "fresh", "stale", "lost"};
+  return kNames[static_cast<int>(s)];
+}
+
+// How a neighbour is predicted over the horizon from its last StatePlan:
+//  - shared plan: the plan in global time, shifted by its age (read off at t;
+//    before its start its first sample, after its end its last);
+//  - constant velocity: its state moved on at the plan's initial velocity
+//    (the first planned segment), ignoring the rest of the plan;
+//  - σ shift, the thesis's (88) without synchronized stamps: the plan taken to
+//    start σ before it arrived, whatever its stamp says (the controller also
+//    evaluates the formation term (i−1)σ into its horizon).
+enum class NeighbourPrediction { kSharedPlan, kConstantVelocity, kSigmaShift };
 
 class NeighbourTable {
  public:
@@ -40,14 +53,27 @@ class NeighbourTable {
     }
     return age > stale_us_ ? NeighbourState::kStale : NeighbourState::kFresh;
   }
-  // Predicted position at global time t_us (needs a plan).
-  std::optional<Eigen::Vector2d> PositionAt(int id, std::int64_t t_us) const {
+  // Predicted position at global time t_us (needs a plan); sigma_us is σ
+  // for kSigmaShift.
+  std::optional<Eigen::Vector2d> PositionAt(
+      int id, std::int64_t t_us, NeighbourPrediction mode = NeighbourPrediction::kSharedPlan,
+      std::int64_t sigma_us = 0) const {
     const auto it = table_.find(id);
     if (it == table_.end() || !it->second.plan) return std::nullopt;
     const wire::StatePlan& p = *it->second.plan;
     if (p.positions.empty() || p.plan_dt_us == 0) return std::nullopt;
-    const double s = static_cast<double>(t_us - p.plan_start_us) / p.plan_dt_us;
     const int n = static_cast<int>(p.positions.size());
+    if (mode == NeighbourPrediction::kConstantVelocity) {
+      const Eigen::Vector2d p0(p.positions[0][0], p.positions[0][1]);
+      if (n < 2) return p0;
+      const Eigen::Vector2d v =
+          (Eigen::Vector2d(p.positions[1][0], p.positions[1][1]) - p0) / (p.plan_dt_us * 1e-6);
+      return p0 + v * ((t_us - p.plan_start_us) * 1e-6);
+    }
+    const std::int64_t start_us = mode == NeighbourPrediction::kSigmaShift
+                                      ? it->second.received_us - sigma_us
+                                      : p.plan_start_us;
+    const double s = static_cast<double>(t_us - start_us) / p.plan_dt_us;
     if (s <= 0) return Eigen::Vector2d(p.positions[0][0], p.positions[0][1]);
     if (s >= n - 1) return Eigen::Vector2d(p.positions[n - 1][0], p.positions[n - 1][1]);
     const int k = static_cast<int>(s);

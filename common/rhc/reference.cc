@@ -17,10 +17,11 @@ PositionReference ThesisLine63() {
   return [](double t) { return Eigen::Vector2d(0.25 + 0.05 * t, 0.6 + 0.05 * std::min(t, 25.0)); };
 }
 
-PositionReference ThesisLine91() {
-  return [](double t) {
+PositionReference ThesisLine91(bool hold_after_20s) {
+  return [hold_after_20s](double t) {
     const double tc = std::min(t, 20.0);
-    return Eigen::Vector2d(2.5 + 0.1 * tc, 2.75 + 0.1 * tc + std::max(t - 20.0, 0.0));
+    const double climb = hold_after_20s ? 0.0 : std::max(t - 20.0, 0.0);
+    return Eigen::Vector2d(2.5 + 0.1 * tc, 2.75 + 0.1 * tc + climb);
   };
 }
 

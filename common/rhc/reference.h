@@ -15,7 +15,9 @@ PositionReference CircleReference(Eigen::Vector2d center_m, double radius_m, dou
 // (63): (0.25 + 0.05 t, 0.6 + 0.05 t) until 25 s, then y held.
 PositionReference ThesisLine63();
 // (91): (2.5 + 0.1 t, 2.75 + 0.1 t) until 20 s, then x held and y + (t − 20).
-PositionReference ThesisLine91();
+// hold_after_20s: held at its 20 s point instead (a 1 m/s climb leaves a 5 m
+// arena in two seconds).
+PositionReference ThesisLine91(bool hold_after_20s = false);
 PositionReference ConstantReference(Eigen::Vector2d position_m);
 
 // A full-state reference x_D(t) of num_states entries with only the position

@@ -1,9 +1,13 @@
-// A node's own state at the step start t_s, from the latest (delayed) camera
-// measurement: the wheeled state is rebuilt from the pose and the
-// finite-difference velocities (v = ẋ cos θ + ẏ sin θ, ω_R,L = (v ± l_w θ̇)/R),
-// then predicted from the capture time to t_s with the nominal model and the
-// inputs this node actually commanded (delay compensation). With compensation
-// off it is the measurement as it is (the thesis's uncompensated runs).
+// A node's own state at time t (the step start t_s, or t_s + δ for retarded
+// actuation), from the latest (delayed) camera measurement, predicted from
+// its capture time to t with the nominal model and the inputs this node
+// actually commanded (delay compensation). With compensation off it is the
+// measurement as it is (the thesis's uncompensated runs).
+//
+// The camera gives the pose and finite-difference world velocities
+// (ẋ, ẏ, θ̇); each model rebuilds its state from them (StateFromCamera). A
+// simulated vehicle (mixed reality) gets its exact state from the plant
+// instead (OnExactState), and is predicted the same way.
 #pragma once
 
 #include <cmath>
@@ -12,6 +16,7 @@
 #include <optional>
 #include <utility>
 
+#include "common/models/hovercraft.h"
 #include "common/models/integrate.h"
 #include "common/models/wheeled.h"
 #include "common/rhc/plan.h"
@@ -19,56 +24,82 @@
 
 namespace drhc {
 
-class WheeledStateEstimator {
+// Wheeled: v = ẋ cos θ + ẏ sin θ, ω_R,L = (v ± l_w θ̇)/R.
+inline WheeledModel::State StateFromCamera(const WheeledModel& model, const wire::Measurement& m) {
+  const WheeledParams& p = model.params();
+  const double th = m.pose[2];
+  const double v = m.velocity[0] * std::cos(th) + m.velocity[1] * std::sin(th);
+  WheeledModel::State x;
+  x << m.pose[0], m.pose[1], th, (v - p.half_axle_m * m.velocity[2]) / p.wheel_radius_m,
+      (v + p.half_axle_m * m.velocity[2]) / p.wheel_radius_m;
+  return x;
+}
+
+// Hovercraft [u v r x y θ]: the world velocity rotated into the body frame.
+inline HovercraftModel::State StateFromCamera(const HovercraftModel&, const wire::Measurement& m) {
+  const double th = m.pose[2], c = std::cos(th), s = std::sin(th);
+  HovercraftModel::State x;
+  x << c * m.velocity[0] + s * m.velocity[1], -s * m.velocity[0] + c * m.velocity[1],
+      m.velocity[2], m.pose[0], m.pose[1], th;
+  return x;
+}
+
+template <class Model>
+class StateEstimator {
  public:
-  WheeledStateEstimator(WheeledModel nominal, bool compensate_delay)
+  using State = typename Model::State;
+  using Input = typename Model::Input;
+
+  StateEstimator(Model nominal, bool compensate_delay)
       : model_(nominal), compensate_(compensate_delay) {}
 
   void OnMeasurement(const wire::Measurement& m) {
-    if (!latest_ || m.capture_time_us > latest_->capture_time_us) latest_ = m;
+    if (latest_ && m.capture_time_us <= latest_->first) return;
+    latest_.emplace(m.capture_time_us, StateFromCamera(model_, m));
   }
-  // A plan sent to the radio at sent_s (global s): its inputs apply from then
-  // on (on-the-fly: the previous plan until the new one arrives).
-  void OnCommanded(const Plan& plan, double sent_s) {
-    commanded_.push_back({sent_s, plan});
+  // An exact state at time_us (a simulated vehicle's plant truth).
+  void OnExactState(const State& x, std::int64_t time_us) {
+    if (latest_ && time_us <= latest_->first) return;
+    latest_.emplace(time_us, x);
+  }
+  // A plan whose inputs apply from effective_s (global s) on: on the fly,
+  // when it was sent (the previous plan until then); retarded, at its start.
+  void OnCommanded(const Plan& plan, double effective_s) {
+    commanded_.push_back({effective_s, plan});
     while (commanded_.size() > 64) commanded_.pop_front();
   }
-  // State at t_s (global µs); nullopt before the first measurement.
-  std::optional<WheeledModel::State> At(std::int64_t t_s_us) const {
+  // State at t_us (global µs); nullopt before the first measurement.
+  std::optional<State> At(std::int64_t t_us) const {
     if (!latest_) return std::nullopt;
-    const wire::Measurement& m = *latest_;
-    const WheeledParams& p = model_.params();
-    const double th = m.pose[2];
-    const double v = m.velocity[0] * std::cos(th) + m.velocity[1] * std::sin(th);
-    WheeledModel::State x;
-    x << m.pose[0], m.pose[1], th, (v - p.half_axle_m * m.velocity[2]) / p.wheel_radius_m,
-        (v + p.half_axle_m * m.velocity[2]) / p.wheel_radius_m;
+    State x = latest_->second;
     if (!compensate_) return x;
-    // Predict over [capture, t_s] in 1 ms steps with the inputs in force then.
+    // Predict over [capture, t] in 1 ms steps with the inputs in force then.
     const double h = 1e-3;
-    for (std::int64_t t = m.capture_time_us; t < t_s_us; t += 1000) {
+    for (std::int64_t t = latest_->first; t < t_us; t += 1000) {
       x = Rk4Step(model_, x, InputAt(t * 1e-6), h);
     }
     return x;
   }
   std::optional<std::int64_t> measurement_age_us(std::int64_t now_us) const {
     if (!latest_) return std::nullopt;
-    return now_us - latest_->capture_time_us;
+    return now_us - latest_->first;
   }
 
  private:
-  WheeledModel::Input InputAt(double t_s) const {
-    // The newest plan that had started by t.
+  Input InputAt(double t_s) const {
+    // The newest plan in force at t.
     for (auto it = commanded_.rbegin(); it != commanded_.rend(); ++it) {
-      if (it->first <= t_s) return WheeledModel::Input(it->second.InputAt(t_s));
+      if (it->first <= t_s) return Input(it->second.InputAt(t_s));
     }
-    return WheeledModel::Input::Zero();
+    return Input::Zero();
   }
 
-  WheeledModel model_;
+  Model model_;
   bool compensate_;
-  std::optional<wire::Measurement> latest_;
-  std::deque<std::pair<double, Plan>> commanded_;  // (sent at, plan)
+  std::optional<std::pair<std::int64_t, State>> latest_;  // (capture µs, state)
+  std::deque<std::pair<double, Plan>> commanded_;         // (in force from, plan)
 };
+
+using WheeledStateEstimator = StateEstimator<WheeledModel>;
 
 }  // namespace drhc

@@ -127,6 +127,19 @@ ControllerConfig HovercraftObstacleController(const CaseOptions& opt) {
   return c;
 }
 
+ControllerConfig HovercraftFollowerController(const std::vector<double>& r_ij_m) {
+  ControllerConfig c;
+  c.horizon = {1.0, 4, 50};  // (80)
+  c.cost.effort_c = Eigen::Vector2d::Constant(CaseOptions{}.hovercraft_effort);
+  // K = 100 with a terminal term of 100 instead of (89)'s K = 1 and none:
+  // against C = 1e-3·I, K = 1 leaves 5-7 cm errors at rest (a few cm are
+  // not worth turning around for within a 1 s horizon); 100 brings them to
+  // 1-2 cm (hovercraft_formation_3).
+  for (double r : r_ij_m) c.cost.formation.push_back({r, 100.0, 100.0});
+  c.solver.hessian = HessianMode::kGradientDifferences;
+  return c;
+}
+
 CaseResult RunHovercraftObstacle(const CaseOptions& opt) {
   const PositionReference ref = ThesisLine91();
   auto context = [ref](int, double, const std::vector<Plan>&) {

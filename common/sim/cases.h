@@ -52,6 +52,11 @@ ControllerConfig HovercraftObstacleController(const CaseOptions& opt);
 // A wheeled follower (57) with (61) P = K = 1 to neighbours at these r_ij (m),
 // with the leader's small effort weight; horizon and solver as the leader's.
 ControllerConfig WheeledFollowerController(const std::vector<double>& r_ij_m);
+// A hovercraft follower (88)/(89) to neighbours at these r_ij (m), with the
+// leader's effort weight C = 1e-3·I in place of (89)'s I (see
+// CaseOptions::hovercraft_effort) and K = 100 (stage and terminal) in place
+// of 1 to match it; horizon (80).
+ControllerConfig HovercraftFollowerController(const std::vector<double>& r_ij_m);
 
 // One CSV row per control step and vehicle: t_s, vehicle, state, reference,
 // input, solver statistics.

@@ -45,17 +45,34 @@ bool RadioChannel::OnCommand(const wire::Command& cmd, std::int64_t now_us) {
       cmd.start_us + static_cast<std::int64_t>(cmd.inputs.size() / nu_) * cmd.dt_us;
   if (age_s > cfg_.max_command_age_s || end_us <= now_us || age_s < -1.0)
     return false;  // stale or from the future
-  command_ = cmd;
+  // A command that starts later (retarded actuation (17)) waits for its start;
+  // the current one plays until then.
+  Promote(now_us);
+  if (cmd.start_us > now_us) {
+    pending_ = cmd;
+  } else {
+    command_ = cmd;
+  }
   last_valid_us_ = now_us;
   if (++valid_count_ >= cfg_.valid_commands_to_arm) armed_ = true;
   return true;
 }
 
+void RadioChannel::Promote(std::int64_t now_us) {
+  if (pending_ && pending_->start_us <= now_us) {
+    command_ = std::move(pending_);
+    pending_.reset();
+  }
+}
+
 Eigen::VectorXd RadioChannel::Frame(std::int64_t now_us) {
-  const bool fresh = command_ && (now_us - last_valid_us_) * 1e-6 <= cfg_.command_timeout_s;
-  if (!armed_ || !fresh) {
-    // Fail safe: straight to neutral, and re-arm only after K fresh commands.
-    if (armed_) {
+  Promote(now_us);
+  const bool fresh = last_valid_us_ != INT64_MIN &&
+                     (now_us - last_valid_us_) * 1e-6 <= cfg_.command_timeout_s;
+  if (!armed_ || !fresh || !command_) {
+    // Fail safe: straight to neutral, and re-arm only after K fresh commands
+    // (armed but with only a pending command: neutral until it starts).
+    if (armed_ && !fresh) {
       armed_ = false;
       valid_count_ = 0;
     }

@@ -7,7 +7,8 @@
 // fresh commands have arrived; after the last valid command it is neutral no
 // later than T_cmd plus one frame, whatever the cause (silence, stale
 // timestamps, bad signatures, garbage: anything that is not a valid command
-// simply does not count). Neutral bypasses the rate limit. NaN/Inf never
+// simply does not count). A valid command that starts in the future waits
+// for its start while the current one keeps playing. Neutral bypasses the rate limit. NaN/Inf never
 // leave: a command with any non-finite sample is invalid.
 #pragma once
 
@@ -50,9 +51,12 @@ class RadioChannel {
   double Lsb() const;  // one D/A step, V
 
  private:
+  void Promote(std::int64_t now_us);  // a pending command whose start has come
+
   RadioConfig cfg_;
   int nu_;
   std::optional<wire::Command> command_;
+  std::optional<wire::Command> pending_;  // valid, starts in the future
   std::int64_t last_valid_us_ = INT64_MIN;
   int valid_count_ = 0;
   bool armed_ = false;

@@ -37,7 +37,10 @@ radio_bridge:
   seed: 1
   log: radio.csv
   channels: [{id: 1, neutral_v: [0, 0]}, {id: 2, neutral_v: [0, 0]}]
+duration_s: 30
+seed: 1
 fleet:
+  rhc: {horizon_s: 1.0, period_s: 0.1, control_points: 4, interpolation_points: 50}  # (58)
   vehicles:
-    - {id: 1, role: leader}
+    - {id: 1, role: leader, reference: {type: circle76}}
     - {id: 2, role: follower, neighbours: [{id: 1, r_ij: 0.1}]}

@@ -1,0 +1,260 @@
+#include "common/config/scenario.h"
+
+#include <map>
+#include <set>
+
+#include "common/config/yaml_config.h"
+#include "common/sim/cases.h"
+
+namespace drhc {
+namespace {
+
+Eigen::Vector2d Point(const ConfigNode& n, const std::string& key) {
+  const std::vector<double> v = n.Numbers(key);
+  if (v.size() != 2) n.Fail(key, "expected [x, y], got " + std::to_string(v.size()) + " numbers");
+  return {v[0], v[1]};
+}
+
+Eigen::VectorXd Diagonal(const ConfigNode& n, const std::string& key, int size) {
+  const std::vector<double> v = n.Numbers(key);
+  if (static_cast<int>(v.size()) != size) {
+    n.Fail(key, "expected " + std::to_string(size) + " weights, got " + std::to_string(v.size()));
+  }
+  for (double w : v) {
+    if (w < 0) n.Fail(key, "weights must be ≥ 0, got " + std::to_string(w));
+  }
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), size);
+}
+
+template <class E>
+E Choice(const ConfigNode& n, const std::string& key, E fallback,
+         const std::vector<std::pair<std::string, E>>& options) {
+  if (!n.Has(key)) return fallback;
+  const std::string s = n.String(key);
+  std::string names;
+  for (const auto& [name, value] : options) {
+    if (name == s) return value;
+    names += (names.empty() ? "" : ", ") + name;
+  }
+  n.Fail(key, "expected one of " + names + ", got '" + s + "'");
+}
+
+ReferenceSpec LoadReference(const ConfigNode& n) {
+  ReferenceSpec r;
+  r.type = n.String("type");
+  if (r.type == "circle") {
+    r.center_m = Point(n, "center");
+    r.radius_m = n.Number("radius_m", 1.0, 0.0, 100.0);
+    r.rate_rad_s = n.Number("rate_rad_s", 0.1, -100.0, 100.0);
+  } else if (r.type == "constant") {
+    r.position_m = Point(n, "position");
+  } else if (r.type != "circle76" && r.type != "line63" && r.type != "line91" &&
+             r.type != "line91_hold" && r.type != "circle92") {
+    n.Fail("type",
+           "expected circle76, line63, line91, line91_hold, circle92, circle or constant, got '" +
+               r.type + "'");
+  }
+  return r;
+}
+
+// Per-vehicle overrides of the preset's weights and solver.
+void ApplyOverrides(const ConfigNode& v, const std::string& model, ControllerConfig* c) {
+  const int nx = model == "wheeled" ? WheeledModel::kNx : HovercraftModel::kNx;
+  const int nu = 2;
+  if (v.Has("weights")) {
+    const ConfigNode w = v["weights"];
+    if (w.Has("tracking_q")) c->cost.tracking_q = Diagonal(w, "tracking_q", nx);
+    if (w.Has("tracking_r")) c->cost.tracking_r = Diagonal(w, "tracking_r", nx);
+    if (w.Has("effort_c")) c->cost.effort_c = Diagonal(w, "effort_c", nu);
+    c->cost.angle_weight = w.Number("angle_weight", c->cost.angle_weight, 0.0, 1e6);
+    c->cost.angle_terminal_weight =
+        w.Number("angle_terminal_weight", c->cost.angle_terminal_weight, 0.0, 1e6);
+    c->cost.input_rate_weight = w.Number("input_rate_weight", c->cost.input_rate_weight, 0.0, 1e6);
+    c->cost.angle_mode = Choice(w, "angle_mode", c->cost.angle_mode,
+                                {{"lateral", DesiredAngleMode::kLateral},
+                                 {"literal", DesiredAngleMode::kLiteral},
+                                 {"frozen", DesiredAngleMode::kFrozen}});
+    if (w.Has("formation_weight") || w.Has("formation_terminal_weight")) {
+      for (FormationEdgeConfig& e : c->cost.formation) {
+        e.stage_weight = w.Number("formation_weight", e.stage_weight, 0.0, 1e6);
+        e.terminal_weight = w.Number("formation_terminal_weight", e.terminal_weight, 0.0, 1e6);
+      }
+    }
+    if (w.Has("obstacle_weight")) {
+      for (ObstacleConfig& o : c->cost.obstacles) {
+        o.weight = w.Number("obstacle_weight", o.weight, 0.0, 1e6);
+      }
+    }
+  }
+  if (v.Has("solver")) {
+    const ConfigNode s = v["solver"];
+    c->solver.hessian = Choice(s, "hessian", c->solver.hessian,
+                               {{"gauss_newton", HessianMode::kGaussNewton},
+                                {"gradient_differences", HessianMode::kGradientDifferences}});
+    c->solver.time_budget_s = s.Number("time_budget_s", c->solver.time_budget_s, 1e-3, 10.0);
+    c->solver.max_iterations =
+        static_cast<int>(s.Integer("max_iterations", c->solver.max_iterations, 1, 3000));
+  }
+}
+
+}  // namespace
+
+const char* ToString(Actuation a) { return a == Actuation::kOnTheFly ? "on_the_fly" : "retarded"; }
+
+const char* ToString(NeighbourPrediction p) {
+  switch (p) {
+    case NeighbourPrediction::kSharedPlan:
+      return "shared_plan";
+    case NeighbourPrediction::kConstantVelocity:
+      return "constant_velocity";
+    case NeighbourPrediction::kSigmaShift:
+      return "sigma_shift";
+  }
+  return "?";
+}
+
+PositionReference MakeReference(const ReferenceSpec& s) {
+  if (s.type == "circle76") return ThesisCircle76();
+  if (s.type == "line63") return ThesisLine63();
+  if (s.type == "line91") return ThesisLine91();
+  if (s.type == "line91_hold") return ThesisLine91(true);
+  if (s.type == "circle92") return CircleReference({2.5, 2.5}, 1.5, 0.01);
+  if (s.type == "circle") return CircleReference(s.center_m, s.radius_m, s.rate_rad_s);
+  return ConstantReference(s.position_m);
+}
+
+const FleetVehicle* Scenario::Find(int id) const {
+  for (const FleetVehicle& v : vehicles) {
+    if (v.id == id) return &v;
+  }
+  return nullptr;
+}
+
+ControllerConfig ControllerPreset(const std::string& model, Role role, const RhcSettings& rhc,
+                                  const std::vector<FormationEdge>& edges,
+                                  const std::vector<ObstacleConfig>& obstacles) {
+  std::vector<double> r_ij;
+  for (const FormationEdge& e : edges) r_ij.push_back(e.r_ij_m);
+  ControllerConfig c;
+  if (model == "wheeled") {
+    c = role == Role::kLeader ? WheeledCircleController({}) : WheeledFollowerController(r_ij);
+  } else {
+    c = role == Role::kLeader ? HovercraftObstacleController({})
+                              : HovercraftFollowerController(r_ij);
+  }
+  c.horizon = rhc.horizon;
+  c.period_s = rhc.period_s;
+  // Leaders avoid the world's obstacles with P of (86); followers keep
+  // formation only, as (88) (an obstacle_weight override turns it on).
+  c.cost.obstacles.clear();
+  for (ObstacleConfig o : obstacles) {
+    o.weight = role == Role::kLeader ? o.weight : 0.0;
+    c.cost.obstacles.push_back(o);
+  }
+  return c;
+}
+
+Scenario LoadScenario(const std::string& path) {
+  Scenario s;
+  s.testbed = LoadTestbedConfig(path);
+  const ConfigNode root = ConfigNode::Load(path);
+  s.duration_s = root.Number("duration_s", 20.0, 0.1, 86400.0);
+  s.seed = static_cast<std::uint64_t>(root.Integer("seed", 1, 0, 1LL << 52));
+  if (root.Has("obstacles")) {
+    const ConfigNode os = root["obstacles"];
+    for (std::size_t i = 0; i < os.size(); ++i) {
+      ObstacleConfig o;
+      o.center_m = Point(os[i], "center");
+      o.radius_m = os[i].Number("radius", 0.4, 0.0, 100.0);
+      o.weight = os[i].Number("P", 1.0, 0.0, 1e6);
+      s.obstacles.push_back(o);
+    }
+  }
+  const ConfigNode fleet = root["fleet"];
+  if (fleet.Has("rhc")) {
+    const ConfigNode r = fleet["rhc"];
+    RhcSettings& rhc = s.rhc;
+    rhc.horizon.horizon_s = r.Number("horizon_s", 1.0, 0.05, 60.0);
+    rhc.period_s = r.Number("period_s", 0.1, 0.005, rhc.horizon.horizon_s);
+    rhc.horizon.control_points = static_cast<int>(r.Integer("control_points", 4, 2, 40));
+    rhc.horizon.interpolation_points =
+        static_cast<int>(r.Integer("interpolation_points", 50, 2, wire::kMaxPlanSamples - 1));
+    rhc.actuation = Choice(r, "actuation", Actuation::kOnTheFly,
+                           {{"on_the_fly", Actuation::kOnTheFly},
+                            {"retarded", Actuation::kRetarded}});
+    rhc.prediction = Choice(r, "prediction", NeighbourPrediction::kSharedPlan,
+                            {{"shared_plan", NeighbourPrediction::kSharedPlan},
+                             {"constant_velocity", NeighbourPrediction::kConstantVelocity},
+                             {"sigma_shift", NeighbourPrediction::kSigmaShift}});
+    rhc.sigma_s = r.Number("sigma_s", rhc.sigma_s, 0.0, rhc.horizon.horizon_s);
+    rhc.delay_compensation = r.Bool("delay_compensation", true);
+  }
+  std::map<int, const VehicleConfig*> plant;
+  for (const VehicleConfig& v : s.testbed.plant.vehicles) plant[v.id] = &v;
+  std::set<int> cameras, channels;
+  for (const auto& n : s.testbed.vision.nodes) cameras.insert(n.first);
+  for (const auto& c : s.testbed.radio.channels) channels.insert(c.first);
+
+  const ConfigNode vs = fleet["vehicles"];
+  if (vs.size() == 0) fleet.Fail("vehicles", "needs at least one vehicle");
+  for (std::size_t i = 0; i < vs.size(); ++i) {
+    const ConfigNode v = vs[i];
+    FleetVehicle fv;
+    fv.id = static_cast<int>(v.Integer("id", 0, 0, 65534));
+    fv.index = static_cast<int>(i) + 1;
+    if (s.Find(fv.id)) v.Fail("id", "vehicle " + std::to_string(fv.id) + " is listed twice");
+    const auto p = plant.find(fv.id);
+    if (p == plant.end()) {
+      v.Fail("id", "vehicle " + std::to_string(fv.id) + " has no plant_sim.vehicles entry");
+    }
+    fv.model = p->second->model;
+    fv.simulated = p->second->simulated;
+    if (!cameras.count(fv.id)) {
+      v.Fail("id", "vehicle " + std::to_string(fv.id) +
+                       " has no vision_emulator.nodes entry (its node's address)");
+    }
+    if (!fv.simulated && !channels.count(fv.id)) {
+      v.Fail("id", "vehicle " + std::to_string(fv.id) + " has no radio_bridge.channels entry");
+    }
+    fv.role = Choice(v, "role", Role::kLeader,
+                     {{"leader", Role::kLeader}, {"follower", Role::kFollower}});
+    if (fv.role == Role::kLeader) {
+      fv.reference = LoadReference(v["reference"]);
+    } else {
+      const ConfigNode ns = v["neighbours"];
+      if (ns.size() == 0) v.Fail("neighbours", "a follower needs at least one neighbour");
+      for (std::size_t j = 0; j < ns.size(); ++j) {
+        FormationEdge e;
+        e.neighbour = static_cast<int>(ns[j].Integer("id", 0, 0, 65534));
+        e.r_ij_m = ns[j].Number("r_ij", 0.1, 0.0, 100.0);
+        if (e.neighbour == fv.id) ns[j].Fail("id", "a vehicle cannot be its own neighbour");
+        fv.neighbours.push_back(e);
+      }
+    }
+    fv.controller = ControllerPreset(fv.model, fv.role, s.rhc, fv.neighbours, s.obstacles);
+    if (s.rhc.prediction == NeighbourPrediction::kSigmaShift && fv.role == Role::kFollower) {
+      const double dt = s.rhc.horizon.horizon_s / s.rhc.horizon.interpolation_points;
+      fv.controller.cost.shift_stages =
+          static_cast<int>(std::lround((fv.index - 1) * s.rhc.sigma_s / dt));
+      if (fv.controller.cost.shift_stages >= s.rhc.horizon.interpolation_points) {
+        vs[i].Fail("id", "(i−1)σ reaches past the horizon for vehicle " + std::to_string(fv.id));
+      }
+    }
+    ApplyOverrides(v, fv.model, &fv.controller);
+    std::erase_if(fv.controller.cost.obstacles, [](const ObstacleConfig& o) { return o.weight <= 0; });
+    s.vehicles.push_back(fv);
+  }
+  // The graph may only name fleet vehicles.
+  for (std::size_t i = 0; i < vs.size(); ++i) {
+    for (std::size_t j = 0; j < s.vehicles[i].neighbours.size(); ++j) {
+      const int n = s.vehicles[i].neighbours[j].neighbour;
+      if (!s.Find(n)) {
+        vs[i]["neighbours"][j].Fail("id", "unknown vehicle " + std::to_string(n) +
+                                              " (not in fleet.vehicles)");
+      }
+    }
+  }
+  return s;
+}
+
+}  // namespace drhc
