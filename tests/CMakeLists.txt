@@ -42,6 +42,12 @@ target_compile_definitions(node_process_test PRIVATE
   DRHC_RADIO_BRIDGE="$<TARGET_FILE:radio_bridge>"
   DRHC_NODE="$<TARGET_FILE:node>")
 add_dependencies(node_process_test clock_master plant_sim vision_emulator radio_bridge node)
+# Whole fleets through the launcher (it runs build/bin's executables).
+drhc_test(fleet_process_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 240)
+target_compile_definitions(fleet_process_test PRIVATE
+  DRHC_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scripts/scenarios"
+  DRHC_EXPERIMENT="${CMAKE_SOURCE_DIR}/scripts/experiment")
+add_dependencies(fleet_process_test clock_master plant_sim vision_emulator radio_bridge node)
 
 add_subdirectory(bench)
 add_subdirectory(fuzz)

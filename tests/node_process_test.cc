@@ -16,30 +16,23 @@ namespace drhc {
 namespace {
 
 using drhc::testing::Process;
+using drhc::testing::ReadFile;
 using drhc::testing::TestPort;
+using drhc::testing::WithTestPorts;
 
 TEST(NodeProcessTest, WheeledLeaderTracksTheCircleThroughCameraAndRadio) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("drhc_node_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   // The committed testbed config with this test's ports and log folder.
-  std::ifstream in(DRHC_SCENARIO_DIR "/testbed_wheeled.yaml");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string text = ss.str();
-  for (int p = 9100; p <= 9110; ++p) {
-    const std::string from = "127.0.0.1:" + std::to_string(p);
-    for (auto at = text.find(from); at != std::string::npos; at = text.find(from)) {
-      text.replace(at, from.size(), "127.0.0.1:" + std::to_string(TestPort(p - 9100 + 1)));
-    }
-  }
+  std::string text = WithTestPorts(ReadFile(DRHC_SCENARIO_DIR "/testbed_wheeled.yaml"));
   for (const char* log : {"plant.csv", "vision.csv", "radio.csv"}) {
     const auto at = text.find(std::string("log: ") + log);
     text.replace(at, 5 + std::string(log).size(), "log: " + (dir / log).string());
   }
   const std::string config = (dir / "testbed.yaml").string();
   std::ofstream(config) << text;
-  const std::string master_address = "127.0.0.1:" + std::to_string(TestPort(1));
+  const std::string master_address = "127.0.0.1:" + std::to_string(TestPort(0));
   Process master({DRHC_CLOCK_MASTER, "--bind", master_address, "--duration", "60"});
   Process plant({DRHC_PLANT_SIM, "--config", config, "--duration", "60"});
   Process vision({DRHC_VISION_EMULATOR, "--config", config, "--duration", "60"});

@@ -9,6 +9,9 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <fstream>
+#include <map>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -92,5 +95,48 @@ class Process {
 
 // A loopback port unlikely to collide between concurrent test runs.
 inline int TestPort(int slot) { return 20000 + (getpid() % 2000) * 10 + slot; }
+
+inline std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A committed scenario's text with its loopback ports moved to this test's:
+// 9100-9103 (clock master, plant, vision, radio) to slots 0-3, the node
+// ports 9110-9115 to slots 4-9.
+inline std::string WithTestPorts(std::string text) {
+  for (int p = 9100; p <= 9115; ++p) {
+    if (p > 9103 && p < 9110) continue;
+    const std::string from = "127.0.0.1:" + std::to_string(p);
+    const int slot = p <= 9103 ? p - 9100 : p - 9110 + 4;
+    const std::string to = "127.0.0.1:" + std::to_string(TestPort(slot));
+    for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at)) {
+      text.replace(at, from.size(), to);
+    }
+  }
+  return text;
+}
+
+// A CSV file with a header row, as rows of column → cell.
+inline std::vector<std::map<std::string, std::string>> ReadCsv(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::vector<std::string> names;
+  std::vector<std::map<std::string, std::string>> rows;
+  if (!std::getline(in, line)) return rows;
+  for (std::stringstream h(line); std::getline(h, line, ',');) names.push_back(line);
+  while (std::getline(in, line)) {
+    std::map<std::string, std::string> row;
+    std::stringstream cells(line);
+    std::string cell;
+    for (std::size_t i = 0; i < names.size() && std::getline(cells, cell, ','); ++i) {
+      row[names[i]] = cell;
+    }
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
 
 }  // namespace drhc::testing

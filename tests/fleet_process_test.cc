@@ -1,0 +1,223 @@
+// Whole fleets as real processes on loopback, started by the launcher
+// (scripts/experiment) from the committed scenarios with this test's ports.
+// Each run bounds its time; the launcher stops every process it started by
+// pid, and the test stops the launcher by pid if it overruns.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+
+#include "tests/process_util.h"
+
+namespace drhc {
+namespace {
+
+namespace fs = std::filesystem;
+using drhc::testing::Process;
+using drhc::testing::ReadCsv;
+using drhc::testing::ReadFile;
+using drhc::testing::WithTestPorts;
+
+struct Run {
+  fs::path dir;
+  std::string output;
+  int exit_code = -1;
+};
+
+fs::path TestDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("drhc_fleet_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// Writes the scenario (with this test's ports) into a fresh folder.
+fs::path PrepareScenario(const std::string& name, const fs::path& dir) {
+  const fs::path scenario = dir / (name + ".yaml");
+  std::ofstream(scenario) << WithTestPorts(ReadFile(DRHC_SCENARIO_DIR "/" + name + ".yaml"));
+  return scenario;
+}
+
+std::vector<std::string> LauncherArgv(const fs::path& scenario, const fs::path& out,
+                                      const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> argv = {"/usr/bin/python3", DRHC_EXPERIMENT, scenario.string(),
+                                   "--out", out.string()};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  return argv;
+}
+
+double Number(const std::map<std::string, std::string>& row, const std::string& key) {
+  const auto it = row.find(key);
+  return it == row.end() ? NAN : std::atof(it->second.c_str());
+}
+
+// Hovercraft positions of plant.csv by time: t_us → vehicle → (x, y).
+std::map<long long, std::map<int, std::pair<double, double>>> HovercraftTruth(const fs::path& csv) {
+  std::map<long long, std::map<int, std::pair<double, double>>> out;
+  for (const auto& r : ReadCsv(csv.string())) {
+    out[std::atoll(r.at("t_us").c_str())][std::atoi(r.at("vehicle").c_str())] = {Number(r, "s3"),
+                                                                                  Number(r, "s4")};
+  }
+  return out;
+}
+
+// Thesis section 6.3: three hovercraft, the leader along (91) past the
+// obstacle (90), followers at r_ij = 0.1 m, 30 s.
+TEST(FleetProcessTest, ThreeHovercraftPassTheObstacleInFormation) {
+  const fs::path dir = TestDir("hover");
+  const fs::path scenario = PrepareScenario("hovercraft_formation_3", dir);
+  Process launcher(LauncherArgv(scenario, dir / "run"));
+  ASSERT_EQ(launcher.Wait(std::chrono::seconds(60)), 0) << launcher.output();
+  const fs::path run = dir / "run";
+  // Every process exited 0 (nodes end at the scenario's end on their own).
+  const std::string codes = ReadFile((run / "exit_codes.yaml").string());
+  for (const char* p : {"clock_master", "plant_sim", "vision_emulator", "radio_bridge", "node_1",
+                        "node_2", "node_3"}) {
+    EXPECT_NE(codes.find(std::string(p) + ": 0"), std::string::npos) << p << "\n" << codes;
+  }
+  // No missed step deadline, and ≈ 10 steps/s over the 30 s.
+  for (int v = 1; v <= 3; ++v) {
+    const std::string out = ReadFile((run / ("node_" + std::to_string(v) + ".out")).string());
+    EXPECT_NE(out.find(" missed 0 "), std::string::npos) << out;
+    EXPECT_GE(ReadCsv((run / ("node_" + std::to_string(v) + ".csv")).string()).size(), 280u);
+  }
+  // The leader never enters the obstacle (ground truth at 100 Hz).
+  const auto truth = HovercraftTruth(run / "plant.csv");
+  double min_clearance = 1e9;
+  for (const auto& [t, p] : truth) {
+    if (p.count(1)) {
+      min_clearance = std::min(min_clearance,
+                               std::hypot(p.at(1).first - 1.5, p.at(1).second - 1.25) - 0.4);
+    }
+  }
+  // Final formation error: mean over edges of |‖p_i − p_j‖ − r_ij| in the last 5 s.
+  const long long end_us = truth.rbegin()->first;
+  double sum = 0;
+  int n = 0;
+  for (const auto& [t, p] : truth) {
+    if (t < end_us - 5'000'000 || p.size() < 3) continue;
+    for (const auto& [i, j] : {std::pair{2, 1}, std::pair{3, 1}, std::pair{3, 2}}) {
+      sum += std::abs(std::hypot(p.at(i).first - p.at(j).first, p.at(i).second - p.at(j).second) -
+                      0.1);
+      ++n;
+    }
+  }
+  ASSERT_GT(n, 0);
+  std::printf("min leader clearance %.3f m, final formation error %.4f m\n", min_clearance, sum / n);
+  EXPECT_GT(min_clearance, 0.0);
+  EXPECT_LE(sum / n, 0.03);
+  fs::remove_all(dir);
+}
+
+// One follower is SIGKILLed mid-run: the others keep running and mark it
+// LOST 500 ms after its last plan (the node checks every 10 ms), and the
+// radio puts its vehicle to neutral within T_cmd + 20 ms of its last command.
+TEST(FleetProcessTest, KilledFollowerIsLostAndItsVehicleGoesNeutral) {
+  const fs::path dir = TestDir("kill");
+  const fs::path scenario = PrepareScenario("wheeled_formation_3", dir);
+  const fs::path run = dir / "run";
+  Process launcher(LauncherArgv(scenario, run, {"--duration", "8"}));
+  // Wait for node 2 to run ~3 s of steps, then kill it by its pid.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (std::chrono::steady_clock::now() < deadline &&
+         (!fs::exists(run / "node_2.csv") || ReadCsv((run / "node_2.csv").string()).size() < 30)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  const std::string pids = ReadFile((run / "pids.yaml").string());
+  const auto at = pids.find("node_2: ");
+  ASSERT_NE(at, std::string::npos) << pids;
+  const pid_t node2 = std::atoi(pids.c_str() + at + 8);
+  ASSERT_GT(node2, 0);
+  ASSERT_EQ(kill(node2, SIGKILL), 0);
+  // The launcher goes on without node 2 and reports it as failed.
+  EXPECT_EQ(launcher.Wait(std::chrono::seconds(40)), 1) << launcher.output();
+
+  const std::string codes = ReadFile((run / "exit_codes.yaml").string());
+  EXPECT_NE(codes.find("node_1: 0"), std::string::npos) << codes;
+  EXPECT_NE(codes.find("node_3: 0"), std::string::npos) << codes;
+  EXPECT_NE(codes.find("node_2: -9"), std::string::npos) << codes;
+  // The survivors stepped to the end (t = 8 s).
+  for (int v : {1, 3}) {
+    const auto rows = ReadCsv((run / ("node_" + std::to_string(v) + ".csv")).string());
+    ASSERT_FALSE(rows.empty());
+    EXPECT_GE(Number(rows.back(), "t_s"), 7.8) << v;
+  }
+  // Node 3 (neighbours 1 and 2) prints the transition with the plan's age.
+  const std::string out3 = ReadFile((run / "node_3.out").string());
+  const auto lost = out3.find("neighbour 2 lost at t ");
+  ASSERT_NE(lost, std::string::npos) << out3;
+  const auto ago = out3.find("(last plan ", lost);
+  const double age_ms = std::atof(out3.c_str() + ago + 11);
+  std::printf("node 3 marked node 2 LOST %.1f ms after its last plan\n", age_ms);
+  EXPECT_GT(age_ms, 500.0);
+  EXPECT_LE(age_ms, 515.0);  // 500 ms + the 10 ms check + scheduling
+  // node 3's log shows 2 lost from then on, with lost_events counted.
+  const auto rows3 = ReadCsv((run / "node_3.csv").string());
+  EXPECT_NE(rows3.back().at("neighbour_states").find("lost"), std::string::npos);
+  EXPECT_EQ(rows3.back().at("lost_events"), "1");
+
+  // Radio: the last valid command for vehicle 2, then its first neutral frame.
+  long long last_command = -1;
+  for (const auto& r : ReadCsv((run / "radio_commands.csv").string())) {
+    if (r.at("vehicle") == "2" && r.at("valid") == "1") last_command = std::atoll(r.at("t_us").c_str());
+  }
+  ASSERT_GT(last_command, 0);
+  long long neutral_at = -1;
+  for (const auto& r : ReadCsv((run / "radio.csv").string())) {
+    const long long t = std::atoll(r.at("t_us").c_str());
+    if (r.at("vehicle") == "2" && t > last_command && r.at("neutral") == "1") {
+      neutral_at = t;
+      break;
+    }
+  }
+  ASSERT_GT(neutral_at, 0);
+  const double delay_ms = (neutral_at - last_command) * 1e-3;
+  std::printf("radio: vehicle 2 neutral %.1f ms after its last command\n", delay_ms);
+  EXPECT_LE(delay_ms, 100.0 + 20.0);  // T_cmd + 20 ms
+  fs::remove_all(dir);
+}
+
+// A bad scenario makes the launcher exit non-zero naming the key, and
+// nothing starts (no run folder is made).
+TEST(FleetProcessTest, BadScenarioNamesTheKeyAndStartsNothing) {
+  const fs::path dir = TestDir("bad");
+  const std::string good = ReadFile(DRHC_SCENARIO_DIR "/wheeled_formation_3.yaml");
+  struct Case {
+    std::string from, to, key;
+  };
+  const std::vector<Case> cases = {
+      // missing key: a leader without its reference
+      {"role: leader, reference: {type: circle76}", "role: leader", "fleet.vehicles[0].reference"},
+      // wrong type
+      {"period_s: 0.1", "period_s: fast", "fleet.rhc.period_s"},
+      // unknown vehicle in the graph
+      {"neighbours: [{id: 1, r_ij: 0.1}, {id: 2, r_ij: 0.1}]",
+       "neighbours: [{id: 1, r_ij: 0.1}, {id: 7, r_ij: 0.1}]", "fleet.vehicles[2].neighbours[1].id"},
+      // negative δ
+      {"period_s: 0.1", "period_s: -0.1", "fleet.rhc.period_s"},
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    std::string text = good;
+    const auto at = text.find(cases[i].from);
+    ASSERT_NE(at, std::string::npos) << cases[i].from;
+    text.replace(at, cases[i].from.size(), cases[i].to);
+    const fs::path scenario = dir / ("bad_" + std::to_string(i) + ".yaml");
+    std::ofstream(scenario) << text;
+    const fs::path out = dir / ("run_" + std::to_string(i));
+    std::string cmd;
+    for (const std::string& a : LauncherArgv(scenario, out)) cmd += "'" + a + "' ";
+    Process launcher({"/bin/sh", "-c", cmd + "2>&1"});
+    EXPECT_EQ(launcher.Wait(std::chrono::seconds(20)), 2) << launcher.output();
+    EXPECT_NE(launcher.output().find("key '" + cases[i].key + "'"), std::string::npos)
+        << cases[i].key << "\n"
+        << launcher.output();
+    EXPECT_NE(launcher.output().find(scenario.string()), std::string::npos) << launcher.output();
+    EXPECT_FALSE(fs::exists(out)) << "a process was started for case " << i;
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace drhc
