@@ -9,6 +9,7 @@
 #include "common/models/perturb.h"
 #include "common/net/synced_clock.h"
 #include "common/sim/plant.h"
+#include "common/sim/radio.h"
 
 int main(int argc, char** argv) {
   using namespace drhc;
@@ -24,6 +25,18 @@ int main(int argc, char** argv) {
     net::UdpEndpoint ep(loop.io(), ec);
     net::SyncedClock clock(&loop, &ep, net::ParseEndpoint(cfg.clock_master_address));
     const net::udp::endpoint vision = net::ParseEndpoint(cfg.vision.address);
+    // Mixed reality: a simulated vehicle's truth goes straight to its node,
+    // and its node's Commands are played out here, exactly (no D/A, no rate
+    // limit, no link), with the radio's fail-safe timeout.
+    std::map<int, net::udp::endpoint> direct_to;
+    std::map<int, RadioChannel> direct;
+    for (const VehicleConfig& v : cfg.plant.vehicles) {
+      if (!v.simulated) continue;
+      for (const auto& [id, address] : cfg.vision.nodes) {
+        if (id == v.id) direct_to[id] = net::ParseEndpoint(address);
+      }
+      direct.emplace(v.id, RadioChannel(DirectChannel(cfg.radio.channel, 2)));
+    }
 
     Plant plant(cfg.plant.step_s);
     std::map<int, int> index;  // vehicle id → plant index
@@ -51,8 +64,13 @@ int main(int argc, char** argv) {
             static_cast<int>(a->voltages.size()) != plant.vehicle(it->second).u.size()) {
           return;  // not ours, or the wrong size: ignored (and never trusted)
         }
+        if (direct.count(a->vehicle)) return;  // simulated: only its node drives it
         plant.SetInput(it->second,
                        Eigen::Map<const Eigen::VectorXd>(a->voltages.data(), a->voltages.size()));
+      } else if (const auto* c = std::get_if<wire::Command>(&m.payload)) {
+        const auto ch = direct.find(c->vehicle);
+        const auto now = clock.ToGlobal(rx);
+        if (ch != direct.end() && now) ch->second.OnCommand(*c, *now);
       }
     });
     // Real time: advance in step_s increments against the monotonic clock; a
@@ -65,6 +83,9 @@ int main(int argc, char** argv) {
       const std::int64_t now = net::MonotonicNowUs();
       if (now - sim_local_us > 2 * step_us) ++overruns;
       while (sim_local_us + step_us <= now) {
+        if (const auto global = clock.ToGlobal(sim_local_us)) {
+          for (auto& [id, ch] : direct) plant.SetInput(index[id], ch.Frame(*global));
+        }
         plant.Advance(cfg.plant.step_s);
         sim_local_us += step_us;
         if (++steps % truth_every != 0) continue;
@@ -77,7 +98,8 @@ int main(int argc, char** argv) {
           t.time_us = *global;
           t.state.assign(v.x.data(), v.x.data() + v.x.size());
           t.input.assign(v.u.data(), v.u.data() + v.u.size());
-          ep.Send(t, *global, vision);
+          const auto d = direct_to.find(id);
+          ep.Send(t, *global, d != direct_to.end() ? d->second : vision);
           log << *global << ',' << id;
           for (std::size_t k = 0; k < 6; ++k) {
             log << ',';

@@ -28,6 +28,9 @@ int main(int argc, char** argv) {
     for (const auto& [id, address] : cfg.vision.nodes) nodes[id] = net::ParseEndpoint(address);
     std::map<int, VisionEmulator> cameras;
     for (const auto& [id, address] : cfg.vision.nodes) {
+      bool simulated = false;  // mixed reality: no camera for simulated vehicles
+      for (const VehicleConfig& v : cfg.plant.vehicles) simulated |= v.id == id && v.simulated;
+      if (simulated) continue;
       VisionConfig c = cfg.vision.camera;
       c.seed += static_cast<std::uint64_t>(id);  // independent noise per vehicle
       cameras.emplace(id, VisionEmulator(c));

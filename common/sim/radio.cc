@@ -6,6 +6,16 @@
 
 namespace drhc {
 
+RadioConfig DirectChannel(const RadioConfig& radio, int num_inputs) {
+  RadioConfig c = radio;
+  c.dac_bits = 24;
+  c.rate_limit_v_per_s = 1e9;
+  c.valid_commands_to_arm = 1;
+  c.frame_hz = 1000.0;  // the plant's step
+  c.neutral_v = Eigen::VectorXd::Zero(num_inputs);
+  return c;
+}
+
 RadioChannel::RadioChannel(RadioConfig cfg)
     : cfg_(std::move(cfg)), nu_(static_cast<int>(cfg_.neutral_v.size())) {
   if (nu_ < 1 || nu_ > wire::kMaxInputSize || !(cfg_.frame_hz > 0) || cfg_.dac_bits < 1 ||

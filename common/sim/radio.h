@@ -33,6 +33,11 @@ struct RadioConfig {
   double max_command_age_s = 0.1;     // a command starting longer ago than this is stale
 };
 
+// The channel of a simulated vehicle (mixed reality): inputs apply as
+// commanded (24-bit D/A, no rate limit, armed by the first command) within
+// the given range, with the radio's timeout to neutral (zero).
+RadioConfig DirectChannel(const RadioConfig& radio, int num_inputs);
+
 class RadioChannel {
  public:
   explicit RadioChannel(RadioConfig cfg);
