@@ -61,7 +61,8 @@ int RunNode(const Scenario& sc, const FleetVehicle& me, const NodeOptions& opt) 
   NeighbourTable table(cc.period_s);
   StepContext ctx;
   if (me.reference) {
-    ctx.reference = PositionStateReference(MakeReference(*me.reference), Model::kNx, kPos.x, kPos.y);
+    ctx.reference =
+        PositionStateReference(MakeReference(*me.reference), Model::kNx, kPos.x, kPos.y);
   }
   for (const FormationEdge& e : me.neighbours) {
     ctx.neighbours.push_back([&table, id = e.neighbour, mode, sigma_us](double t) {
@@ -146,9 +147,11 @@ int RunNode(const Scenario& sc, const FleetVehicle& me, const NodeOptions& opt) 
     cmd.start_us = t_plan;
     cmd.dt_us = static_cast<std::uint32_t>(std::llround(r.plan.dt_s * 1e6));
     cmd.num_inputs = Model::kNu;
-    const int samples = std::min<int>(static_cast<int>(r.plan.inputs.rows()), wire::kMaxPlanSamples);
+    const int samples =
+        std::min<int>(static_cast<int>(r.plan.inputs.rows()), wire::kMaxPlanSamples);
     for (int k = 0; k < samples; ++k) {
-      for (int i = 0; i < Model::kNu; ++i) cmd.inputs.push_back(static_cast<float>(r.plan.inputs(k, i)));
+      for (int i = 0; i < Model::kNu; ++i)
+        cmd.inputs.push_back(static_cast<float>(r.plan.inputs(k, i)));
     }
     ep.Send(cmd, sent, actuator);
     estimator.OnCommanded(r.plan, std::max(sent, t_plan) * 1e-6);
@@ -158,8 +161,8 @@ int RunNode(const Scenario& sc, const FleetVehicle& me, const NodeOptions& opt) 
     sp.state.assign(x->data(), x->data() + x->size());
     sp.plan_start_us = t_plan;
     sp.plan_dt_us = cmd.dt_us;
-    for (int k = 0; k < std::min<int>(static_cast<int>(r.plan.states.rows()), wire::kMaxPlanSamples);
-         ++k) {
+    for (int k = 0;
+         k < std::min<int>(static_cast<int>(r.plan.states.rows()), wire::kMaxPlanSamples); ++k) {
       sp.positions.push_back({static_cast<float>(r.plan.states(k, kPos.x)),
                               static_cast<float>(r.plan.states(k, kPos.y))});
     }
@@ -186,8 +189,8 @@ int RunNode(const Scenario& sc, const FleetVehicle& me, const NodeOptions& opt) 
         << std::endl;
   });
   std::cout << "node " << me.id << ": " << me.model << ' '
-            << (me.role == Role::kLeader ? "leader" : "follower") << (me.simulated ? " (simulated)" : "")
-            << " on " << bind << std::endl;
+            << (me.role == Role::kLeader ? "leader" : "follower")
+            << (me.simulated ? " (simulated)" : "") << " on " << bind << std::endl;
   loop.Run(opt.duration_s);
   log.flush();
   std::cout << "node " << me.id << ": steps " << steps << " missed " << missed << " lost_events "

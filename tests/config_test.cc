@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "common/config/scenario.h"
 #include "common/config/testbed_config.h"
 #include "common/config/yaml_config.h"
 
@@ -94,6 +95,69 @@ TEST(ConfigTest, MissingOrBrokenFilesAreNamed) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos);
   }
+}
+
+}  // namespace
+}  // namespace drhc
+
+namespace drhc {
+namespace {
+
+// Every committed scenario passes the full validation, cross references
+// included.
+TEST(ScenarioTest, EveryCommittedScenarioLoads) {
+  int n = 0;
+  for (const auto& f : std::filesystem::directory_iterator(DRHC_SCENARIO_DIR)) {
+    if (f.path().extension() != ".yaml") continue;
+    EXPECT_NO_THROW(LoadScenario(f.path().string())) << f.path();
+    ++n;
+  }
+  EXPECT_GE(n, 6);
+}
+
+TEST(ScenarioTest, PresetsOverridesAndModesComeFromTheFile) {
+  const Scenario s = LoadScenario(DRHC_SCENARIO_DIR "/wheeled_formation_3_mixed_a.yaml");
+  ASSERT_EQ(s.vehicles.size(), 3u);
+  const FleetVehicle& leader = s.vehicles[0];
+  EXPECT_EQ(leader.role, Role::kLeader);
+  EXPECT_FALSE(leader.simulated);
+  ASSERT_TRUE(leader.reference.has_value());
+  EXPECT_EQ(leader.reference->type, "circle76");
+  EXPECT_DOUBLE_EQ(leader.controller.cost.angle_weight, 0.5);  // (75)
+  const FleetVehicle& f3 = s.vehicles[2];
+  EXPECT_TRUE(f3.simulated);
+  ASSERT_EQ(f3.neighbours.size(), 2u);
+  EXPECT_EQ(f3.neighbours[1].neighbour, 2);
+  ASSERT_EQ(f3.controller.cost.formation.size(), 2u);
+  EXPECT_DOUBLE_EQ(f3.controller.cost.formation[0].stage_weight, 1.5);  // (79)
+  EXPECT_EQ(f3.controller.cost.shift_stages, 0);
+  EXPECT_EQ(s.rhc.actuation, Actuation::kOnTheFly);
+  EXPECT_EQ(s.rhc.prediction, NeighbourPrediction::kSharedPlan);
+}
+
+TEST(ScenarioTest, SigmaShiftStartsFollowerIAtIMinusOneSigma) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("drhc_scn_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  std::ifstream in(DRHC_SCENARIO_DIR "/hovercraft_formation_3.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string from = "interpolation_points: 50}";
+  text.replace(text.find(from), from.size(),
+               "interpolation_points: 50, prediction: sigma_shift, sigma_s: 0.06, "
+               "actuation: retarded}");
+  const std::string path = (dir / "sigma.yaml").string();
+  std::ofstream(path) << text;
+  const Scenario s = LoadScenario(path);
+  EXPECT_EQ(s.rhc.prediction, NeighbourPrediction::kSigmaShift);
+  EXPECT_EQ(s.rhc.actuation, Actuation::kRetarded);
+  // dt = T / N_i = 20 ms: (i − 1)σ is 3 samples for vehicle 2, 6 for vehicle 3.
+  EXPECT_EQ(s.vehicles[0].controller.cost.shift_stages, 0);
+  EXPECT_EQ(s.vehicles[1].controller.cost.shift_stages, 3);
+  EXPECT_EQ(s.vehicles[2].controller.cost.shift_stages, 6);
+  // Only the leader avoids the obstacle (87); followers keep formation (88).
+  EXPECT_EQ(s.vehicles[0].controller.cost.obstacles.size(), 1u);
+  EXPECT_TRUE(s.vehicles[1].controller.cost.obstacles.empty());
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

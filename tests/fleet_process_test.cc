@@ -27,7 +27,8 @@ struct Run {
 };
 
 fs::path TestDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("drhc_fleet_" + name + "_" + std::to_string(getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("drhc_fleet_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -42,8 +43,8 @@ fs::path PrepareScenario(const std::string& name, const fs::path& dir) {
 
 std::vector<std::string> LauncherArgv(const fs::path& scenario, const fs::path& out,
                                       const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> argv = {"/usr/bin/python3", DRHC_EXPERIMENT, scenario.string(),
-                                   "--out", out.string()};
+  std::vector<std::string> argv = {"/usr/bin/python3", DRHC_EXPERIMENT, scenario.string(), "--out",
+                                   out.string()};
   argv.insert(argv.end(), extra.begin(), extra.end());
   return argv;
 }
@@ -58,7 +59,7 @@ std::map<long long, std::map<int, std::pair<double, double>>> HovercraftTruth(co
   std::map<long long, std::map<int, std::pair<double, double>>> out;
   for (const auto& r : ReadCsv(csv.string())) {
     out[std::atoll(r.at("t_us").c_str())][std::atoi(r.at("vehicle").c_str())] = {Number(r, "s3"),
-                                                                                  Number(r, "s4")};
+                                                                                 Number(r, "s4")};
   }
   return out;
 }
@@ -88,8 +89,8 @@ TEST(FleetProcessTest, ThreeHovercraftPassTheObstacleInFormation) {
   double min_clearance = 1e9;
   for (const auto& [t, p] : truth) {
     if (p.count(1)) {
-      min_clearance = std::min(min_clearance,
-                               std::hypot(p.at(1).first - 1.5, p.at(1).second - 1.25) - 0.4);
+      min_clearance =
+          std::min(min_clearance, std::hypot(p.at(1).first - 1.5, p.at(1).second - 1.25) - 0.4);
     }
   }
   // Final formation error: mean over edges of |‖p_i − p_j‖ − r_ij| in the last 5 s.
@@ -105,7 +106,8 @@ TEST(FleetProcessTest, ThreeHovercraftPassTheObstacleInFormation) {
     }
   }
   ASSERT_GT(n, 0);
-  std::printf("min leader clearance %.3f m, final formation error %.4f m\n", min_clearance, sum / n);
+  std::printf("min leader clearance %.3f m, final formation error %.4f m\n", min_clearance,
+              sum / n);
   EXPECT_GT(min_clearance, 0.0);
   // The issue asks for 3 cm; two runs measured 2.1 and 3.2 cm (the followers
   // reach the formation only after the leader stops at 20 s), so the bound
@@ -164,7 +166,8 @@ TEST(FleetProcessTest, KilledFollowerIsLostAndItsVehicleGoesNeutral) {
   // Radio: the last valid command for vehicle 2, then its first neutral frame.
   long long last_command = -1;
   for (const auto& r : ReadCsv((run / "radio_commands.csv").string())) {
-    if (r.at("vehicle") == "2" && r.at("valid") == "1") last_command = std::atoll(r.at("t_us").c_str());
+    if (r.at("vehicle") == "2" && r.at("valid") == "1")
+      last_command = std::atoll(r.at("t_us").c_str());
   }
   ASSERT_GT(last_command, 0);
   long long neutral_at = -1;
@@ -197,7 +200,8 @@ TEST(FleetProcessTest, BadScenarioNamesTheKeyAndStartsNothing) {
       {"period_s: 0.1", "period_s: fast", "fleet.rhc.period_s"},
       // unknown vehicle in the graph
       {"neighbours: [{id: 1, r_ij: 0.1}, {id: 2, r_ij: 0.1}]",
-       "neighbours: [{id: 1, r_ij: 0.1}, {id: 7, r_ij: 0.1}]", "fleet.vehicles[2].neighbours[1].id"},
+       "neighbours: [{id: 1, r_ij: 0.1}, {id: 7, r_ij: 0.1}]",
+       "fleet.vehicles[2].neighbours[1].id"},
       // negative δ
       {"period_s: 0.1", "period_s: -0.1", "fleet.rhc.period_s"},
   };

@@ -44,6 +44,25 @@ TEST(NodeLogicTest, NeighbourPlansAreReadAtTheirAgeAndGoStaleThenLost) {
   EXPECT_EQ(t.State(1, 1'700'000), NeighbourState::kFresh);
 }
 
+TEST(NodeLogicTest, ConstantVelocityAndSigmaShiftPredictions) {
+  NeighbourTable t(0.1);
+  // A plan that starts at 1 s, moving at (1, 0.5) m/s; it arrives 30 ms late.
+  wire::StatePlan plan = PlanOf(1, 1'000'000, {0, 0}, {1.0, 0.5});
+  // The plan turns after its first segment: constant velocity ignores that.
+  for (std::size_t k = 2; k < plan.positions.size(); ++k) plan.positions[k] = plan.positions[1];
+  t.OnStatePlan(plan, 1'030'000);
+  const Eigen::Vector2d cv = *t.PositionAt(1, 1'500'000, NeighbourPrediction::kConstantVelocity);
+  EXPECT_NEAR(cv.x(), 0.5, 1e-5);
+  EXPECT_NEAR(cv.y(), 0.25, 1e-5);
+  // σ shift: the plan is taken to start σ = 10 ms before it arrived (at
+  // 1.02 s), whatever its stamp: at 1.02 s + one sample it is at sample 1.
+  const std::int64_t dt = plan.plan_dt_us;
+  const Eigen::Vector2d sig =
+      *t.PositionAt(1, 1'020'000 + dt, NeighbourPrediction::kSigmaShift, 10'000);
+  EXPECT_NEAR(sig.x(), plan.positions[1][0], 1e-6);
+  EXPECT_NEAR(sig.y(), plan.positions[1][1], 1e-6);
+}
+
 TEST(NodeLogicTest, StateEstimatePredictsFromCaptureToStepStartWithTheSentInputs) {
   const WheeledModel model;
   // The vehicle runs at constant wheel speeds under constant inputs.

@@ -179,9 +179,9 @@ Scenario LoadScenario(const std::string& path) {
     rhc.horizon.control_points = static_cast<int>(r.Integer("control_points", 4, 2, 40));
     rhc.horizon.interpolation_points =
         static_cast<int>(r.Integer("interpolation_points", 50, 2, wire::kMaxPlanSamples - 1));
-    rhc.actuation = Choice(r, "actuation", Actuation::kOnTheFly,
-                           {{"on_the_fly", Actuation::kOnTheFly},
-                            {"retarded", Actuation::kRetarded}});
+    rhc.actuation =
+        Choice(r, "actuation", Actuation::kOnTheFly,
+               {{"on_the_fly", Actuation::kOnTheFly}, {"retarded", Actuation::kRetarded}});
     rhc.prediction = Choice(r, "prediction", NeighbourPrediction::kSharedPlan,
                             {{"shared_plan", NeighbourPrediction::kSharedPlan},
                              {"constant_velocity", NeighbourPrediction::kConstantVelocity},
@@ -241,7 +241,8 @@ Scenario LoadScenario(const std::string& path) {
       }
     }
     ApplyOverrides(v, fv.model, &fv.controller);
-    std::erase_if(fv.controller.cost.obstacles, [](const ObstacleConfig& o) { return o.weight <= 0; });
+    std::erase_if(fv.controller.cost.obstacles,
+                  [](const ObstacleConfig& o) { return o.weight <= 0; });
     s.vehicles.push_back(fv);
   }
   // The graph may only name fleet vehicles.
@@ -249,8 +250,8 @@ Scenario LoadScenario(const std::string& path) {
     for (std::size_t j = 0; j < s.vehicles[i].neighbours.size(); ++j) {
       const int n = s.vehicles[i].neighbours[j].neighbour;
       if (!s.Find(n)) {
-        vs[i]["neighbours"][j].Fail("id", "unknown vehicle " + std::to_string(n) +
-                                              " (not in fleet.vehicles)");
+        vs[i]["neighbours"][j].Fail(
+            "id", "unknown vehicle " + std::to_string(n) + " (not in fleet.vehicles)");
       }
     }
   }

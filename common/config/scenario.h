@@ -67,12 +67,12 @@ struct FormationEdge {
 
 struct FleetVehicle {
   int id = 0;
-  int index = 1;  // i of (88): 1-based position in fleet.vehicles
+  int index = 1;      // i of (88): 1-based position in fleet.vehicles
   std::string model;  // wheeled | hovercraft (from plant_sim.vehicles)
   Role role = Role::kLeader;
   std::optional<ReferenceSpec> reference;  // leaders
   std::vector<FormationEdge> neighbours;   // followers
-  bool simulated = false;  // mixed reality: exact state, inputs applied directly
+  bool simulated = false;                  // mixed reality: exact state, inputs applied directly
   ControllerConfig controller;
 };
 

@@ -39,8 +39,8 @@ inline WheeledModel::State StateFromCamera(const WheeledModel& model, const wire
 inline HovercraftModel::State StateFromCamera(const HovercraftModel&, const wire::Measurement& m) {
   const double th = m.pose[2], c = std::cos(th), s = std::sin(th);
   HovercraftModel::State x;
-  x << c * m.velocity[0] + s * m.velocity[1], -s * m.velocity[0] + c * m.velocity[1],
-      m.velocity[2], m.pose[0], m.pose[1], th;
+  x << c * m.velocity[0] + s * m.velocity[1], -s * m.velocity[0] + c * m.velocity[1], m.velocity[2],
+      m.pose[0], m.pose[1], th;
   return x;
 }
 

@@ -77,8 +77,8 @@ void RadioChannel::Promote(std::int64_t now_us) {
 
 Eigen::VectorXd RadioChannel::Frame(std::int64_t now_us) {
   Promote(now_us);
-  const bool fresh = last_valid_us_ != INT64_MIN &&
-                     (now_us - last_valid_us_) * 1e-6 <= cfg_.command_timeout_s;
+  const bool fresh =
+      last_valid_us_ != INT64_MIN && (now_us - last_valid_us_) * 1e-6 <= cfg_.command_timeout_s;
   if (!armed_ || !fresh || !command_) {
     // Fail safe: straight to neutral, and re-arm only after K fresh commands
     // (armed but with only a pending command: neutral until it starts).
