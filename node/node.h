@@ -174,7 +174,7 @@ int RunNode(const Scenario& sc, const FleetVehicle& me, const NodeOptions& opt) 
     log << t_s * 1e-6 << ',' << (*x)[kPos.x] << ',' << (*x)[kPos.y] << ','
         << (*x)[ModelLayout<Model>::kTheta] << ',';
     if (ctx.reference) {
-      const Eigen::VectorXd ref = ctx.reference(t_s * 1e-6);
+      const Eigen::VectorXd ref = ctx.reference(t_plan * 1e-6);  // where x is
       log << ref[kPos.x] << ',' << ref[kPos.y];
     } else {
       log << ',';
