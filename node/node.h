@@ -6,7 +6,8 @@
 //      (17)) from the latest measurement, predicted with the inputs commanded;
 //   2. each neighbour's state (FRESH, STALE, LOST) and its prediction;
 //   3. the solve; its Command goes to the radio (to plant_sim for a simulated
-//      vehicle) as soon as it ends, its StatePlan to every other node;
+//      vehicle) as soon as it ends, its StatePlan to every node that has it
+//      as a neighbour;
 //   4. one CSV row.
 // Steps run from global t = 0 on (before it, the node only syncs).
 // A step that starts more than δ late, or whose solve ends after the next
@@ -18,7 +19,7 @@
 #include <sstream>
 
 #include "common/config/scenario.h"
-#include "common/net/synced_clock.h"
+#include "common/config/synced_process.h"
 #include "common/rhc/state_estimate.h"
 
 namespace drhc {
@@ -36,23 +37,22 @@ int RunNode(const Scenario& sc, const FleetVehicle& me, const NodeOptions& opt) 
   using State = typename Model::State;
   constexpr PositionIndex kPos = ModelLayout<Model>::kPos;
   const TestbedConfig& cfg = sc.testbed;
-  std::string bind;
-  for (const auto& [id, address] : cfg.vision.nodes) {
-    if (id == me.id) bind = address;
-  }
-  net::EventLoop loop;
-  net::EndpointConfig ec;
-  net::SetBind(&ec, bind);
-  ec.sender_id = static_cast<std::uint16_t>(me.id);
-  ec.key = cfg.key;
-  net::UdpEndpoint ep(loop.io(), ec);
-  net::SyncedClock clock(&loop, &ep, net::ParseEndpoint(cfg.clock_master_address));
+  const std::string& bind = cfg.vision.nodes.at(me.id);  // LoadScenario checked it exists
+  SyncedProcess process(cfg, bind, static_cast<std::uint16_t>(me.id));
+  net::EventLoop& loop = process.loop;
+  net::UdpEndpoint& ep = process.ep;
+  net::SyncedClock& clock = process.clock;
   // A simulated vehicle's inputs go straight to the plant.
   const net::udp::endpoint actuator =
       net::ParseEndpoint(me.simulated ? cfg.plant.address : cfg.radio.address);
-  std::vector<net::udp::endpoint> others;  // every other node gets our StatePlan
-  for (const auto& [id, address] : cfg.vision.nodes) {
-    if (id != me.id) others.push_back(net::ParseEndpoint(address));
+  std::vector<net::udp::endpoint> others;  // the nodes whose cost uses our StatePlan
+  for (const FleetVehicle& v : sc.vehicles) {
+    for (const FormationEdge& e : v.neighbours) {
+      if (e.neighbour == me.id) {
+        others.push_back(net::ParseEndpoint(cfg.vision.nodes.at(v.id)));
+        break;
+      }
+    }
   }
 
   const ControllerConfig& cc = me.controller;
@@ -76,7 +76,10 @@ int RunNode(const Scenario& sc, const FleetVehicle& me, const NodeOptions& opt) 
 
   std::ofstream log(opt.log_path);
   if (!log) throw std::runtime_error("cannot write the log " + opt.log_path);
-  log << "t_s,x,y,theta,ref_x,ref_y,state,measurement_age_ms,solve_ms,iterations,status,cost,"
+  // x, y, θ, the reference and the state are at the plan start t_plan_s
+  // (t_s on the fly, t_s + δ retarded).
+  log << "t_s,t_plan_s,x,y,theta,ref_x,ref_y,state,measurement_age_ms,solve_ms,iterations,status,"
+         "cost,"
          "fallback,neutral,u0,u1,actuation,neighbour_ids,neighbour_ages_ms,neighbour_states,"
          "lost_events,missed\n";
   log.precision(9);
@@ -171,10 +174,10 @@ int RunNode(const Scenario& sc, const FleetVehicle& me, const NodeOptions& opt) 
     sp.status = static_cast<std::uint8_t>(r.solve.status);
     ep.SendToAll(sp, sent, others);
     ++steps;
-    log << t_s * 1e-6 << ',' << (*x)[kPos.x] << ',' << (*x)[kPos.y] << ','
+    log << t_s * 1e-6 << ',' << t_plan * 1e-6 << ',' << (*x)[kPos.x] << ',' << (*x)[kPos.y] << ','
         << (*x)[ModelLayout<Model>::kTheta] << ',';
     if (ctx.reference) {
-      const Eigen::VectorXd ref = ctx.reference(t_plan * 1e-6);  // where x is
+      const Eigen::VectorXd ref = ctx.reference(t_plan * 1e-6);
       log << ref[kPos.x] << ',' << ref[kPos.y];
     } else {
       log << ',';

@@ -5,9 +5,9 @@
 #include <fstream>
 #include <iostream>
 
+#include "common/config/synced_process.h"
 #include "common/config/testbed_args.h"
 #include "common/models/perturb.h"
-#include "common/net/synced_clock.h"
 #include "common/sim/plant.h"
 #include "common/sim/radio.h"
 
@@ -17,13 +17,10 @@ int main(int argc, char** argv) {
   if (const auto rc = ParseTestbedArgs(argc, argv, "plant_sim", &args)) return *rc;
   const TestbedConfig& cfg = args.config;
   try {
-    net::EventLoop loop;
-    net::EndpointConfig ec;
-    net::SetBind(&ec, cfg.plant.address);
-    ec.sender_id = 0xFF01;
-    ec.key = cfg.key;
-    net::UdpEndpoint ep(loop.io(), ec);
-    net::SyncedClock clock(&loop, &ep, net::ParseEndpoint(cfg.clock_master_address));
+    SyncedProcess process(cfg, cfg.plant.address, kPlantSimSender);
+    net::EventLoop& loop = process.loop;
+    net::UdpEndpoint& ep = process.ep;
+    net::SyncedClock& clock = process.clock;
     const net::udp::endpoint vision = net::ParseEndpoint(cfg.vision.address);
     // Mixed reality: a simulated vehicle's truth goes straight to its node,
     // and its node's Commands are played out here, exactly (no D/A, no rate
@@ -32,9 +29,7 @@ int main(int argc, char** argv) {
     std::map<int, RadioChannel> direct;
     for (const VehicleConfig& v : cfg.plant.vehicles) {
       if (!v.simulated) continue;
-      for (const auto& [id, address] : cfg.vision.nodes) {
-        if (id == v.id) direct_to[id] = net::ParseEndpoint(address);
-      }
+      direct_to[v.id] = net::ParseEndpoint(cfg.vision.nodes.at(v.id));  // checked at load
       direct.emplace(v.id, RadioChannel(DirectChannel(cfg.radio.channel, 2)));
     }
 

@@ -9,8 +9,8 @@
 #include <map>
 #include <random>
 
+#include "common/config/synced_process.h"
 #include "common/config/testbed_args.h"
-#include "common/net/synced_clock.h"
 #include "common/sim/radio.h"
 
 int main(int argc, char** argv) {
@@ -19,13 +19,10 @@ int main(int argc, char** argv) {
   if (const auto rc = ParseTestbedArgs(argc, argv, "radio_bridge", &args)) return *rc;
   const TestbedConfig& cfg = args.config;
   try {
-    net::EventLoop loop;
-    net::EndpointConfig ec;
-    net::SetBind(&ec, cfg.radio.address);
-    ec.sender_id = 0xFF03;
-    ec.key = cfg.key;
-    net::UdpEndpoint ep(loop.io(), ec);
-    net::SyncedClock clock(&loop, &ep, net::ParseEndpoint(cfg.clock_master_address));
+    SyncedProcess process(cfg, cfg.radio.address, kRadioBridgeSender);
+    net::EventLoop& loop = process.loop;
+    net::UdpEndpoint& ep = process.ep;
+    net::SyncedClock& clock = process.clock;
     const net::udp::endpoint plant = net::ParseEndpoint(cfg.plant.address);
     std::map<int, RadioChannel> channels;
     for (const auto& [id, neutral] : cfg.radio.channels) {

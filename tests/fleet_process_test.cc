@@ -185,6 +185,31 @@ TEST(FleetProcessTest, KilledFollowerIsLostAndItsVehicleGoesNeutral) {
   fs::remove_all(dir);
 }
 
+// --hosts: addresses written with a host name are mapped to the host's
+// address, and each process starts behind the host's command prefix.
+TEST(FleetProcessTest, HostNamesMapToAddressesAndPrefixes) {
+  const fs::path dir = TestDir("hosts");
+  std::string text = WithTestPorts(ReadFile(DRHC_SCENARIO_DIR "/testbed_wheeled.yaml"));
+  for (auto at = text.find("127.0.0.1:"); at != std::string::npos; at = text.find("127.0.0.1:")) {
+    text.replace(at, 10, "h1:");
+  }
+  const fs::path scenario = dir / "named.yaml";
+  std::ofstream(scenario) << text;
+  const fs::path hosts = dir / "hosts.yaml";
+  // The prefix notes each start in a file, then runs the command.
+  const fs::path started = dir / "started";
+  std::ofstream(hosts) << "h1: {address: 127.0.0.1, prefix: 'sh -c ''echo x >> " << started.string()
+                       << "; exec \"$@\"'' sh'}\n";
+  const fs::path run = dir / "run";
+  Process launcher(LauncherArgv(scenario, run, {"--duration", "3", "--hosts", hosts.string()}));
+  ASSERT_EQ(launcher.Wait(std::chrono::seconds(30)), 0) << launcher.output();
+  EXPECT_EQ(ReadFile((run / "scenario.yaml").string()).find("h1:"), std::string::npos);
+  EXPECT_GE(ReadCsv((run / "node_1.csv").string()).size(), 20u);
+  // clock_master, plant_sim, vision_emulator, radio_bridge and node 1.
+  EXPECT_EQ(ReadFile(started.string()), "x\nx\nx\nx\nx\n");
+  fs::remove_all(dir);
+}
+
 // A bad scenario makes the launcher exit non-zero naming the key, and
 // nothing starts (no run folder is made).
 TEST(FleetProcessTest, BadScenarioNamesTheKeyAndStartsNothing) {

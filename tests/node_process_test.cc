@@ -6,8 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <thread>
 
 #include "tests/process_util.h"
@@ -16,6 +14,7 @@ namespace drhc {
 namespace {
 
 using drhc::testing::Process;
+using drhc::testing::ReadCsv;
 using drhc::testing::ReadFile;
 using drhc::testing::TestPort;
 using drhc::testing::WithTestPorts;
@@ -51,16 +50,10 @@ TEST(NodeProcessTest, WheeledLeaderTracksTheCircleThroughCameraAndRadio) {
   plant.Kill();
   master.Kill();
   // Tracking error of the node's own estimate against (76) over the last 8 s.
-  std::ifstream f(node_log);
-  std::string line;
-  std::getline(f, line);
   std::vector<std::pair<double, double>> err;  // (t, |p − p_D|)
-  while (std::getline(f, line)) {
-    std::vector<double> v;
-    std::stringstream row(line);
-    std::string cell;
-    while (std::getline(row, cell, ',')) v.push_back(std::atof(cell.c_str()));
-    err.emplace_back(v[0], std::hypot(v[1] - v[4], v[2] - v[5]));
+  for (const auto& r : ReadCsv(node_log)) {
+    const auto num = [&r](const char* k) { return std::atof(r.at(k).c_str()); };
+    err.emplace_back(num("t_s"), std::hypot(num("x") - num("ref_x"), num("y") - num("ref_y")));
   }
   ASSERT_GT(err.size(), 150u);  // ≈ 10 steps/s for ≈ 19 s once synced
   double sum = 0;

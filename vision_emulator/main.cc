@@ -7,8 +7,8 @@
 #include <iostream>
 #include <map>
 
+#include "common/config/synced_process.h"
 #include "common/config/testbed_args.h"
-#include "common/net/synced_clock.h"
 #include "common/sim/vision.h"
 
 int main(int argc, char** argv) {
@@ -17,23 +17,21 @@ int main(int argc, char** argv) {
   if (const auto rc = ParseTestbedArgs(argc, argv, "vision_emulator", &args)) return *rc;
   const TestbedConfig& cfg = args.config;
   try {
-    net::EventLoop loop;
-    net::EndpointConfig ec;
-    net::SetBind(&ec, cfg.vision.address);
-    ec.sender_id = 0xFF02;
-    ec.key = cfg.key;
-    net::UdpEndpoint ep(loop.io(), ec);
-    net::SyncedClock clock(&loop, &ep, net::ParseEndpoint(cfg.clock_master_address));
+    SyncedProcess process(cfg, cfg.vision.address, kVisionEmulatorSender);
+    net::EventLoop& loop = process.loop;
+    net::UdpEndpoint& ep = process.ep;
+    net::SyncedClock& clock = process.clock;
     std::map<int, net::udp::endpoint> nodes;
-    for (const auto& [id, address] : cfg.vision.nodes) nodes[id] = net::ParseEndpoint(address);
     std::map<int, VisionEmulator> cameras;
-    for (const auto& [id, address] : cfg.vision.nodes) {
-      bool simulated = false;  // mixed reality: no camera for simulated vehicles
-      for (const VehicleConfig& v : cfg.plant.vehicles) simulated |= v.id == id && v.simulated;
-      if (simulated) continue;
+    for (const VehicleConfig& v : cfg.plant.vehicles) {
+      const auto node = cfg.vision.nodes.find(v.id);
+      // No camera without a node to send to, nor for a simulated vehicle
+      // (mixed reality: plant_sim sends its node the exact state).
+      if (node == cfg.vision.nodes.end() || v.simulated) continue;
+      nodes[v.id] = net::ParseEndpoint(node->second);
       VisionConfig c = cfg.vision.camera;
-      c.seed += static_cast<std::uint64_t>(id);  // independent noise per vehicle
-      cameras.emplace(id, VisionEmulator(c));
+      c.seed += static_cast<std::uint64_t>(v.id);  // independent noise per vehicle
+      cameras.emplace(v.id, VisionEmulator(c));
     }
     std::ofstream log(cfg.vision.log);
     log << "vehicle,capture_us,release_us,injected_delay_s,x,y,theta,vx,vy,vtheta\n";

@@ -191,8 +191,7 @@ Scenario LoadScenario(const std::string& path) {
   }
   std::map<int, const VehicleConfig*> plant;
   for (const VehicleConfig& v : s.testbed.plant.vehicles) plant[v.id] = &v;
-  std::set<int> cameras, channels;
-  for (const auto& n : s.testbed.vision.nodes) cameras.insert(n.first);
+  std::set<int> channels;
   for (const auto& c : s.testbed.radio.channels) channels.insert(c.first);
 
   const ConfigNode vs = fleet["vehicles"];
@@ -201,7 +200,6 @@ Scenario LoadScenario(const std::string& path) {
     const ConfigNode v = vs[i];
     FleetVehicle fv;
     fv.id = static_cast<int>(v.Integer("id", 0, 0, 65534));
-    fv.index = static_cast<int>(i) + 1;
     if (s.Find(fv.id)) v.Fail("id", "vehicle " + std::to_string(fv.id) + " is listed twice");
     const auto p = plant.find(fv.id);
     if (p == plant.end()) {
@@ -209,7 +207,7 @@ Scenario LoadScenario(const std::string& path) {
     }
     fv.model = p->second->model;
     fv.simulated = p->second->simulated;
-    if (!cameras.count(fv.id)) {
+    if (!s.testbed.vision.nodes.count(fv.id)) {
       v.Fail("id", "vehicle " + std::to_string(fv.id) +
                        " has no vision_emulator.nodes entry (its node's address)");
     }
@@ -234,8 +232,8 @@ Scenario LoadScenario(const std::string& path) {
     fv.controller = ControllerPreset(fv.model, fv.role, s.rhc, fv.neighbours, s.obstacles);
     if (s.rhc.prediction == NeighbourPrediction::kSigmaShift && fv.role == Role::kFollower) {
       const double dt = s.rhc.horizon.horizon_s / s.rhc.horizon.interpolation_points;
-      fv.controller.cost.shift_stages =
-          static_cast<int>(std::lround((fv.index - 1) * s.rhc.sigma_s / dt));
+      // (i − 1)σ with i the 1-based position in fleet.vehicles, in samples.
+      fv.controller.cost.shift_stages = static_cast<int>(std::lround(i * s.rhc.sigma_s / dt));
       if (fv.controller.cost.shift_stages >= s.rhc.horizon.interpolation_points) {
         vs[i].Fail("id", "(i−1)σ reaches past the horizon for vehicle " + std::to_string(fv.id));
       }

@@ -75,8 +75,18 @@ TestbedConfig LoadTestbedConfig(const std::string& path) {
   cam.seed = static_cast<std::uint64_t>(v.Integer("seed", 1, 0, 1LL << 52));
   const ConfigNode nodes = v["nodes"];
   for (std::size_t i = 0; i < nodes.size(); ++i) {
-    c.vision.nodes.emplace_back(static_cast<int>(nodes[i].Integer("id", 0, 0, 65534)),
-                                Address(nodes[i], "address"));
+    const int id = static_cast<int>(nodes[i].Integer("id", 0, 0, 65534));
+    if (!c.vision.nodes.emplace(id, Address(nodes[i], "address")).second) {
+      nodes[i].Fail("id", "vehicle " + std::to_string(id) + " is listed twice");
+    }
+  }
+  // A simulated vehicle's truth goes to its node (mixed reality).
+  for (std::size_t i = 0; i < vs.size(); ++i) {
+    const VehicleConfig& vc = c.plant.vehicles[i];
+    if (vc.simulated && !c.vision.nodes.count(vc.id)) {
+      vs[i].Fail("simulated", "vehicle " + std::to_string(vc.id) +
+                                  " needs a vision_emulator.nodes entry (its node's address)");
+    }
   }
 
   const ConfigNode r = root["radio_bridge"];

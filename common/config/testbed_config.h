@@ -26,6 +26,7 @@
 //     channels: [{id: 1, neutral_v: [0, 0]}]
 #pragma once
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -59,7 +60,7 @@ struct TestbedConfig {
   struct Vision {
     std::string address, log;
     VisionConfig camera;
-    std::vector<std::pair<int, std::string>> nodes;  // vehicle id → address
+    std::map<int, std::string> nodes;  // vehicle id → its node's address
   } vision;
   struct Radio {
     std::string address, log;
