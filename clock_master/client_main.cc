@@ -10,7 +10,7 @@
 #include "common/clock/clock_estimator.h"
 #include "common/net/cli.h"
 #include "common/net/event_loop.h"
-#include "common/net/udp_endpoint.h"
+#include "common/net/synced_clock.h"
 #include "common/sim/metrics.h"
 
 namespace {
@@ -64,7 +64,9 @@ int main(int argc, char** argv) {
   try {
     net::EventLoop loop;
     net::UdpEndpoint ep(loop.io(), cfg);
-    ClockEstimator est;
+    // The same SyncedClock every process runs on, at this client's rate.
+    net::SyncedClock clock(&loop, &ep, *master, rate_hz);
+    const ClockEstimator& est = clock.estimator();
     std::vector<double> errors;
     std::ofstream csv;
     if (!csv_path.empty()) {
@@ -74,21 +76,18 @@ int main(int argc, char** argv) {
     const std::int64_t start = net::MonotonicNowUs();
     ep.Start([&](const wire::Message& m, const net::udp::endpoint&, std::int64_t rx) {
       const auto* rep = std::get_if<wire::TimeSyncReply>(&m.payload);
-      if (rep == nullptr) return;
-      const SyncSample s{rep->t1_us, rep->t2_us, rep->t3_us, rx};
-      est.AddSample(s);
+      if (rep == nullptr || !clock.Handle(m, rx)) return;
       double error = 0.0;
-      if (same_host_offset && est.Status(rx) == SyncStatus::kSynced) {
-        error = static_cast<double>(*est.ToGlobal(rx) - rx) - *same_host_offset;
+      const auto global = clock.ToGlobal(rx);
+      if (same_host_offset && global) {
+        error = static_cast<double>(*global - rx) - *same_host_offset;
         if (rx - start > 1'000'000) errors.push_back(std::abs(error));  // after 1 s
       }
       if (csv) {
+        const SyncSample s{rep->t1_us, rep->t2_us, rep->t3_us, rx};
         csv << s.t1_us << ',' << s.t2_us << ',' << s.t3_us << ',' << s.t4_us << ',' << s.offset_us()
             << ',' << s.delay_us() << ',' << error << '\n';
       }
-    });
-    loop.Every(std::chrono::microseconds(static_cast<std::int64_t>(1e6 / rate_hz)), [&] {
-      ep.Send(wire::TimeSyncRequest{net::MonotonicNowUs()}, net::MonotonicNowUs(), *master);
     });
     loop.Run(duration_s);
     const std::int64_t now = net::MonotonicNowUs();

@@ -64,8 +64,7 @@ int main(int argc, char** argv) {
   try {
     net::EventLoop loop;
     if (serve) {
-      cfg.bind_address = serve->address().to_string();
-      cfg.port = serve->port();
+      net::SetBind(&cfg, *serve);
       cfg.sender_id = 2;
       net::UdpEndpoint ep(loop.io(), cfg);
       ep.Start([&](const wire::Message& m, const net::udp::endpoint& from, std::int64_t) {

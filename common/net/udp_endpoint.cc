@@ -1,6 +1,5 @@
 #include "common/net/udp_endpoint.h"
 
-#include <cstring>
 #include <stdexcept>
 
 namespace drhc::net {
@@ -58,9 +57,9 @@ void UdpEndpoint::Receive() {
                                    stats_.OnAccepted(msg->header, now);
                                    handler_(*msg, from_, now);
                                  } else {
-                                   std::uint16_t sender = 0;
-                                   if (n >= 8) std::memcpy(&sender, buffer_.data() + 6, 2);
-                                   stats_.OnRejected(sender, decoder_.last_reject());
+                                   stats_.OnRejected(
+                                       wire::ClaimedSender(std::span(buffer_.data(), n)),
+                                       decoder_.last_reject());
                                  }
                                }
                                Receive();

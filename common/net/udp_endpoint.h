@@ -72,10 +72,12 @@ class UdpEndpoint {
 // Resolves "host:port" (numeric IPv4). Throws std::invalid_argument naming it.
 udp::endpoint ParseEndpoint(const std::string& host_port);
 // Sets cfg's bind address and port from "host:port".
-inline void SetBind(EndpointConfig* cfg, const std::string& host_port) {
-  const udp::endpoint e = ParseEndpoint(host_port);
+inline void SetBind(EndpointConfig* cfg, const udp::endpoint& e) {
   cfg->bind_address = e.address().to_string();
   cfg->port = e.port();
+}
+inline void SetBind(EndpointConfig* cfg, const std::string& host_port) {
+  SetBind(cfg, ParseEndpoint(host_port));
 }
 
 }  // namespace drhc::net

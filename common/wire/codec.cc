@@ -158,7 +158,7 @@ std::optional<Payload> GetPayload(MessageType type, std::span<const std::uint8_t
       m.t1_us = r.Get<std::int64_t>();
       m.t2_us = r.Get<std::int64_t>();
       m.t3_us = r.Get<std::int64_t>();
-      out = m;
+      out = std::move(m);
       break;
     }
     case MessageType::kTruth: {
@@ -167,7 +167,7 @@ std::optional<Payload> GetPayload(MessageType type, std::span<const std::uint8_t
       m.time_us = r.Get<std::int64_t>();
       m.state = GetVector(r, kMaxStateSize);
       m.input = GetVector(r, kMaxInputSize);
-      out = m;
+      out = std::move(m);
       break;
     }
     case MessageType::kMeasurement: {
@@ -176,7 +176,7 @@ std::optional<Payload> GetPayload(MessageType type, std::span<const std::uint8_t
       m.capture_time_us = r.Get<std::int64_t>();
       for (double& x : m.pose) x = r.Number<double>();
       for (double& x : m.velocity) x = r.Number<double>();
-      out = m;
+      out = std::move(m);
       break;
     }
     case MessageType::kStatePlan: {
@@ -192,7 +192,7 @@ std::optional<Payload> GetPayload(MessageType type, std::span<const std::uint8_t
       m.solve_ms = r.Number<float>();
       m.iterations = r.Get<std::uint16_t>();
       m.status = r.Get<std::uint8_t>();
-      out = m;
+      out = std::move(m);
       break;
     }
     case MessageType::kCommand: {
@@ -205,7 +205,7 @@ std::optional<Payload> GetPayload(MessageType type, std::span<const std::uint8_t
       const std::size_t samples = r.Count(kMaxPlanSamples);
       if (r.ok()) m.inputs.resize(samples * m.num_inputs);
       for (float& x : m.inputs) x = r.Number<float>();
-      out = m;
+      out = std::move(m);
       break;
     }
     case MessageType::kActuation: {
@@ -213,21 +213,21 @@ std::optional<Payload> GetPayload(MessageType type, std::span<const std::uint8_t
       m.vehicle = r.Get<std::uint16_t>();
       m.time_us = r.Get<std::int64_t>();
       m.voltages = GetVector(r, kMaxInputSize);
-      out = m;
+      out = std::move(m);
       break;
     }
     case MessageType::kHeartbeat: {
       Heartbeat m;
       m.role = r.Get<std::uint8_t>();
       m.health = r.Get<std::uint8_t>();
-      out = m;
+      out = std::move(m);
       break;
     }
     case MessageType::kPing: {
       Ping m;
       m.id = r.Get<std::uint32_t>();
       m.sent_us = r.Get<std::int64_t>();
-      out = m;
+      out = std::move(m);
       break;
     }
     case MessageType::kPong: {
@@ -235,7 +235,7 @@ std::optional<Payload> GetPayload(MessageType type, std::span<const std::uint8_t
       m.id = r.Get<std::uint32_t>();
       m.ping_sent_us = r.Get<std::int64_t>();
       m.pong_sent_us = r.Get<std::int64_t>();
-      out = m;
+      out = std::move(m);
       break;
     }
   }
@@ -384,6 +384,10 @@ std::optional<Message> Decoder::Fail(Reject r) {
   last_reject_ = r;
   ++stats_.rejected[static_cast<int>(r)];
   return std::nullopt;
+}
+
+std::uint16_t ClaimedSender(std::span<const std::uint8_t> d) {
+  return d.size() >= 8 ? Read<std::uint16_t>(d, 6) : 0;
 }
 
 std::optional<Message> Decoder::Decode(std::span<const std::uint8_t> d, bool truncated) {

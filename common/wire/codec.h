@@ -47,6 +47,10 @@ inline constexpr int kReplayWindow = 64;  // sequence numbers
 inline constexpr double kMaxMagnitude = 1e6;
 
 using Key = std::array<std::uint8_t, 32>;
+// The sender field of a datagram's header as it stands, unchecked (what a
+// rejected datagram claims to be, for counting rejects); 0 when too short.
+std::uint16_t ClaimedSender(std::span<const std::uint8_t> datagram);
+
 // Reads a key file: 64 hexadecimal characters (32 bytes), whitespace ignored.
 // Throws std::runtime_error naming the file and what is wrong.
 Key LoadKeyFile(const std::string& path);

@@ -8,8 +8,11 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace drhc::wire;
-  static Decoder plain;
-  static Decoder keyed(DecoderConfig{Key{}, {}});
+  // Fresh decoders per input: a static one would remember the corpus's
+  // sequence numbers and reject most mutations as replays before the payload
+  // parser runs, and a crash would depend on the inputs before it.
+  Decoder plain;
+  Decoder keyed(DecoderConfig{Key{}, {}});
   const std::span<const std::uint8_t> d(data, size);
   plain.Decode(d);
   keyed.Decode(d);
