@@ -9,6 +9,7 @@
 #include <map>
 #include <optional>
 
+#include "common/rhc/plan.h"
 #include "common/wire/messages.h"
 
 namespace drhc {
@@ -37,15 +38,23 @@ class NeighbourTable {
         lost_us_(static_cast<std::int64_t>(lost_after_s * 1e6)) {}
 
   void OnStatePlan(const wire::StatePlan& p, std::int64_t now_us) {
-    Entry& e = table_[p.vehicle];
-    if (e.plan && p.state_time_us <= e.plan->state_time_us) return;  // older than what we have
-    e.plan = p;
+    if (p.positions.empty() || p.plan_dt_us == 0) return;  // nothing to predict from
+    const auto [it, first] = table_.try_emplace(p.vehicle);
+    Entry& e = it->second;
+    if (!first && p.state_time_us <= e.state_time_us) return;  // older than ours
+    e.state_time_us = p.state_time_us;
+    e.path.start_time_s = p.plan_start_us * 1e-6;
+    e.path.dt_s = p.plan_dt_us * 1e-6;
+    e.path.states.resize(static_cast<Eigen::Index>(p.positions.size()), 2);
+    for (std::size_t k = 0; k < p.positions.size(); ++k) {
+      e.path.states.row(static_cast<Eigen::Index>(k)) << p.positions[k][0], p.positions[k][1];
+    }
     e.received_us = now_us;
     e.counted_lost = false;
   }
   NeighbourState State(int id, std::int64_t now_us) {
     const auto it = table_.find(id);
-    if (it == table_.end() || !it->second.plan) return NeighbourState::kUnknown;
+    if (it == table_.end()) return NeighbourState::kUnknown;
     const std::int64_t age = now_us - it->second.received_us;
     if (age > lost_us_) {
       if (!it->second.counted_lost) ++lost_events_, it->second.counted_lost = true;
@@ -59,38 +68,35 @@ class NeighbourTable {
       int id, std::int64_t t_us, NeighbourPrediction mode = NeighbourPrediction::kSharedPlan,
       std::int64_t sigma_us = 0) const {
     const auto it = table_.find(id);
-    if (it == table_.end() || !it->second.plan) return std::nullopt;
-    const wire::StatePlan& p = *it->second.plan;
-    if (p.positions.empty() || p.plan_dt_us == 0) return std::nullopt;
-    const int n = static_cast<int>(p.positions.size());
-    if (mode == NeighbourPrediction::kConstantVelocity) {
-      const Eigen::Vector2d p0(p.positions[0][0], p.positions[0][1]);
-      if (n < 2) return p0;
-      const Eigen::Vector2d v =
-          (Eigen::Vector2d(p.positions[1][0], p.positions[1][1]) - p0) / (p.plan_dt_us * 1e-6);
-      return p0 + v * ((t_us - p.plan_start_us) * 1e-6);
+    if (it == table_.end()) return std::nullopt;
+    const Entry& e = it->second;
+    const Plan& path = e.path;
+    const double t = t_us * 1e-6;
+    switch (mode) {
+      case NeighbourPrediction::kSharedPlan:
+        return path.StateAt(t);
+      case NeighbourPrediction::kSigmaShift:  // as if it had started σ before it arrived
+        return path.StateAt(t - (e.received_us - sigma_us) * 1e-6 + path.start_time_s);
+      case NeighbourPrediction::kConstantVelocity: {
+        const Eigen::Vector2d p0 = path.states.row(0).transpose();
+        if (path.states.rows() < 2) return p0;
+        const Eigen::Vector2d v = (path.states.row(1).transpose() - p0) / path.dt_s;
+        return Eigen::Vector2d(p0 + v * (t - path.start_time_s));
+      }
     }
-    const std::int64_t start_us = mode == NeighbourPrediction::kSigmaShift
-                                      ? it->second.received_us - sigma_us
-                                      : p.plan_start_us;
-    const double s = static_cast<double>(t_us - start_us) / p.plan_dt_us;
-    if (s <= 0) return Eigen::Vector2d(p.positions[0][0], p.positions[0][1]);
-    if (s >= n - 1) return Eigen::Vector2d(p.positions[n - 1][0], p.positions[n - 1][1]);
-    const int k = static_cast<int>(s);
-    const double a = s - k;
-    return Eigen::Vector2d((1 - a) * p.positions[k][0] + a * p.positions[k + 1][0],
-                           (1 - a) * p.positions[k][1] + a * p.positions[k + 1][1]);
+    return std::nullopt;
   }
   std::int64_t age_us(int id, std::int64_t now_us) const {
     const auto it = table_.find(id);
-    return it == table_.end() || !it->second.plan ? -1 : now_us - it->second.received_us;
+    return it == table_.end() ? -1 : now_us - it->second.received_us;
   }
   int lost_events() const { return lost_events_; }
 
  private:
   struct Entry {
-    std::optional<wire::StatePlan> plan;
-    std::int64_t received_us = 0;
+    std::int64_t state_time_us = 0;
+    Plan path;  // planned positions (x, y) in global time
+    std::int64_t received_us = 0;  // global µs
     bool counted_lost = false;
   };
   std::int64_t stale_us_, lost_us_;
