@@ -36,10 +36,13 @@ class CostTerm {
   virtual int stage_rows() const = 0;
   virtual int terminal_rows() const = 0;
   // Writes rows() residuals and their Jacobians w.r.t. x_k, u_{k-1} and
-  // u_{k-2} (the last only for input-rate terms); the blocks arrive zeroed.
+  // u_{k-2} (the last only for terms whose uses_previous_input() is true; it
+  // arrives zeroed for them); r, dr_dx and dr_du arrive zeroed.
   virtual void Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
                         Eigen::Ref<Eigen::MatrixXd> dr_dx, Eigen::Ref<Eigen::MatrixXd> dr_du,
                         Eigen::Ref<Eigen::MatrixXd> dr_du_prev) const = 0;
+  // Whether the residuals depend on u_{k-2} (dr_du_prev is used).
+  virtual bool uses_previous_input() const { return false; }
 
  private:
   std::string name_;
@@ -99,7 +102,6 @@ class DesiredAngleTerm : public CostTerm {
   void Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::MatrixXd> dr_dx,
                 Eigen::Ref<Eigen::MatrixXd> dr_du,
                 Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const override;
-  DesiredAngleMode mode() const { return mode_; }
 
  private:
   DesiredAngleMode mode_;
@@ -141,6 +143,7 @@ class InputRateTerm : public CostTerm {
   void Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::MatrixXd> dr_dx,
                 Eigen::Ref<Eigen::MatrixXd> dr_du,
                 Eigen::Ref<Eigen::MatrixXd> dr_du_prev) const override;
+  bool uses_previous_input() const override { return true; }
 
  private:
   Eigen::VectorXd w_;
@@ -170,7 +173,6 @@ class FormationTerm : public CostTerm {
   void set_first_stage(int k) { first_stage_ = k; }
   // A LOST neighbour's term is switched off (zero rows: the structure stays).
   void set_active(bool active) { active_ = active; }
-  double r_ij_m() const { return r_ij_; }
 
  private:
   PositionIndex pos_;
@@ -196,8 +198,6 @@ class ObstacleTerm : public CostTerm {
   void Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::MatrixXd> dr_dx,
                 Eigen::Ref<Eigen::MatrixXd> dr_du,
                 Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const override;
-  const Eigen::Vector2d& center() const { return center_; }
-  double radius_m() const { return radius_; }
 
  private:
   PositionIndex pos_;

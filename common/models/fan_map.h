@@ -24,7 +24,6 @@ class FanMap {
   double DutyRatio(double u_h_v) const;               // K_ratio (48), signed
   double MotorVoltage(double u_h_v) const;            // U_hMotor (49), V
   double MotorVoltageDerivative(double u_h_v) const;  // dU_hMotor/dU_h, V/V
-  const std::array<double, 5>& coefficients() const { return b_; }
 
  private:
   std::array<double, 5> b_;

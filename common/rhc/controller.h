@@ -76,14 +76,8 @@ struct ShootingPolicy {
                                  const Plan& /*last_plan*/, double t_s) {
     Eigen::VectorXd lo, hi;
     p.VariableBounds(&lo, &hi);
-    const SplineTrajectory traj(p.basis(), prev_start, ValuesOf(p, prev));
+    const SplineTrajectory traj = p.ToTrajectory(prev, prev_start);
     return p.FromTrajectory(traj.ShiftedBy(t_s - prev_start)).cwiseMax(lo).cwiseMin(hi);
-  }
-  static Eigen::MatrixXd ValuesOf(const Param& p, const Eigen::VectorXd& v) {
-    const int nc = p.config().control_points;
-    Eigen::MatrixXd values(Model::kNu, nc);
-    for (int c = 0; c < Model::kNu; ++c) values.row(c) = v.segment(c * nc, nc).transpose();
-    return values;
   }
 };
 
@@ -124,8 +118,8 @@ class RhcController {
     param_.set_initial_state(x, t_s);
     costs_.Update(t_s, dt, N, ctx);
     WarmStart start;
-    if (last_p_ && cfg_.warm_start) {
-      start.p = Policy::Shifted(param_, *last_p_, last_start_s_, last_plan_, t_s);
+    if (last_ws_.p.size() > 0 && cfg_.warm_start) {
+      start.p = Policy::Shifted(param_, last_ws_.p, last_plan_.start_time_s, last_plan_, t_s);
       start.z_lower = last_ws_.z_lower;
       start.z_upper = last_ws_.z_upper;
       start.lambda = last_ws_.lambda;
@@ -136,8 +130,6 @@ class RhcController {
     out.solve = solver_.Solve(problem_, start);
     if (IsUsable(out.solve.status)) {
       consecutive_failures_ = 0;
-      last_p_ = out.solve.solution.p;
-      last_start_s_ = t_s;
       last_ws_ = out.solve.solution;
       out.plan = MakePlan(out.solve.solution.p);
       last_plan_ = out.plan;
@@ -147,7 +139,7 @@ class RhcController {
     if (consecutive_failures_ >= cfg_.failures_before_neutral || last_plan_.empty()) {
       out.neutral = true;
       out.plan = NeutralPlan(t_s, x);
-      last_p_.reset();  // re-start cold once it recovers
+      last_ws_ = {};  // re-start cold once it recovers
     } else {
       out.fallback = true;
       out.plan = last_plan_;
@@ -156,7 +148,6 @@ class RhcController {
   }
 
   const RhcProblem& problem() const { return problem_; }
-  const Param& parameterization() const { return param_; }
   const ControllerConfig& config() const { return cfg_; }
   int consecutive_failures() const { return consecutive_failures_; }
   // For tests and overload experiments: change the per-solve budget.
@@ -198,10 +189,8 @@ class RhcController {
   CostTermSet costs_;
   RhcProblem problem_;
   Solver solver_;
-  std::optional<Eigen::VectorXd> last_p_;
-  double last_start_s_ = 0.0;
-  WarmStart last_ws_;
-  Plan last_plan_;
+  WarmStart last_ws_;  // the last usable solution (empty: start cold)
+  Plan last_plan_;     // its plan; starts at that solve's t_s
   int consecutive_failures_ = 0;
 };
 

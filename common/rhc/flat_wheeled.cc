@@ -218,11 +218,4 @@ Eigen::VectorXd FlatWheeledParameterization::FromKnotPositions(
   return p;
 }
 
-Eigen::MatrixXd FlatWheeledParameterization::KnotPositions(const Eigen::VectorXd& p) const {
-  Eigen::MatrixXd knots(2, nc_);
-  knots.row(0) = FullX(p).transpose();
-  knots.row(1) = FullY(p).transpose();
-  return knots;
-}
-
 }  // namespace drhc

@@ -91,8 +91,6 @@ class FlatWheeledParameterization : public Parameterization {
   // Decision variables reproducing a given position trajectory (x, y) at the
   // knots: the warm start from a previous flat plan.
   Eigen::VectorXd FromKnotPositions(const Eigen::MatrixXd& knot_xy) const;
-  // The (x, y) knot values of p, including the fixed first one.
-  Eigen::MatrixXd KnotPositions(const Eigen::VectorXd& p) const;
   const SplineBasis& basis() const { return basis_; }
 
  private:

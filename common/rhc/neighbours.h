@@ -95,7 +95,7 @@ class NeighbourTable {
  private:
   struct Entry {
     std::int64_t state_time_us = 0;
-    Plan path;  // planned positions (x, y) in global time
+    Plan path;                     // planned positions (x, y) in global time
     std::int64_t received_us = 0;  // global µs
     bool counted_lost = false;
   };

@@ -5,7 +5,7 @@ namespace drhc {
 RhcProblem::RhcProblem(const Parameterization* parameterization, std::vector<const CostTerm*> terms)
     : param_(parameterization), terms_(std::move(terms)) {
   for (const CostTerm* t : terms_) {
-    has_rate_ = has_rate_ || dynamic_cast<const InputRateTerm*>(t) != nullptr;
+    has_rate_ = has_rate_ || t->uses_previous_input();
     stage_rows_ += t->stage_rows();
     terminal_rows_ += t->terminal_rows();
   }
@@ -22,7 +22,7 @@ void RhcProblem::Residuals(const Eigen::VectorXd& p, Eigen::VectorXd* r,
   param_->Evaluate(p, jac, &samples_);
   const int N = samples_.num_stages();
   r->setZero(num_residuals_);
-  if (jac) dr_dp->setZero(num_residuals_, p.size());
+  if (jac) dr_dp->resize(num_residuals_, p.size());  // every row block is assigned below
   Stage s;
   s.dt_s = samples_.dt_s;
   s.x0 = &samples_.x[0];
@@ -37,7 +37,7 @@ void RhcProblem::Residuals(const Eigen::VectorXd& p, Eigen::VectorXd* r,
     const int rows = s.terminal ? terminal_rows_ : stage_rows_;
     rx_.topRows(rows).setZero();
     ru_.topRows(rows).setZero();
-    rup_.topRows(rows).setZero();
+    if (has_rate_) rup_.topRows(rows).setZero();
     int offset = 0;
     for (const CostTerm* t : terms_) {
       const int n = s.terminal ? t->terminal_rows() : t->stage_rows();
@@ -55,23 +55,6 @@ void RhcProblem::Residuals(const Eigen::VectorXd& p, Eigen::VectorXd* r,
     }
     row0 += rows;
   }
-}
-
-std::vector<double> RhcProblem::TermCosts(const Eigen::VectorXd& p) const {
-  Eigen::VectorXd r;
-  Residuals(p, &r, nullptr);
-  std::vector<double> costs(terms_.size(), 0.0);
-  const int N = param_->num_stages();
-  int row = 0;
-  for (int k = 1; k <= N + 1; ++k) {
-    const bool terminal = k == N + 1;
-    for (size_t i = 0; i < terms_.size(); ++i) {
-      const int n = terminal ? terms_[i]->terminal_rows() : terms_[i]->stage_rows();
-      costs[i] += r.segment(row, n).squaredNorm();
-      row += n;
-    }
-  }
-  return costs;
 }
 
 }  // namespace drhc

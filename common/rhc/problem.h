@@ -33,10 +33,6 @@ class RhcProblem : public LeastSquaresNlp {
     param_->Constraints(p, g, dg_dp);
   }
 
-  // Cost of each term at p (for logs and tests), in the order given.
-  std::vector<double> TermCosts(const Eigen::VectorXd& p) const;
-  const Parameterization& parameterization() const { return *param_; }
-
  private:
   const Parameterization* param_;
   std::vector<const CostTerm*> terms_;

@@ -97,12 +97,13 @@ class ShootingParameterization : public Parameterization {
     }
   }
 
-  // The plan p as a trajectory in absolute time.
-  SplineTrajectory ToTrajectory(const Eigen::VectorXd& p) const {
+  // The decision vector p of a problem that started at start_s as input
+  // trajectories in absolute time.
+  SplineTrajectory ToTrajectory(const Eigen::VectorXd& p, double start_s) const {
     const int nc = cfg_.control_points;
     Eigen::MatrixXd values(kNu, nc);
     for (int c = 0; c < kNu; ++c) values.row(c) = p.segment(c * nc, nc).transpose();
-    return SplineTrajectory(basis_, start_time_s_, std::move(values));
+    return SplineTrajectory(basis_, start_s, std::move(values));
   }
   // The inverse of ToTrajectory (for warm starts from a shifted plan).
   Eigen::VectorXd FromTrajectory(const SplineTrajectory& traj) const {
@@ -115,7 +116,6 @@ class ShootingParameterization : public Parameterization {
   const Model& model() const { return model_; }
   const HorizonConfig& config() const { return cfg_; }
   const SplineBasis& basis() const { return basis_; }
-  double dt_s() const { return dt_; }
 
  private:
   Model model_;

@@ -115,14 +115,14 @@ class Adapter : public Ipopt::TNLP {
     return true;
   }
 
-  bool eval_f(Index n, const Number* x, bool new_x, Number& obj) override {
-    if (!Update(n, x, new_x)) return false;
+  bool eval_f(Index n, const Number* x, bool /*new_x*/, Number& obj) override {
+    if (!Update(n, x)) return false;
     obj = r_.squaredNorm();
     return std::isfinite(obj);
   }
 
-  bool eval_grad_f(Index n, const Number* x, bool new_x, Number* grad) override {
-    if (!Update(n, x, new_x)) return false;
+  bool eval_grad_f(Index n, const Number* x, bool /*new_x*/, Number* grad) override {
+    if (!Update(n, x)) return false;
     Eigen::Map<Eigen::VectorXd>(grad, n) = 2.0 * J_.transpose() * r_;
     return true;
   }
@@ -155,14 +155,11 @@ class Adapter : public Ipopt::TNLP {
     return dg.allFinite();
   }
 
-  // Gauss-Newton: ∇²L ≈ obj_factor · 2 JᵀJ. The constraints' curvature is left
-  // out (an inexact Hessian is allowed by Ipopt; here it is zero for the
-  // spline problems, whose constraints are bounds only).
   // kGaussNewton: ∇²L ≈ obj_factor · 2 JᵀJ, constraint curvature left out
   // (Ipopt accepts an inexact Hessian; the spline problems have bounds only).
   // kGradientDifferences: central differences of the exact Lagrangian
   // gradient obj_factor · 2 Jᵀr + Σ λ_i ∇g_i, constraint curvature included.
-  bool eval_h(Index n, const Number* x, bool new_x, Number obj_factor, Index m,
+  bool eval_h(Index n, const Number* x, bool /*new_x*/, Number obj_factor, Index m,
               const Number* lambda, bool /*new_lambda*/, Index /*nele*/, Index* iRow, Index* jCol,
               Number* values) override {
     if (values == nullptr) {
@@ -175,29 +172,30 @@ class Adapter : public Ipopt::TNLP {
       }
       return true;
     }
-    if (!Update(n, x, new_x)) return false;
+    if (!Update(n, x)) return false;
     Eigen::MatrixXd H;
     if (hessian == HessianMode::kGradientDifferences) {
       const Eigen::Map<const Eigen::VectorXd> lam(lambda, m);
-      auto lagrangian_gradient = [&](const Eigen::VectorXd& p) {
-        Eigen::VectorXd r, g;
-        Eigen::MatrixXd J, G;
+      // Buffers shared by the 2n gradient evaluations of this call.
+      Eigen::VectorXd r, g, grad_plus, grad_minus;
+      Eigen::MatrixXd J, G;
+      auto lagrangian_gradient = [&](const Eigen::VectorXd& p, Eigen::VectorXd* grad) {
         nlp->Residuals(p, &r, &J);
-        Eigen::VectorXd grad = 2.0 * obj_factor * (J.transpose() * r);
+        grad->noalias() = 2.0 * obj_factor * (J.transpose() * r);
         if (m > 0) {
           nlp->Constraints(p, &g, &G);
-          grad += G.transpose() * lam;
+          grad->noalias() += G.transpose() * lam;
         }
-        return grad;
       };
       H.resize(n, n);
       Eigen::VectorXd p = x_;
       for (Index j = 0; j < n; ++j) {
         const double h = 1e-6 * std::max(1.0, std::abs(x_[j]));
         p[j] = x_[j] + h;
-        const Eigen::VectorXd g_plus = lagrangian_gradient(p);
+        lagrangian_gradient(p, &grad_plus);
         p[j] = x_[j] - h;
-        H.col(j) = (g_plus - lagrangian_gradient(p)) / (2.0 * h);
+        lagrangian_gradient(p, &grad_minus);
+        H.col(j) = (grad_plus - grad_minus) / (2.0 * h);
         p[j] = x_[j];
       }
       H = 0.5 * (H + H.transpose());
@@ -240,7 +238,7 @@ class Adapter : public Ipopt::TNLP {
  private:
   // Ipopt's new_x flag goes to whichever callback comes first (often eval_g),
   // so the residual cache is keyed on the point itself.
-  bool Update(Index n, const Number* x, bool /*new_x*/) {
+  bool Update(Index n, const Number* x) {
     const Eigen::Map<const Eigen::VectorXd> p(x, n);
     if (!cached_ || p != x_) {
       x_ = p;
@@ -301,8 +299,9 @@ SolveResult Solver::Solve(const LeastSquaresNlp& nlp, const WarmStart& start) {
   a.status = SolveStatus::kNumericalError;
   a.iterations = 0;
   a.ResetCache();
-  a.use_multipliers = options_.warm_start && !options_.defaults_only && start.z_lower.size() == n &&
-                      start.z_upper.size() == n;
+  // Multipliers given (a warm start): start near the central path.
+  a.use_multipliers =
+      !options_.defaults_only && start.z_lower.size() == n && start.z_upper.size() == n;
   a.deadline = options_.time_budget_s > 0.0
                    ? t0 + std::chrono::duration_cast<Clock::duration>(
                               std::chrono::duration<double>(options_.time_budget_s))

@@ -39,7 +39,6 @@ struct SolverOptions {
   // has no max_wall_time, and its max_cpu_time counts from the first of
   // repeated ReOptimizeTNLP solves, so it is not used). ≤ 0 means none.
   double time_budget_s = 0.05;
-  bool warm_start = true;      // use the given multipliers and a small barrier
   bool defaults_only = false;  // the naive baseline: Ipopt's own defaults
   int print_level = 0;
 };

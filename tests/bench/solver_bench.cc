@@ -101,7 +101,6 @@ void BM_NaiveIpopt(benchmark::State& state) {
   ControllerConfig c = WheeledCircleController({});
   c.solver.hessian = HessianMode::kLimitedMemory;
   c.solver.defaults_only = true;
-  c.solver.warm_start = false;
   c.solver.time_budget_s = 0.0;
   c.warm_start = false;
   for (auto _ : state) {
