@@ -78,10 +78,7 @@ TEST(ClosedLoopTest, FlatParameterizationTracksTheCircleWithTheNominalPlant) {
   // The flat form (N_c = 6) from a rolling start on the circle, plant equal
   // to the nominal model. (With the perturbed plant it does not yet track:
   // see the README's known limits.)
-  CaseOptions opt;
-  ControllerConfig c = WheeledCircleController(opt);
-  c.horizon.control_points = 6;
-  c.solver.hessian = HessianMode::kGradientDifferences;
+  const ControllerConfig c = WheeledFlatController({});
   auto context = [](int, double, const std::vector<Plan>&) {
     StepContext ctx;
     ctx.reference = PositionStateReference(ThesisCircle76(), WheeledModel::kNx);
@@ -92,9 +89,8 @@ TEST(ClosedLoopTest, FlatParameterizationTracksTheCircleWithTheNominalPlant) {
   lc.measured_compute_delay = false;
   lc.fixed_compute_delay_s = 0.01;
   ClosedLoop<WheeledModel, FlatWheeledPolicy> loop(lc, context);
-  WheeledModel::State x0;
-  x0 << 2.35, 1.2, std::numbers::pi / 2, 13.0, 17.0;  // on (76) at t = 0, at its speed
-  loop.AddVehicle(WheeledModel(WheeledParams{}, Friction::kDiscontinuous), WheeledModel(), c, x0);
+  loop.AddVehicle(WheeledModel(WheeledParams{}, Friction::kDiscontinuous), WheeledModel(), c,
+                  Circle76RollingStart());
   const ClosedLoopLog log = loop.Run();
   const RunMetrics m = ComputeMetrics(log, {WheeledModel::kX, WheeledModel::kY}, 10.0, {});
   EXPECT_LT(m.tracking_rms_window_m, 0.01);

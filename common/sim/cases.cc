@@ -88,10 +88,8 @@ CaseResult RunWheeledCircle(const CaseOptions& opt) {
       (WheeledModel::State() << 2.051, 0.815, 0, 0, 0).finished();  // (73)
   CaseResult out;
   if (opt.flat) {
-    // The flat form's input limits are curved constraints: Gauss-Newton,
-    // which leaves out their curvature, stalls on them.
-    ControllerConfig c = WheeledCircleController(opt);
-    c.solver.hessian = HessianMode::kGradientDifferences;
+    ControllerConfig c = WheeledFlatController(opt);
+    c.horizon = WheeledCircleController(opt).horizon;  // (58)'s N_c = 4, as the spline case
     ClosedLoop<WheeledModel, FlatWheeledPolicy> loop(LoopConfig(opt, 30.0), context);
     loop.AddVehicle(plant, WheeledModel(nominal), c, x0);
     out.log = loop.Run();
@@ -104,10 +102,21 @@ CaseResult RunWheeledCircle(const CaseOptions& opt) {
   return out;
 }
 
+ControllerConfig WheeledFlatController(const CaseOptions& opt) {
+  ControllerConfig c = WheeledCircleController(opt);
+  c.horizon.control_points = 6;
+  c.solver.hessian = HessianMode::kGradientDifferences;
+  return c;
+}
+
+WheeledModel::State Circle76RollingStart() {
+  return (WheeledModel::State() << 2.35, 1.2, std::numbers::pi / 2, 13.0, 17.0).finished();
+}
+
 ControllerConfig WheeledFollowerController(const std::vector<double>& r_ij_m) {
   ControllerConfig c = WheeledCircleController({});
-  c.cost = CostConfig{};
-  c.cost.effort_c = Eigen::Vector2d::Constant(1e-4);
+  c.cost = CostConfig{};  // no reference: (57) with the leader's effort weight
+  c.cost.effort_c = WheeledCircleController({}).cost.effort_c;
   for (double r : r_ij_m) c.cost.formation.push_back({r, 1.0, 1.0});
   return c;
 }

@@ -49,6 +49,14 @@ CaseResult RunHovercraftObstacle(const CaseOptions& opt);
 // The controller configurations of the cases (also used by the benchmark).
 ControllerConfig WheeledCircleController(const CaseOptions& opt);
 ControllerConfig HovercraftObstacleController(const CaseOptions& opt);
+// The circle leader in flat outputs (from a rolling start on the nominal
+// plant, where it tracks): N_c = 6, and the full Hessian (the flat form's
+// input limits are curved constraints; Gauss-Newton, which leaves out their
+// curvature, stalls on them).
+ControllerConfig WheeledFlatController(const CaseOptions& opt);
+// On (76) at t = 0, heading along it at its speed: a start without the
+// approach transient, for comparing parameterizations.
+WheeledModel::State Circle76RollingStart();
 // A wheeled follower (57) with (61) P = K = 1 to neighbours at these r_ij (m),
 // with the leader's small effort weight; horizon and solver as the leader's.
 ControllerConfig WheeledFollowerController(const std::vector<double>& r_ij_m);

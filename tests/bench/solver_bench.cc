@@ -72,13 +72,10 @@ void BM_WheeledLeader(benchmark::State& state) {
 void BM_WheeledLeaderFlat(benchmark::State& state) {
   // The flat form does not yet track under model mismatch (see README), so
   // it runs against the nominal plant from a rolling start on the circle.
-  ControllerConfig c = WheeledCircleController({});
-  c.horizon.control_points = 6;
-  c.solver.hessian = HessianMode::kGradientDifferences;
-  WheeledModel::State x0;
-  x0 << 2.35, 1.2, std::numbers::pi / 2, 13.0, 17.0;
+  const ControllerConfig c = WheeledFlatController({});
   for (auto _ : state) {
-    const ClosedLoopLog log = RunWheeled<FlatWheeledPolicy>(c, x0, true, kDuration);
+    const ClosedLoopLog log =
+        RunWheeled<FlatWheeledPolicy>(c, Circle76RollingStart(), true, kDuration);
     Report(state, log, {0, 1});
   }
 }
@@ -86,11 +83,9 @@ void BM_WheeledLeaderFlat(benchmark::State& state) {
 // The same spline problem as WheeledLeader from the same rolling start and
 // nominal plant as WheeledLeaderFlat, for a like-for-like comparison.
 void BM_WheeledLeaderRollingStart(benchmark::State& state) {
-  WheeledModel::State x0;
-  x0 << 2.35, 1.2, std::numbers::pi / 2, 13.0, 17.0;
   for (auto _ : state) {
-    const ClosedLoopLog log =
-        RunWheeled<ShootingPolicy<WheeledModel>>(WheeledCircleController({}), x0, true, kDuration);
+    const ClosedLoopLog log = RunWheeled<ShootingPolicy<WheeledModel>>(
+        WheeledCircleController({}), Circle76RollingStart(), true, kDuration);
     Report(state, log, {0, 1});
   }
 }
