@@ -68,7 +68,8 @@ void CostTermSet::Update(double t0, double dt, int N, const StepContext& ctx) {
     std::vector<Eigen::Vector2d> pos(N + 1);
     for (int k = 0; k <= N; ++k) pos[k] = ctx.neighbours[i](t0 + k * dt);
     // (57)'s terminal term compares with the neighbour at t (the start).
-    formation_[i]->SetNeighbour(pos, pos[0]);
+    const Eigen::Vector2d start = pos[0];
+    formation_[i]->SetNeighbour(std::move(pos), start);
   }
 }
 
