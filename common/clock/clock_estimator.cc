@@ -69,8 +69,9 @@ void ClockEstimator::Refit() {
     stt += w[i] * dt * dt;
     sto += w[i] * dt * (best[i]->offset_us() - o_mean);
   }
-  // Drift needs the samples to span some time; until they span 1 s, assume none.
-  const double span = best.size() > 1 ? std::sqrt(stt / sw) : 0.0;
+  // Drift needs the samples to span some time: until their weighted spread
+  // of local times exceeds 0.5 s, assume none.
+  const double span = std::sqrt(stt / sw);
   drift_ = span > 1e6 * 0.5 ? sto / stt : 0.0;
   ref_us_ = t_mean;
   offset_ = o_mean;

@@ -31,13 +31,8 @@ class Writer {
     if (n > max) throw std::invalid_argument(std::string(what) + " has too many entries");
     Put<std::uint8_t>(static_cast<std::uint8_t>(n));
   }
-  void Number(double v) {
-    if (!std::isfinite(v) || std::abs(v) > kMaxMagnitude) {
-      throw std::invalid_argument("non-finite or out-of-range number in a message");
-    }
-    Put(v);
-  }
-  void Number(float v) {
+  template <class T>  // double or float
+  void Number(T v) {
     if (!std::isfinite(v) || std::abs(v) > kMaxMagnitude) {
       throw std::invalid_argument("non-finite or out-of-range number in a message");
     }
