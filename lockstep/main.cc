@@ -33,37 +33,34 @@ int main(int argc, char** argv) {
   std::string name, out_dir = ".";
   CaseOptions opt;
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-        return argv[++i];
-      };
+    cli::Args args(argc, argv);
+    while (args.Next()) {
+      const std::string a = args.flag();
       if (a == "--help" || a == "-h") {
         std::cout << kUsage;
         return 0;
       } else if (a == "--case") {
-        name = value();
+        name = args.Value();
       } else if (a == "--out") {
-        out_dir = value();
+        out_dir = args.Value();
       } else if (a == "--seed") {
-        const double seed = cli::Number(a, value());
+        const double seed = cli::Number(a, args.Value());
         if (seed < 0 || seed != std::floor(seed)) {
           throw std::invalid_argument("--seed needs a non-negative integer");
         }
         opt.seed = static_cast<std::uint64_t>(seed);
       } else if (a == "--duration") {
-        opt.duration_s = cli::Number(a, value());
+        opt.duration_s = cli::Number(a, args.Value());
         if (!(opt.duration_s > 0)) throw std::invalid_argument("--duration must be > 0");
       } else if (a == "--flat") {
         opt.flat = true;
       } else if (a == "--fixed-delay") {
         opt.measured_compute_delay = false;
-        opt.fixed_compute_delay_s = cli::Number(a, value());
+        opt.fixed_compute_delay_s = cli::Number(a, args.Value());
         if (opt.fixed_compute_delay_s < 0)
           throw std::invalid_argument("--fixed-delay must be >= 0");
       } else if (a == "--angle-mode") {
-        const std::string m = value();
+        const std::string m = args.Value();
         if (m == "lateral")
           opt.angle_mode = DesiredAngleMode::kLateral;
         else if (m == "literal")
