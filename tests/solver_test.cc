@@ -42,8 +42,8 @@ class Rosenbrock : public LeastSquaresNlp {
   }
 };
 
-// min p1² + p2² s.t. p1 + p2 = 1: the answer is (0.5, 0.5), cost 0.5.
-class OnALine : public LeastSquaresNlp {
+// Two free variables, two residuals and one equality constraint.
+class TwoVariablesOneConstraint : public LeastSquaresNlp {
  public:
   int num_variables() const override { return 2; }
   int num_residuals() const override { return 2; }
@@ -52,6 +52,11 @@ class OnALine : public LeastSquaresNlp {
     *lo = Eigen::Vector2d::Constant(-1e19);
     *hi = Eigen::Vector2d::Constant(1e19);
   }
+};
+
+// min p1² + p2² s.t. p1 + p2 = 1: the answer is (0.5, 0.5), cost 0.5.
+class OnALine : public TwoVariablesOneConstraint {
+ public:
   void ConstraintBounds(Eigen::VectorXd* lo, Eigen::VectorXd* hi) const override {
     *lo = Eigen::VectorXd::Constant(1, rhs);
     *hi = Eigen::VectorXd::Constant(1, rhs);
@@ -70,15 +75,8 @@ class OnALine : public LeastSquaresNlp {
 
 // min ‖p − (2, 2)‖² on the unit circle p1² + p2² = 1: the answer is (1, 1)/√2.
 // The constraint is curved, so the Lagrangian Hessian needs its λ ∇²g part.
-class OnACircle : public LeastSquaresNlp {
+class OnACircle : public TwoVariablesOneConstraint {
  public:
-  int num_variables() const override { return 2; }
-  int num_residuals() const override { return 2; }
-  int num_constraints() const override { return 1; }
-  void VariableBounds(Eigen::VectorXd* lo, Eigen::VectorXd* hi) const override {
-    *lo = Eigen::Vector2d::Constant(-1e19);
-    *hi = Eigen::Vector2d::Constant(1e19);
-  }
   void ConstraintBounds(Eigen::VectorXd* lo, Eigen::VectorXd* hi) const override {
     *lo = *hi = Eigen::VectorXd::Constant(1, 1.0);
   }
