@@ -72,7 +72,13 @@ int RunNode(const Scenario& sc, const FleetVehicle& me, const NodeOptions& opt) 
     ctx.neighbour_active.push_back(false);
   }
   RhcController<Model> controller{Model(), cc};
-  StateEstimator<Model> estimator(Model(), sc.rhc.delay_compensation);
+  // The radio delivers commands a latency and half a playout frame late, at
+  // its rate limit; a simulated vehicle's are applied directly.
+  const ActuatorLink link =
+      me.simulated ? ActuatorLink{}
+                   : ActuatorLink{cfg.radio.latency_s + 0.5 / cfg.radio.channel.frame_hz,
+                                  cfg.radio.channel.rate_limit_v_per_s};
+  StateEstimator<Model> estimator(Model(), sc.rhc.delay_compensation, link);
 
   std::ofstream log(opt.log_path);
   if (!log) throw std::runtime_error("cannot write the log " + opt.log_path);

@@ -103,3 +103,47 @@ TEST(NodeLogicTest, StateEstimatePredictsFromCaptureToStepStartWithTheSentInputs
 
 }  // namespace
 }  // namespace drhc
+
+namespace drhc {
+namespace {
+
+// A command sent after the capture reaches the motors through the link: its
+// delay, then ramping at the rate limit. The estimate follows the same path.
+TEST(NodeLogicTest, StateEstimateRunsTheSentInputsThroughTheActuatorLink) {
+  const WheeledModel model;
+  WheeledModel::State x0;
+  x0 << 1.0, 2.0, 0.0, 0.0, 0.0;  // at rest
+  wire::Measurement m;
+  m.capture_time_us = 10'000'000;
+  m.pose = {x0[0], x0[1], x0[2]};
+  auto constant = [](double start_s, double volts) {
+    Plan p;
+    p.start_time_s = start_s;
+    p.dt_s = 0.02;
+    p.inputs = Eigen::RowVector2d(volts, volts).replicate(50, 1);
+    p.states = Eigen::MatrixXd::Zero(51, 5);
+    return p;
+  };
+  const ActuatorLink link{0.015, 200.0};  // 15 ms, 200 V/s
+  StateEstimator<WheeledModel> linked(model, true, link), direct(model, true);
+  for (auto* e : {&linked, &direct}) {
+    e->OnMeasurement(m);
+    e->OnCommanded(constant(9.5, 0.0), 9.5);
+    e->OnCommanded(constant(10.0, 8.0), 10.0);  // 8 V from t = 10 s
+  }
+  // Truth: 0 V until 10.015 s, then +0.2 V per 1 ms step up to 8 V, then 8 V.
+  WheeledModel::State truth = x0, no_link = x0;
+  for (int i = 0; i < 100; ++i) {
+    const double v = std::clamp((i - 14) * 0.2, 0.0, 8.0);
+    truth = Rk4Step(model, truth, WheeledModel::Input(v, v), 1e-3);
+    no_link = Rk4Step(model, no_link, WheeledModel::Input(8.0, 8.0), 1e-3);
+  }
+  const WheeledModel::State est = *linked.At(10'100'000);
+  EXPECT_LT((est - truth).cwiseAbs().maxCoeff(), 1e-6);
+  // The direct link applies 8 V at once: a different, faster motion.
+  EXPECT_LT((*direct.At(10'100'000) - no_link).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_GT(std::abs(no_link[3] - truth[3]), 1.0);  // rad/s
+}
+
+}  // namespace
+}  // namespace drhc

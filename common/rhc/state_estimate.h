@@ -1,7 +1,8 @@
 // A node's own state at time t (the step start t_s, or t_s + δ for retarded
 // actuation), from the latest (delayed) camera measurement, predicted from
 // its capture time to t with the nominal model and the inputs this node
-// actually commanded (delay compensation). With compensation off it is the
+// actually commanded, as the actuator link delivers them (delay
+// compensation). With compensation off it is the
 // measurement as it is (the thesis's uncompensated runs).
 //
 // The camera gives the pose and finite-difference world velocities
@@ -13,6 +14,7 @@
 #include <cmath>
 #include <cstdint>
 #include <deque>
+#include <limits>
 #include <optional>
 #include <utility>
 
@@ -44,14 +46,26 @@ inline HovercraftModel::State StateFromCamera(const HovercraftModel&, const wire
   return x;
 }
 
+// What lies between a sent command and the vehicle's motors, as the
+// estimator models it: the link's delay (radio latency plus half a playout
+// frame, since each frame holds its sample) and the per-channel rate limit.
+// The default is a direct link (a simulated vehicle).
+struct ActuatorLink {
+  double delay_s = 0.0;
+  double rate_limit_v_per_s = std::numeric_limits<double>::infinity();
+};
+
 template <class Model>
 class StateEstimator {
  public:
   using State = typename Model::State;
   using Input = typename Model::Input;
 
-  StateEstimator(Model nominal, bool compensate_delay)
-      : model_(nominal), compensate_(compensate_delay) {}
+  StateEstimator(Model nominal, bool compensate_delay, ActuatorLink link = {})
+      : model_(nominal),
+        compensate_(compensate_delay),
+        link_(link),
+        delay_us_(static_cast<std::int64_t>(std::llround(link.delay_s * 1e6))) {}
 
   void OnMeasurement(const wire::Measurement& m) {
     if (latest_ && m.capture_time_us <= latest_->first) return;
@@ -73,10 +87,17 @@ class StateEstimator {
     if (!latest_) return std::nullopt;
     State x = latest_->second;
     if (!compensate_) return x;
-    // Predict over [capture, t] in 1 ms steps with the inputs in force then.
-    const double h = 1e-3;
-    for (std::int64_t t = latest_->first; t < t_us; t += 1000) {
-      x = Rk4Step(model_, x, InputAt(t * 1e-6), h);
+    // Predict over [capture, t] in 1 ms steps with the actuator output then:
+    // the commands sent, delayed by the link and rate-limited. The output at
+    // the capture comes from running the link over the settling time before it.
+    constexpr std::int64_t kSettleUs = 200'000;
+    const std::int64_t capture = latest_->first;
+    std::int64_t t = capture - kSettleUs;
+    Input u = Commanded(t - delay_us_);
+    for (; t < capture; t += kStepUs) u = LinkStep(u, t);
+    for (; t < t_us; t += kStepUs) {
+      u = LinkStep(u, t);  // the output over [t, t + step)
+      x = Rk4Step(model_, x, u, kStepUs * 1e-6);
     }
     return x;
   }
@@ -86,16 +107,28 @@ class StateEstimator {
   }
 
  private:
-  Input InputAt(double t_s) const {
-    // The newest plan in force at t.
+  // The newest plan in force at t_us (global µs), at t_us.
+  Input Commanded(std::int64_t t_us) const {
+    const double t_s = t_us * 1e-6;
     for (auto it = commanded_.rbegin(); it != commanded_.rend(); ++it) {
       if (it->first <= t_s) return Input(it->second.InputAt(t_s));
     }
     return Input::Zero();
   }
+  // The actuator output at t_us, one step after it was u: towards the
+  // delayed command by at most the rate limit.
+  Input LinkStep(const Input& u, std::int64_t t_us) const {
+    const double max_step = link_.rate_limit_v_per_s * kStepUs * 1e-6;
+    const Input target = Commanded(t_us - delay_us_);
+    return u + (target - u).cwiseMax(-max_step).cwiseMin(max_step);
+  }
+
+  static constexpr std::int64_t kStepUs = 1000;  // prediction step
 
   Model model_;
   bool compensate_;
+  ActuatorLink link_;
+  std::int64_t delay_us_;
   std::optional<std::pair<std::int64_t, State>> latest_;  // (capture µs, state)
   std::deque<std::pair<double, Plan>> commanded_;         // (in force from, plan)
 };
