@@ -73,8 +73,9 @@ int main(int argc, char** argv) {
       loop.Every(std::chrono::microseconds(static_cast<std::int64_t>(1e6 / beacon_hz)),
                  [&] { ep.SendToAll(wire::TimeBeacon{global_now()}, global_now(), beacon_to); });
     }
+    // The offset lets a same-host run measure every process's sync error.
     std::cout << "clock_master: serving on " << cfg.bind_address << ":" << ep.local_port()
-              << std::endl;
+              << "\nclock_master: global_minus_monotonic_us " << offset_us << std::endl;
     loop.Run(duration_s);
     const auto& d = ep.decode_stats();
     std::cout << "clock_master: accepted " << d.accepted << " rejected " << d.total_rejected()

@@ -7,6 +7,7 @@ add_library(common
   spline/cubic_spline.cc
   clock/clock_estimator.cc
   config/scenario.cc
+  config/testbed_parts.cc
   config/testbed_config.cc
   config/yaml_config.cc
   cost/terms.cc
@@ -20,6 +21,7 @@ add_library(common
   rhc/reference.cc
   solver/ipopt_solver.cc
   sim/cases.cc
+  sim/lockstep_fleet.cc
   sim/metrics.cc
   sim/plant.cc
   sim/radio.cc

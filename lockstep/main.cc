@@ -1,5 +1,8 @@
-// lockstep: runs one of the in-process closed-loop cases in virtual time and
-// writes its step log (CSV) and a summary (metrics.txt) into a folder.
+// lockstep: runs a scenario in one process in virtual time with the
+// testbed's components and the nodes' step (common/sim/lockstep_fleet.h),
+// writing the same logs as a process run into a folder; or one of the
+// foundation's in-process closed-loop cases (--case), with its step log
+// (CSV) and a summary (metrics.txt).
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -7,16 +10,22 @@
 #include <fstream>
 #include <iostream>
 #include <numbers>
+#include <optional>
 #include <string>
 
+#include "common/config/scenario.h"
 #include "common/net/cli.h"
+#include "common/sim/lockstep_fleet.h"
 #include "common/sim/cases.h"
 #include "common/sim/metrics.h"
 
 namespace {
 
 constexpr const char* kUsage =
-    "usage: lockstep --case NAME [--out DIR] [--seed N] [--duration S] [--flat]\n"
+    "usage: lockstep --scenario FILE --out DIR [--end T]\n"
+    "  Runs FILE (its duration_s, or until global time T s) and writes the logs of\n"
+    "  every process into DIR.\n"
+    "       lockstep --case NAME [--out DIR] [--seed N] [--duration S] [--flat]\n"
     "                [--angle-mode lateral|literal|frozen] [--fixed-delay S]\n"
     "  NAME: angle_regulation | wheeled_circle | hovercraft_obstacle\n"
     "  Writes DIR/closed_loop.csv and DIR/metrics.txt (DIR defaults to .).\n";
@@ -26,11 +35,48 @@ int Fail(const std::string& msg) {
   return 2;
 }
 
+int RunScenario(const std::string& path, const std::string& out_dir,
+                std::optional<double> end_s) {
+  using namespace drhc;
+  Scenario sc;
+  try {
+    sc = LoadScenario(path);
+  } catch (const std::exception& e) {
+    std::cerr << "lockstep: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    const double end = end_s.value_or(sc.duration_s);
+    const LockstepResult r = RunLockstepFleet(sc, out_dir, end);
+    std::vector<double> wall = r.wall_solve_ms;
+    std::sort(wall.begin(), wall.end());
+    auto pct = [&](double q) {
+      return wall.empty() ? 0.0 : wall[std::min(wall.size() - 1, static_cast<std::size_t>(q * wall.size()))];
+    };
+    std::cout << "lockstep: " << end << " s of " << path << " in " << r.wall_s << " s wall ("
+              << end / r.wall_s << "x real time)\n"
+              << "lockstep: node steps " << r.steps << ", missed deadlines " << r.missed
+              << ", datagrams " << r.datagrams << ", radio frames lost " << r.radio_lost << "\n"
+              << "lockstep: Ipopt wall time per step on this machine: p50 " << pct(0.5)
+              << " ms, p99 " << pct(0.99) << " ms (the run itself used the modeled t_c)\n";
+    std::ofstream w(std::filesystem::path(out_dir) / "wall_clock.yaml");
+    w << "# Ipopt's wall time per step during the lockstep run (not reproducible;\n"
+         "# the run used the modeled compute time, logged as solve_ms)\n"
+      << "run_s: " << r.wall_s << "\nsolve_ms: {p50: " << pct(0.5) << ", p99: " << pct(0.99)
+      << ", max: " << (wall.empty() ? 0.0 : wall.back()) << "}\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "lockstep: " << e.what() << "\n";
+    return 1;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace drhc;
-  std::string name, out_dir = ".";
+  std::string name, out_dir = ".", scenario_path;
+  std::optional<double> end_s;
   CaseOptions opt;
   try {
     cli::Args args(argc, argv);
@@ -39,6 +85,11 @@ int main(int argc, char** argv) {
       if (a == "--help" || a == "-h") {
         std::cout << kUsage;
         return 0;
+      } else if (a == "--scenario") {
+        scenario_path = args.Value();
+      } else if (a == "--end") {
+        end_s = cli::Number(a, args.Value());
+        if (!(*end_s > 0)) throw std::invalid_argument("--end must be > 0");
       } else if (a == "--case") {
         name = args.Value();
       } else if (a == "--out") {
@@ -76,7 +127,8 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     return Fail(e.what());
   }
-  if (name.empty()) return Fail("--case is required");
+  if (!scenario_path.empty()) return RunScenario(scenario_path, out_dir, end_s);
+  if (name.empty()) return Fail("--case or --scenario is required");
 
   CaseResult result;
   PositionIndex pos{0, 1};

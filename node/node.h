@@ -103,6 +103,9 @@ int RunNode(const Scenario& sc, const FleetVehicle& me, const NodeOptions& opt) 
   rx_log.flush();
   std::cout << "node " << me.id << ": steps " << core.steps() << " missed " << core.missed()
             << " lost_events " << core.lost_events() << std::endl;
+  const wire::DecodeStats& d = ep.decode_stats();
+  std::cout << "node " << me.id << ": datagrams accepted " << d.accepted << " rejected "
+            << d.total_rejected() << std::endl;
   return 0;
 }
 

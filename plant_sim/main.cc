@@ -7,7 +7,7 @@
 
 #include "common/config/synced_process.h"
 #include "common/config/testbed_args.h"
-#include "common/models/perturb.h"
+#include "common/config/testbed_parts.h"
 #include "common/sim/plant.h"
 #include "common/sim/radio.h"
 
@@ -38,18 +38,10 @@ int main(int argc, char** argv) {
     for (const VehicleConfig& v : cfg.plant.vehicles) {
       const Eigen::VectorXd x0 =
           Eigen::Map<const Eigen::VectorXd>(v.initial_state.data(), v.initial_state.size());
-      VehicleModel m =
-          v.model == "wheeled"
-              ? VehicleModel(WheeledModel(PerturbWithinBounds(WheeledParams{}, v.parameter_seed),
-                                          Friction::kDiscontinuous))
-              : VehicleModel(
-                    HovercraftModel(PerturbWithinBounds(HovercraftParams{}, v.parameter_seed)));
-      index[v.id] = plant.AddVehicle(m, x0);
+      index[v.id] = plant.AddVehicle(TrueModel(v), x0);
     }
     std::ofstream log(cfg.plant.log);
-    // One row per vehicle per Truth: the state padded to 6 columns (wheeled:
-    // x y θ ω_L ω_R; hovercraft: u v r x y θ), then the applied input.
-    log << "t_us,vehicle,s0,s1,s2,s3,s4,s5,u0,u1\n";
+    log << kPlantLogHeader << '\n';
     log.precision(9);
     ep.Start([&](const wire::Message& m, const net::udp::endpoint&, std::int64_t rx) {
       if (clock.Handle(m, rx)) return;
@@ -95,13 +87,7 @@ int main(int argc, char** argv) {
           t.input.assign(v.u.data(), v.u.data() + v.u.size());
           const auto d = direct_to.find(id);
           ep.Send(t, *global, d != direct_to.end() ? d->second : vision);
-          log << *global << ',' << id;
-          for (std::size_t k = 0; k < 6; ++k) {
-            log << ',';
-            if (k < t.state.size()) log << t.state[k];
-          }
-          for (double s : t.input) log << ',' << s;
-          log << '\n';
+          WritePlantRow(log, *global, id, v.x, v.u);
         }
       }
     });

@@ -11,6 +11,7 @@
 
 #include "common/config/synced_process.h"
 #include "common/config/testbed_args.h"
+#include "common/config/testbed_parts.h"
 #include "common/sim/radio.h"
 
 int main(int argc, char** argv) {
@@ -38,7 +39,7 @@ int main(int argc, char** argv) {
     };
     std::deque<InFlight> link;  // FIFO: the latency is constant, so no reordering
     std::ofstream log(cfg.radio.log);
-    log << "t_us,vehicle,neutral,armed,lost,v0,v1,v2,v3\n";
+    log << kRadioLogHeader << '\n';
     log.precision(9);
     // Every decoded Command: when it arrived, when it starts, whether the
     // channel took it (next to the frame log: LOG with _commands).
@@ -46,7 +47,7 @@ int main(int argc, char** argv) {
     const auto dot = commands_path.rfind('.');
     commands_path.insert(dot == std::string::npos ? commands_path.size() : dot, "_commands");
     std::ofstream commands(commands_path);
-    commands << "t_us,vehicle,start_us,valid\n";
+    commands << kRadioCommandsHeader << '\n';
     ep.Start([&](const wire::Message& m, const net::udp::endpoint&, std::int64_t rx) {
       if (clock.Handle(m, rx)) return;
       const auto* c = std::get_if<wire::Command>(&m.payload);
@@ -65,12 +66,7 @@ int main(int argc, char** argv) {
       for (auto& [id, ch] : channels) {
         const Eigen::VectorXd v = ch.Frame(*now);
         const bool lost = U(rng) < cfg.radio.loss_probability;
-        log << *now << ',' << id << ',' << ch.neutral() << ',' << ch.armed() << ',' << lost;
-        for (int k = 0; k < 4; ++k) {
-          log << ',';
-          if (k < v.size()) log << v[k];
-        }
-        log << '\n';
+        WriteRadioRow(log, *now, id, ch.neutral(), ch.armed(), lost, v);
         if (!lost) {
           link.push_back({*now + latency_us,
                           wire::Actuation{static_cast<std::uint16_t>(id), *now,

@@ -9,6 +9,7 @@
 
 #include "common/config/synced_process.h"
 #include "common/config/testbed_args.h"
+#include "common/config/testbed_parts.h"
 #include "common/sim/vision.h"
 
 int main(int argc, char** argv) {
@@ -34,7 +35,7 @@ int main(int argc, char** argv) {
       cameras.emplace(v.id, VisionEmulator(c));
     }
     std::ofstream log(cfg.vision.log);
-    log << "vehicle,capture_us,release_us,injected_delay_s,x,y,theta,vx,vy,vtheta\n";
+    log << kVisionLogHeader << '\n';
     log.precision(9);
     ep.Start([&](const wire::Message& m, const net::udp::endpoint&, std::int64_t rx) {
       if (clock.Handle(m, rx)) return;
@@ -42,15 +43,8 @@ int main(int argc, char** argv) {
       if (t == nullptr) return;
       const auto cam = cameras.find(t->vehicle);
       if (cam == cameras.end()) return;
-      // Pose indices: wheeled [x y θ ...] (5 states), hovercraft [u v r x y θ] (6).
       Pose p;
-      if (t->state.size() == 5) {
-        p = {t->state[0], t->state[1], t->state[2]};
-      } else if (t->state.size() == 6) {
-        p = {t->state[3], t->state[4], t->state[5]};
-      } else {
-        return;
-      }
+      if (!PoseOfState(t->state.data(), t->state.size(), &p)) return;
       cam->second.AddTruth(t->time_us, p);
     });
     loop.Every(std::chrono::milliseconds(1), [&] {
@@ -64,9 +58,7 @@ int main(int argc, char** argv) {
           meas.pose = {f.pose.x, f.pose.y, f.pose.theta};
           meas.velocity = {f.velocity.x, f.velocity.y, f.velocity.theta};
           ep.Send(meas, *now, nodes[id]);
-          log << id << ',' << f.capture_us << ',' << f.release_us << ',' << f.injected_delay_s
-              << ',' << f.pose.x << ',' << f.pose.y << ',' << f.pose.theta << ',' << f.velocity.x
-              << ',' << f.velocity.y << ',' << f.velocity.theta << '\n';
+          WriteVisionRow(log, id, f);
         }
       }
     });

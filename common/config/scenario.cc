@@ -170,6 +170,17 @@ Scenario LoadScenario(const std::string& path) {
       s.obstacles.push_back(o);
     }
   }
+  if (root.Has("lockstep")) {
+    const ConfigNode l = root["lockstep"];
+    LockstepSettings& ls = s.lockstep;
+    ls.network_delay_min_s = l.Number("network_delay_min_s", ls.network_delay_min_s, 0.0, 1.0);
+    ls.network_delay_max_s =
+        l.Number("network_delay_max_s", ls.network_delay_max_s, ls.network_delay_min_s, 1.0);
+    ls.compute_base_s = l.Number("compute_base_s", ls.compute_base_s, 0.0, 10.0);
+    ls.compute_per_iteration_s =
+        l.Number("compute_per_iteration_s", ls.compute_per_iteration_s, 0.0, 10.0);
+    ls.start_s = l.Number("start_s", ls.start_s, -10.0, 0.0);
+  }
   const ConfigNode fleet = root["fleet"];
   if (fleet.Has("rhc")) {
     const ConfigNode r = fleet["rhc"];

@@ -14,6 +14,8 @@
 //           delay_compensation: true}
 //     vehicles:
 //       - {id: 1, role: leader, reference: {type: line91}}
+//   lockstep: {network_delay_min_s: 5e-5, network_delay_max_s: 3e-4,  # optional
+//              compute_base_s: 0.003, compute_per_iteration_s: 0.0028}
 //       - {id: 2, role: follower, neighbours: [{id: 1, r_ij: 0.1}]}
 //
 // Each vehicle's model and initial state are its plant_sim.vehicles entry.
@@ -87,8 +89,24 @@ struct RhcSettings {
   bool delay_compensation = true;
 };
 
+// What the lockstep run (one process, virtual time) models that a process
+// run measures: the one-way delay of every datagram (uniform, seeded; FIFO
+// per link, as loopback UDP) and each step's compute time, t_c = base +
+// per_iteration × Ipopt iterations, deterministic so a seed fixes the run.
+// Defaults: a least-squares fit of solve_ms on iterations over the nodes of
+// 12 s process runs of wheeled_formation_3 and hovercraft_formation_3 on a
+// 2-core machine (base 1.9–3.7 ms, 2.3–3.6 ms per iteration).
+struct LockstepSettings {
+  double network_delay_min_s = 50e-6;
+  double network_delay_max_s = 300e-6;
+  double compute_base_s = 3.0e-3;
+  double compute_per_iteration_s = 2.8e-3;
+  double start_s = -0.5;  // the testbed runs from here; steps from t = 0
+};
+
 struct Scenario {
   TestbedConfig testbed;
+  LockstepSettings lockstep;
   double duration_s = 20.0;
   std::uint64_t seed = 1;
   RhcSettings rhc;
