@@ -1,0 +1,360 @@
+"""Metrics, plots and report of a run folder, the same for both modes.
+
+A run folder (written by scripts/experiment, as processes or --lockstep)
+holds scenario.yaml (the scenario as run, logs pointing into the folder),
+run.yaml (scenario name, mode, duration, command), exit_codes.yaml, the plant
+log (ground truth), the camera and radio logs, and per vehicle node_ID.csv
+(one row per step), node_ID_rx.csv (StatePlans received, with their one-way
+delay and the node's clock offset) and node_ID.out.
+
+write_report(run_dir) writes metrics.json, the PNG plots and report.md.
+Every metric is in SI units (or the unit its name says) and null where it
+does not apply. Ground truth is the plant log; t ≥ 0 is the experiment.
+"""
+import csv
+import json
+import math
+import pathlib
+import re
+
+import numpy as np
+import yaml
+
+FINAL_WINDOW_S = 5.0  # formation_error_final_m: mean over the last 5 s
+
+
+def _pct(values, q):
+    v = np.sort(np.asarray(values, dtype=float))
+    return float(v[min(len(v) - 1, int(q * len(v)))]) if len(v) else None
+
+
+class Run:
+    """The logs of one run folder, loaded once."""
+
+    def __init__(self, run_dir):
+        self.dir = pathlib.Path(run_dir)
+        self.doc = yaml.safe_load((self.dir / "scenario.yaml").read_text())
+        info = self.dir / "run.yaml"
+        self.info = yaml.safe_load(info.read_text()) if info.exists() else {}
+        self.duration = float(self.info.get("duration_s", self.doc.get("duration_s", 20.0)))
+        self.period = float(self.doc["fleet"].get("rhc", {}).get("period_s", 0.1))
+        self.fleet = {int(v["id"]): v for v in self.doc["fleet"]["vehicles"]}
+        self.models = {int(v["id"]): v["model"] for v in self.doc["plant_sim"]["vehicles"]}
+        self.edges = [(i, int(n["id"]), float(n.get("r_ij", 0.1)))
+                      for i, v in self.fleet.items() if v.get("role") == "follower"
+                      for n in v.get("neighbours", [])]
+        self.obstacles = [(np.array(o["center"], float), float(o.get("radius", 0.4)))
+                          for o in self.doc.get("obstacles", []) or []]
+        self.truth = self._load_truth()
+        self.nodes = {v: self._csv(f"node_{v}.csv") for v in self.fleet}
+        self.rx = {v: self._csv(f"node_{v}_rx.csv") for v in self.fleet}
+
+    def _csv(self, name):
+        p = self.dir / name
+        return list(csv.DictReader(open(p))) if p.exists() else []
+
+    def _load_truth(self):
+        """{vehicle: (t_s array, xy array)} from the plant log."""
+        cols = {v: ("s0", "s1") if m == "wheeled" else ("s3", "s4") for v, m in self.models.items()}
+        rows = {v: [] for v in self.models}
+        log = self.dir / pathlib.Path(self.doc["plant_sim"].get("log", "plant.csv")).name
+        if log.exists():
+            for r in csv.DictReader(open(log)):
+                v = int(r["vehicle"])
+                if v in rows:
+                    rows[v].append((int(r["t_us"]) * 1e-6, float(r[cols[v][0]]), float(r[cols[v][1]])))
+        out = {}
+        for v, rs in rows.items():
+            a = np.array(rs, float).reshape(-1, 3)
+            out[v] = (a[:, 0], a[:, 1:])
+        return out
+
+    def position_at(self, v, t):
+        """The true position of v at times t (linear between plant samples)."""
+        ts, xy = self.truth[v]
+        return np.column_stack([np.interp(t, ts, xy[:, 0]), np.interp(t, ts, xy[:, 1])])
+
+    def experiment_times(self):
+        """The plant's sample times inside the experiment [0, duration]."""
+        ts = next(iter(self.truth.values()))[0] if self.truth else np.array([])
+        return ts[(ts >= 0) & (ts <= self.duration + 1e-9)]
+
+    def edge_series(self):
+        """{(i, j, r): (t, distance)} over the experiment, from ground truth."""
+        t = self.experiment_times()
+        return {(i, j, r): (t, np.linalg.norm(self.position_at(i, t) - self.position_at(j, t), axis=1))
+                for i, j, r in self.edges if len(t)}
+
+
+def _tracking(run, from_s):
+    """RMS of the leaders' true position against the reference each logged,
+    at the plan start t_plan_s, over steps from from_s; None without one."""
+    sq = []
+    for v, rows in run.nodes.items():
+        rows = [r for r in rows if r["ref_x"] != "" and float(r["t_plan_s"]) >= from_s]
+        if not rows or len(run.truth.get(v, ([],))[0]) == 0:
+            continue
+        t = np.array([float(r["t_plan_s"]) for r in rows])
+        ref = np.array([[float(r["ref_x"]), float(r["ref_y"])] for r in rows])
+        sq.extend(np.sum((run.position_at(v, t) - ref) ** 2, axis=1))
+    return math.sqrt(float(np.mean(sq))) if sq else None
+
+
+def _out_value(text, pattern):
+    m = re.search(pattern, text)
+    return int(m.group(1)) if m else None
+
+
+def compute_metrics(run):
+    edges = run.edge_series()
+    per_edge = {}
+    for (i, j, r), (t, d) in edges.items():
+        e = np.abs(d - r)
+        final = e[t >= run.duration - FINAL_WINDOW_S]
+        per_edge[f"{i}-{j}"] = {"r_ij_m": r, "rms_m": float(np.sqrt(np.mean(e ** 2))),
+                                "final_m": float(np.mean(final)) if len(final) else None}
+    all_e = np.concatenate([np.abs(d - r) for (i, j, r), (t, d) in edges.items()]) if edges else []
+    finals = [e["final_m"] for e in per_edge.values() if e["final_m"] is not None]
+    t = run.experiment_times()
+    clearance = None
+    if run.obstacles and len(t):
+        clearance = min(float(np.min(np.linalg.norm(run.position_at(v, t) - c, axis=1) - rad))
+                        for v in run.truth for c, rad in run.obstacles)
+    ids = sorted(run.truth)
+    separation = None
+    if len(ids) > 1 and len(t):
+        separation = min(float(np.min(np.linalg.norm(run.position_at(a, t) - run.position_at(b, t), axis=1)))
+                         for k, a in enumerate(ids) for b in ids[k + 1:])
+    rows = [r for rs in run.nodes.values() for r in rs]
+    solve = [float(r["solve_ms"]) for r in rows]
+    ages = [float(r["measurement_age_ms"]) for r in rows]
+    delays = [float(r["delay_us"]) for rs in run.rx.values() for r in rs]
+    mode = run.info.get("mode", "processes")
+    # Sync error (processes on one host): every node's clock offset (global −
+    # local, at each StatePlan it received) against the master's, which it
+    # prints; on several hosts the clocks differ and it is not measurable here.
+    sync = None
+    master_out = run.dir / "clock_master.out"
+    if mode == "processes" and master_out.exists() and not run.info.get("hosts"):
+        m = re.search(r"global_minus_monotonic_us (-?\d+)", master_out.read_text())
+        if m:
+            truth_offset = int(m.group(1))
+            errs = [abs(float(r["clock_offset_us"]) - truth_offset) for rs in run.rx.values() for r in rs]
+            if errs:
+                sync = {"p50": _pct(errs, 0.5), "p99": _pct(errs, 0.99)}
+    sent = sum(len(run.nodes[v]) * sum(1 for w in run.fleet.values()
+                                       for n in w.get("neighbours", []) if int(n["id"]) == v)
+               for v in run.fleet)
+    accepted = rejected = 0
+    for v in run.fleet:
+        out = run.dir / f"node_{v}.out"
+        text = out.read_text() if out.exists() else ""
+        rejected += _out_value(text, r"datagrams accepted \d+ rejected (\d+)") or 0
+    accepted = len(delays)
+    codes_file = run.dir / "exit_codes.yaml"
+    codes = yaml.safe_load(codes_file.read_text()) if codes_file.exists() else {}
+    return {
+        "scenario": run.info.get("scenario", run.dir.name),
+        "mode": mode,
+        "duration_s": run.duration,
+        "vehicles": len(run.fleet),
+        "steps": len(rows),
+        "tracking_rms_m": _tracking(run, 0.0),
+        "tracking_rms_steady_m": _tracking(run, run.duration / 2),
+        "formation_error_rms_m": float(np.sqrt(np.mean(np.square(all_e)))) if len(all_e) else None,
+        "formation_error_final_m": float(np.mean(finals)) if finals else None,
+        "formation_error_sum_final_m": float(np.sum(finals)) if finals else None,
+        "formation_edges": per_edge,
+        "min_obstacle_clearance_m": clearance,
+        "min_separation_m": separation,
+        "solve_ms": {"p50": _pct(solve, 0.5), "p99": _pct(solve, 0.99),
+                     "max": max(solve) if solve else None},
+        "deadline_misses": sum(int(rs[-1]["missed"]) for rs in run.nodes.values() if rs),
+        "solver_failures": sum(1 for r in rows if r["fallback"] == "1"),
+        "comm_delay_us": {"p50": _pct(delays, 0.5), "p99": _pct(delays, 0.99)},
+        "measurement_age_ms": {"p50": _pct(ages, 0.5), "max": max(ages) if ages else None},
+        "sync_error_us": sync if sync else {"p50": None, "p99": None},
+        "packets": {"sent": sent, "received": accepted, "rejected": rejected},
+        "exit_codes": codes,
+        "nodes": {f"node_{v}": _node_stats(rs, run.period) for v, rs in run.nodes.items()},
+    }
+
+
+def _node_stats(rows, period_s):
+    solve = [float(r["solve_ms"]) for r in rows]
+    p99 = _pct(solve, 0.99)
+    return {"steps": len(rows), "missed": int(rows[-1]["missed"]) if rows else None,
+            "solve_ms_p50": _pct(solve, 0.5), "solve_ms_p99": p99,
+            "solve_ms_max": max(solve) if solve else None,
+            "p99_share_of_period": p99 / (period_s * 1e3) if solve else None}
+
+
+# ---------------------------------------------------------------- plots
+
+def _plots(run, metrics):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    made = {}
+
+    def save(fig, name, title):
+        fig.tight_layout()
+        fig.savefig(run.dir / name, dpi=110)
+        plt.close(fig)
+        made[name] = title
+
+    # Paths with the reference and the obstacles (the thesis's figures).
+    fig, ax = plt.subplots(figsize=(6, 6))
+    for c, r in run.obstacles:
+        ax.add_patch(plt.Circle(c, r, color="0.6", alpha=0.5, label="obstacle"))
+    for v, rows in run.nodes.items():
+        ref = [(float(r["ref_x"]), float(r["ref_y"])) for r in rows if r["ref_x"] != ""]
+        if ref:
+            a = np.array(ref)
+            ax.plot(a[:, 0], a[:, 1], "k--", lw=1, label=f"reference {v}")
+    for v, (ts, xy) in run.truth.items():
+        sel = (ts >= 0) & (ts <= run.duration)
+        if sel.any():
+            ax.plot(xy[sel, 0], xy[sel, 1], lw=1.3, label=f"vehicle {v}")
+            ax.plot(xy[sel, 0][0], xy[sel, 1][0], "o", ms=4, color=ax.lines[-1].get_color())
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.legend(fontsize=7, loc="best")
+    ax.set_title("paths (ground truth), start marked")
+    save(fig, "paths.png", "Paths with reference and obstacles")
+
+    edges = run.edge_series()
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    for (i, j, r), (t, d) in edges.items():
+        ax.plot(t, np.abs(d - r), lw=1, label=f"{i}–{j}")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("|‖p_i − p_j‖ − r_ij| (m)")
+    ax.set_title("formation error per edge (62)")
+    if edges:
+        ax.legend(fontsize=7)
+    else:
+        ax.text(0.5, 0.5, "no formation edges", transform=ax.transAxes, ha="center")
+    save(fig, "formation_error.png", "Formation error vs time")
+
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    for (i, j, r), (t, d) in edges.items():
+        line, = ax.plot(t, d, lw=1, label=f"‖p_{i} − p_{j}‖")
+        ax.axhline(r, ls=":", color=line.get_color())
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("distance (m)")
+    ax.set_title("distances to neighbours (dotted: r_ij)")
+    if edges:
+        ax.legend(fontsize=7)
+    else:
+        ax.text(0.5, 0.5, "no formation edges", transform=ax.transAxes, ha="center")
+    save(fig, "neighbour_distances.png", "Distances to neighbours vs time")
+
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 3.5))
+    all_solve = []
+    for v, rows in run.nodes.items():
+        if rows:
+            s = [float(r["solve_ms"]) for r in rows]
+            a1.plot([float(r["t_s"]) for r in rows], s, lw=0.8, label=f"node {v}")
+            all_solve += s
+    a1.axhline(run.period * 1e3, color="r", ls="--", lw=1, label="δ")
+    a1.set_xlabel("t (s)")
+    a1.set_ylabel("solve time (ms)")
+    a1.legend(fontsize=7)
+    if all_solve:
+        a2.hist(all_solve, bins=40)
+    a2.set_xlabel("solve time (ms)")
+    a2.set_ylabel("steps")
+    kind = "modeled compute time" if metrics["mode"] == "lockstep" else "Ipopt wall time"
+    fig.suptitle(f"solve time ({kind}), Fig.102")
+    save(fig, "solve_time.png", "Solve time vs time and histogram")
+
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    delays = [float(r["delay_us"]) for rs in run.rx.values() for r in rs]
+    if delays:
+        ax.hist(delays, bins=40)
+    else:
+        ax.text(0.5, 0.5, "no StatePlans exchanged", transform=ax.transAxes, ha="center")
+    ax.set_xlabel("one-way StatePlan delay (µs)")
+    ax.set_ylabel("packets")
+    ax.set_title("communication delay, Fig.101")
+    save(fig, "comm_delay.png", "Communication delay histogram")
+
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    for v, rows in run.nodes.items():
+        if rows:
+            ax.plot([float(r["t_s"]) for r in rows], [float(r["measurement_age_ms"]) for r in rows],
+                    lw=0.8, label=f"node {v}")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("measurement age at t_s (ms)")
+    ax.legend(fontsize=7)
+    ax.set_title("age of the latest measurement at each step")
+    save(fig, "measurement_age.png", "Measurement age")
+
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    m = re.search(r"global_minus_monotonic_us (-?\d+)",
+                  (run.dir / "clock_master.out").read_text()) if (run.dir / "clock_master.out").exists() else None
+    if metrics["mode"] == "processes" and m and not run.info.get("hosts"):
+        for v, rs in run.rx.items():
+            if rs:
+                ax.plot([int(r["t_us"]) * 1e-6 for r in rs],
+                        [float(r["clock_offset_us"]) - int(m.group(1)) for r in rs], lw=0.8, label=f"node {v}")
+        ax.legend(fontsize=7)
+    else:
+        ax.text(0.5, 0.5, "one exact clock (lockstep)" if metrics["mode"] == "lockstep"
+                else "not measurable across hosts", transform=ax.transAxes, ha="center")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("estimated − true offset (µs)")
+    ax.set_title("clock synchronization error")
+    save(fig, "sync_error.png", "Synchronization error")
+    return made
+
+
+def _fmt(v, scale=1.0, unit="", digits=3):
+    return "–" if v is None else f"{v * scale:.{digits}g}{unit}"
+
+
+def write_report(run_dir):
+    """Writes metrics.json, the plots and report.md; returns the metrics."""
+    run = Run(run_dir)
+    metrics = compute_metrics(run)
+    (run.dir / "metrics.json").write_text(json.dumps(metrics, indent=2, sort_keys=False) + "\n")
+    plots = _plots(run, metrics)
+    m = metrics
+    lines = [f"# {m['scenario']} ({m['mode']})", "",
+             f"Re-run: `{run.info.get('command', 'scripts/experiment ' + m['scenario'])}`", "",
+             "| metric | value |", "|---|---|",
+             f"| duration | {m['duration_s']} s, {m['vehicles']} vehicles, {m['steps']} node steps |",
+             f"| tracking RMS (leader vs reference), run / second half | "
+             f"{_fmt(m['tracking_rms_m'], 100, ' cm')} / {_fmt(m['tracking_rms_steady_m'], 100, ' cm')} |",
+             f"| formation error (62), RMS / mean over last 5 s / sum over edges | "
+             f"{_fmt(m['formation_error_rms_m'], 100, ' cm')} / {_fmt(m['formation_error_final_m'], 100, ' cm')}"
+             f" / {_fmt(m['formation_error_sum_final_m'], 100, ' cm')} |",
+             f"| min obstacle clearance | {_fmt(m['min_obstacle_clearance_m'], 1, ' m')} |",
+             f"| min separation between vehicles | {_fmt(m['min_separation_m'], 1, ' m')} |",
+             f"| solve time p50 / p99 / max | {_fmt(m['solve_ms']['p50'], 1, ' ms')} / "
+             f"{_fmt(m['solve_ms']['p99'], 1, ' ms')} / {_fmt(m['solve_ms']['max'], 1, ' ms')} |",
+             f"| deadline misses / solver failures | {m['deadline_misses']} / {m['solver_failures']} |",
+             f"| comm delay p50 / p99 | {_fmt(m['comm_delay_us']['p50'], 1, ' µs')} / "
+             f"{_fmt(m['comm_delay_us']['p99'], 1, ' µs')} |",
+             f"| measurement age p50 / max | {_fmt(m['measurement_age_ms']['p50'], 1, ' ms')} / "
+             f"{_fmt(m['measurement_age_ms']['max'], 1, ' ms')} |",
+             f"| sync error p50 / p99 | {_fmt(m['sync_error_us']['p50'], 1, ' µs')} / "
+             f"{_fmt(m['sync_error_us']['p99'], 1, ' µs')} |",
+             f"| StatePlans sent / received / rejected | {m['packets']['sent']} / {m['packets']['received']}"
+             f" / {m['packets']['rejected']} |",
+             f"| exit codes | {', '.join(f'{k} {v}' for k, v in m['exit_codes'].items())} |", ""]
+    if m["formation_edges"]:
+        lines += ["| edge | r_ij | RMS | mean, last 5 s |", "|---|---|---|---|"]
+        for k, e in m["formation_edges"].items():
+            lines.append(f"| {k} | {e['r_ij_m']} m | {_fmt(e['rms_m'], 100, ' cm')} | {_fmt(e['final_m'], 100, ' cm')} |")
+        lines.append("")
+    if m["mode"] == "lockstep":
+        lines += ["In lockstep the solve time is the modeled compute time the run charged "
+                  "(`lockstep` in the scenario); Ipopt's wall time on this machine is in "
+                  "`wall_clock.yaml`. The clock is exact, so there is no sync error.", ""]
+    for name, title in plots.items():
+        lines += [f"## {title}", "", f"![{title}]({name})", ""]
+    (run.dir / "report.md").write_text("\n".join(lines))
+    return metrics
