@@ -66,6 +66,9 @@ std::vector<std::unique_ptr<CostTerm>> AllTerms(int nx, int nu, PositionIndex po
   formation->SetNeighbour(std::vector<Eigen::Vector2d>(51, Eigen::Vector2d(0.4, -0.3)),
                           Eigen::Vector2d(-0.5, 0.2));
   terms.push_back(std::move(formation));
+  auto heading = std::make_unique<HeadingAlignmentTerm>("heading", theta, 0.03);
+  heading->SetNeighbourVelocity(std::vector<Eigen::Vector2d>(51, Eigen::Vector2d(0.6, -0.4)));
+  terms.push_back(std::move(heading));
   return terms;
 }
 
@@ -123,6 +126,24 @@ TEST(CostTest, FormationTermHasAGradientAtZeroDistance) {
   const Eigen::VectorXd r = EvalTerm(t, false, x, u, x0, &jx, &ju);
   EXPECT_TRUE(r.allFinite());
   EXPECT_TRUE(jx.allFinite());
+}
+
+TEST(CostTest, HeadingAlignmentIsZeroBothWaysAndLargestSideways) {
+  // Neighbour moving along +x at 0.5 m/s: heading 0 or π costs nothing,
+  // ±π/2 costs w·dt·|v|²; a neighbour at rest costs nothing at all.
+  HeadingAlignmentTerm t("heading", 2, 0.03);
+  t.SetNeighbourVelocity(std::vector<Eigen::Vector2d>(51, Eigen::Vector2d(0.5, 0.0)));
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(5), u = Eigen::VectorXd::Zero(2), x0 = x;
+  auto cost = [&](double theta) {
+    x[2] = theta;
+    return EvalTerm(t, false, x, u, x0).squaredNorm();
+  };
+  EXPECT_NEAR(cost(0.0), 0.0, 1e-15);
+  EXPECT_NEAR(cost(M_PI), 0.0, 1e-15);
+  EXPECT_NEAR(cost(M_PI / 2), 0.03 * 0.02 * 0.25, 1e-12);
+  EXPECT_GT(cost(M_PI / 2), cost(M_PI / 4));
+  t.SetNeighbourVelocity(std::vector<Eigen::Vector2d>(51, Eigen::Vector2d::Zero()));
+  EXPECT_EQ(cost(1.0), 0.0);
 }
 
 TEST(CostTest, ShiftedTermsStartLaterInTheHorizon) {

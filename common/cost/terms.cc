@@ -184,6 +184,28 @@ void FormationTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
   dr_dx(0, pos_.y) = scale * e.y() / d;
 }
 
+HeadingAlignmentTerm::HeadingAlignmentTerm(std::string name, int theta_index, double weight,
+                                           int first_stage)
+    : CostTerm(std::move(name)), theta_(theta_index), weight_(weight), first_stage_(first_stage) {
+  if (!(weight >= 0)) throw std::invalid_argument("heading alignment weight must be >= 0");
+}
+
+void HeadingAlignmentTerm::SetNeighbourVelocity(std::vector<Eigen::Vector2d> velocities) {
+  velocity_ = std::move(velocities);
+}
+
+void HeadingAlignmentTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
+                                    Eigen::Ref<Eigen::MatrixXd> dr_dx,
+                                    Eigen::Ref<Eigen::MatrixXd> /*dr_du*/,
+                                    Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const {
+  if (!active_ || s.terminal || s.k < first_stage_) return;
+  const double scale = Scale(s, weight_);
+  const Eigen::Vector2d& v = velocity_[s.k];
+  const double th = (*s.x)[theta_], c = std::cos(th), sn = std::sin(th);
+  r[0] = scale * (c * v.y() - sn * v.x());
+  dr_dx(0, theta_) = scale * (-sn * v.y() - c * v.x());
+}
+
 ObstacleTerm::ObstacleTerm(std::string name, PositionIndex pos, Eigen::Vector2d center,
                            double radius_m, double weight, double barrier_switch_m)
     : CostTerm(std::move(name)),

@@ -184,6 +184,37 @@ class FormationTerm : public CostTerm {
   Eigen::Vector2d terminal_neighbour_;
 };
 
+// Beyond the thesis: heading alignment of a wheeled follower with the motion
+// of neighbour j, ∫ w (h_i × ṗ_j)² dτ with h_i = (cos θ_i, sin θ_i), i.e.
+// the residual √(w dt)·|ṗ_j| sin(ψ_j − θ_i) for the neighbour's direction of
+// motion ψ_j (predicted velocities ṗ_j in m/s, so w is in s/m²). The
+// distance-only cost (57) cannot tell driving forwards from backwards; a
+// follower lagging behind a moving leader then sometimes turns round on the
+// spot, and the gap opens by tens of cm while it does. This term is zero
+// for both directions of travel and largest sideways, so it leaves the
+// choice of direction to (57) but charges for switching it. At rest (ṗ_j = 0)
+// it costs nothing.
+class HeadingAlignmentTerm : public CostTerm {
+ public:
+  HeadingAlignmentTerm(std::string name, int theta_index, double weight, int first_stage = 1);
+  // The neighbour's velocity at the stage times k = 0..N.
+  void SetNeighbourVelocity(std::vector<Eigen::Vector2d> velocities);
+
+  int stage_rows() const override { return 1; }
+  int terminal_rows() const override { return 0; }
+  void Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::MatrixXd> dr_dx,
+                Eigen::Ref<Eigen::MatrixXd> dr_du,
+                Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const override;
+  void set_active(bool active) { active_ = active; }
+
+ private:
+  int theta_;
+  double weight_;
+  int first_stage_;
+  bool active_ = true;
+  std::vector<Eigen::Vector2d> velocity_;
+};
+
 // Obstacle potential (85): ∫ P (‖p − z_o‖ − R_o)⁻² dτ, as the residual
 // √(P dt)·φ(d − R_o) with φ(s) = 1/s. (85) is symmetric about the boundary, so
 // a path that tunnels through the obstacle would see a finite, even falling

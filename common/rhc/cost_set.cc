@@ -42,6 +42,11 @@ CostTermSet::CostTermSet(const CostConfig& cfg, int nx, int nu, PositionIndex po
                                                          e.r_ij_m, e.stage_weight,
                                                          e.terminal_weight, 1 + cfg.shift_stages));
     views_.push_back(formation_.back().get());
+    if (cfg.heading_weight > 0.0) {
+      heading_.push_back(std::make_unique<HeadingAlignmentTerm>(
+          "heading_" + std::to_string(i), theta_index, cfg.heading_weight, 1 + cfg.shift_stages));
+      views_.push_back(heading_.back().get());
+    }
   }
 }
 
@@ -69,6 +74,17 @@ void CostTermSet::Update(double t0, double dt, int N, const StepContext& ctx) {
     for (int k = 0; k <= N; ++k) pos[k] = ctx.neighbours[i](t0 + k * dt);
     // (57)'s terminal term compares with the neighbour at t (the start).
     const Eigen::Vector2d start = pos[0];
+    if (!heading_.empty()) {
+      // The neighbour's predicted velocity, by central differences of its
+      // predicted positions (one sample apart).
+      std::vector<Eigen::Vector2d> vel(N + 1);
+      for (int k = 0; k <= N; ++k) {
+        const double t = t0 + k * dt;
+        vel[k] = (ctx.neighbours[i](t + 0.5 * dt) - ctx.neighbours[i](t - 0.5 * dt)) / dt;
+      }
+      heading_[i]->set_active(ctx.neighbour_active.empty() || ctx.neighbour_active[i]);
+      heading_[i]->SetNeighbourVelocity(std::move(vel));
+    }
     formation_[i]->SetNeighbour(std::move(pos), start);
   }
 }

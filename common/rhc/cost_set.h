@@ -42,6 +42,9 @@ struct CostConfig {
   double input_rate_weight = 0.0;
   std::vector<ObstacleConfig> obstacles;
   std::vector<FormationEdgeConfig> formation;  // one per neighbour, in order
+  // Beyond the thesis: heading alignment with each neighbour's motion
+  // (s/m², see HeadingAlignmentTerm); 0: off.
+  double heading_weight = 0.0;
   // (88): the follower's window starts (i−1)σ into the horizon, in samples.
   int shift_stages = 0;
 };
@@ -75,6 +78,7 @@ class CostTermSet {
   std::unique_ptr<InputRateTerm> rate_;
   std::vector<std::unique_ptr<ObstacleTerm>> obstacles_;
   std::vector<std::unique_ptr<FormationTerm>> formation_;
+  std::vector<std::unique_ptr<HeadingAlignmentTerm>> heading_;  // one per edge, or none
   std::vector<const CostTerm*> views_;
   PositionIndex pos_;
 };

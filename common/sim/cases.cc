@@ -118,6 +118,12 @@ ControllerConfig WheeledFollowerController(const std::vector<double>& r_ij_m) {
   c.cost = CostConfig{};  // no reference: (57) with the leader's effort weight
   c.cost.effort_c = WheeledCircleController({}).cost.effort_c;
   for (double r : r_ij_m) c.cost.formation.push_back({r, 1.0, 1.0});
+  // Beyond (57): heading alignment with the neighbours' motion (see
+  // HeadingAlignmentTerm). Without it followers now and then turn round on
+  // the spot and the gap opens by 20 cm, even with exact states; 0.03 s/m²
+  // (0.02-0.1 work; 0.3 and more fight the heading a circle needs) brings
+  // wheeled_formation_3 to 1-2 cm per edge. heading_weight: 0 gives (57).
+  c.cost.heading_weight = 0.03;
   return c;
 }
 

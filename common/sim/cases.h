@@ -58,7 +58,9 @@ ControllerConfig WheeledFlatController(const CaseOptions& opt);
 // approach transient, for comparing parameterizations.
 WheeledModel::State Circle76RollingStart();
 // A wheeled follower (57) with (61) P = K = 1 to neighbours at these r_ij (m),
-// with the leader's small effort weight; horizon and solver as the leader's.
+// with the leader's small effort weight and heading alignment with its
+// neighbours' motion (beyond the thesis, 0.03 s/m²); horizon and solver as
+// the leader's.
 ControllerConfig WheeledFollowerController(const std::vector<double>& r_ij_m);
 // A hovercraft follower (88)/(89) to neighbours at these r_ij (m), with the
 // leader's effort weight C = 1e-3·I in place of (89)'s I (see
