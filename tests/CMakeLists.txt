@@ -53,3 +53,24 @@ add_subdirectory(bench)
 add_subdirectory(fuzz)
 target_compile_definitions(wire_test PRIVATE
   DRHC_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus")
+
+# Experiments through the launcher: every committed scenario in lockstep
+# against the thesis's bounds, lockstep determinism, and one real-process
+# run's metrics, plots and report (tests/experiments_test.py).
+file(GLOB drhc_scenarios CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/scripts/scenarios/*.yaml")
+set(drhc_experiments_test "${CMAKE_CURRENT_SOURCE_DIR}/experiments_test.py")
+foreach(file ${drhc_scenarios})
+  get_filename_component(name ${file} NAME_WE)
+  add_test(NAME experiments.lockstep.${name}
+           COMMAND /usr/bin/python3 ${drhc_experiments_test} scenario ${name})
+  set_tests_properties(experiments.lockstep.${name} PROPERTIES TIMEOUT 300
+                       ENVIRONMENT "DRHC_BIN=${CMAKE_BINARY_DIR}/bin")
+endforeach()
+add_test(NAME experiments.lockstep_determinism
+         COMMAND /usr/bin/python3 ${drhc_experiments_test} determinism)
+set_tests_properties(experiments.lockstep_determinism PROPERTIES TIMEOUT 300
+                     ENVIRONMENT "DRHC_BIN=${CMAKE_BINARY_DIR}/bin")
+add_test(NAME experiments.processes_report
+         COMMAND /usr/bin/python3 ${drhc_experiments_test} processes)
+set_tests_properties(experiments.processes_report PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE
+                     ENVIRONMENT "DRHC_BIN=${CMAKE_BINARY_DIR}/bin")

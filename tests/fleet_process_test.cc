@@ -121,7 +121,7 @@ TEST(FleetProcessTest, ThreeHovercraftPassTheObstacleInFormation) {
 // radio puts its vehicle to neutral within T_cmd + 20 ms of its last command.
 TEST(FleetProcessTest, KilledFollowerIsLostAndItsVehicleGoesNeutral) {
   const fs::path dir = TestDir("kill");
-  const fs::path scenario = PrepareScenario("wheeled_formation_3", dir);
+  const fs::path scenario = PrepareScenario("wheeled_formation_3_camera", dir);
   const fs::path run = dir / "run";
   Process launcher(LauncherArgv(scenario, run, {"--duration", "8"}));
   // Wait for node 2 to run ~3 s of steps, then kill it by its pid.

@@ -1,6 +1,7 @@
-# Two wheeled vehicles (Fig.84): the leader tracks the circle (76), the follower
-# keeps r_ij = 0.1 m from it (57)/(61), both through the emulated camera and radio.
-#   scripts/experiment wheeled_formation_2 --duration 30
+# Two wheeled vehicles (Fig.84-85, a simulation in the thesis): both
+# simulated (exact state, inputs applied directly). The leader tracks the
+# circle (76) with (75), the follower keeps r_ij = 0.1 m from it (57)/(61).
+#   scripts/experiment wheeled_formation_2 [--lockstep]
 clock_master: {address: 127.0.0.1:9100}
 plant_sim:
   address: 127.0.0.1:9101
@@ -9,8 +10,8 @@ plant_sim:
   log: plant.csv
   vehicles:
     # (73): the start of the circle experiments
-    - {id: 1, model: wheeled, initial_state: [2.051, 0.815, 0, 0, 0], parameter_seed: 1}
-    - {id: 2, model: wheeled, initial_state: [1.951, 0.815, 0, 0, 0], parameter_seed: 2}
+    - {id: 1, model: wheeled, initial_state: [2.051, 0.815, 0, 0, 0], parameter_seed: 1, simulated: true}
+    - {id: 2, model: wheeled, initial_state: [1.951, 0.815, 0, 0, 0], parameter_seed: 2, simulated: true}
 vision_emulator:
   address: 127.0.0.1:9102
   rate_hz: 25            # the 9-camera system (section 3.1.3)

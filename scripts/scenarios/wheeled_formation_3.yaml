@@ -1,9 +1,11 @@
-# Three wheeled vehicles in a triangle (Fig.86): the leader tracks the circle
-# (76) with (75); follower 2 keeps r_ij = 0.1 m to 1, follower 3 to 1 and 2
-# (57)/(61), all through the emulated camera and radio. All three start at
-# the same point (77), as the thesis does; the formation term is smoothed at
-# zero distance (FormationTerm), so that start is well defined.
-#   scripts/experiment wheeled_formation_3
+# Three wheeled vehicles in a triangle (Fig.86-87, a simulation in the
+# thesis): all simulated (exact state, inputs applied directly). The leader
+# tracks the circle (76) with (75); follower 2 keeps r_ij = 0.1 m to 1,
+# follower 3 to 1 and 2 (57)/(61). All three start at the same point (77);
+# the formation term is smoothed at zero distance (FormationTerm), so that
+# start is well defined. wheeled_formation_3_camera runs them through the
+# camera and radio.
+#   scripts/experiment wheeled_formation_3 [--lockstep]
 duration_s: 30
 seed: 1
 clock_master: {address: 127.0.0.1:9100}
@@ -13,9 +15,9 @@ plant_sim:
   truth_hz: 100
   log: plant.csv
   vehicles:      # (77)
-    - {id: 1, model: wheeled, initial_state: [2.37, 0.88, 0, 0, 0], parameter_seed: 1}
-    - {id: 2, model: wheeled, initial_state: [2.37, 0.88, 0, 0, 0], parameter_seed: 2}
-    - {id: 3, model: wheeled, initial_state: [2.37, 0.88, 0, 0, 0], parameter_seed: 3}
+    - {id: 1, model: wheeled, initial_state: [2.37, 0.88, 0, 0, 0], parameter_seed: 1, simulated: true}
+    - {id: 2, model: wheeled, initial_state: [2.37, 0.88, 0, 0, 0], parameter_seed: 2, simulated: true}
+    - {id: 3, model: wheeled, initial_state: [2.37, 0.88, 0, 0, 0], parameter_seed: 3, simulated: true}
 vision_emulator:
   address: 127.0.0.1:9102
   rate_hz: 25

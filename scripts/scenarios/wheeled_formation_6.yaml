@@ -1,9 +1,10 @@
-# Six wheeled vehicles in a triangular formation (Fig.88) with the neighbour
-# graph of Fig.7 (1: 2, 3; 3: 1, 2, 5, 6; ...): rows 1 | 2 3 | 4 5 6, every
-# edge r_ij = 0.1 m. The leader tracks the circle (76) with (75); each
-# follower keeps (57)/(61) to its neighbours. All through the emulated camera
-# and radio. They start in formation behind the leader at (77)'s point.
-#   scripts/experiment wheeled_formation_6
+# Six wheeled vehicles in a triangular formation (Fig.88-89, a simulation in
+# the thesis: all simulated, exact state, inputs applied directly) with the
+# neighbour graph of Fig.7 (1: 2, 3; 3: 1, 2, 5, 6; ...): rows 1 | 2 3 |
+# 4 5 6, every edge r_ij = 0.1 m. The leader tracks the circle (76) with
+# (75); each follower keeps (57)/(61) to its neighbours. They start in
+# formation behind the leader at (77)'s point.
+#   scripts/experiment wheeled_formation_6 [--lockstep]
 duration_s: 30
 seed: 1
 clock_master: {address: 127.0.0.1:9100}
@@ -13,12 +14,12 @@ plant_sim:
   truth_hz: 100
   log: plant.csv
   vehicles:
-    - {id: 1, model: wheeled, initial_state: [2.37, 0.88, 0, 0, 0], parameter_seed: 1}
-    - {id: 2, model: wheeled, initial_state: [2.2834, 0.93, 0, 0, 0], parameter_seed: 2}
-    - {id: 3, model: wheeled, initial_state: [2.2834, 0.83, 0, 0, 0], parameter_seed: 3}
-    - {id: 4, model: wheeled, initial_state: [2.1968, 0.98, 0, 0, 0], parameter_seed: 4}
-    - {id: 5, model: wheeled, initial_state: [2.1968, 0.88, 0, 0, 0], parameter_seed: 5}
-    - {id: 6, model: wheeled, initial_state: [2.1968, 0.78, 0, 0, 0], parameter_seed: 6}
+    - {id: 1, model: wheeled, initial_state: [2.37, 0.88, 0, 0, 0], parameter_seed: 1, simulated: true}
+    - {id: 2, model: wheeled, initial_state: [2.2834, 0.93, 0, 0, 0], parameter_seed: 2, simulated: true}
+    - {id: 3, model: wheeled, initial_state: [2.2834, 0.83, 0, 0, 0], parameter_seed: 3, simulated: true}
+    - {id: 4, model: wheeled, initial_state: [2.1968, 0.98, 0, 0, 0], parameter_seed: 4, simulated: true}
+    - {id: 5, model: wheeled, initial_state: [2.1968, 0.88, 0, 0, 0], parameter_seed: 5, simulated: true}
+    - {id: 6, model: wheeled, initial_state: [2.1968, 0.78, 0, 0, 0], parameter_seed: 6, simulated: true}
 vision_emulator:
   address: 127.0.0.1:9102
   rate_hz: 25

@@ -1,0 +1,37 @@
+# Fig.104-105: Three hovercraft under the camera and radio (section 6.3): the
+# leader with (87) (tracking (84), effort, obstacle (85)/(86)), the followers
+# with (88)/(89) in a triangle (2 keeps to 1, 3 to 1 and 2), r_ij = 0.1 m and
+# the obstacle (90), horizon (80). The thesis gives no initial states: all
+# start at rest on the far side of the obstacle from the reference, the leader
+# 0.15 m off the line through the obstacle's centre (on it the potential has a
+# saddle), so the path to the reference has to go round the obstacle. The
+# reference is (91) as written: x_D = 2.5 + 0.1 t, y_D = 2.75 + 0.1 t up to 20
+# s, then a climb at 1 m/s that leaves a 5 m arena in two seconds; 20 s covers
+# the line. hovercraft_formation_3 holds (91) at its 20 s point and runs 30 s,
+# long enough for the formation to settle.
+#   scripts/experiment hovercraft_obstacle_line [--lockstep]
+duration_s: 20
+seed: 1
+obstacles: [{center: [1.5, 1.25], radius: 0.4, P: 1}]   # (90), P of (86)
+clock_master: {address: 127.0.0.1:9100}
+plant_sim:
+  address: 127.0.0.1:9101
+  vehicles:
+    - {id: 1, model: hovercraft, initial_state: [0, 0, 0, 1.1256, 0.4179, 1.0382], parameter_seed: 1}  # far side of (90)
+    - {id: 2, model: hovercraft, initial_state: [0, 0, 0, 1.0385, 0.3687, 1.0382], parameter_seed: 2}
+    - {id: 3, model: hovercraft, initial_state: [0, 0, 0, 1.1247, 0.3180, 1.0382], parameter_seed: 3}
+vision_emulator:  # camera defaults: 25 Hz, σ 2 mm / 0.01 rad, central differences, delay 20-60 ms (T_SD (41))
+  address: 127.0.0.1:9102
+  nodes:
+    - {id: 1, address: 127.0.0.1:9110}
+    - {id: 2, address: 127.0.0.1:9111}
+    - {id: 3, address: 127.0.0.1:9112}
+radio_bridge:  # radio defaults: 50 Hz frames, 12-bit D/A over ±10 V, 200 V/s, T_cmd 0.1 s, 5 ms latency
+  address: 127.0.0.1:9103
+  channels: [{id: 1, neutral_v: [0, 0]}, {id: 2, neutral_v: [0, 0]}, {id: 3, neutral_v: [0, 0]}]
+fleet:
+  rhc: {horizon_s: 1.0, period_s: 0.1, control_points: 4, interpolation_points: 50}  # (80)
+  vehicles:
+    - {id: 1, role: leader, reference: {type: line91}}   # (87); the reference (91)/(92)
+    - {id: 2, role: follower, neighbours: [{id: 1, r_ij: 0.1}]}   # (88)/(89), r_ij (90)
+    - {id: 3, role: follower, neighbours: [{id: 1, r_ij: 0.1}, {id: 2, r_ij: 0.1}]}

@@ -1,0 +1,200 @@
+#!/usr/bin/python3
+"""Experiment tests through the launcher (scripts/experiment), one CTest each:
+
+  experiments_test.py scenario NAME   NAME runs in lockstep; its metrics meet
+                                      the bounds below (the thesis's claims)
+  experiments_test.py determinism     two lockstep runs with one seed give
+                                      identical metrics.json; another seed not
+  experiments_test.py processes       a shortened real-process run of
+                                      hovercraft_obstacle_line writes every
+                                      plot and a complete metrics.json
+
+Each run goes to a temporary folder that is removed afterwards; the process
+run uses loopback ports of its own (from its pid) and the launcher stops
+everything it started.
+"""
+import json
+import os
+import pathlib
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+EXPERIMENT = ROOT / "scripts" / "experiment"
+SCENARIOS = ROOT / "scripts" / "scenarios"
+
+# Per scenario: (metric path, "<=" or ">", bound). "formation_edges.*.final_m"
+# applies to every edge. Every scenario also needs exit code 0, no deadline
+# misses and no solver failures.
+FORMATION = [("formation_edges.*.final_m", "<=", 0.02)]
+HOVERCRAFT = [("min_obstacle_clearance_m", ">", 0.0)]
+BOUNDS = {
+    # (59)/(60), simulated as Fig.83: steady tracking ≤ 3 cm.
+    "wheeled_circle": [("tracking_rms_steady_m", "<=", 0.03)],
+    # Through the camera and radio: the camera's 20-60 ms delay and its
+    # noise add about 2 cm.
+    "wheeled_circle_exp1": [("tracking_rms_steady_m", "<=", 0.05)],
+    "wheeled_circle_exp2": [("tracking_rms_steady_m", "<=", 0.05)],
+    "testbed_wheeled": [("tracking_rms_steady_m", "<=", 0.05)],
+    "wheeled_line_untuned": [("tracking_rms_steady_m", "<=", 0.03)],
+    "wheeled_line_angle": [("tracking_rms_steady_m", "<=", 0.03)],
+    "wheeled_line_tuned": [("tracking_rms_steady_m", "<=", 0.03)],
+    "wheeled_formation_2": FORMATION,
+    "wheeled_formation_3": FORMATION,
+    # Mixed reality: the leader goes through the camera (its tracking error
+    # is twice a simulated one's) and followers 2 and 3 now and then close
+    # up on each other for a second (3-2 at 1.3 cm, seed 1 at 29 s): 3 cm.
+    "wheeled_formation_3_mixed_a": [("formation_edges.*.final_m", "<=", 0.03)],
+    "wheeled_formation_3_mixed_b": [("formation_edges.*.final_m", "<=", 0.03)],
+    # Through the camera (beyond the thesis): 3 cm.
+    "wheeled_formation_3_camera": [("formation_edges.*.final_m", "<=", 0.03)],
+    # Six: the followers' cluster lags the leader by 10-20 cm on the edges
+    # to it (README); asserted: the mean over the edges.
+    "wheeled_formation_6": [("formation_error_final_m", "<=", 0.10)],
+    "hovercraft_obstacle_line": HOVERCRAFT,
+    "hovercraft_obstacle_circle": HOVERCRAFT,
+    "hovercraft_obstacle_circle_fast": HOVERCRAFT,
+    "hovercraft_formation_3": HOVERCRAFT + [("formation_error_final_m", "<=", 0.05)],
+    "compute_time": [("tracking_rms_steady_m", "<=", 0.05)],
+}
+
+REQUIRED = ["scenario", "mode", "duration_s", "vehicles", "steps", "tracking_rms_m",
+            "tracking_rms_steady_m", "formation_error_rms_m", "formation_error_final_m",
+            "formation_error_sum_final_m", "min_obstacle_clearance_m", "min_separation_m",
+            "solve_ms.p50", "solve_ms.p99", "solve_ms.max", "deadline_misses", "solver_failures",
+            "comm_delay_us.p50", "comm_delay_us.p99", "measurement_age_ms.p50",
+            "measurement_age_ms.max", "sync_error_us.p50", "sync_error_us.p99", "packets.sent",
+            "packets.received", "packets.rejected", "exit_codes"]
+PLOTS = ["paths.png", "formation_error.png", "neighbour_distances.png", "solve_time.png",
+         "comm_delay.png", "measurement_age.png", "sync_error.png"]
+
+
+def fail(msg):
+    print(f"FAIL: {msg}")
+    sys.exit(1)
+
+
+def lookup(metrics, path):
+    """Values at a dotted path; '*' matches every key at its level."""
+    values = [metrics]
+    for part in path.split("."):
+        nxt = []
+        for v in values:
+            if not isinstance(v, dict):
+                continue
+            if part == "*":
+                nxt += list(v.values())
+            elif part in v:
+                nxt.append(v[part])
+        values = nxt
+    return values
+
+
+def run(args, out, timeout=600):
+    r = subprocess.run([str(EXPERIMENT)] + args + ["--out", str(out)], capture_output=True,
+                       text=True, timeout=timeout)
+    print(r.stdout[-3000:])
+    sys.stderr.write(r.stderr[-3000:])
+    return r.returncode, json.loads((out / "metrics.json").read_text()) if (out / "metrics.json").exists() else None
+
+
+def test_scenario(name, tmp):
+    rc, m = run([name, "--lockstep"], tmp / name)
+    if rc != 0 or m is None:
+        fail(f"{name}: launcher exited {rc}")
+    if m["mode"] != "lockstep" or m["exit_codes"] != {"lockstep": 0}:
+        fail(f"{name}: mode {m['mode']}, exit codes {m['exit_codes']}")
+    if m["deadline_misses"] != 0 or m["solver_failures"] != 0:
+        fail(f"{name}: {m['deadline_misses']} deadline misses, {m['solver_failures']} solver failures")
+    if name not in BOUNDS:
+        fail(f"{name}: no bounds in tests/experiments_test.py for this scenario")
+    for path, op, bound in BOUNDS[name]:
+        values = lookup(m, path)
+        if not values or any(v is None for v in values):
+            fail(f"{name}: {path} missing or null: {values}")
+        for v in values:
+            ok = v <= bound if op == "<=" else v > bound
+            print(f"{name}: {path} = {v:.4f} ({op} {bound}: {'ok' if ok else 'NO'})")
+            if not ok:
+                fail(f"{name}: {path} = {v} is not {op} {bound}")
+
+
+def test_determinism(tmp):
+    args = ["wheeled_formation_3_camera", "--lockstep", "--duration", "8"]
+    _, a = run(args, tmp / "a")
+    _, b = run(args, tmp / "b")
+    _, c = run(args + ["--seed", "7"], tmp / "c")
+    if (tmp / "a" / "metrics.json").read_text() != (tmp / "b" / "metrics.json").read_text():
+        fail("two lockstep runs with the same seed differ")
+    for f in ("plant.csv", "node_3.csv", "vision.csv", "radio.csv"):
+        if (tmp / "a" / f).read_bytes() != (tmp / "b" / f).read_bytes():
+            fail(f"two lockstep runs with the same seed wrote different {f}")
+    if a == c:
+        fail("--seed 7 gave the same metrics as seed 1: the seed does not reach the run")
+    print("determinism: identical metrics.json and logs for one seed; another seed differs")
+
+
+def test_processes(tmp):
+    # This test's own loopback ports: 9100-9103 and 9110-9112 moved by pid.
+    base = 20000 + (os.getpid() % 2000) * 10
+    text = (SCENARIOS / "hovercraft_obstacle_line.yaml").read_text()
+    text = re.sub(r"127\.0\.0\.1:91(0[0-3]|1[0-5])",
+                  lambda mt: f"127.0.0.1:{base + (int(mt.group(1)) if int(mt.group(1)) < 10 else int(mt.group(1)) - 6)}",
+                  text)
+    scenario = tmp / "hovercraft_obstacle_line.yaml"
+    scenario.write_text(text)
+    rc, m = run([str(scenario), "--duration", "6"], tmp / "run", timeout=120)
+    if rc != 0 or m is None:
+        fail(f"process run exited {rc}")
+    missing = [k for k in REQUIRED if not lookup(m, k)]
+    if missing:
+        fail(f"metrics.json lacks {missing}")
+    # Everything that applies to a 3-vehicle process run with an obstacle is
+    # measured (not null).
+    nulls = [k for k in REQUIRED if any(v is None for v in lookup(m, k))]
+    if nulls:
+        fail(f"metrics.json has null for {nulls}")
+    if m["mode"] != "processes" or m["vehicles"] != 3 or m["packets"]["received"] == 0:
+        fail(f"unexpected metrics: {m}")
+    if set(m["exit_codes"]) != {"clock_master", "plant_sim", "vision_emulator", "radio_bridge",
+                                "node_1", "node_2", "node_3"} or any(m["exit_codes"].values()):
+        fail(f"exit codes {m['exit_codes']}")
+    for p in PLOTS:
+        f = tmp / "run" / p
+        if not f.exists() or f.stat().st_size < 5000:
+            fail(f"plot {p} missing or empty")
+    report = (tmp / "run" / "report.md").read_text()
+    for p in PLOTS:
+        if f"]({p})" not in report:
+            fail(f"report.md does not embed {p}")
+    if "scripts/experiment" not in report:
+        fail("report.md lacks the command that re-runs it")
+    print(f"processes: metrics.json complete, {len(PLOTS)} plots, report.md embeds them")
+
+
+def main():
+    if len(sys.argv) < 2:
+        print(__doc__)
+        return 2
+    tmp = pathlib.Path(tempfile.mkdtemp(prefix="drhc_experiments_"))
+    try:
+        if sys.argv[1] == "scenario":
+            test_scenario(sys.argv[2], tmp)
+        elif sys.argv[1] == "determinism":
+            test_determinism(tmp)
+        elif sys.argv[1] == "processes":
+            test_processes(tmp)
+        else:
+            print(__doc__)
+            return 2
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    print("PASS")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
