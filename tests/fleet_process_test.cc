@@ -55,13 +55,35 @@ double Number(const std::map<std::string, std::string>& row, const std::string& 
 }
 
 // Hovercraft positions of plant.csv by time: t_us → vehicle → (x, y).
-std::map<long long, std::map<int, std::pair<double, double>>> HovercraftTruth(const fs::path& csv) {
-  std::map<long long, std::map<int, std::pair<double, double>>> out;
+using Truth = std::map<long long, std::map<int, std::pair<double, double>>>;
+
+// plant.csv's positions by time and vehicle: hovercraft in s3, s4; wheeled
+// in s0, s1.
+Truth LoadTruth(const fs::path& csv, bool hovercraft) {
+  Truth out;
   for (const auto& r : ReadCsv(csv.string())) {
-    out[std::atoll(r.at("t_us").c_str())][std::atoi(r.at("vehicle").c_str())] = {Number(r, "s3"),
-                                                                                 Number(r, "s4")};
+    out[std::atoll(r.at("t_us").c_str())][std::atoi(r.at("vehicle").c_str())] = {
+        Number(r, hovercraft ? "s3" : "s0"), Number(r, hovercraft ? "s4" : "s1")};
   }
   return out;
+}
+
+// Mean over these edges of |‖p_i − p_j‖ − r_ij| (62) in the last 5 s.
+double FinalFormationError(const Truth& truth, const std::vector<std::pair<int, int>>& edges,
+                           double r_ij) {
+  const long long end_us = truth.rbegin()->first;
+  double sum = 0;
+  int n = 0;
+  for (const auto& [t, p] : truth) {
+    if (t < end_us - 5'000'000) continue;
+    for (const auto& [i, j] : edges) {
+      if (!p.count(i) || !p.count(j)) continue;
+      sum += std::abs(std::hypot(p.at(i).first - p.at(j).first, p.at(i).second - p.at(j).second) -
+                      r_ij);
+      ++n;
+    }
+  }
+  return n ? sum / n : 1e9;
 }
 
 // Thesis section 6.3: three hovercraft, the leader along (91) past the
@@ -85,7 +107,7 @@ TEST(FleetProcessTest, ThreeHovercraftPassTheObstacleInFormation) {
     EXPECT_GE(ReadCsv((run / ("node_" + std::to_string(v) + ".csv")).string()).size(), 280u);
   }
   // The leader never enters the obstacle (ground truth at 100 Hz).
-  const auto truth = HovercraftTruth(run / "plant.csv");
+  const auto truth = LoadTruth(run / "plant.csv", true);
   double min_clearance = 1e9;
   for (const auto& [t, p] : truth) {
     if (p.count(1)) {
@@ -93,26 +115,31 @@ TEST(FleetProcessTest, ThreeHovercraftPassTheObstacleInFormation) {
           std::min(min_clearance, std::hypot(p.at(1).first - 1.5, p.at(1).second - 1.25) - 0.4);
     }
   }
-  // Final formation error: mean over edges of |‖p_i − p_j‖ − r_ij| in the last 5 s.
-  const long long end_us = truth.rbegin()->first;
-  double sum = 0;
-  int n = 0;
-  for (const auto& [t, p] : truth) {
-    if (t < end_us - 5'000'000 || p.size() < 3) continue;
-    for (const auto& [i, j] : {std::pair{2, 1}, std::pair{3, 1}, std::pair{3, 2}}) {
-      sum += std::abs(std::hypot(p.at(i).first - p.at(j).first, p.at(i).second - p.at(j).second) -
-                      0.1);
-      ++n;
-    }
-  }
-  ASSERT_GT(n, 0);
-  std::printf("min leader clearance %.3f m, final formation error %.4f m\n", min_clearance,
-              sum / n);
+  const double error = FinalFormationError(truth, {{2, 1}, {3, 1}, {3, 2}}, 0.1);
+  std::printf("min leader clearance %.3f m, final formation error %.4f m\n", min_clearance, error);
   EXPECT_GT(min_clearance, 0.0);
   // The issue asks for 3 cm; two runs measured 2.1 and 3.2 cm (the followers
   // reach the formation only after the leader stops at 20 s), so the bound
   // is 5 cm until that improves.
-  EXPECT_LE(sum / n, 0.05);
+  EXPECT_LE(error, 0.05);
+  fs::remove_all(dir);
+}
+
+// Fig.84: the leader on the circle (76), one follower at r_ij = 0.1 m, both
+// simulated vehicles (Fig.84 is a simulation), 30 s of real processes.
+TEST(FleetProcessTest, TwoWheeledVehiclesHoldTheFormation) {
+  const fs::path dir = TestDir("wheeled2");
+  const fs::path scenario = PrepareScenario("wheeled_formation_2", dir);
+  Process launcher(LauncherArgv(scenario, dir / "run"));
+  ASSERT_EQ(launcher.Wait(std::chrono::seconds(60)), 0) << launcher.output();
+  const fs::path run = dir / "run";
+  for (int v = 1; v <= 2; ++v) {
+    const std::string out = ReadFile((run / ("node_" + std::to_string(v) + ".out")).string());
+    EXPECT_NE(out.find(" missed 0 "), std::string::npos) << out;
+  }
+  const double error = FinalFormationError(LoadTruth(run / "plant.csv", false), {{2, 1}}, 0.1);
+  std::printf("final formation error %.4f m\n", error);
+  EXPECT_LE(error, 0.03);
   fs::remove_all(dir);
 }
 
