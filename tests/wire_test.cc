@@ -70,6 +70,18 @@ TEST(WireTest, EveryMessageTypeRoundTrips) {
   }
 }
 
+TEST(WireTest, SendTimesBeforeTheExperimentsZeroAreAccepted) {
+  // clock_master --zero-in makes global time negative for a while: replies
+  // and plans sent then must get through; absurd stamps must not.
+  Encoder enc(7, 1000);
+  Decoder dec({std::nullopt, {}});
+  const auto early = dec.Decode(enc.Encode(Heartbeat{}, -2'000'000));
+  ASSERT_TRUE(early) << ToString(dec.last_reject());
+  EXPECT_EQ(early->header.send_time_us, -2'000'000);
+  EXPECT_FALSE(dec.Decode(enc.Encode(Heartbeat{}, -kMaxSendTimeUs - 1)));
+  EXPECT_EQ(dec.last_reject(), Reject::kBadField);
+}
+
 TEST(WireTest, Crc32cMatchesTheStandardCheckValue) {
   const std::string s = "123456789";
   EXPECT_EQ(Crc32c({reinterpret_cast<const std::uint8_t*>(s.data()), s.size()}), 0xE3069283u);
@@ -255,7 +267,7 @@ std::vector<BadCase> BadDatagrams() {
   c.push_back({"payload too short for its type", Raw(3, too_short_payload), Reject::kBadField});
   c.push_back({"payload too long for its type", Raw(1, extra_payload), Reject::kBadField});
   c.push_back({"value beyond 1e6", Raw(8, huge_value), Reject::kBadField});
-  c.push_back({"negative send time", Raw(9, {1, 0}, 50, -5), Reject::kBadField});
+  c.push_back({"send time beyond 100 years", Raw(9, {1, 0}, 50, -kMaxSendTimeUs - 1), Reject::kBadField});
   return c;
 }
 

@@ -426,7 +426,11 @@ std::optional<Message> Decoder::Decode(std::span<const std::uint8_t> d, bool tru
   }
   if (IsReplay(h)) return Fail(Reject::kReplay);
   std::optional<Payload> payload = GetPayload(h.type, d.subspan(kHeaderSize, h.payload_size));
-  if (!payload || h.send_time_us < 0) return Fail(Reject::kBadField);
+  // Send times are global µs and negative before the experiment's zero
+  // (clock_master --zero-in); beyond ±kMaxSendTimeUs they are garbage.
+  if (!payload || h.send_time_us < -kMaxSendTimeUs || h.send_time_us > kMaxSendTimeUs) {
+    return Fail(Reject::kBadField);
+  }
   Commit(h);
   ++stats_.accepted;
   return Message{h, std::move(*payload)};

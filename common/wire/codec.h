@@ -45,6 +45,8 @@ inline constexpr std::size_t kMaxDatagramSize = 1200;
 inline constexpr int kReplayWindow = 64;  // sequence numbers
 // Every number on the wire must be finite and within ±kMaxMagnitude.
 inline constexpr double kMaxMagnitude = 1e6;
+// A header's send time (global µs) must lie within ±100 years.
+inline constexpr std::int64_t kMaxSendTimeUs = 100LL * 365 * 24 * 3600 * 1'000'000;
 
 using Key = std::array<std::uint8_t, 32>;
 // The sender field of a datagram's header as it stands, unchecked (what a
