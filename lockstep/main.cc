@@ -15,8 +15,8 @@
 
 #include "common/config/scenario.h"
 #include "common/net/cli.h"
-#include "common/sim/lockstep_fleet.h"
 #include "common/sim/cases.h"
+#include "common/sim/lockstep_fleet.h"
 #include "common/sim/metrics.h"
 
 namespace {
@@ -35,8 +35,7 @@ int Fail(const std::string& msg) {
   return 2;
 }
 
-int RunScenario(const std::string& path, const std::string& out_dir,
-                std::optional<double> end_s) {
+int RunScenario(const std::string& path, const std::string& out_dir, std::optional<double> end_s) {
   using namespace drhc;
   Scenario sc;
   try {
@@ -51,7 +50,9 @@ int RunScenario(const std::string& path, const std::string& out_dir,
     std::vector<double> wall = r.wall_solve_ms;
     std::sort(wall.begin(), wall.end());
     auto pct = [&](double q) {
-      return wall.empty() ? 0.0 : wall[std::min(wall.size() - 1, static_cast<std::size_t>(q * wall.size()))];
+      return wall.empty()
+                 ? 0.0
+                 : wall[std::min(wall.size() - 1, static_cast<std::size_t>(q * wall.size()))];
     };
     std::cout << "lockstep: " << end << " s of " << path << " in " << r.wall_s << " s wall ("
               << end / r.wall_s << "x real time)\n"

@@ -107,7 +107,8 @@ int RunNode(const Scenario& sc, const FleetVehicle& me, const NodeOptions& opt) 
   std::cout << "node " << me.id << ": datagrams accepted " << d.accepted << " rejected "
             << d.total_rejected();
   for (int i = 0; i < wire::kRejectReasons; ++i) {
-    if (d.rejected[i]) std::cout << ' ' << ToString(static_cast<wire::Reject>(i)) << ' ' << d.rejected[i];
+    if (d.rejected[i])
+      std::cout << ' ' << ToString(static_cast<wire::Reject>(i)) << ' ' << d.rejected[i];
   }
   std::cout << std::endl;
   return 0;

@@ -267,7 +267,8 @@ std::vector<BadCase> BadDatagrams() {
   c.push_back({"payload too short for its type", Raw(3, too_short_payload), Reject::kBadField});
   c.push_back({"payload too long for its type", Raw(1, extra_payload), Reject::kBadField});
   c.push_back({"value beyond 1e6", Raw(8, huge_value), Reject::kBadField});
-  c.push_back({"send time beyond 100 years", Raw(9, {1, 0}, 50, -kMaxSendTimeUs - 1), Reject::kBadField});
+  c.push_back(
+      {"send time beyond 100 years", Raw(9, {1, 0}, 50, -kMaxSendTimeUs - 1), Reject::kBadField});
   return c;
 }
 

@@ -82,7 +82,7 @@ class CostTermSet {
   std::unique_ptr<InputRateTerm> rate_;
   std::vector<std::unique_ptr<ObstacleTerm>> obstacles_;
   std::vector<std::unique_ptr<FormationTerm>> formation_;
-  std::vector<std::unique_ptr<HeadingAlignmentTerm>> heading_;  // one per edge, or none
+  std::vector<std::unique_ptr<HeadingAlignmentTerm>> heading_;   // one per edge, or none
   std::vector<std::unique_ptr<VelocityMatchingTerm>> velocity_;  // one per edge, or none
   std::vector<const CostTerm*> views_;
   PositionIndex pos_;

@@ -120,8 +120,9 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
   std::map<int, bool> simulated;
   for (const VehicleConfig& v : cfg.plant.vehicles) {
     index[v.id] = plant.AddVehicle(
-        TrueModel(v), Eigen::Map<const Eigen::VectorXd>(v.initial_state.data(),
-                                                        static_cast<Eigen::Index>(v.initial_state.size())));
+        TrueModel(v),
+        Eigen::Map<const Eigen::VectorXd>(v.initial_state.data(),
+                                          static_cast<Eigen::Index>(v.initial_state.size())));
     simulated[v.id] = v.simulated;
     if (v.simulated) {
       direct.emplace(v.id, RadioChannel(DirectChannel(cfg.radio.channel, 2)));
@@ -202,7 +203,8 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
       case Dest::kVision: {
         const auto& t = std::get<wire::Truth>(d.payload);
         Pose p;
-        if (PoseOfState(t.state.data(), t.state.size(), &p)) cameras.at(t.vehicle).AddTruth(t.time_us, p);
+        if (PoseOfState(t.state.data(), t.state.size(), &p))
+          cameras.at(t.vehicle).AddTruth(t.time_us, p);
         break;
       }
     }
@@ -229,9 +231,9 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
         }
         const wire::Actuation a{static_cast<std::uint16_t>(id), t,
                                 std::vector<double>(v.data(), v.data() + v.size())};
-        net.Send(Datagram{.dest = Dest::kPlant, .vehicle = id, .sent_us = t + latency_us,
-                          .payload = a},
-                 kRadioEnd, kPlantEnd);
+        net.Send(
+            Datagram{.dest = Dest::kPlant, .vehicle = id, .sent_us = t + latency_us, .payload = a},
+            kRadioEnd, kPlantEnd);
       }
     }
     if (t >= 0 && t % period_us == 0) {
@@ -297,7 +299,8 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
       for (const VisionFrame& f : cam.Poll(t)) {
         WriteVisionRow(vision_log, id, f);
         if (!nodes.count(id)) continue;
-        wire::Measurement m{static_cast<std::uint16_t>(id), f.capture_us,
+        wire::Measurement m{static_cast<std::uint16_t>(id),
+                            f.capture_us,
                             {f.pose.x, f.pose.y, f.pose.theta},
                             {f.velocity.x, f.velocity.y, f.velocity.theta}};
         net.Send(Datagram{.dest = Dest::kNode, .vehicle = id, .sent_us = t, .payload = m},

@@ -28,11 +28,11 @@
 namespace drhc {
 
 struct LockstepResult {
-  std::int64_t steps = 0;          // node steps, all nodes
-  std::int64_t missed = 0;         // missed deadlines, all nodes
-  std::int64_t datagrams = 0;      // delivered
-  std::int64_t radio_lost = 0;     // radio frames lost on the link
-  double wall_s = 0.0;             // how long the run took
+  std::int64_t steps = 0;             // node steps, all nodes
+  std::int64_t missed = 0;            // missed deadlines, all nodes
+  std::int64_t datagrams = 0;         // delivered
+  std::int64_t radio_lost = 0;        // radio frames lost on the link
+  double wall_s = 0.0;                // how long the run took
   std::vector<double> wall_solve_ms;  // Ipopt's wall time per step, all nodes
 };
 
