@@ -74,8 +74,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    return me->model == "wheeled" ? RunNode<WheeledModel>(sc, *me, opt)
-                                  : RunNode<HovercraftModel>(sc, *me, opt);
+    if (me->model == "wheeled") return RunNode<WheeledModel>(sc, *me, opt);
+    if (me->model == "angle") return RunNode<AngleModel>(sc, *me, opt);
+    return RunNode<HovercraftModel>(sc, *me, opt);
   } catch (const std::exception& e) {
     std::cerr << "node: " << e.what() << "\n";
     return 1;

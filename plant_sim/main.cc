@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
     for (const VehicleConfig& v : cfg.plant.vehicles) {
       if (!v.simulated) continue;
       direct_to[v.id] = net::ParseEndpoint(cfg.vision.nodes.at(v.id));  // checked at load
-      direct.emplace(v.id, RadioChannel(DirectChannel(cfg.radio.channel, 2)));
+      direct.emplace(v.id, RadioChannel(DirectChannel(cfg.radio.channel, NumInputs(v))));
     }
 
     Plant plant(cfg.plant.step_s);

@@ -54,15 +54,18 @@ class Run:
         return list(csv.DictReader(open(p))) if p.exists() else []
 
     def _load_truth(self):
-        """{vehicle: (t_s array, xy array)} from the plant log."""
-        cols = {v: ("s0", "s1") if m == "wheeled" else ("s3", "s4") for v, m in self.models.items()}
+        """{vehicle: (t_s array, xy array)} from the plant log. An angle-only
+        vehicle's "position" is (θ, 0): distances between two are |θ_i − θ_j|."""
+        cols = {v: {"wheeled": ("s0", "s1"), "angle": ("s1", None)}.get(m, ("s3", "s4"))
+                for v, m in self.models.items()}
         rows = {v: [] for v in self.models}
         log = self.dir / pathlib.Path(self.doc["plant_sim"].get("log", "plant.csv")).name
         if log.exists():
             for r in csv.DictReader(open(log)):
                 v = int(r["vehicle"])
                 if v in rows:
-                    rows[v].append((int(r["t_us"]) * 1e-6, float(r[cols[v][0]]), float(r[cols[v][1]])))
+                    x, y = cols[v]
+                    rows[v].append((int(r["t_us"]) * 1e-6, float(r[x]), float(r[y]) if y else 0.0))
         out = {}
         for v, rs in rows.items():
             a = np.array(rs, float).reshape(-1, 3)
@@ -95,7 +98,8 @@ def _tracking(run, from_s):
         if not rows or len(run.truth.get(v, ([],))[0]) == 0:
             continue
         t = np.array([float(r["t_plan_s"]) for r in rows])
-        ref = np.array([[float(r["ref_x"]), float(r["ref_y"])] for r in rows])
+        angle = run.models.get(v) == "angle"
+        ref = np.array([[float(r["ref_x"]), 0.0 if angle else float(r["ref_y"])] for r in rows])
         sq.extend(np.sum((run.position_at(v, t) - ref) ** 2, axis=1))
     return math.sqrt(float(np.mean(sq))) if sq else None
 
@@ -153,6 +157,15 @@ def compute_metrics(run):
     accepted = len(delays)
     codes_file = run.dir / "exit_codes.yaml"
     codes = yaml.safe_load(codes_file.read_text()) if codes_file.exists() else {}
+    # Section 2.5's figure of merit: the angle error after 5 s (angle-only runs).
+    angle_error = None
+    refs = [float(r["ref_x"]) for rs in run.nodes.values() for r in rs if r["ref_x"] != ""]
+    angle_ids = [v for v, m in run.models.items() if m == "angle"]
+    if angle_ids and refs and len(t):
+        late = t[t >= 5.0]
+        if len(late):
+            angle_error = max(float(np.max(np.abs(run.position_at(v, late)[:, 0] - refs[-1])))
+                              for v in angle_ids)
     return {
         "scenario": run.info.get("scenario", run.dir.name),
         "mode": mode,
@@ -166,6 +179,7 @@ def compute_metrics(run):
         "formation_error_sum_final_m": float(np.sum(finals)) if finals else None,
         "formation_edges": per_edge,
         "min_obstacle_clearance_m": clearance,
+        "angle_error_max_after_5s_rad": angle_error,
         "min_separation_m": separation,
         "solve_ms": {"p50": _pct(solve, 0.5), "p99": _pct(solve, 0.99),
                      "max": max(solve) if solve else None},
@@ -204,6 +218,23 @@ def _plots(run, metrics):
         plt.close(fig)
         made[name] = title
 
+    if all(m == "angle" for m in run.models.values()):
+        # Angle-only vehicles (section 2.5, Fig.11): θ against time.
+        fig, ax = plt.subplots(figsize=(7, 3.5))
+        for v, (ts, xy) in run.truth.items():
+            sel = (ts >= 0) & (ts <= run.duration)
+            ax.plot(ts[sel], xy[sel, 0], lw=1.3, label=f"θ_{v}")
+        for v, rows in run.nodes.items():
+            ref = [(float(r["t_s"]), float(r["ref_x"])) for r in rows if r["ref_x"] != ""]
+            if ref:
+                a = np.array(ref)
+                ax.plot(a[:, 0], a[:, 1], "k--", lw=1, label=f"reference {v}")
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel("θ (rad)")
+        ax.legend(fontsize=7)
+        ax.set_title("angles (ground truth), Fig.11")
+        save(fig, "paths.png", "Angles and reference")
+        return _plots_common(run, metrics, plt, save, made)
     # Paths with the reference and the obstacles (the thesis's figures).
     fig, ax = plt.subplots(figsize=(6, 6))
     for c, r in run.obstacles:
@@ -224,7 +255,10 @@ def _plots(run, metrics):
     ax.legend(fontsize=7, loc="best")
     ax.set_title("paths (ground truth), start marked")
     save(fig, "paths.png", "Paths with reference and obstacles")
+    return _plots_common(run, metrics, plt, save, made)
 
+
+def _plots_common(run, metrics, plt, save, made):
     edges = run.edge_series()
     fig, ax = plt.subplots(figsize=(7, 3.5))
     for (i, j, r), (t, d) in edges.items():
@@ -332,6 +366,7 @@ def write_report(run_dir):
              f"{_fmt(m['formation_error_rms_m'], 100, ' cm')} / {_fmt(m['formation_error_final_m'], 100, ' cm')}"
              f" / {_fmt(m['formation_error_sum_final_m'], 100, ' cm')} |",
              f"| min obstacle clearance | {_fmt(m['min_obstacle_clearance_m'], 1, ' m')} |",
+             f"| max angle error after 5 s (angle-only runs) | {_fmt(m['angle_error_max_after_5s_rad'], 1, ' rad')} |",
              f"| min separation between vehicles | {_fmt(m['min_separation_m'], 1, ' m')} |",
              f"| solve time p50 / p99 / max | {_fmt(m['solve_ms']['p50'], 1, ' ms')} / "
              f"{_fmt(m['solve_ms']['p99'], 1, ' ms')} / {_fmt(m['solve_ms']['max'], 1, ' ms')} |",

@@ -32,6 +32,8 @@ SCENARIOS = ROOT / "scripts" / "scenarios"
 FORMATION = [("formation_edges.*.final_m", "<=", 0.02)]
 HOVERCRAFT = [("min_obstacle_clearance_m", ">", 0.0)]
 BOUNDS = {
+    # Section 2.5: both angles within 0.01 rad of π/2 from 5 s on.
+    "angle_regulation": [("angle_error_max_after_5s_rad", "<=", 0.01)],
     # (59)/(60), simulated as Fig.83: steady tracking ≤ 3 cm.
     "wheeled_circle": [("tracking_rms_steady_m", "<=", 0.03)],
     # Through the camera and radio: the camera's 20-60 ms delay and its

@@ -59,8 +59,10 @@ ReferenceSpec LoadReference(const ConfigNode& n) {
 
 // Per-vehicle overrides of the preset's weights and solver.
 void ApplyOverrides(const ConfigNode& v, const std::string& model, ControllerConfig* c) {
-  const int nx = model == "wheeled" ? WheeledModel::kNx : HovercraftModel::kNx;
-  const int nu = 2;
+  const int nx = model == "wheeled"  ? WheeledModel::kNx
+                 : model == "angle" ? AngleModel::kNx
+                                    : HovercraftModel::kNx;
+  const int nu = model == "angle" ? AngleModel::kNu : 2;
   if (v.Has("weights")) {
     const ConfigNode w = v["weights"];
     if (w.Has("tracking_q")) c->cost.tracking_q = Diagonal(w, "tracking_q", nx);
@@ -143,6 +145,8 @@ ControllerConfig ControllerPreset(const std::string& model, Role role, const Rhc
   ControllerConfig c;
   if (model == "wheeled") {
     c = role == Role::kLeader ? WheeledCircleController({}) : WheeledFollowerController(r_ij);
+  } else if (model == "angle") {
+    c = role == Role::kLeader ? AngleRegulationController() : AngleFollowerController();
   } else {
     c = role == Role::kLeader ? HovercraftObstacleController({})
                               : HovercraftFollowerController(r_ij);

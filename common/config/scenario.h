@@ -118,7 +118,9 @@ struct Scenario {
 
 // The thesis's controller of a model and role, before overrides: wheeled
 // leader (75) with (66), wheeled follower (57)/(61), hovercraft leader (87)
-// with (84)/(86), hovercraft follower (88)/(89). horizon and δ from rhc.
+// with (84)/(86), hovercraft follower (88)/(89), angle-only leader (32) and
+// follower (33) (section 2.5; r_ij is θ_ij, its reference a constant whose
+// position holds θ_r). horizon and δ from rhc.
 ControllerConfig ControllerPreset(const std::string& model, Role role, const RhcSettings& rhc,
                                   const std::vector<FormationEdge>& edges,
                                   const std::vector<ObstacleConfig>& obstacles);

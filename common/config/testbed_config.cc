@@ -43,11 +43,11 @@ TestbedConfig LoadTestbedConfig(const std::string& path) {
     VehicleConfig vc;
     vc.id = static_cast<int>(v.Integer("id", 0, 0, 65534));
     vc.model = v.String("model");
-    if (vc.model != "wheeled" && vc.model != "hovercraft") {
-      v.Fail("model", "expected wheeled or hovercraft, got '" + vc.model + "'");
+    if (vc.model != "wheeled" && vc.model != "hovercraft" && vc.model != "angle") {
+      v.Fail("model", "expected wheeled, hovercraft or angle, got '" + vc.model + "'");
     }
     vc.initial_state = v.Numbers("initial_state");
-    const std::size_t nx = vc.model == "wheeled" ? 5 : 6;
+    const std::size_t nx = vc.model == "wheeled" ? 5 : vc.model == "angle" ? 2 : 6;
     if (vc.initial_state.size() != nx) {
       v.Fail("initial_state", "a " + vc.model + " state has " + std::to_string(nx) +
                                   " entries, got " + std::to_string(vc.initial_state.size()));

@@ -9,12 +9,19 @@ VehicleModel TrueModel(const VehicleConfig& v) {
     return WheeledModel(PerturbWithinBounds(WheeledParams{}, v.parameter_seed),
                         Friction::kDiscontinuous);
   }
+  if (v.model == "angle") return AngleModel(PerturbWithinBounds(AngleParams{}, v.parameter_seed));
   return HovercraftModel(PerturbWithinBounds(HovercraftParams{}, v.parameter_seed));
+}
+
+int NumInputs(const VehicleConfig& v) {
+  return std::visit([](const auto& m) { return std::decay_t<decltype(m)>::kNu; }, TrueModel(v));
 }
 
 bool PoseOfState(const double* s, std::size_t size, Pose* pose) {
   if (size == 5) {
     *pose = {s[0], s[1], s[2]};
+  } else if (size == 2) {  // angle-only [r θ]
+    *pose = {0.0, 0.0, s[1]};
   } else if (size == 6) {
     *pose = {s[3], s[4], s[5]};
   } else {

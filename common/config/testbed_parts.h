@@ -18,8 +18,12 @@ namespace drhc {
 // bounds by its parameter seed; wheeled with discontinuous Coulomb friction.
 VehicleModel TrueModel(const VehicleConfig& v);
 
+// How many inputs (V) the vehicle's model takes.
+int NumInputs(const VehicleConfig& v);
+
 // The pose the camera sees in a state: wheeled [x y θ ...] (5 states),
-// hovercraft [u v r x y θ] (6). False for any other size.
+// hovercraft [u v r x y θ] (6), angle-only [r θ] (2; x = y = 0). False for
+// any other size.
 bool PoseOfState(const double* state, std::size_t size, Pose* pose);
 
 // plant.csv: one row per vehicle per Truth, the state padded to 6 columns,

@@ -22,6 +22,7 @@
 #include <ostream>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "common/config/scenario.h"
@@ -74,12 +75,24 @@ class NodeCore {
       ctx_.reference =
           PositionStateReference(MakeReference(*me.reference), Model::kNx, kPos.x, kPos.y);
     }
-    for (const FormationEdge& e : me.neighbours) {
-      ctx_.neighbours.push_back([this, id = e.neighbour](double t) {
-        return table_.PositionAt(id, std::llround(t * 1e6), rhc_.prediction, sigma_us_)
-            .value_or(Eigen::Vector2d::Zero());
-      });
-      ctx_.neighbour_active.push_back(false);
+    if constexpr (std::is_same_v<Model, AngleModel>) {
+      // (33): an angle follower tracks its neighbour's predicted angle minus
+      // θ_ij (r_ij of its one edge) with (32)'s cost, instead of formation terms.
+      if (!me.neighbours.empty()) {
+        ctx_.reference = [this, e = me.neighbours.front()](double t) {
+          const auto p =
+              table_.PositionAt(e.neighbour, std::llround(t * 1e6), rhc_.prediction, sigma_us_);
+          return Eigen::VectorXd(Eigen::Vector2d(0.0, p ? p->x() - e.r_ij_m : 0.0));
+        };
+      }
+    } else {
+      for (const FormationEdge& e : me.neighbours) {
+        ctx_.neighbours.push_back([this, id = e.neighbour](double t) {
+          return table_.PositionAt(id, std::llround(t * 1e6), rhc_.prediction, sigma_us_)
+              .value_or(Eigen::Vector2d::Zero());
+        });
+        ctx_.neighbour_active.push_back(false);
+      }
     }
     for (const FleetVehicle& v : sc.vehicles) {
       for (const FormationEdge& e : v.neighbours) {
@@ -145,8 +158,9 @@ class NodeCore {
     for (std::size_t i = 0; i < me_.neighbours.size(); ++i) {
       const int id = me_.neighbours[i].neighbour;
       const NeighbourState st = table_.State(id, t_s);
-      ctx_.neighbour_active[i] = st == NeighbourState::kFresh || st == NeighbourState::kStale;
-      any_neighbour = any_neighbour || ctx_.neighbour_active[i];
+      const bool active = st == NeighbourState::kFresh || st == NeighbourState::kStale;
+      if (i < ctx_.neighbour_active.size()) ctx_.neighbour_active[i] = active;
+      any_neighbour = any_neighbour || active;
       const char* sep = i ? " " : "";
       ids << sep << id;
       ages << sep << table_.age_us(id, t_s) * 1e-3;
@@ -210,9 +224,10 @@ class NodeCore {
     const double solve_ms = solve_time_is_compute_ ? compute_us * 1e-3 : r.solve.solve_time_s * 1e3;
     log << ',' << *estimator_.measurement_age_us(t_s) * 1e-3 << ',' << solve_ms << ','
         << r.solve.iterations << ',' << ToString(r.solve.status) << ',' << r.solve.cost << ','
-        << r.fallback << ',' << r.neutral << ',' << r.plan.inputs(0, 0) << ','
-        << r.plan.inputs(0, 1) << ',' << ToString(rhc_.actuation) << ',' << ids << ',' << ages
-        << ',' << states << ',' << table_.lost_events() << ',' << missed_ << '\n';
+        << r.fallback << ',' << r.neutral << ',' << r.plan.inputs(0, 0) << ',';
+    if (Model::kNu > 1) log << r.plan.inputs(0, 1);
+    log << ',' << ToString(rhc_.actuation) << ',' << ids << ',' << ages << ',' << states << ','
+        << table_.lost_events() << ',' << missed_ << '\n';
   }
 
   const FleetVehicle& me_;

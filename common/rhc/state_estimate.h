@@ -18,6 +18,7 @@
 #include <optional>
 #include <utility>
 
+#include "common/models/angle.h"
 #include "common/models/hovercraft.h"
 #include "common/models/integrate.h"
 #include "common/models/wheeled.h"
@@ -44,6 +45,11 @@ inline HovercraftModel::State StateFromCamera(const HovercraftModel&, const wire
   x << c * m.velocity[0] + s * m.velocity[1], -s * m.velocity[0] + c * m.velocity[1], m.velocity[2],
       m.pose[0], m.pose[1], th;
   return x;
+}
+
+// Angle-only [r θ]: the camera's θ and its finite-difference rate.
+inline AngleModel::State StateFromCamera(const AngleModel&, const wire::Measurement& m) {
+  return AngleModel::State(m.velocity[2], m.pose[2]);
 }
 
 // What lies between a sent command and the vehicle's motors, as the

@@ -24,13 +24,25 @@ void Label(ClosedLoopLog* log, std::vector<std::string> states, std::vector<std:
 
 }  // namespace
 
-CaseResult RunAngleRegulation(const CaseOptions& opt) {
-  static constexpr double kThetaR = std::numbers::pi / 2.0;  // (38)
-  static constexpr double kTheta12 = 0.0;                    // desired angle between H1 and H2
+ControllerConfig AngleRegulationController() {
   ControllerConfig c;
   c.horizon = {1.0, 3, 50};                       // (36)
   c.cost.tracking_q = Eigen::Vector2d(0.0, 1.0);  // (θ − θ_ref)² of (32)/(33)
   c.cost.tracking_r = Eigen::Vector2d(0.0, 1.0);
+  return c;
+}
+
+ControllerConfig AngleFollowerController() {
+  // (33) is (32) with the neighbour's predicted angle minus θ_ij as the
+  // reference (the node builds that reference; a distance term would put a
+  // kink at θ_ij = 0).
+  return AngleRegulationController();
+}
+
+CaseResult RunAngleRegulation(const CaseOptions& opt) {
+  static constexpr double kThetaR = std::numbers::pi / 2.0;  // (38)
+  static constexpr double kTheta12 = 0.0;                    // desired angle between H1 and H2
+  const ControllerConfig c = AngleRegulationController();
   auto context = [&](int i, double /*t_s*/, const std::vector<Plan>& shared) {
     StepContext ctx;
     if (i == 0) {

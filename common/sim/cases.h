@@ -47,6 +47,10 @@ CaseResult RunWheeledCircle(const CaseOptions& opt);
 CaseResult RunHovercraftObstacle(const CaseOptions& opt);
 
 // The controller configurations of the cases (also used by the benchmark).
+// Angle example (a): H1's (32), θ to a reference, N_c = 3 (36); and a follower
+// (33), the same cost with its neighbour's predicted angle as the reference.
+ControllerConfig AngleRegulationController();
+ControllerConfig AngleFollowerController();
 ControllerConfig WheeledCircleController(const CaseOptions& opt);
 ControllerConfig HovercraftObstacleController(const CaseOptions& opt);
 // The circle leader in flat outputs (from a rolling start on the nominal

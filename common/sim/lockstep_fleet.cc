@@ -66,7 +66,8 @@ class Network {
 constexpr int kPlantEnd = -1, kVisionEnd = -2, kRadioEnd = -3;
 
 using AnyNode = std::variant<std::unique_ptr<NodeCore<WheeledModel>>,
-                             std::unique_ptr<NodeCore<HovercraftModel>>>;
+                             std::unique_ptr<NodeCore<HovercraftModel>>,
+                             std::unique_ptr<NodeCore<AngleModel>>>;
 
 struct LockstepNode {
   const FleetVehicle* me = nullptr;
@@ -125,7 +126,7 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
                                           static_cast<Eigen::Index>(v.initial_state.size())));
     simulated[v.id] = v.simulated;
     if (v.simulated) {
-      direct.emplace(v.id, RadioChannel(DirectChannel(cfg.radio.channel, 2)));
+      direct.emplace(v.id, RadioChannel(DirectChannel(cfg.radio.channel, NumInputs(v))));
     } else if (cfg.vision.nodes.count(v.id)) {
       VisionConfig c = cfg.vision.camera;
       c.seed += static_cast<std::uint64_t>(v.id);
@@ -153,6 +154,8 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
     *n.rx_log << "t_us,from,delay_us,clock_offset_us\n";
     if (v.model == "wheeled") {
       n.core = std::make_unique<NodeCore<WheeledModel>>(sc, v, n.log.get());
+    } else if (v.model == "angle") {
+      n.core = std::make_unique<NodeCore<AngleModel>>(sc, v, n.log.get());
     } else {
       n.core = std::make_unique<NodeCore<HovercraftModel>>(sc, v, n.log.get());
     }

@@ -10,12 +10,15 @@
 #include <variant>
 #include <vector>
 
+#include "common/models/angle.h"
 #include "common/models/hovercraft.h"
 #include "common/models/wheeled.h"
 
 namespace drhc {
 
-using VehicleModel = std::variant<WheeledModel, HovercraftModel>;
+// The angle-only hovercraft (31) is the toy of section 2.5: its camera sees
+// only θ.
+using VehicleModel = std::variant<WheeledModel, HovercraftModel, AngleModel>;
 
 struct PlantVehicle {
   VehicleModel model;  // true parameters
