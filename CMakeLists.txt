@@ -37,6 +37,7 @@ add_subdirectory(comm_probe)
 add_subdirectory(plant_sim)
 add_subdirectory(vision_emulator)
 add_subdirectory(radio_bridge)
+add_subdirectory(sysid)
 
 enable_testing()
 add_subdirectory(tests)

@@ -21,6 +21,7 @@ add_library(common
   rhc/reference.cc
   solver/ipopt_solver.cc
   sim/cases.cc
+  sysid/identify.cc
   sim/lockstep_fleet.cc
   sim/metrics.cc
   sim/plant.cc

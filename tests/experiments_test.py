@@ -61,6 +61,10 @@ BOUNDS = {
     "hovercraft_obstacle_circle_fast": HOVERCRAFT,
     "hovercraft_formation_3": HOVERCRAFT + [("formation_error_final_m", "<=", 0.05)],
     "compute_time": [("tracking_rms_steady_m", "<=", 0.05)],
+    # Open-loop step tests: they only have to run (tests/sysid_test.cc checks
+    # what is identified from them).
+    "sysid_hovercraft": [],
+    "sysid_wheeled": [],
 }
 
 REQUIRED = ["scenario", "mode", "duration_s", "vehicles", "steps", "tracking_rms_m",

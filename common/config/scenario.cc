@@ -3,6 +3,7 @@
 #include <map>
 #include <set>
 
+#include "common/config/testbed_parts.h"
 #include "common/config/yaml_config.h"
 #include "common/sim/cases.h"
 
@@ -15,15 +16,22 @@ Eigen::Vector2d Point(const ConfigNode& n, const std::string& key) {
   return {v[0], v[1]};
 }
 
-Eigen::VectorXd Diagonal(const ConfigNode& n, const std::string& key, int size) {
+// size numbers of any sign.
+Eigen::VectorXd Signed(const ConfigNode& n, const std::string& key, int size) {
   const std::vector<double> v = n.Numbers(key);
   if (static_cast<int>(v.size()) != size) {
-    n.Fail(key, "expected " + std::to_string(size) + " weights, got " + std::to_string(v.size()));
+    n.Fail(key, "expected " + std::to_string(size) + " numbers, got " + std::to_string(v.size()));
   }
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), size);
+}
+
+// size weights, each ≥ 0.
+Eigen::VectorXd Diagonal(const ConfigNode& n, const std::string& key, int size) {
+  const Eigen::VectorXd v = Signed(n, key, size);
   for (double w : v) {
     if (w < 0) n.Fail(key, "weights must be ≥ 0, got " + std::to_string(w));
   }
-  return Eigen::Map<const Eigen::VectorXd>(v.data(), size);
+  return v;
 }
 
 template <class E>
@@ -57,9 +65,33 @@ ReferenceSpec LoadReference(const ConfigNode& n) {
   return r;
 }
 
+// An open-loop schedule: segments in time order, each with num_inputs volts
+// and optionally a sine (sine_v, omega_rad_s) on top.
+InputSchedule LoadSchedule(const ConfigNode& vehicle, int num_inputs) {
+  InputSchedule s;
+  s.num_inputs = num_inputs;
+  const ConfigNode n = vehicle["schedule"];
+  if (n.size() == 0) vehicle.Fail("schedule", "a schedule needs at least one segment");
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const ConfigNode seg = n[i];
+    ScheduleSegment g;
+    g.from_s = seg.Number("from_s", 0.0, -1e6, 1e6);
+    if (!s.segments.empty() && g.from_s < s.segments.back().from_s) {
+      seg.Fail("from_s", "segments must be in time order");
+    }
+    g.volts = Signed(seg, "volts", num_inputs);
+    if (seg.Has("sine_v")) {
+      g.sine_v = Signed(seg, "sine_v", num_inputs);
+      g.omega_rad_s = seg.Number("omega_rad_s", 1.0, 0.0, 1e4);
+    }
+    s.segments.push_back(g);
+  }
+  return s;
+}
+
 // Per-vehicle overrides of the preset's weights and solver.
 void ApplyOverrides(const ConfigNode& v, const std::string& model, ControllerConfig* c) {
-  const int nx = model == "wheeled"  ? WheeledModel::kNx
+  const int nx = model == "wheeled" ? WheeledModel::kNx
                  : model == "angle" ? AngleModel::kNx
                                     : HovercraftModel::kNx;
   const int nu = model == "angle" ? AngleModel::kNu : 2;
@@ -234,9 +266,13 @@ Scenario LoadScenario(const std::string& path) {
     if (!fv.simulated && !channels.count(fv.id)) {
       v.Fail("id", "vehicle " + std::to_string(fv.id) + " has no radio_bridge.channels entry");
     }
-    fv.role = Choice(v, "role", Role::kLeader,
-                     {{"leader", Role::kLeader}, {"follower", Role::kFollower}});
-    if (fv.role == Role::kLeader) {
+    fv.role = Choice(
+        v, "role", Role::kLeader,
+        {{"leader", Role::kLeader}, {"follower", Role::kFollower}, {"open_loop", Role::kOpenLoop}});
+    if (fv.role == Role::kOpenLoop) {
+      fv.schedule = LoadSchedule(v, NumInputs(*p->second));
+      fv.validation_run = Choice(v, "sysid", false, {{"identify", false}, {"validate", true}});
+    } else if (fv.role == Role::kLeader) {
       fv.reference = LoadReference(v["reference"]);
     } else {
       const ConfigNode ns = v["neighbours"];
@@ -249,7 +285,9 @@ Scenario LoadScenario(const std::string& path) {
         fv.neighbours.push_back(e);
       }
     }
-    fv.controller = ControllerPreset(fv.model, fv.role, s.rhc, fv.neighbours, s.obstacles);
+    fv.controller =
+        ControllerPreset(fv.model, fv.role == Role::kFollower ? Role::kFollower : Role::kLeader,
+                         s.rhc, fv.neighbours, s.obstacles);
     if (s.rhc.prediction == NeighbourPrediction::kSigmaShift && fv.role == Role::kFollower) {
       const double dt = s.rhc.horizon.horizon_s / s.rhc.horizon.interpolation_points;
       // (i − 1)σ with i the 1-based position in fleet.vehicles, in samples.

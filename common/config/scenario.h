@@ -17,6 +17,10 @@
 //   lockstep: {network_delay_min_s: 5e-5, network_delay_max_s: 3e-4,  # optional
 //              compute_base_s: 0.003, compute_per_iteration_s: 0.0028}
 //       - {id: 2, role: follower, neighbours: [{id: 1, r_ij: 0.1}]}
+//       - {id: 3, role: open_loop, schedule: [{from_s: 5, volts: [0.4, 0.4]},
+//                                             {from_s: 0, volts: [0, 0],
+//                                              sine_v: [0.5, 0.5], omega_rad_s: 0.3}],
+//          sysid: validate}     # or identify (the default): what build/bin/sysid uses it for
 //
 // Each vehicle's model and initial state are its plant_sim.vehicles entry.
 // A vehicle's controller starts from the preset of its model and role (the
@@ -40,10 +44,12 @@
 #include "common/rhc/controller.h"
 #include "common/rhc/neighbours.h"
 #include "common/rhc/reference.h"
+#include "common/sysid/schedule.h"
 
 namespace drhc {
 
-enum class Role { kLeader, kFollower };
+// open_loop: no controller; the node sends an input schedule (step tests).
+enum class Role { kLeader, kFollower, kOpenLoop };
 // When a solved plan takes effect: on the fly (18), as soon as the solve ends
 // (the previous plan runs until then); retarded (17), one period later (the
 // problem starts from the state predicted at t_s + δ).
@@ -75,6 +81,8 @@ struct FleetVehicle {
   std::optional<ReferenceSpec> reference;  // leaders
   std::vector<FormationEdge> neighbours;   // followers
   bool simulated = false;                  // mixed reality: exact state, inputs applied directly
+  std::optional<InputSchedule> schedule;   // open_loop
+  bool validation_run = false;             // open_loop: held out of identification (sysid)
   ControllerConfig controller;
 };
 

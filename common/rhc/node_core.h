@@ -167,7 +167,8 @@ class NodeCore {
       states << sep << ToString(st);
     }
     if (!any_neighbour) return std::nullopt;
-    const StepResult r = controller_.Step(t_plan * 1e-6, *x, ctx_);
+    const StepResult r =
+        me_.schedule ? ScheduleStep(t_plan) : controller_.Step(t_plan * 1e-6, *x, ctx_);
     NodeOutput out;
     out.sent_us = send_time(r);
     if (out.sent_us > t_s + period_us_) ++missed_;  // the solve overran the period
@@ -205,6 +206,22 @@ class NodeCore {
   }
 
  private:
+  // An open-loop vehicle's step: the schedule over the next horizon, sampled
+  // as a plan would be (no solve; status success, 0 iterations).
+  StepResult ScheduleStep(std::int64_t t_plan) const {
+    StepResult r;
+    const HorizonConfig& h = me_.controller.horizon;
+    r.plan.start_time_s = t_plan * 1e-6;
+    r.plan.dt_s = h.horizon_s / h.interpolation_points;
+    r.plan.inputs.resize(h.interpolation_points, Model::kNu);
+    for (int k = 0; k < h.interpolation_points; ++k) {
+      r.plan.inputs.row(k) = me_.schedule->At(r.plan.start_time_s + k * r.plan.dt_s).transpose();
+    }
+    r.plan.states = Eigen::MatrixXd::Zero(h.interpolation_points + 1, Model::kNx);
+    r.solve.status = SolveStatus::kSuccess;
+    return r;
+  }
+
   // solve_ms in the log is the step's compute time as the run saw it: the
   // solve's wall time in a process, the modeled one in lockstep.
   void WriteRow(std::int64_t t_s, std::int64_t t_plan, const State& x, const StepResult& r,

@@ -1,0 +1,117 @@
+// Least-squares identification from step tests (thesis chapters 3-4), from
+// the logs of an open-loop run: the camera's frames (pose and its central
+// finite-difference velocities, as the thesis measured) and the voltages the
+// radio played out.
+//
+//   hovercraft (55), per frame t_k (body velocities u, v from the camera's
+//   world velocities rotated by θ, r = θ̇; derivatives by central differences
+//   of those, as the thesis does):
+//     ṙ           = p1 U_hT − p2 r − p3 U_hM
+//     u̇ − v r     = p4 U_hM − p5 u
+//     v̇ + u r     = −p6 v
+//   wheeled (44)-(46), per wheel (wheel speeds from the camera's velocities
+//   through the kinematics (39) with the known R and l_w):
+//     ω̇ = a1 U − a2 ω − a3 sgn(ω)
+//
+// Two forms of the same linear equations:
+//   derivative (the thesis): one row per frame, the derivatives by central
+//     differences of the camera's (already finite-difference) velocities.
+//     With the camera's noise the regressors are noisy too, and least squares
+//     then shrinks every estimate towards zero (errors in variables): on
+//     sysid_hovercraft with the default camera the estimates come out 70-95 %
+//     low.
+//   integral (the default): each equation integrated over a window of W
+//     frames, e.g. r(t_b) − r(t_a) = p1 ∫U_hT − p2 ∫r − p3 ∫U_hM. The
+//     regressors become integrals (inputs exactly, from the radio's frames;
+//     states by the trapezoid rule over the frames), which average the noise
+//     out; the noise stays in the target, where it does not bias. Windows
+//     do not overlap, so the residuals are independent for the standard
+//     errors.
+// Each equation is its own linear least-squares problem A θ = b. A
+// parameter whose regressor column is (nearly) zero in a data set (no tail
+// input in IC#10, say) is not identifiable from it and is left out, as
+// Table 6's zeros. Samples whose difference stencil straddles an input step
+// are dropped (the derivative is undefined there).
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/models/hovercraft.h"
+#include "common/models/wheeled.h"
+
+namespace drhc {
+
+// The solution of min ‖Aθ − b‖ with its standard errors, √(σ² diag(AᵀA)⁻¹)
+// with σ² = RSS / (rows − columns).
+struct LsFit {
+  Eigen::VectorXd theta, std_error;
+  double residual_rms = 0.0;
+  int rows = 0;
+};
+LsFit SolveLeastSquares(const Eigen::MatrixXd& A, const Eigen::VectorXd& b);
+
+// One camera frame of one vehicle (capture time, pose, finite-difference
+// velocities) with the input the vehicle was getting at that instant (V).
+struct IdSample {
+  double t_s = 0.0;
+  double x = 0, y = 0, theta = 0, vx = 0, vy = 0, vtheta = 0;
+  Eigen::Vector2d u = Eigen::Vector2d::Zero();
+  Eigen::Vector2d u_integral = Eigen::Vector2d::Zero();  // ∫ u dt from the first frame (V s)
+};
+using IdDataSet = std::vector<IdSample>;  // one vehicle, in time order
+
+// Named parameter estimates of one data set (or of all stacked): value and
+// standard error; a parameter the data set cannot identify is absent.
+struct ParamEstimate {
+  double value = 0.0, std_error = 0.0;
+};
+using ParamSet = std::map<std::string, ParamEstimate>;
+
+enum class IdForm { kDerivative, kIntegral };
+struct IdOptions {
+  IdForm form = IdForm::kIntegral;
+  int window_frames = 10;  // W of the integral form (0.4 s at 25 Hz)
+};
+
+// p1..p6 of (54)/(55) from one or more data sets (stacked).
+ParamSet IdentifyHovercraft(const std::vector<IdDataSet>& sets, const IdOptions& opt = {});
+// a1_left, a2_left, a3_left, a1_right, ... of (43) from one or more data
+// sets, with the vehicle's wheel radius R and half axle l_w (m).
+ParamSet IdentifyWheeled(const std::vector<IdDataSet>& sets, double wheel_radius_m,
+                         double half_axle_m, const IdOptions& opt = {});
+
+// The data set of one vehicle from a run folder's camera log (vision.csv)
+// and radio log (radio.csv): each frame with the radio's output for the
+// vehicle as the plant had it at the capture time (the frame in force
+// delay_s earlier: the link's latency and the plant's step). Throws
+// std::runtime_error naming a missing file or a malformed row.
+IdDataSet LoadDataSet(const std::string& vision_csv, const std::string& radio_csv, int vehicle,
+                      double delay_s);
+
+}  // namespace drhc
+
+namespace drhc {
+
+// The nominal parameters with the identified ones in their place (the rest,
+// R, l_w and the voltage limits, stay nominal).
+HovercraftParams WithIdentified(HovercraftParams nominal, const ParamSet& id);
+WheeledParams WithIdentified(WheeledParams nominal, const ParamSet& id);
+
+// Simulated against measured response of a held-out run: the model started
+// from the run's first frame (at rest) and driven by the run's inputs, RK4 at
+// 1 ms; RMS over the frames of the position error (m) and heading error
+// (rad). `trace` (if given) gets one row per frame: t, measured x y θ,
+// simulated x y θ.
+struct ValidationResult {
+  double position_rms_m = 0.0, heading_rms_rad = 0.0;
+  std::vector<std::array<double, 7>> trace;
+};
+template <class Model>
+ValidationResult Validate(const Model& model, const IdDataSet& run);
+
+}  // namespace drhc

@@ -1,0 +1,191 @@
+// sysid: least-squares identification (thesis chapters 3-4) from the step
+// tests of an open-loop run folder (scripts/experiment sysid_hovercraft or
+// sysid_wheeled). Per model: every identification data set on its own and
+// all of them stacked (common/sysid/identify.h), the thesis's uncertainty
+// (largest deviation of a data set's estimate from the stacked one) and the
+// fit's standard errors, the held-out runs simulated against their
+// measurements, a table per model (true value, identified ± uncertainty,
+// thesis value) in RUN_DIR/sysid.md and the identified parameters in
+// RUN_DIR/identified_MODEL.yaml, a file a scenario can name as a vehicle's
+// nominal model (fleet.vehicles[].nominal_params).
+//
+//   sysid RUN_DIR [--form integral|derivative] [--window FRAMES]
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "common/config/scenario.h"
+#include "common/config/testbed_parts.h"
+#include "common/net/cli.h"
+#include "common/sysid/identify.h"
+
+namespace {
+
+using namespace drhc;
+
+constexpr const char* kUsage =
+    "usage: sysid RUN_DIR [--form integral|derivative] [--window FRAMES]\n"
+    "  integral (default): (44)/(55) integrated over windows of FRAMES camera frames (10);\n"
+    "  derivative: the thesis's form, derivatives by central differences.\n";
+
+std::string Fixed(double v, int digits = 4) {
+  std::ostringstream s;
+  s << std::setprecision(digits) << v;
+  return s.str();
+}
+
+// One model's identification, report and parameter file.
+template <class Model, class Params>
+void Identify(const Scenario& sc, const std::filesystem::path& dir, const std::string& model,
+              const std::vector<std::pair<std::string, double Params::*>>& fields,
+              const IdOptions& opt, std::ostream& md) {
+  std::vector<IdDataSet> id_sets, val_sets;
+  std::vector<int> id_ids, val_ids;
+  std::optional<Params> truth;
+  for (const FleetVehicle& v : sc.vehicles) {
+    if (v.model != model || !v.schedule) continue;
+    // An Actuation reaches the plant a link latency after its radio frame
+    // and takes effect at the plant's next step (1 ms): against a 50 ms
+    // motor time constant that millisecond alone biases a1 and a2 by 2 %.
+    IdDataSet d = LoadDataSet(sc.testbed.vision.log, sc.testbed.radio.log, v.id,
+                              sc.testbed.radio.latency_s + sc.testbed.plant.step_s);
+    (v.validation_run ? val_sets : id_sets).push_back(std::move(d));
+    (v.validation_run ? val_ids : id_ids).push_back(v.id);
+    for (const VehicleConfig& pv : sc.testbed.plant.vehicles) {
+      if (pv.id == v.id && !truth) truth = std::get<Model>(TrueModel(pv)).params();
+    }
+  }
+  if (id_sets.empty()) return;
+  const auto identify = [&](const std::vector<IdDataSet>& sets) {
+    if constexpr (std::is_same_v<Model, HovercraftModel>) {
+      return IdentifyHovercraft(sets, opt);
+    } else {
+      const WheeledParams n;
+      return IdentifyWheeled(sets, n.wheel_radius_m, n.half_axle_m, opt);
+    }
+  };
+  const ParamSet all = identify(id_sets);
+  std::vector<ParamSet> each;
+  for (const IdDataSet& s : id_sets) each.push_back(identify({s}));
+  const Params thesis;
+  md << "## " << model << "\n\nIdentification data sets: vehicles";
+  for (int id : id_ids) md << ' ' << id;
+  md << " of the run (stacked); the true values are the plant's (parameter seed), the thesis's "
+        "the nominal ones (Tables 3 and 6, common/models/nominal_params.h).\n\n"
+     << "| parameter | true | identified | ± spread (thesis) | ± std error | error | thesis |";
+  for (int id : id_ids) md << " set " << id << " |";
+  md << "\n|---|---|---|---|---|---|---|";
+  for (std::size_t i = 0; i < id_ids.size(); ++i) md << "---|";
+  md << '\n';
+  std::ofstream params(dir / ("identified_" + model + ".yaml"));
+  params << "# Identified by build/bin/sysid from " << dir.string() << "\nmodel: " << model << '\n';
+  for (const auto& [name, field] : fields) {
+    const double t = truth ? (*truth).*field : NAN;
+    md << "| " << name << " | " << Fixed(t) << " | ";
+    const auto it = all.find(name);
+    if (it == all.end()) {
+      md << "not identifiable | | | | " << Fixed(thesis.*field) << " |";
+    } else {
+      double spread = 0.0;
+      for (const ParamSet& e : each) {
+        if (const auto j = e.find(name); j != e.end()) {
+          spread = std::max(spread, std::abs(j->second.value - it->second.value));
+        }
+      }
+      md << Fixed(it->second.value) << " | " << Fixed(spread, 2) << " | "
+         << Fixed(it->second.std_error, 2) << " | " << Fixed(100.0 * (it->second.value - t) / t, 2)
+         << " % | " << Fixed(thesis.*field) << " |";
+      params << name << ": " << std::setprecision(9) << it->second.value << '\n';
+    }
+    for (const ParamSet& e : each) {
+      const auto j = e.find(name);
+      md << ' ' << (j == e.end() ? std::string("–") : Fixed(j->second.value)) << " |";
+    }
+    md << '\n';
+  }
+  md << '\n';
+  const Model identified(WithIdentified(Params{}, all));
+  for (std::size_t i = 0; i < val_sets.size(); ++i) {
+    const ValidationResult r = Validate(identified, val_sets[i]);
+    const ValidationResult t = Validate(Model(*truth), val_sets[i]);
+    md << "Validation run (vehicle " << val_ids[i] << ", " << Fixed(val_sets[i].back().t_s, 3)
+       << " s): position RMS " << Fixed(100 * r.position_rms_m, 3) << " cm, heading RMS "
+       << Fixed(r.heading_rms_rad, 3) << " rad with the identified model; "
+       << Fixed(100 * t.position_rms_m, 3) << " cm, " << Fixed(t.heading_rms_rad, 3)
+       << " rad with the plant's true parameters (what the camera, the radio and the "
+          "friction model leave).\n\n";
+    std::ofstream csv(dir / ("validation_" + std::to_string(val_ids[i]) + ".csv"));
+    csv << "t_s,x,y,theta,sim_x,sim_y,sim_theta\n" << std::setprecision(9);
+    for (const auto& row : r.trace) {
+      for (std::size_t c = 0; c < row.size(); ++c) csv << (c ? "," : "") << row[c];
+      csv << '\n';
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string dir_arg;
+  IdOptions opt;
+  try {
+    cli::Args args(argc, argv);
+    while (args.Next()) {
+      const std::string a = args.flag();
+      if (a == "--help" || a == "-h") {
+        std::cout << kUsage;
+        return 0;
+      } else if (a == "--form") {
+        const std::string f = args.Value();
+        if (f == "integral") {
+          opt.form = IdForm::kIntegral;
+        } else if (f == "derivative") {
+          opt.form = IdForm::kDerivative;
+        } else {
+          throw std::invalid_argument("--form must be integral or derivative, got '" + f + "'");
+        }
+      } else if (a == "--window") {
+        opt.window_frames = static_cast<int>(cli::Positive(a, args.Value()));
+      } else if (a.rfind("--", 0) == 0 || !dir_arg.empty()) {
+        throw std::invalid_argument("unknown argument '" + a + "'");
+      } else {
+        dir_arg = a;
+      }
+    }
+    if (dir_arg.empty()) throw std::invalid_argument("RUN_DIR is required");
+  } catch (const std::exception& e) {
+    std::cerr << "sysid: " << e.what() << "\n" << kUsage;
+    return 2;
+  }
+  const std::filesystem::path dir(dir_arg);
+  try {
+    const Scenario sc = LoadScenario((dir / "scenario.yaml").string());
+    std::ostringstream md;
+    md << "# System identification: " << dir.filename().string() << "\n\n";
+    Identify<HovercraftModel, HovercraftParams>(sc, dir, "hovercraft",
+                                                {{"p1", &HovercraftParams::p1},
+                                                 {"p2", &HovercraftParams::p2},
+                                                 {"p3", &HovercraftParams::p3},
+                                                 {"p4", &HovercraftParams::p4},
+                                                 {"p5", &HovercraftParams::p5},
+                                                 {"p6", &HovercraftParams::p6}},
+                                                opt, md);
+    Identify<WheeledModel, WheeledParams>(sc, dir, "wheeled",
+                                          {{"a1_left", &WheeledParams::a1_left},
+                                           {"a2_left", &WheeledParams::a2_left},
+                                           {"a3_left", &WheeledParams::a3_left},
+                                           {"a1_right", &WheeledParams::a1_right},
+                                           {"a2_right", &WheeledParams::a2_right},
+                                           {"a3_right", &WheeledParams::a3_right}},
+                                          opt, md);
+    std::ofstream(dir / "sysid.md") << md.str();
+    std::cout << md.str() << "sysid: wrote " << (dir / "sysid.md").string() << '\n';
+  } catch (const std::exception& e) {
+    std::cerr << "sysid: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}
