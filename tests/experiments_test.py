@@ -60,6 +60,8 @@ BOUNDS = {
     "hovercraft_obstacle_circle": HOVERCRAFT,
     "hovercraft_obstacle_circle_fast": HOVERCRAFT,
     "hovercraft_formation_3": HOVERCRAFT + [("formation_error_final_m", "<=", 0.05)],
+    # The leader on the model identified from its step tests: the same bounds.
+    "hovercraft_formation_3_identified": HOVERCRAFT + [("formation_error_final_m", "<=", 0.05)],
     "compute_time": [("tracking_rms_steady_m", "<=", 0.05)],
     # Open-loop step tests: they only have to run (tests/sysid_test.cc checks
     # what is identified from them).

@@ -1,5 +1,6 @@
 #include "common/config/scenario.h"
 
+#include <filesystem>
 #include <map>
 #include <set>
 
@@ -87,6 +88,33 @@ InputSchedule LoadSchedule(const ConfigNode& vehicle, int num_inputs) {
     s.segments.push_back(g);
   }
   return s;
+}
+
+// A parameter file (build/bin/sysid's identified_MODEL.yaml): `model` and
+// named parameters; a path relative to the scenario file's folder.
+ParamSet LoadNominalParams(const ConfigNode& vehicle, const std::string& file,
+                           const std::string& scenario_path, const std::string& model) {
+  std::filesystem::path p(file);
+  if (p.is_relative()) p = std::filesystem::path(scenario_path).parent_path() / p;
+  if (!std::filesystem::exists(p)) {
+    vehicle.Fail("nominal_params", "no such file '" + p.string() + "'");
+  }
+  const ConfigNode root = ConfigNode::Load(p.string());
+  if (root.String("model") != model) {
+    root.Fail("model", "is '" + root.String("model") + "', the vehicle is " + model);
+  }
+  const std::vector<std::string> names =
+      model == "hovercraft" ? std::vector<std::string>{"p1", "p2", "p3", "p4", "p5", "p6"}
+                            : std::vector<std::string>{"a1_left",  "a2_left",  "a3_left",
+                                                       "a1_right", "a2_right", "a3_right"};
+  if (model != "hovercraft" && model != "wheeled") {
+    vehicle.Fail("nominal_params", "only wheeled and hovercraft models take a parameter file");
+  }
+  ParamSet out;
+  for (const std::string& n : names) {
+    if (root.Has(n)) out[n] = {root.Number(n, 0.0, 0.0, 1e6), 0.0};
+  }
+  return out;
 }
 
 // Per-vehicle overrides of the preset's weights and solver.
@@ -295,6 +323,10 @@ Scenario LoadScenario(const std::string& path) {
       if (fv.controller.cost.shift_stages >= s.rhc.horizon.interpolation_points) {
         vs[i].Fail("id", "(i−1)σ reaches past the horizon for vehicle " + std::to_string(fv.id));
       }
+    }
+    if (v.Has("nominal_params")) {
+      fv.nominal_params_file = v.String("nominal_params");
+      fv.nominal_params = LoadNominalParams(v, fv.nominal_params_file, path, fv.model);
     }
     ApplyOverrides(v, fv.model, &fv.controller);
     std::erase_if(fv.controller.cost.obstacles,

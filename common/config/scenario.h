@@ -21,6 +21,8 @@
 //                                             {from_s: 0, volts: [0, 0],
 //                                              sine_v: [0.5, 0.5], omega_rad_s: 0.3}],
 //          sysid: validate}     # or identify (the default): what build/bin/sysid uses it for
+//       - {id: 4, role: leader, reference: {type: line91},
+//          nominal_params: params/hovercraft_seed1.yaml}   # relative to this file
 //
 // Each vehicle's model and initial state are its plant_sim.vehicles entry.
 // A vehicle's controller starts from the preset of its model and role (the
@@ -44,6 +46,7 @@
 #include "common/rhc/controller.h"
 #include "common/rhc/neighbours.h"
 #include "common/rhc/reference.h"
+#include "common/sysid/identify.h"
 #include "common/sysid/schedule.h"
 
 namespace drhc {
@@ -83,6 +86,11 @@ struct FleetVehicle {
   bool simulated = false;                  // mixed reality: exact state, inputs applied directly
   std::optional<InputSchedule> schedule;   // open_loop
   bool validation_run = false;             // open_loop: held out of identification (sysid)
+  // The controller's (and state estimator's) model parameters where they
+  // differ from the nominal ones: from `nominal_params: FILE`, a file
+  // build/bin/sysid writes (identified_MODEL.yaml). Empty: nominal.
+  ParamSet nominal_params;
+  std::string nominal_params_file;
   ControllerConfig controller;
 };
 

@@ -47,6 +47,19 @@ inline constexpr const char* kNodeLogHeader =
     "cost,fallback,neutral,u0,u1,actuation,neighbour_ids,neighbour_ages_ms,neighbour_states,"
     "lost_events,missed";
 
+// The model a vehicle's controller and estimator use: nominal, with the
+// parameters of its nominal_params file in their place.
+template <class Model>
+Model NominalModel(const FleetVehicle& v) {
+  if constexpr (std::is_same_v<Model, WheeledModel>) {
+    return WheeledModel(WithIdentified(WheeledParams{}, v.nominal_params));
+  } else if constexpr (std::is_same_v<Model, HovercraftModel>) {
+    return HovercraftModel(WithIdentified(HovercraftParams{}, v.nominal_params));
+  } else {
+    return Model();
+  }
+}
+
 template <class Model>
 class NodeCore {
  public:
@@ -62,10 +75,10 @@ class NodeCore {
         sigma_us_(std::llround(sc.rhc.sigma_s * 1e6)),
         period_us_(std::llround(me.controller.period_s * 1e6)),
         table_(me.controller.period_s),
-        controller_(Model(), me.controller),
+        controller_(NominalModel<Model>(me), me.controller),
         // The radio delivers commands a latency and half a playout frame
         // late, at its rate limit; a simulated vehicle's apply directly.
-        estimator_(Model(), sc.rhc.delay_compensation,
+        estimator_(NominalModel<Model>(me), sc.rhc.delay_compensation,
                    me.simulated ? ActuatorLink{}
                                 : ActuatorLink{sc.testbed.radio.latency_s +
                                                    0.5 / sc.testbed.radio.channel.frame_hz,

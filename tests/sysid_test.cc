@@ -1,0 +1,161 @@
+// Identification (common/sysid): the least-squares core, and the whole
+// pipeline on the committed step-test scenarios run in lockstep through the
+// emulated radio, plant and camera.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "common/config/scenario.h"
+#include "common/config/testbed_parts.h"
+#include "common/sim/lockstep_fleet.h"
+#include "common/sysid/identify.h"
+#include "tests/process_util.h"
+
+namespace drhc {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::ReadFile;
+
+TEST(SysidTest, LeastSquaresRecoversParametersWithHonestStandardErrors) {
+  // y = 2 a − 0.5 b + noise (σ = 0.1): over many draws the estimates scatter
+  // by about the standard error the fit reports.
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.1);
+  std::uniform_real_distribution<double> U(-1, 1);
+  double sum_sq = 0, reported = 0;
+  const int trials = 200;
+  for (int t = 0; t < trials; ++t) {
+    Eigen::MatrixXd A(100, 2);
+    Eigen::VectorXd b(100);
+    for (int i = 0; i < 100; ++i) {
+      A(i, 0) = U(rng);
+      A(i, 1) = U(rng);
+      b[i] = 2 * A(i, 0) - 0.5 * A(i, 1) + noise(rng);
+    }
+    const LsFit f = SolveLeastSquares(A, b);
+    sum_sq += (f.theta[0] - 2) * (f.theta[0] - 2);
+    reported += f.std_error[0];
+  }
+  const double spread = std::sqrt(sum_sq / trials), mean_reported = reported / trials;
+  EXPECT_NEAR(spread / mean_reported, 1.0, 0.15) << spread << " vs " << mean_reported;
+}
+
+// A committed step-test scenario run in lockstep into dir, optionally with
+// the camera's noise and delay off; returns the scenario as run.
+Scenario RunStepTests(const std::string& name, const fs::path& dir, bool ideal_camera) {
+  std::string text = ReadFile(DRHC_SCENARIO_DIR "/" + name + ".yaml");
+  if (ideal_camera) {
+    const std::string key = "vision_emulator:\n";
+    text.insert(
+        text.find(key) + key.size(),
+        "  sigma_position_m: 0\n  sigma_angle_rad: 0\n  delay_min_s: 0\n  delay_max_s: 0\n");
+  }
+  fs::create_directories(dir);
+  const fs::path file = dir / (name + ".yaml");
+  std::ofstream(file) << text;
+  Scenario sc = LoadScenario(file.string());
+  RunLockstepFleet(sc, dir.string(), sc.duration_s);
+  sc.testbed.vision.log = (dir / "vision.csv").string();
+  sc.testbed.radio.log = (dir / "radio.csv").string();
+  return sc;
+}
+
+std::vector<IdDataSet> DataSets(const Scenario& sc, bool validation) {
+  std::vector<IdDataSet> out;
+  for (const FleetVehicle& v : sc.vehicles) {
+    if (v.validation_run != validation) continue;
+    out.push_back(LoadDataSet(sc.testbed.vision.log, sc.testbed.radio.log, v.id,
+                              sc.testbed.radio.latency_s + sc.testbed.plant.step_s));
+  }
+  return out;
+}
+
+HovercraftParams TrueHovercraft(const Scenario& sc) {
+  return std::get<HovercraftModel>(TrueModel(sc.testbed.plant.vehicles.front())).params();
+}
+
+TEST(SysidTest, IdealCameraRecoversTheHovercraftWithinOnePercent) {
+  const fs::path dir = fs::temp_directory_path() / ("drhc_sysid_h_" + std::to_string(getpid()));
+  const Scenario sc = RunStepTests("sysid_hovercraft", dir, true);
+  const ParamSet id = IdentifyHovercraft(DataSets(sc, false));
+  const HovercraftParams t = TrueHovercraft(sc);
+  const std::pair<const char*, double> truth[] = {{"p1", t.p1}, {"p2", t.p2}, {"p3", t.p3},
+                                                  {"p4", t.p4}, {"p5", t.p5}, {"p6", t.p6}};
+  for (const auto& [name, value] : truth) {
+    ASSERT_TRUE(id.count(name)) << name;
+    EXPECT_NEAR(id.at(name).value, value, 0.01 * value) << name;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(SysidTest, IdealCameraRecoversTheWheeledMotorsWithinOnePercent) {
+  const fs::path dir = fs::temp_directory_path() / ("drhc_sysid_w_" + std::to_string(getpid()));
+  const Scenario sc = RunStepTests("sysid_wheeled", dir, true);
+  const WheeledParams n;
+  const ParamSet id = IdentifyWheeled(DataSets(sc, false), n.wheel_radius_m, n.half_axle_m);
+  const WheeledParams t =
+      std::get<WheeledModel>(TrueModel(sc.testbed.plant.vehicles.front())).params();
+  const std::pair<const char*, double> gains[] = {{"a1_left", t.a1_left},
+                                                  {"a2_left", t.a2_left},
+                                                  {"a1_right", t.a1_right},
+                                                  {"a2_right", t.a2_right}};
+  for (const auto& [name, value] : gains) {
+    ASSERT_TRUE(id.count(name)) << name;
+    EXPECT_NEAR(id.at(name).value, value, 0.01 * value) << name;
+  }
+  // The Coulomb term a3 (0.0094 rad/s² against a1 U ≈ 23 rad/s²) is below
+  // what 25 Hz data resolve: within 3 standard errors, not 1 %.
+  for (const auto& [name, value] : {std::pair{"a3_left", t.a3_left}, {"a3_right", t.a3_right}}) {
+    ASSERT_TRUE(id.count(name)) << name;
+    EXPECT_NEAR(id.at(name).value, value, 3 * id.at(name).std_error) << name;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(SysidTest, DefaultCameraHovercraftWithinThreeStandardErrorsAndValidates) {
+  // Table 6 gives no error bounds: every parameter within 3 standard errors
+  // of the truth, and the identified model tracks the held-out IC#14 run.
+  const fs::path dir = fs::temp_directory_path() / ("drhc_sysid_hn_" + std::to_string(getpid()));
+  const Scenario sc = RunStepTests("sysid_hovercraft", dir, false);
+  const ParamSet id = IdentifyHovercraft(DataSets(sc, false));
+  const HovercraftParams t = TrueHovercraft(sc);
+  const std::pair<const char*, double> truth[] = {{"p1", t.p1}, {"p2", t.p2}, {"p3", t.p3},
+                                                  {"p4", t.p4}, {"p5", t.p5}, {"p6", t.p6}};
+  for (const auto& [name, value] : truth) {
+    ASSERT_TRUE(id.count(name)) << name;
+    EXPECT_NEAR(id.at(name).value, value, 3 * id.at(name).std_error) << name;
+  }
+  const std::vector<IdDataSet> held_out = DataSets(sc, true);
+  ASSERT_EQ(held_out.size(), 1u);
+  const ValidationResult r =
+      Validate(HovercraftModel(WithIdentified(HovercraftParams{}, id)), held_out[0]);
+  std::printf("IC#14 position RMS %.2f cm, heading RMS %.3f rad\n", 100 * r.position_rms_m,
+              r.heading_rms_rad);
+  EXPECT_LT(r.position_rms_m, 0.05);  // the documented bound (README): 5 cm over 20 s
+  EXPECT_LT(r.heading_rms_rad, 0.1);
+  fs::remove_all(dir);
+}
+
+TEST(SysidTest, ABadParameterFileIsNamed) {
+  const fs::path dir = fs::temp_directory_path() / ("drhc_sysid_bad_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  std::string text = ReadFile(DRHC_SCENARIO_DIR "/compute_time.yaml");
+  const std::string leader = "{id: 1, role: leader, reference: {type: line91}";
+  text.replace(text.find(leader), leader.size(), leader + ", nominal_params: p.yaml");
+  std::ofstream(dir / "s.yaml") << text;
+  std::ofstream(dir / "p.yaml") << "model: wheeled\np1: 1\n";
+  try {
+    LoadScenario((dir / "s.yaml").string());
+    ADD_FAILURE() << "a wheeled parameter file was accepted for a hovercraft";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("model"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("p.yaml"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace drhc
