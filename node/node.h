@@ -83,10 +83,15 @@ int RunNode(const Scenario& sc, const FleetVehicle& me, const NodeOptions& opt) 
   loop.Every(std::chrono::milliseconds(1), [&] {
     const auto now = clock.GlobalNow();
     if (!now) return;
-    if (!next_step) next_step = (*now / period_us + 1) * period_us;
+    // The first step time after now (floor division: now is negative
+    // before the experiment's zero).
+    const auto next_after = [&](std::int64_t t) {
+      return (t >= 0 ? t / period_us : -((-t + period_us - 1) / period_us)) * period_us + period_us;
+    };
+    if (!next_step) next_step = next_after(*now);
     if (*now < *next_step) return;
     const std::int64_t t_s = *next_step;
-    next_step = (*now / period_us + 1) * period_us;
+    next_step = next_after(*now);
     if (opt.end_s && t_s >= std::llround(*opt.end_s * 1e6)) return loop.Stop();
     if (t_s < 0) return;  // the experiment starts at global t = 0
     const auto out = core.Step(t_s, *now, [&](const StepResult&) { return *clock.GlobalNow(); });

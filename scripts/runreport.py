@@ -94,6 +94,8 @@ def _tracking(run, from_s):
     at the plan start t_plan_s, over steps from from_s; None without one."""
     sq = []
     for v, rows in run.nodes.items():
+        if run.fleet[v].get("role", "leader") != "leader":
+            continue  # an angle follower logs its neighbour's angle as its reference
         rows = [r for r in rows if r["ref_x"] != "" and float(r["t_plan_s"]) >= from_s]
         if not rows or len(run.truth.get(v, ([],))[0]) == 0:
             continue
@@ -159,7 +161,8 @@ def compute_metrics(run):
     codes = yaml.safe_load(codes_file.read_text()) if codes_file.exists() else {}
     # Section 2.5's figure of merit: the angle error after 5 s (angle-only runs).
     angle_error = None
-    refs = [float(r["ref_x"]) for rs in run.nodes.values() for r in rs if r["ref_x"] != ""]
+    refs = [float(r["ref_x"]) for v, rs in run.nodes.items() for r in rs
+            if r["ref_x"] != "" and run.fleet[v].get("role", "leader") == "leader"]
     angle_ids = [v for v, m in run.models.items() if m == "angle"]
     if angle_ids and refs and len(t):
         late = t[t >= 5.0]

@@ -50,7 +50,11 @@ void Identify(const Scenario& sc, const std::filesystem::path& dir, const std::s
     // An Actuation reaches the plant a link latency after its radio frame
     // and takes effect at the plant's next step (1 ms): against a 50 ms
     // motor time constant that millisecond alone biases a1 and a2 by 2 %.
-    IdDataSet d = LoadDataSet(sc.testbed.vision.log, sc.testbed.radio.log, v.id,
+    // The logs in the run folder (the scenario's paths may be another copy's).
+    const auto in_dir = [&](const std::string& log) {
+      return (dir / std::filesystem::path(log).filename()).string();
+    };
+    IdDataSet d = LoadDataSet(in_dir(sc.testbed.vision.log), in_dir(sc.testbed.radio.log), v.id,
                               sc.testbed.radio.latency_s + sc.testbed.plant.step_s);
     (v.validation_run ? val_sets : id_sets).push_back(std::move(d));
     (v.validation_run ? val_ids : id_ids).push_back(v.id);
@@ -181,7 +185,9 @@ int main(int argc, char** argv) {
                                            {"a2_right", &WheeledParams::a2_right},
                                            {"a3_right", &WheeledParams::a3_right}},
                                           opt, md);
-    std::ofstream(dir / "sysid.md") << md.str();
+    std::ofstream out(dir / "sysid.md");
+    out << md.str();
+    if (!out.flush()) throw std::runtime_error("cannot write " + (dir / "sysid.md").string());
     std::cout << md.str() << "sysid: wrote " << (dir / "sysid.md").string() << '\n';
   } catch (const std::exception& e) {
     std::cerr << "sysid: " << e.what() << '\n';

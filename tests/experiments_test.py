@@ -147,7 +147,7 @@ def test_determinism(tmp):
 
 def test_processes(tmp):
     # This test's own loopback ports: 9100-9103 and 9110-9112 moved by pid.
-    base = 20000 + (os.getpid() % 2000) * 10
+    base = 20000 + (os.getpid() % 1200) * 10  # below the ephemeral range (32768+)
     text = (SCENARIOS / "hovercraft_obstacle_line.yaml").read_text()
     text = re.sub(r"127\.0\.0\.1:91(0[0-3]|1[0-5])",
                   lambda mt: f"127.0.0.1:{base + (int(mt.group(1)) if int(mt.group(1)) < 10 else int(mt.group(1)) - 6)}",

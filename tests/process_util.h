@@ -94,7 +94,8 @@ class Process {
 };
 
 // A loopback port unlikely to collide between concurrent test runs.
-inline int TestPort(int slot) { return 20000 + (getpid() % 2000) * 10 + slot; }
+// Below Linux's ephemeral range (32768+), where the kernel picks ports.
+inline int TestPort(int slot) { return 20000 + (getpid() % 1200) * 10 + slot; }
 
 inline std::string ReadFile(const std::string& path) {
   std::ifstream in(path);

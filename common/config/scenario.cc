@@ -112,7 +112,8 @@ ParamSet LoadNominalParams(const ConfigNode& vehicle, const std::string& file,
   }
   ParamSet out;
   for (const std::string& n : names) {
-    if (root.Has(n)) out[n] = {root.Number(n, 0.0, 0.0, 1e6), 0.0};
+    // Any sign: least squares on noisy data can give one (sysid.md shows it).
+    if (root.Has(n)) out[n] = {root.Number(n, 0.0, -1e6, 1e6), 0.0};
   }
   return out;
 }

@@ -14,22 +14,23 @@
 //           delay_compensation: true}
 //     vehicles:
 //       - {id: 1, role: leader, reference: {type: line91}}
-//   lockstep: {network_delay_min_s: 5e-5, network_delay_max_s: 3e-4,  # optional
-//              compute_base_s: 0.003, compute_per_iteration_s: 0.0028}
 //       - {id: 2, role: follower, neighbours: [{id: 1, r_ij: 0.1}]}
-//       - {id: 3, role: open_loop, schedule: [{from_s: 5, volts: [0.4, 0.4]},
-//                                             {from_s: 0, volts: [0, 0],
-//                                              sine_v: [0.5, 0.5], omega_rad_s: 0.3}],
+//       - {id: 3, role: open_loop, schedule: [{from_s: 0, volts: [0, 0],
+//                                              sine_v: [0.5, 0.5], omega_rad_s: 0.3},
+//                                             {from_s: 5, volts: [0.4, 0.4]}],
 //          sysid: validate}     # or identify (the default): what build/bin/sysid uses it for
 //       - {id: 4, role: leader, reference: {type: line91},
 //          nominal_params: params/hovercraft_seed1.yaml}   # relative to this file
+//   lockstep: {network_delay_min_s: 5e-5, network_delay_max_s: 3e-4,  # optional
+//              compute_base_s: 0.003, compute_per_iteration_s: 0.0028}
 //
 // Each vehicle's model and initial state are its plant_sim.vehicles entry.
 // A vehicle's controller starts from the preset of its model and role (the
 // thesis's weights; see ControllerPreset) and may override any weight:
 //       weights: {tracking_q: [..], tracking_r: [..], effort_c: [..],
 //                 angle_weight: .., formation_weight: .., obstacle_weight: ..,
-//                 input_rate_weight: .., heading_weight: ..}   # the last two beyond the thesis
+//                 input_rate_weight: .., heading_weight: .., velocity_weight: ..}
+//                 # the last three beyond the thesis
 //       solver: {hessian: gauss_newton | gradient_differences, time_budget_s: ..}
 //
 // LoadScenario validates everything once, including the cross references

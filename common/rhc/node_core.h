@@ -119,6 +119,10 @@ class NodeCore {
     }
   }
 
+  // The step context's closures point into this object.
+  NodeCore(const NodeCore&) = delete;
+  NodeCore& operator=(const NodeCore&) = delete;
+
   // The vehicles whose cost uses this node's StatePlan.
   const std::vector<int>& plan_recipients() const { return plan_recipients_; }
   std::int64_t period_us() const { return period_us_; }

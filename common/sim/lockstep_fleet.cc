@@ -65,15 +65,20 @@ class Network {
 // Link end points (node ids are the vehicle ids, all ≥ 0).
 constexpr int kPlantEnd = -1, kVisionEnd = -2, kRadioEnd = -3;
 
-using AnyNode = std::variant<std::unique_ptr<NodeCore<WheeledModel>>,
-                             std::unique_ptr<NodeCore<HovercraftModel>>,
-                             std::unique_ptr<NodeCore<AngleModel>>>;
+using AnyNode =
+    std::variant<std::unique_ptr<NodeCore<WheeledModel>>,
+                 std::unique_ptr<NodeCore<HovercraftModel>>, std::unique_ptr<NodeCore<AngleModel>>>;
 
 struct LockstepNode {
   const FleetVehicle* me = nullptr;
   std::unique_ptr<std::ofstream> log, rx_log, out;
   AnyNode core;
   std::int64_t accepted = 0;  // datagrams delivered to it
+  // As a process's loop: a step falls due at each k·δ, but runs only once
+  // the previous solve has ended (busy_until); a step that waited longer
+  // than a period is replaced by the latest one due (and counted missed).
+  std::optional<std::int64_t> due;
+  std::int64_t busy_until = INT64_MIN;
 };
 
 std::ofstream Open(const std::filesystem::path& p) {
@@ -220,6 +225,17 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
   const std::int64_t latency_us = std::llround(cfg.radio.latency_s * 1e6);
   const std::int64_t period_us = std::llround(sc.rhc.period_s * 1e6);
   const std::int64_t end_us = std::llround(end_s * 1e6);
+  // Every periodic event must fall on a plant step.
+  for (const auto& [name, us] : {std::pair{"radio frame", frame_us},
+                                 {"control period", period_us},
+                                 {"truth period", truth_every * step_us},
+                                 {"neighbour watchdog", std::int64_t{10'000}}}) {
+    if (us % step_us != 0) {
+      throw std::runtime_error("lockstep: the " + std::string(name) + " (" + std::to_string(us) +
+                               " µs) is not a multiple of the plant step (" +
+                               std::to_string(step_us) + " µs)");
+    }
+  }
   std::int64_t t = std::llround(ls.start_s * 1e6 / static_cast<double>(step_us)) * step_us;
   for (std::int64_t plant_steps = 0; t < end_us;) {
     while (const auto d = net.Due(t)) deliver(*d);
@@ -239,15 +255,20 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
             kRadioEnd, kPlantEnd);
       }
     }
-    if (t >= 0 && t % period_us == 0) {
-      for (auto& [id, n] : nodes) {
+    for (auto& [id, n] : nodes) {
+      if (t >= 0 && t % period_us == 0) n.due = t;
+      if (!n.due || t < n.busy_until) continue;
+      const std::int64_t t_s = *n.due;
+      n.due.reset();
+      {
         std::visit(
             [&](auto& core) {
-              const auto out = core->Step(t, t, [&](const StepResult& r) {
+              const auto out = core->Step(t_s, t, [&](const StepResult& r) {
                 result.wall_solve_ms.push_back(r.solve.solve_time_s * 1e3);
-                return t + std::llround((ls.compute_base_s +
-                                         ls.compute_per_iteration_s * r.solve.iterations) *
-                                        1e6);
+                n.busy_until = t + std::llround((ls.compute_base_s +
+                                                 ls.compute_per_iteration_s * r.solve.iterations) *
+                                                1e6);
+                return n.busy_until;
               });
               if (!out) return;
               const bool sim = simulated[id];
@@ -324,7 +345,11 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
   }
   result.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  for (std::ofstream* f : {&plant_log, &vision_log, &radio_log, &commands_log}) {
+  std::vector<std::ofstream*> logs = {&plant_log, &vision_log, &radio_log, &commands_log};
+  for (auto& [id, n] : nodes) {
+    logs.insert(logs.end(), {n.log.get(), n.rx_log.get(), n.out.get()});
+  }
+  for (std::ofstream* f : logs) {
     f->flush();
     if (!*f) throw std::runtime_error("lockstep: a log could not be written in " + out_dir);
   }

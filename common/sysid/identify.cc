@@ -331,8 +331,11 @@ IdDataSet LoadDataSet(const std::string& vision_csv, const std::string& radio_cs
         ++integral_f;
       }
       const bool any = !frames.empty() && frames[integral_f].first <= integral_t;
-      const double until =
-          integral_f + 1 < frames.size() ? std::min(s.t_s, frames[integral_f + 1].first) : s.t_s;
+      // Before the first frame the input is zero until that frame.
+      const double until = !any && !frames.empty() ? std::min(s.t_s, frames[integral_f].first)
+                           : integral_f + 1 < frames.size()
+                               ? std::min(s.t_s, frames[integral_f + 1].first)
+                               : s.t_s;
       Eigen::Vector2d level = any ? frames[integral_f].second : Eigen::Vector2d::Zero();
       if (std::isnan(level[1])) level[1] = 0.0;
       integral += level * (until - integral_t);
@@ -343,6 +346,9 @@ IdDataSet LoadDataSet(const std::string& vision_csv, const std::string& radio_cs
   }
   if (out.empty()) {
     throw std::runtime_error(vision_csv + ": no frames of vehicle " + std::to_string(vehicle));
+  }
+  if (frames.empty()) {
+    throw std::runtime_error(radio_csv + ": no radio frames of vehicle " + std::to_string(vehicle));
   }
   return out;
 }
