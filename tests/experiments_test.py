@@ -5,6 +5,8 @@
                                       the bounds below (the thesis's claims)
   experiments_test.py determinism     two lockstep runs with one seed give
                                       identical metrics.json; another seed not
+  experiments_test.py modes           the other actuation and prediction
+                                      modes run in lockstep within bounds
   experiments_test.py processes       a shortened real-process run of
                                       hovercraft_obstacle_line writes every
                                       plot and a complete metrics.json
@@ -115,19 +117,9 @@ def test_scenario(name, tmp):
         fail(f"{name}: launcher exited {rc}")
     if m["mode"] != "lockstep" or m["exit_codes"] != {"lockstep": 0}:
         fail(f"{name}: mode {m['mode']}, exit codes {m['exit_codes']}")
-    if m["deadline_misses"] != 0 or m["solver_failures"] != 0:
-        fail(f"{name}: {m['deadline_misses']} deadline misses, {m['solver_failures']} solver failures")
     if name not in BOUNDS:
         fail(f"{name}: no bounds in tests/experiments_test.py for this scenario")
-    for path, op, bound in BOUNDS[name]:
-        values = lookup(m, path)
-        if not values or any(v is None for v in values):
-            fail(f"{name}: {path} missing or null: {values}")
-        for v in values:
-            ok = v <= bound if op == "<=" else v > bound
-            print(f"{name}: {path} = {v:.4f} ({op} {bound}: {'ok' if ok else 'NO'})")
-            if not ok:
-                fail(f"{name}: {path} = {v} is not {op} {bound}")
+    check(name, m, BOUNDS[name])
 
 
 def test_determinism(tmp):
@@ -143,6 +135,49 @@ def test_determinism(tmp):
     if a == c:
         fail("--seed 7 gave the same metrics as seed 1: the seed does not reach the run")
     print("determinism: identical metrics.json and logs for one seed; another seed differs")
+
+
+# (scenario, rhc setting added, bounds): retarded actuation (17) and the
+# constant-velocity and σ-shift (88) neighbour predictions. Measured (seed
+# 1): retarded 4.2 cm mean / 7.7 cm worst edge, constant velocity 2.3 / 2.6,
+# σ shift 4.6 / 7.4; hovercraft with σ shift 2.4 cm, clearance 0.32 m.
+MODES = [
+    ("wheeled_formation_3_camera", "actuation: retarded",
+     [("formation_error_final_m", "<=", 0.06), ("tracking_rms_steady_m", "<=", 0.08)]),
+    ("wheeled_formation_3_camera", "prediction: constant_velocity",
+     [("formation_error_final_m", "<=", 0.06)]),
+    ("wheeled_formation_3_camera", "prediction: sigma_shift", [("formation_error_final_m", "<=", 0.06)]),
+    ("hovercraft_formation_3", "prediction: sigma_shift",
+     HOVERCRAFT + [("formation_error_final_m", "<=", 0.05)]),
+]
+
+
+def check(name, m, bounds):
+    if m["deadline_misses"] != 0 or m["solver_failures"] != 0:
+        fail(f"{name}: {m['deadline_misses']} deadline misses, {m['solver_failures']} solver failures")
+    for path, op, bound in bounds:
+        values = lookup(m, path)
+        if not values or any(v is None for v in values):
+            fail(f"{name}: {path} missing or null: {values}")
+        for v in values:
+            ok = v <= bound if op == "<=" else v > bound
+            print(f"{name}: {path} = {v:.4f} ({op} {bound}: {'ok' if ok else 'NO'})")
+            if not ok:
+                fail(f"{name}: {path} = {v} is not {op} {bound}")
+
+
+def test_modes(tmp):
+    for k, (name, setting, bounds) in enumerate(MODES):
+        text = (SCENARIOS / f"{name}.yaml").read_text()
+        changed = text.replace("interpolation_points: 50}", f"interpolation_points: 50, {setting}}}", 1)
+        if changed == text:
+            fail(f"{name}: no rhc line to add '{setting}' to")
+        scenario = tmp / f"mode_{k}.yaml"
+        scenario.write_text(changed)
+        rc, m = run([str(scenario), "--lockstep"], tmp / f"mode_{k}")
+        if rc != 0 or m is None:
+            fail(f"{name} with {setting}: launcher exited {rc}")
+        check(f"{name} with {setting}", m, bounds)
 
 
 def test_processes(tmp):
@@ -193,6 +228,8 @@ def main():
             test_scenario(sys.argv[2], tmp)
         elif sys.argv[1] == "determinism":
             test_determinism(tmp)
+        elif sys.argv[1] == "modes":
+            test_modes(tmp)
         elif sys.argv[1] == "processes":
             test_processes(tmp)
         else:
