@@ -135,6 +135,13 @@ def test_determinism(tmp):
     if a == c:
         fail("--seed 7 gave the same metrics as seed 1: the seed does not reach the run")
     print("determinism: identical metrics.json and logs for one seed; another seed differs")
+    # scripts/compare puts them side by side, and into a report.
+    r = subprocess.run([str(ROOT / "scripts" / "compare"), str(tmp / "a"), str(tmp / "c"), "--keys",
+                        "formation_error_final", "--report", str(tmp / "cmp.md")],
+                       capture_output=True, text=True, timeout=60)
+    report = (tmp / "cmp.md").read_text() if (tmp / "cmp.md").exists() else ""
+    if r.returncode != 0 or "| formation_error_final_m |" not in report or "](a/paths.png)" not in report:
+        fail(f"compare --report: rc {r.returncode}, {r.stderr}\n{report}")
 
 
 # (scenario, rhc setting added, bounds): retarded actuation (17) and the
