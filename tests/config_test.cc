@@ -135,6 +135,27 @@ TEST(ScenarioTest, PresetsOverridesAndModesComeFromTheFile) {
   EXPECT_EQ(s.rhc.prediction, NeighbourPrediction::kSharedPlan);
 }
 
+TEST(ScenarioTest, AnEdgeWeightScalesOnlyThatEdgesFormationTerm) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("drhc_scn_w_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  std::ifstream in(DRHC_SCENARIO_DIR "/wheeled_formation_3.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string from = "neighbours: [{id: 1, r_ij: 0.1}, {id: 2, r_ij: 0.1}]";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(),
+               "neighbours: [{id: 1, r_ij: 0.1, weight: 3}, {id: 2, r_ij: 0.1}]");
+  const std::string path = (dir / "weighted.yaml").string();
+  std::ofstream(path) << text;
+  const Scenario s = LoadScenario(path);
+  const CostConfig& c = s.vehicles[2].controller.cost;
+  ASSERT_EQ(c.formation.size(), 2u);
+  EXPECT_DOUBLE_EQ(c.formation[0].stage_weight, 3.0);  // (61)'s P = 1, times 3
+  EXPECT_DOUBLE_EQ(c.formation[0].terminal_weight, 3.0);
+  EXPECT_DOUBLE_EQ(c.formation[1].stage_weight, 1.0);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(ScenarioTest, SigmaShiftStartsFollowerIAtIMinusOneSigma) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("drhc_scn_" + std::to_string(getpid()));

@@ -310,6 +310,7 @@ Scenario LoadScenario(const std::string& path) {
         FormationEdge e;
         e.neighbour = static_cast<int>(ns[j].Integer("id", 0, 0, 65534));
         e.r_ij_m = ns[j].Number("r_ij", 0.1, 0.0, 100.0);
+        e.weight = ns[j].Number("weight", 1.0, 0.0, 1e6);
         if (e.neighbour == fv.id) ns[j].Fail("id", "a vehicle cannot be its own neighbour");
         fv.neighbours.push_back(e);
       }
@@ -330,6 +331,11 @@ Scenario LoadScenario(const std::string& path) {
       fv.nominal_params = LoadNominalParams(v, fv.nominal_params_file, path, fv.model);
     }
     ApplyOverrides(v, fv.model, &fv.controller);
+    for (std::size_t j = 0; j < fv.controller.cost.formation.size() && j < fv.neighbours.size();
+         ++j) {
+      fv.controller.cost.formation[j].stage_weight *= fv.neighbours[j].weight;
+      fv.controller.cost.formation[j].terminal_weight *= fv.neighbours[j].weight;
+    }
     std::erase_if(fv.controller.cost.obstacles,
                   [](const ObstacleConfig& o) { return o.weight <= 0; });
     s.vehicles.push_back(fv);

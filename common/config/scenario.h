@@ -14,7 +14,7 @@
 //           delay_compensation: true}
 //     vehicles:
 //       - {id: 1, role: leader, reference: {type: line91}}
-//       - {id: 2, role: follower, neighbours: [{id: 1, r_ij: 0.1}]}
+//       - {id: 2, role: follower, neighbours: [{id: 1, r_ij: 0.1}]}   # weight: scales an edge
 //       - {id: 3, role: open_loop, schedule: [{from_s: 0, volts: [0, 0],
 //                                              sine_v: [0.5, 0.5], omega_rad_s: 0.3},
 //                                             {from_s: 5, volts: [0.4, 0.4]}],
@@ -75,6 +75,7 @@ PositionReference MakeReference(const ReferenceSpec& spec);
 struct FormationEdge {
   int neighbour = 0;
   double r_ij_m = 0.1;
+  double weight = 1.0;  // scales this edge's P and K (beyond the thesis: (61) weighs all alike)
 };
 
 struct FleetVehicle {
