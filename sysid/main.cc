@@ -40,8 +40,8 @@ std::string Fixed(double v, int digits = 4) {
 // One model's identification, report and parameter file.
 template <class Model, class Params>
 void Identify(const Scenario& sc, const std::filesystem::path& dir, const std::string& model,
-              const std::vector<std::pair<std::string, double Params::*>>& fields,
               const IdOptions& opt, std::ostream& md) {
+  const ParamFields<Params>& fields = IdentifiedFields(static_cast<const Params*>(nullptr));
   std::vector<IdDataSet> id_sets, val_sets;
   std::vector<int> id_ids, val_ids;
   std::optional<Params> truth;
@@ -169,22 +169,8 @@ int main(int argc, char** argv) {
     const Scenario sc = LoadScenario((dir / "scenario.yaml").string());
     std::ostringstream md;
     md << "# System identification: " << dir.filename().string() << "\n\n";
-    Identify<HovercraftModel, HovercraftParams>(sc, dir, "hovercraft",
-                                                {{"p1", &HovercraftParams::p1},
-                                                 {"p2", &HovercraftParams::p2},
-                                                 {"p3", &HovercraftParams::p3},
-                                                 {"p4", &HovercraftParams::p4},
-                                                 {"p5", &HovercraftParams::p5},
-                                                 {"p6", &HovercraftParams::p6}},
-                                                opt, md);
-    Identify<WheeledModel, WheeledParams>(sc, dir, "wheeled",
-                                          {{"a1_left", &WheeledParams::a1_left},
-                                           {"a2_left", &WheeledParams::a2_left},
-                                           {"a3_left", &WheeledParams::a3_left},
-                                           {"a1_right", &WheeledParams::a1_right},
-                                           {"a2_right", &WheeledParams::a2_right},
-                                           {"a3_right", &WheeledParams::a3_right}},
-                                          opt, md);
+    Identify<HovercraftModel, HovercraftParams>(sc, dir, "hovercraft", opt, md);
+    Identify<WheeledModel, WheeledParams>(sc, dir, "wheeled", opt, md);
     std::ofstream out(dir / "sysid.md");
     out << md.str();
     if (!out.flush()) throw std::runtime_error("cannot write " + (dir / "sysid.md").string());

@@ -3,6 +3,7 @@
 // emulated radio, plant and camera.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -73,21 +74,32 @@ std::vector<IdDataSet> DataSets(const Scenario& sc, bool validation) {
   return out;
 }
 
-HovercraftParams TrueHovercraft(const Scenario& sc) {
-  return std::get<HovercraftModel>(TrueModel(sc.testbed.plant.vehicles.front())).params();
+// The plant's true parameters of the scenario's (one) vehicle.
+template <class Model>
+typename Model::Params Truth(const Scenario& sc) {
+  return std::get<Model>(TrueModel(sc.testbed.plant.vehicles.front())).params();
 }
+
+// Every parameter named in `names` is identified within tolerance(name,
+// estimate) of the truth.
+template <class Params, class Tolerance>
+void ExpectIdentified(const ParamSet& id, const Params& truth,
+                      const std::vector<std::string>& names, Tolerance tolerance) {
+  for (const auto& [name, field] : IdentifiedFields(&truth)) {
+    if (std::find(names.begin(), names.end(), name) == names.end()) continue;
+    ASSERT_TRUE(id.count(name)) << name;
+    EXPECT_NEAR(id.at(name).value, truth.*field, tolerance(truth.*field, id.at(name))) << name;
+  }
+}
+
+const auto kOnePercent = [](double truth, const ParamEstimate&) { return 0.01 * truth; };
+const auto kThreeStdErrors = [](double, const ParamEstimate& e) { return 3 * e.std_error; };
 
 TEST(SysidTest, IdealCameraRecoversTheHovercraftWithinOnePercent) {
   const fs::path dir = fs::temp_directory_path() / ("drhc_sysid_h_" + std::to_string(getpid()));
   const Scenario sc = RunStepTests("sysid_hovercraft", dir, true);
   const ParamSet id = IdentifyHovercraft(DataSets(sc, false));
-  const HovercraftParams t = TrueHovercraft(sc);
-  const std::pair<const char*, double> truth[] = {{"p1", t.p1}, {"p2", t.p2}, {"p3", t.p3},
-                                                  {"p4", t.p4}, {"p5", t.p5}, {"p6", t.p6}};
-  for (const auto& [name, value] : truth) {
-    ASSERT_TRUE(id.count(name)) << name;
-    EXPECT_NEAR(id.at(name).value, value, 0.01 * value) << name;
-  }
+  ExpectIdentified(id, Truth<HovercraftModel>(sc), IdentifiedNames("hovercraft"), kOnePercent);
   fs::remove_all(dir);
 }
 
@@ -96,22 +108,11 @@ TEST(SysidTest, IdealCameraRecoversTheWheeledMotorsWithinOnePercent) {
   const Scenario sc = RunStepTests("sysid_wheeled", dir, true);
   const WheeledParams n;
   const ParamSet id = IdentifyWheeled(DataSets(sc, false), n.wheel_radius_m, n.half_axle_m);
-  const WheeledParams t =
-      std::get<WheeledModel>(TrueModel(sc.testbed.plant.vehicles.front())).params();
-  const std::pair<const char*, double> gains[] = {{"a1_left", t.a1_left},
-                                                  {"a2_left", t.a2_left},
-                                                  {"a1_right", t.a1_right},
-                                                  {"a2_right", t.a2_right}};
-  for (const auto& [name, value] : gains) {
-    ASSERT_TRUE(id.count(name)) << name;
-    EXPECT_NEAR(id.at(name).value, value, 0.01 * value) << name;
-  }
+  const WheeledParams t = Truth<WheeledModel>(sc);
+  ExpectIdentified(id, t, {"a1_left", "a2_left", "a1_right", "a2_right"}, kOnePercent);
   // The Coulomb term a3 (0.0094 rad/s² against a1 U ≈ 23 rad/s²) is below
   // what 25 Hz data resolve: within 3 standard errors, not 1 %.
-  for (const auto& [name, value] : {std::pair{"a3_left", t.a3_left}, {"a3_right", t.a3_right}}) {
-    ASSERT_TRUE(id.count(name)) << name;
-    EXPECT_NEAR(id.at(name).value, value, 3 * id.at(name).std_error) << name;
-  }
+  ExpectIdentified(id, t, {"a3_left", "a3_right"}, kThreeStdErrors);
   fs::remove_all(dir);
 }
 
@@ -121,13 +122,7 @@ TEST(SysidTest, DefaultCameraHovercraftWithinThreeStandardErrorsAndValidates) {
   const fs::path dir = fs::temp_directory_path() / ("drhc_sysid_hn_" + std::to_string(getpid()));
   const Scenario sc = RunStepTests("sysid_hovercraft", dir, false);
   const ParamSet id = IdentifyHovercraft(DataSets(sc, false));
-  const HovercraftParams t = TrueHovercraft(sc);
-  const std::pair<const char*, double> truth[] = {{"p1", t.p1}, {"p2", t.p2}, {"p3", t.p3},
-                                                  {"p4", t.p4}, {"p5", t.p5}, {"p6", t.p6}};
-  for (const auto& [name, value] : truth) {
-    ASSERT_TRUE(id.count(name)) << name;
-    EXPECT_NEAR(id.at(name).value, value, 3 * id.at(name).std_error) << name;
-  }
+  ExpectIdentified(id, Truth<HovercraftModel>(sc), IdentifiedNames("hovercraft"), kThreeStdErrors);
   const std::vector<IdDataSet> held_out = DataSets(sc, true);
   ASSERT_EQ(held_out.size(), 1u);
   const ValidationResult r =

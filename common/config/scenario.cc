@@ -103,11 +103,8 @@ ParamSet LoadNominalParams(const ConfigNode& vehicle, const std::string& file,
   if (root.String("model") != model) {
     root.Fail("model", "is '" + root.String("model") + "', the vehicle is " + model);
   }
-  const std::vector<std::string> names =
-      model == "hovercraft" ? std::vector<std::string>{"p1", "p2", "p3", "p4", "p5", "p6"}
-                            : std::vector<std::string>{"a1_left",  "a2_left",  "a3_left",
-                                                       "a1_right", "a2_right", "a3_right"};
-  if (model != "hovercraft" && model != "wheeled") {
+  const std::vector<std::string> names = IdentifiedNames(model);
+  if (names.empty()) {
     vehicle.Fail("nominal_params", "only wheeled and hovercraft models take a parameter file");
   }
   ParamSet out;

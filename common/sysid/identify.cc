@@ -357,23 +357,29 @@ IdDataSet LoadDataSet(const std::string& vision_csv, const std::string& radio_cs
 
 namespace drhc {
 
-HovercraftParams WithIdentified(HovercraftParams p, const ParamSet& id) {
-  const std::pair<const char*, double*> fields[] = {{"p1", &p.p1}, {"p2", &p.p2}, {"p3", &p.p3},
-                                                    {"p4", &p.p4}, {"p5", &p.p5}, {"p6", &p.p6}};
-  for (const auto& [name, field] : fields) {
-    if (const auto it = id.find(name); it != id.end()) *field = it->second.value;
-  }
-  return p;
+const ParamFields<HovercraftParams>& IdentifiedFields(const HovercraftParams*) {
+  static const ParamFields<HovercraftParams> f = {
+      {"p1", &HovercraftParams::p1}, {"p2", &HovercraftParams::p2}, {"p3", &HovercraftParams::p3},
+      {"p4", &HovercraftParams::p4}, {"p5", &HovercraftParams::p5}, {"p6", &HovercraftParams::p6}};
+  return f;
 }
 
-WheeledParams WithIdentified(WheeledParams p, const ParamSet& id) {
-  const std::pair<const char*, double*> fields[] = {
-      {"a1_left", &p.a1_left},   {"a2_left", &p.a2_left},   {"a3_left", &p.a3_left},
-      {"a1_right", &p.a1_right}, {"a2_right", &p.a2_right}, {"a3_right", &p.a3_right}};
-  for (const auto& [name, field] : fields) {
-    if (const auto it = id.find(name); it != id.end()) *field = it->second.value;
-  }
-  return p;
+std::vector<std::string> IdentifiedNames(const std::string& model) {
+  std::vector<std::string> names;
+  const auto add = [&](const auto& fields) {
+    for (const auto& f : fields) names.push_back(f.first);
+  };
+  if (model == "hovercraft") add(IdentifiedFields(static_cast<const HovercraftParams*>(nullptr)));
+  if (model == "wheeled") add(IdentifiedFields(static_cast<const WheeledParams*>(nullptr)));
+  return names;
+}
+
+const ParamFields<WheeledParams>& IdentifiedFields(const WheeledParams*) {
+  static const ParamFields<WheeledParams> f = {
+      {"a1_left", &WheeledParams::a1_left},   {"a2_left", &WheeledParams::a2_left},
+      {"a3_left", &WheeledParams::a3_left},   {"a1_right", &WheeledParams::a1_right},
+      {"a2_right", &WheeledParams::a2_right}, {"a3_right", &WheeledParams::a3_right}};
+  return f;
 }
 
 namespace {

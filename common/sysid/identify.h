@@ -97,10 +97,24 @@ IdDataSet LoadDataSet(const std::string& vision_csv, const std::string& radio_cs
 
 namespace drhc {
 
+// The identifiable parameters of each model by name, as (55) and (44)
+// identify them and as parameter files and reports name them.
+template <class Params>
+using ParamFields = std::vector<std::pair<std::string, double Params::*>>;
+const ParamFields<HovercraftParams>& IdentifiedFields(const HovercraftParams*);
+const ParamFields<WheeledParams>& IdentifiedFields(const WheeledParams*);
+// Their names for a model ("hovercraft", "wheeled"); empty for any other.
+std::vector<std::string> IdentifiedNames(const std::string& model);
+
 // The nominal parameters with the identified ones in their place (the rest,
 // R, l_w and the voltage limits, stay nominal).
-HovercraftParams WithIdentified(HovercraftParams nominal, const ParamSet& id);
-WheeledParams WithIdentified(WheeledParams nominal, const ParamSet& id);
+template <class Params>
+Params WithIdentified(Params p, const ParamSet& id) {
+  for (const auto& [name, field] : IdentifiedFields(&p)) {
+    if (const auto it = id.find(name); it != id.end()) p.*field = it->second.value;
+  }
+  return p;
+}
 
 // Simulated against measured response of a held-out run: the model started
 // from the run's first frame (at rest) and driven by the run's inputs, RK4 at
