@@ -69,9 +69,6 @@ std::vector<std::unique_ptr<CostTerm>> AllTerms(int nx, int nu, PositionIndex po
   auto heading = std::make_unique<HeadingAlignmentTerm>("heading", theta, 0.03);
   heading->SetNeighbourVelocity(std::vector<Eigen::Vector2d>(51, Eigen::Vector2d(0.6, -0.4)));
   terms.push_back(std::move(heading));
-  auto velocity = std::make_unique<VelocityMatchingTerm>("velocity", 3, 4, theta, 2.0);
-  velocity->SetNeighbourVelocity(std::vector<Eigen::Vector2d>(51, Eigen::Vector2d(0.3, 0.2)));
-  terms.push_back(std::move(velocity));
   return terms;
 }
 

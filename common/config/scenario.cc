@@ -131,10 +131,6 @@ void ApplyOverrides(const ConfigNode& v, const std::string& model, ControllerCon
         w.Number("angle_terminal_weight", c->cost.angle_terminal_weight, 0.0, 1e6);
     c->cost.input_rate_weight = w.Number("input_rate_weight", c->cost.input_rate_weight, 0.0, 1e6);
     c->cost.heading_weight = w.Number("heading_weight", c->cost.heading_weight, 0.0, 1e6);
-    if (w.Has("velocity_weight") && model != "hovercraft") {
-      w.Fail("velocity_weight", "applies to hovercraft only (body-frame velocities)");
-    }
-    c->cost.velocity_weight = w.Number("velocity_weight", c->cost.velocity_weight, 0.0, 1e6);
     c->cost.angle_mode = Choice(w, "angle_mode", c->cost.angle_mode,
                                 {{"lateral", DesiredAngleMode::kLateral},
                                  {"literal", DesiredAngleMode::kLiteral},

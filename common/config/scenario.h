@@ -29,8 +29,7 @@
 // thesis's weights; see ControllerPreset) and may override any weight:
 //       weights: {tracking_q: [..], tracking_r: [..], effort_c: [..],
 //                 angle_weight: .., formation_weight: .., obstacle_weight: ..,
-//                 input_rate_weight: .., heading_weight: .., velocity_weight: ..}
-//                 # the last three beyond the thesis
+//                 input_rate_weight: .., heading_weight: ..}   # the last two beyond the thesis
 //       solver: {hessian: gauss_newton | gradient_differences, time_budget_s: ..}
 //
 // LoadScenario validates everything once, including the cross references

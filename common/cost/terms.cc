@@ -206,40 +206,6 @@ void HeadingAlignmentTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> 
   dr_dx(0, theta_) = scale * (-sn * v.y() - c * v.x());
 }
 
-VelocityMatchingTerm::VelocityMatchingTerm(std::string name, int u_index, int v_index,
-                                           int theta_index, double weight, int first_stage)
-    : CostTerm(std::move(name)),
-      u_(u_index),
-      v_(v_index),
-      theta_(theta_index),
-      weight_(weight),
-      first_stage_(first_stage) {
-  if (!(weight >= 0)) throw std::invalid_argument("velocity matching weight must be >= 0");
-}
-
-void VelocityMatchingTerm::SetNeighbourVelocity(std::vector<Eigen::Vector2d> velocities) {
-  velocity_ = std::move(velocities);
-}
-
-void VelocityMatchingTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
-                                    Eigen::Ref<Eigen::MatrixXd> dr_dx,
-                                    Eigen::Ref<Eigen::MatrixXd> /*dr_du*/,
-                                    Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const {
-  if (!active_ || s.terminal || s.k < first_stage_) return;
-  const double scale = Scale(s, weight_);
-  const Eigen::VectorXd& x = *s.x;
-  const double u = x[u_], v = x[v_], th = x[theta_], c = std::cos(th), sn = std::sin(th);
-  const Eigen::Vector2d& vj = velocity_[s.k];
-  r[0] = scale * (u * c - v * sn - vj.x());
-  r[1] = scale * (u * sn + v * c - vj.y());
-  dr_dx(0, u_) = scale * c;
-  dr_dx(0, v_) = -scale * sn;
-  dr_dx(0, theta_) = scale * (-u * sn - v * c);
-  dr_dx(1, u_) = scale * sn;
-  dr_dx(1, v_) = scale * c;
-  dr_dx(1, theta_) = scale * (u * c - v * sn);
-}
-
 ObstacleTerm::ObstacleTerm(std::string name, PositionIndex pos, Eigen::Vector2d center,
                            double radius_m, double weight, double barrier_switch_m)
     : CostTerm(std::move(name)),

@@ -215,37 +215,6 @@ class HeadingAlignmentTerm : public CostTerm {
   std::vector<Eigen::Vector2d> velocity_;
 };
 
-// Beyond the thesis: velocity matching of a follower with neighbour j,
-// ∫ w ‖R(θ_i)(u_i, v_i) − ṗ_j‖² dτ, for a model with body-frame velocities
-// (u, v) (the hovercraft) and the neighbour's predicted velocity ṗ_j (m/s;
-// w in s/m²). (88) fixes only distances, so a follower may slide round a
-// neighbour at no cost; with the camera's delay the low-friction hovercraft
-// then drift round each other by 5-10 cm long after the leader has stopped.
-// Matching velocities damps that drift without preferring any place on the
-// circle of radius r_ij. Off by default: in hovercraft_formation_3 (lockstep,
-// three seeds, w = 1-100) it lowered the error during the transit but not the
-// final one (README).
-class VelocityMatchingTerm : public CostTerm {
- public:
-  VelocityMatchingTerm(std::string name, int u_index, int v_index, int theta_index, double weight,
-                       int first_stage = 1);
-  void SetNeighbourVelocity(std::vector<Eigen::Vector2d> velocities);
-
-  int stage_rows() const override { return 2; }
-  int terminal_rows() const override { return 0; }
-  void Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::MatrixXd> dr_dx,
-                Eigen::Ref<Eigen::MatrixXd> dr_du,
-                Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const override;
-  void set_active(bool active) { active_ = active; }
-
- private:
-  int u_, v_, theta_;
-  double weight_;
-  int first_stage_;
-  bool active_ = true;
-  std::vector<Eigen::Vector2d> velocity_;
-};
-
 // Obstacle potential (85): ∫ P (‖p − z_o‖ − R_o)⁻² dτ, as the residual
 // √(P dt)·φ(d − R_o) with φ(s) = 1/s. (85) is symmetric about the boundary, so
 // a path that tunnels through the obstacle would see a finite, even falling

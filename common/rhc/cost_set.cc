@@ -47,12 +47,6 @@ CostTermSet::CostTermSet(const CostConfig& cfg, int nx, int nu, PositionIndex po
           "heading_" + std::to_string(i), theta_index, cfg.heading_weight, 1 + cfg.shift_stages));
       views_.push_back(heading_.back().get());
     }
-    if (cfg.velocity_weight > 0.0) {
-      velocity_.push_back(std::make_unique<VelocityMatchingTerm>(
-          "velocity_" + std::to_string(i), cfg.body_u_index, cfg.body_v_index, theta_index,
-          cfg.velocity_weight, 1 + cfg.shift_stages));
-      views_.push_back(velocity_.back().get());
-    }
   }
 }
 
@@ -80,7 +74,7 @@ void CostTermSet::Update(double t0, double dt, int N, const StepContext& ctx) {
     for (int k = 0; k <= N; ++k) pos[k] = ctx.neighbours[i](t0 + k * dt);
     // (57)'s terminal term compares with the neighbour at t (the start).
     const Eigen::Vector2d start = pos[0];
-    if (!heading_.empty() || !velocity_.empty()) {
+    if (!heading_.empty()) {
       // The neighbour's predicted velocity, by central differences of its
       // predicted positions (one sample apart).
       std::vector<Eigen::Vector2d> vel(N + 1);
@@ -88,15 +82,8 @@ void CostTermSet::Update(double t0, double dt, int N, const StepContext& ctx) {
         const double t = t0 + k * dt;
         vel[k] = (ctx.neighbours[i](t + 0.5 * dt) - ctx.neighbours[i](t - 0.5 * dt)) / dt;
       }
-      const bool active = ctx.neighbour_active.empty() || ctx.neighbour_active[i];
-      if (!heading_.empty()) {
-        heading_[i]->set_active(active);
-        heading_[i]->SetNeighbourVelocity(vel);
-      }
-      if (!velocity_.empty()) {
-        velocity_[i]->set_active(active);
-        velocity_[i]->SetNeighbourVelocity(std::move(vel));
-      }
+      heading_[i]->set_active(ctx.neighbour_active.empty() || ctx.neighbour_active[i]);
+      heading_[i]->SetNeighbourVelocity(std::move(vel));
     }
     formation_[i]->SetNeighbour(std::move(pos), start);
   }

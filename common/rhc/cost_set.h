@@ -45,10 +45,6 @@ struct CostConfig {
   // Beyond the thesis: heading alignment with each neighbour's motion
   // (s/m², see HeadingAlignmentTerm); 0: off.
   double heading_weight = 0.0;
-  // Beyond the thesis: velocity matching with each neighbour (s/m², see
-  // VelocityMatchingTerm; models with body velocities: the hovercraft); 0: off.
-  double velocity_weight = 0.0;
-  int body_u_index = 0, body_v_index = 1;  // where (u, v) sit in the state
   // (88): the follower's window starts (i−1)σ into the horizon, in samples.
   int shift_stages = 0;
 };
@@ -83,7 +79,6 @@ class CostTermSet {
   std::vector<std::unique_ptr<ObstacleTerm>> obstacles_;
   std::vector<std::unique_ptr<FormationTerm>> formation_;
   std::vector<std::unique_ptr<HeadingAlignmentTerm>> heading_;   // one per edge, or none
-  std::vector<std::unique_ptr<VelocityMatchingTerm>> velocity_;  // one per edge, or none
   std::vector<const CostTerm*> views_;
   PositionIndex pos_;
 };
