@@ -308,9 +308,7 @@ Scenario LoadScenario(const std::string& path) {
         fv.neighbours.push_back(e);
       }
     }
-    fv.controller =
-        ControllerPreset(fv.model, fv.role == Role::kFollower ? Role::kFollower : Role::kLeader,
-                         s.rhc, fv.neighbours, s.obstacles);
+    fv.controller = ControllerPreset(fv.model, fv.role, s.rhc, fv.neighbours, s.obstacles);
     if (s.rhc.prediction == NeighbourPrediction::kSigmaShift && fv.role == Role::kFollower) {
       const double dt = s.rhc.horizon.horizon_s / s.rhc.horizon.interpolation_points;
       // (i − 1)σ with i the 1-based position in fleet.vehicles, in samples.

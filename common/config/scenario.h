@@ -137,7 +137,8 @@ struct Scenario {
 // leader (75) with (66), wheeled follower (57)/(61), hovercraft leader (87)
 // with (84)/(86), hovercraft follower (88)/(89), angle-only leader (32) and
 // follower (33) (section 2.5; r_ij is θ_ij, its reference a constant whose
-// position holds θ_r). horizon and δ from rhc.
+// position holds θ_r). horizon and δ from rhc. An open-loop vehicle gets the
+// follower's (without edges), which its node never solves.
 ControllerConfig ControllerPreset(const std::string& model, Role role, const RhcSettings& rhc,
                                   const std::vector<FormationEdge>& edges,
                                   const std::vector<ObstacleConfig>& obstacles);
