@@ -47,13 +47,7 @@ int RunScenario(const std::string& path, const std::string& out_dir, std::option
   try {
     const double end = end_s.value_or(sc.duration_s);
     const LockstepResult r = RunLockstepFleet(sc, out_dir, end);
-    std::vector<double> wall = r.wall_solve_ms;
-    std::sort(wall.begin(), wall.end());
-    auto pct = [&](double q) {
-      return wall.empty()
-                 ? 0.0
-                 : wall[std::min(wall.size() - 1, static_cast<std::size_t>(q * wall.size()))];
-    };
+    const auto pct = [&](double q) { return Percentile(r.wall_solve_ms, q); };
     std::cout << "lockstep: " << end << " s of " << path << " in " << r.wall_s << " s wall ("
               << end / r.wall_s << "x real time)\n"
               << "lockstep: node steps " << r.steps << ", missed deadlines " << r.missed
@@ -64,7 +58,7 @@ int RunScenario(const std::string& path, const std::string& out_dir, std::option
     w << "# Ipopt's wall time per step during the lockstep run (not reproducible;\n"
          "# the run used the modeled compute time, logged as solve_ms)\n"
       << "run_s: " << r.wall_s << "\nsolve_ms: {p50: " << pct(0.5) << ", p99: " << pct(0.99)
-      << ", max: " << (wall.empty() ? 0.0 : wall.back()) << "}\n";
+      << ", max: " << pct(1.0) << "}\n";
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "lockstep: " << e.what() << "\n";
