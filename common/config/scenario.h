@@ -112,7 +112,8 @@ struct RhcSettings {
 // per_iteration × Ipopt iterations, deterministic so a seed fixes the run.
 // Defaults: a least-squares fit of solve_ms on iterations over the nodes of
 // 12 s process runs of wheeled_formation_3 and hovercraft_formation_3 on a
-// 2-core machine (base 1.9–3.7 ms, 2.3–3.6 ms per iteration).
+// 2-core machine (base 1.9–3.7 ms, 2.3–3.6 ms per iteration; all together
+// 3.1 and 2.7 ms: scripts/fit_compute_model.py).
 struct LockstepSettings {
   double network_delay_min_s = 50e-6;
   double network_delay_max_s = 300e-6;
