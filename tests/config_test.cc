@@ -181,5 +181,28 @@ TEST(ScenarioTest, SigmaShiftStartsFollowerIAtIMinusOneSigma) {
   std::filesystem::remove_all(dir);
 }
 
+// A radio timeout under two RHC periods would put vehicles to neutral on
+// ordinary solve-time jitter (each node sends one Command per period).
+TEST(ScenarioTest, ACommandTimeoutUnderTwoPeriodsIsRejected) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("drhc_scn_t_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  std::ifstream in(DRHC_SCENARIO_DIR "/wheeled_formation_3.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string path = (dir / "tcmd.yaml").string();
+  std::ofstream(path) << Replace(text, "command_timeout_s: 0.25", "command_timeout_s: 0.1");
+  try {
+    LoadScenario(path);
+    ADD_FAILURE() << "a 0.1 s T_cmd with δ = 0.1 s loaded";
+  } catch (const std::exception& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("radio_bridge.command_timeout_s"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("0.1"), std::string::npos) << msg;
+  }
+  std::ofstream(path) << Replace(text, "command_timeout_s: 0.25", "command_timeout_s: 0.2");
+  EXPECT_NO_THROW(LoadScenario(path));
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace drhc

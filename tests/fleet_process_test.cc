@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <set>
 
+#include "common/config/testbed_config.h"
 #include "tests/process_util.h"
 
 namespace drhc {
@@ -207,8 +208,11 @@ TEST(FleetProcessTest, KilledFollowerIsLostAndItsVehicleGoesNeutral) {
   }
   ASSERT_GT(neutral_at, 0);
   const double delay_ms = (neutral_at - last_command) * 1e-3;
-  std::printf("radio: vehicle 2 neutral %.1f ms after its last command\n", delay_ms);
-  EXPECT_LE(delay_ms, 100.0 + 20.0);  // T_cmd + 20 ms
+  const double t_cmd_ms =
+      1e3 * LoadTestbedConfig(scenario.string()).radio.channel.command_timeout_s;
+  std::printf("radio: vehicle 2 neutral %.1f ms after its last command (T_cmd %.0f ms)\n", delay_ms,
+              t_cmd_ms);
+  EXPECT_LE(delay_ms, t_cmd_ms + 20.0);
   fs::remove_all(dir);
 }
 

@@ -63,9 +63,20 @@ TEST(NodeProcessTest, WheeledLeaderTracksTheCircleThroughCameraAndRadio) {
   }
   const double rms = std::sqrt(sum / n);
   std::printf("steps %zu, tracking RMS over the last 8 s: %.4f m\n", err.size(), rms);
-  // Measured 3.1-4.2 cm here; the bound catches a loop that does not track
-  // (tens of cm) without failing on run-to-run scheduling noise.
-  EXPECT_LT(rms, 0.10);
+  // Measured 3.7-3.8 cm here (lockstep, seed 1: 4.2 cm); the bound catches a
+  // loop that does not track (tens of cm) or keeps losing its radio.
+  EXPECT_LT(rms, 0.07);
+  // While the node runs, the radio never falls back to neutral: one Command
+  // per period, later or earlier by the solve-time jitter, stays within T_cmd.
+  const double last_step_us = err.back().first * 1e6;
+  int drops = 0;
+  bool armed = false;
+  for (const auto& r : ReadCsv((dir / "radio.csv").string())) {
+    if (std::atof(r.at("t_us").c_str()) > last_step_us) break;
+    if (r.at("armed") == "1") armed = true;
+    if (armed && r.at("neutral") == "1") ++drops, armed = false;
+  }
+  EXPECT_EQ(drops, 0) << "neutral frames while the node was commanding";
   std::filesystem::remove_all(dir);
 }
 

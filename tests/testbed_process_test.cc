@@ -9,6 +9,7 @@
 #include <sstream>
 #include <thread>
 
+#include "common/config/testbed_config.h"
 #include "common/models/perturb.h"
 #include "common/net/event_loop.h"
 #include "common/net/udp_endpoint.h"
@@ -126,7 +127,8 @@ TEST(TestbedProcessTest, StepCommandMovesTheVehicleAndSilenceGoesNeutral) {
     }
   }
   ASSERT_GT(first_neutral, 0);
-  EXPECT_LE((first_neutral - last_command_us) * 1e-6, 0.1 + 0.02 + 0.005);
+  const double t_cmd_s = LoadTestbedConfig(config).radio.channel.command_timeout_s;
+  EXPECT_LE((first_neutral - last_command_us) * 1e-6, t_cmd_s + 0.02 + 0.005);
   std::printf(
       "frames %zu, speed before %.4f, in step %.4f (true model %.4f) m/s, neutral %.1f ms "
       "after the last command\n",

@@ -152,6 +152,8 @@ TEST(VisionTest, FiniteDifferencesOfAKnownMotionAreCorrect) {
 RadioConfig TestRadio() {
   RadioConfig c;
   c.neutral_v = Eigen::Vector2d(0.5, -0.5);  // neutral need not be 0 V
+  c.command_timeout_s = 0.1;                 // T_cmd; commands come every 10 ms here
+  c.max_command_age_s = 0.1;
   return c;
 }
 

@@ -155,6 +155,9 @@ void ApplyOverrides(const ConfigNode& v, const std::string& model, ControllerCon
     c->solver.time_budget_s = s.Number("time_budget_s", c->solver.time_budget_s, 1e-3, 10.0);
     c->solver.max_iterations =
         static_cast<int>(s.Integer("max_iterations", c->solver.max_iterations, 1, 3000));
+    c->solver.tolerance = s.Number("tolerance", c->solver.tolerance, 1e-12, 1.0);
+    c->solver.acceptable_tolerance =
+        s.Number("acceptable_tolerance", c->solver.acceptable_tolerance, 1e-12, 1e3);
   }
 }
 
@@ -262,6 +265,16 @@ Scenario LoadScenario(const std::string& path) {
                              {"sigma_shift", NeighbourPrediction::kSigmaShift}});
     rhc.sigma_s = r.Number("sigma_s", rhc.sigma_s, 0.0, rhc.horizon.horizon_s);
     rhc.delay_compensation = r.Bool("delay_compensation", true);
+  }
+  // Each node sends one Command per period, when its solve ends: a T_cmd
+  // under two periods puts vehicles to neutral on ordinary solve-time jitter.
+  if (s.testbed.radio.channel.command_timeout_s < 2.0 * s.rhc.period_s - 1e-9) {
+    root["radio_bridge"].Fail(
+        "command_timeout_s",
+        "T_cmd " + std::to_string(s.testbed.radio.channel.command_timeout_s) +
+            " s is under two RHC periods (fleet.rhc.period_s " + std::to_string(s.rhc.period_s) +
+            " s): a command that ends its solve later than the previous one would put the "
+            "vehicle to neutral");
   }
   std::map<int, const VehicleConfig*> plant;
   for (const VehicleConfig& v : s.testbed.plant.vehicles) plant[v.id] = &v;

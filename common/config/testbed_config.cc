@@ -100,7 +100,7 @@ TestbedConfig LoadTestbedConfig(const std::string& path) {
   if (!(ch.range_max_v > ch.range_min_v)) r.Fail("range_max_v", "must exceed range_min_v");
   ch.rate_limit_v_per_s = r.Number("rate_limit_v_per_s", 200.0, 1e-3, 1e6);
   ch.valid_commands_to_arm = static_cast<int>(r.Integer("valid_commands_to_arm", 3, 1, 1000));
-  ch.command_timeout_s = r.Number("command_timeout_s", 0.1, 1e-3, 10.0);
+  ch.command_timeout_s = r.Number("command_timeout_s", 0.25, 1e-3, 10.0);
   ch.max_command_age_s = r.Number("max_command_age_s", ch.command_timeout_s, 1e-3, 10.0);
   c.radio.latency_s = r.Number("latency_s", 0.005, 0.0, 1.0);
   c.radio.loss_probability = r.Number("loss_probability", 0.0, 0.0, 1.0);

@@ -21,7 +21,7 @@
 //   radio_bridge:
 //     address: 127.0.0.1:9103
 //     frame_hz: 50, dac_bits: 12, range_min_v: -10, range_max_v: 10,
-//     rate_limit_v_per_s: 200, valid_commands_to_arm: 3, command_timeout_s: 0.1,
+//     rate_limit_v_per_s: 200, valid_commands_to_arm: 3, command_timeout_s: 0.25,
 //     latency_s: 0.005, loss_probability: 0, seed: 1, log: radio.csv
 //     channels: [{id: 1, neutral_v: [0, 0]}]
 #pragma once

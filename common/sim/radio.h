@@ -29,8 +29,11 @@ struct RadioConfig {
   double rate_limit_v_per_s = 200.0;  // per channel
   Eigen::VectorXd neutral_v;          // the safe command (not necessarily 0 V)
   int valid_commands_to_arm = 3;      // K
-  double command_timeout_s = 0.1;     // T_cmd
-  double max_command_age_s = 0.1;     // a command starting longer ago than this is stale
+  // T_cmd. Commands come once per RHC period δ (0.1 s), each when its solve
+  // ends, so T_cmd = δ would go neutral whenever a solve ends later than the
+  // previous one; 2.5 δ rides out one late or lost command.
+  double command_timeout_s = 0.25;
+  double max_command_age_s = 0.25;  // a command starting longer ago than this is stale
 };
 
 // The channel of a simulated vehicle (mixed reality): inputs apply as

@@ -32,7 +32,7 @@ radio_bridge:
   range_max_v: 10
   rate_limit_v_per_s: 200
   valid_commands_to_arm: 3
-  command_timeout_s: 0.1  # T_cmd
+  command_timeout_s: 0.25  # T_cmd (2.5 periods)
   latency_s: 0.005
   loss_probability: 0.0
   seed: 1
