@@ -35,6 +35,16 @@ fs::path TestDir(const std::string& name) {
   return d;
 }
 
+// A passing test removes its folder; a failing one keeps the run's logs for
+// whoever reads the failure.
+void CleanUp(const fs::path& dir) {
+  if (::testing::Test::HasFailure()) {
+    std::printf("logs kept in %s\n", dir.c_str());
+  } else {
+    fs::remove_all(dir);
+  }
+}
+
 // Writes the scenario (with this test's ports) into a fresh folder.
 fs::path PrepareScenario(const std::string& name, const fs::path& dir) {
   const fs::path scenario = dir / (name + ".yaml");
@@ -123,7 +133,7 @@ TEST(FleetProcessTest, ThreeHovercraftPassTheObstacleInFormation) {
   // reach the formation only after the leader stops at 20 s), so the bound
   // is 5 cm until that improves.
   EXPECT_LE(error, 0.05);
-  fs::remove_all(dir);
+  CleanUp(dir);
 }
 
 // Fig.84: the leader on the circle (76), one follower at r_ij = 0.1 m, both
@@ -141,7 +151,7 @@ TEST(FleetProcessTest, TwoWheeledVehiclesHoldTheFormation) {
   const double error = FinalFormationError(LoadTruth(run / "plant.csv", false), {{2, 1}}, 0.1);
   std::printf("final formation error %.4f m\n", error);
   EXPECT_LE(error, 0.03);
-  fs::remove_all(dir);
+  CleanUp(dir);
 }
 
 // One follower is SIGKILLed mid-run: the others keep running and mark it
@@ -213,7 +223,7 @@ TEST(FleetProcessTest, KilledFollowerIsLostAndItsVehicleGoesNeutral) {
   std::printf("radio: vehicle 2 neutral %.1f ms after its last command (T_cmd %.0f ms)\n", delay_ms,
               t_cmd_ms);
   EXPECT_LE(delay_ms, t_cmd_ms + 20.0);
-  fs::remove_all(dir);
+  CleanUp(dir);
 }
 
 // --hosts: addresses written with a host name are mapped to the host's
@@ -238,7 +248,7 @@ TEST(FleetProcessTest, HostNamesMapToAddressesAndPrefixes) {
   EXPECT_GE(ReadCsv((run / "node_1.csv").string()).size(), 20u);
   // clock_master, plant_sim, vision_emulator, radio_bridge and node 1.
   EXPECT_EQ(ReadFile(started.string()), "x\nx\nx\nx\nx\n");
-  fs::remove_all(dir);
+  CleanUp(dir);
 }
 
 // A bad scenario makes the launcher exit non-zero naming the key, and
@@ -279,7 +289,7 @@ TEST(FleetProcessTest, BadScenarioNamesTheKeyAndStartsNothing) {
     EXPECT_NE(launcher.output().find(scenario.string()), std::string::npos) << launcher.output();
     EXPECT_FALSE(fs::exists(out)) << "a process was started for case " << i;
   }
-  fs::remove_all(dir);
+  CleanUp(dir);
 }
 
 }  // namespace
