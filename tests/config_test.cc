@@ -151,8 +151,10 @@ TEST(ScenarioTest, AnEdgeWeightScalesOnlyThatEdgesFormationTerm) {
   const CostConfig& c = s.vehicles[2].controller.cost;
   ASSERT_EQ(c.formation.size(), 2u);
   EXPECT_DOUBLE_EQ(c.formation[0].stage_weight, 3.0);  // (61)'s P = 1, times 3
-  EXPECT_DOUBLE_EQ(c.formation[0].terminal_weight, 3.0);
   EXPECT_DOUBLE_EQ(c.formation[1].stage_weight, 1.0);
+  // The scenario's K (3, beyond (61)'s 1), times 3 on the weighted edge only.
+  EXPECT_DOUBLE_EQ(c.formation[1].terminal_weight, 3.0);
+  EXPECT_DOUBLE_EQ(c.formation[0].terminal_weight, 9.0);
   std::filesystem::remove_all(dir);
 }
 

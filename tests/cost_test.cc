@@ -69,6 +69,10 @@ std::vector<std::unique_ptr<CostTerm>> AllTerms(int nx, int nu, PositionIndex po
   auto heading = std::make_unique<HeadingAlignmentTerm>("heading", theta, 0.03);
   heading->SetNeighbourVelocity(std::vector<Eigen::Vector2d>(51, Eigen::Vector2d(0.6, -0.4)));
   terms.push_back(std::move(heading));
+  auto facing = std::make_unique<FacingTerm>("facing", pos, theta, 30.0);
+  facing->SetNeighbours({Eigen::Vector2d(0.4, -0.3), Eigen::Vector2d(-0.2, 0.5)}, {0.1, 0.2},
+                        {true, true});
+  terms.push_back(std::move(facing));
   return terms;
 }
 
@@ -144,6 +148,29 @@ TEST(CostTest, HeadingAlignmentIsZeroBothWaysAndLargestSideways) {
   EXPECT_GT(cost(M_PI / 2), cost(M_PI / 4));
   t.SetNeighbourVelocity(std::vector<Eigen::Vector2d>(51, Eigen::Vector2d::Zero()));
   EXPECT_EQ(cost(1.0), 0.0);
+}
+
+TEST(CostTest, FacingIsZeroTowardsTheFormationAndLargestFacingAway) {
+  // One neighbour at (1, 0), r = 0.1, the vehicle starting at the origin: it
+  // should go towards +x (ψ = 0). Facing away costs w·‖g‖² = 30·0.9²; in
+  // formation it costs nothing whatever the heading.
+  FacingTerm t("facing", {0, 1}, 2, 30.0);
+  t.SetNeighbours({Eigen::Vector2d(1.0, 0.0)}, {0.1}, {true});
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(5), u = Eigen::VectorXd::Zero(2), x0 = x;
+  auto cost = [&](double theta) {
+    x[2] = theta;
+    return EvalTerm(t, true, x, u, x0).squaredNorm();
+  };
+  EXPECT_NEAR(cost(0.0), 0.0, 1e-15);
+  EXPECT_NEAR(cost(M_PI), 30.0 * 0.81, 1e-9);
+  EXPECT_NEAR(cost(2 * M_PI), 0.0, 1e-12);  // the heading's winding does not matter
+  EXPECT_GT(cost(2.0), cost(1.0));
+  EXPECT_NEAR(cost(1.0), cost(-1.0), 1e-12);
+  EXPECT_EQ(EvalTerm(t, false, x, u, x0).size(), 0);  // terminal only
+  t.SetNeighbours({Eigen::Vector2d(0.1, 0.0)}, {0.1}, {true});
+  EXPECT_EQ(cost(2.0), 0.0);
+  t.SetNeighbours({Eigen::Vector2d(1.0, 0.0)}, {0.1}, {false});  // a LOST neighbour
+  EXPECT_EQ(cost(2.0), 0.0);
 }
 
 TEST(CostTest, ShiftedTermsStartLaterInTheHorizon) {

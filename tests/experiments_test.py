@@ -56,15 +56,17 @@ BOUNDS = {
     # 3-2 ends at 1.9-4.5 cm for seeds 1-3, the mean over edges at 1.4-2.7.
     "wheeled_formation_3_camera": [("formation_error_final_m", "<=", 0.03),
                                    ("formation_edges.*.final_m", "<=", 0.05)],
-    # Six: the followers' cluster lags the leader by 10-20 cm on the edges
-    # to it (README); asserted: the mean over the edges.
-    "wheeled_formation_6": [("formation_error_final_m", "<=", 0.10)],
+    # Six (edges to the leader weighed 3, terminal against the neighbours at
+    # t + T): mean 1.7-2.1 cm, worst edge 3.5-6.3 cm for seeds 1-3.
+    "wheeled_formation_6": [("formation_error_final_m", "<=", 0.03),
+                            ("formation_edges.*.final_m", "<=", 0.08)],
     "hovercraft_obstacle_line": HOVERCRAFT,
     "hovercraft_obstacle_circle": HOVERCRAFT,
     "hovercraft_obstacle_circle_fast": HOVERCRAFT,
-    "hovercraft_formation_3": HOVERCRAFT + [("formation_error_final_m", "<=", 0.05)],
+    # Section 6.3's 3 cm (the node-fleet issue's bound): 0.9-2.2 cm for seeds 1-5.
+    "hovercraft_formation_3": HOVERCRAFT + [("formation_error_final_m", "<=", 0.03)],
     # The leader on the model identified from its step tests: the same bounds.
-    "hovercraft_formation_3_identified": HOVERCRAFT + [("formation_error_final_m", "<=", 0.05)],
+    "hovercraft_formation_3_identified": HOVERCRAFT + [("formation_error_final_m", "<=", 0.03)],
     "compute_time": [("tracking_rms_steady_m", "<=", 0.05)],
     # Open-loop step tests: they only have to run (tests/sysid_test.cc checks
     # what is identified from them).
@@ -166,7 +168,8 @@ MODE_SEEDS = (1, 2, 3)
 # seeds 1-3.
 MEDIAN_OF_SEEDS = {name: (1, 2, 3) for name in (
     "wheeled_formation_2", "wheeled_formation_3", "wheeled_formation_3_camera",
-    "wheeled_formation_3_mixed_a", "wheeled_formation_3_mixed_b")}
+    "wheeled_formation_3_mixed_a", "wheeled_formation_3_mixed_b", "wheeled_formation_6",
+    "hovercraft_formation_3", "hovercraft_formation_3_identified")}
 MODES = [
     ("wheeled_formation_3_camera", "actuation: retarded",
      [("formation_error_final_m", "<=", 0.06), ("tracking_rms_steady_m", "<=", 0.08)]),

@@ -129,10 +129,9 @@ TEST(FleetProcessTest, ThreeHovercraftPassTheObstacleInFormation) {
   const double error = FinalFormationError(truth, {{2, 1}, {3, 1}, {3, 2}}, 0.1);
   std::printf("min leader clearance %.3f m, final formation error %.4f m\n", min_clearance, error);
   EXPECT_GT(min_clearance, 0.0);
-  // The issue asks for 3 cm; ten runs measured 2.1-2.7 cm and one 11.7 cm
-  // (the followers reach the formation only after the leader stops at 20 s
-  // and keep wandering around it), so the bound is 5 cm until that improves.
-  EXPECT_LE(error, 0.05);
+  // Section 6.3's formation: nine runs measured 0.56-2.06 cm (followers'
+  // terminal against the neighbours at t + T, and FacingTerm).
+  EXPECT_LE(error, 0.03);
   CleanUp(dir);
 }
 

@@ -131,6 +131,10 @@ void ApplyOverrides(const ConfigNode& v, const std::string& model, ControllerCon
         w.Number("angle_terminal_weight", c->cost.angle_terminal_weight, 0.0, 1e6);
     c->cost.input_rate_weight = w.Number("input_rate_weight", c->cost.input_rate_weight, 0.0, 1e6);
     c->cost.heading_weight = w.Number("heading_weight", c->cost.heading_weight, 0.0, 1e6);
+    c->cost.facing_weight = w.Number("facing_weight", c->cost.facing_weight, 0.0, 1e6);
+    c->cost.formation_terminal_at_end =
+        Choice(w, "formation_terminal", c->cost.formation_terminal_at_end,
+               {{"neighbour_now", false}, {"neighbour_at_end", true}});
     c->cost.angle_mode = Choice(w, "angle_mode", c->cost.angle_mode,
                                 {{"lateral", DesiredAngleMode::kLateral},
                                  {"literal", DesiredAngleMode::kLiteral},

@@ -206,6 +206,39 @@ void HeadingAlignmentTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> 
   dr_dx(0, theta_) = scale * (-sn * v.y() - c * v.x());
 }
 
+FacingTerm::FacingTerm(std::string name, PositionIndex pos, int theta_index, double weight)
+    : CostTerm(std::move(name)), pos_(pos), theta_(theta_index), weight_(weight) {
+  if (!(weight >= 0)) throw std::invalid_argument("facing weight must be >= 0");
+}
+
+void FacingTerm::SetNeighbours(std::vector<Eigen::Vector2d> positions, std::vector<double> r_ij_m,
+                               std::vector<bool> active) {
+  neighbour_ = std::move(positions);
+  r_ij_ = std::move(r_ij_m);
+  active_ = std::move(active);
+}
+
+void FacingTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
+                          Eigen::Ref<Eigen::MatrixXd> dr_dx, Eigen::Ref<Eigen::MatrixXd> /*dr_du*/,
+                          Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const {
+  if (!s.terminal || s.x0 == nullptr) return;
+  const Eigen::Vector2d p0((*s.x0)[pos_.x], (*s.x0)[pos_.y]);
+  Eigen::Vector2d g = Eigen::Vector2d::Zero();
+  for (std::size_t j = 0; j < neighbour_.size(); ++j) {
+    if (j < active_.size() && !active_[j]) continue;
+    const Eigen::Vector2d d = p0 - neighbour_[j];
+    const double n = d.norm();
+    if (n > 1e-9) g += (n - r_ij_[j]) * d / n;
+  }
+  const double mag = g.norm();
+  if (mag < 1e-12) return;
+  const double psi = std::atan2(-g.y(), -g.x());
+  const double delta = std::remainder((*s.x)[theta_] - psi, 2.0 * std::numbers::pi);
+  const double scale = std::sqrt(weight_) * mag;
+  r[0] = scale * std::sin(0.5 * delta);
+  dr_dx(0, theta_) = scale * 0.5 * std::cos(0.5 * delta);
+}
+
 ObstacleTerm::ObstacleTerm(std::string name, PositionIndex pos, Eigen::Vector2d center,
                            double radius_m, double weight, double barrier_switch_m)
     : CostTerm(std::move(name)),

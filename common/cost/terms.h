@@ -215,6 +215,37 @@ class HeadingAlignmentTerm : public CostTerm {
   std::vector<Eigen::Vector2d> velocity_;
 };
 
+// Beyond the thesis: a terminal term that turns a vehicle which can only push
+// forwards (the hovercraft's main fans) towards where its formation error
+// says to go. With the formation gradient g = Σ_j e_j (p0 − p_j)/‖p0 − p_j‖,
+// e_j = ‖p0 − p_j‖ − r_ij, at the horizon's start position p0 against the
+// neighbours' predicted positions at t + T, and ψ = atan2(−g), the residual
+// is √w·‖g‖·sin((θ(t+T) − ψ)/2): zero facing −g, largest facing away, and
+// zero once the formation holds. Without it a follower at rest facing away
+// from its place stays there: a half turn takes longer than the 1 s horizon,
+// so no input shows a gain within it (w in 1/m² of ‖g‖², like K).
+class FacingTerm : public CostTerm {
+ public:
+  FacingTerm(std::string name, PositionIndex pos, int theta_index, double weight);
+  // The neighbours' predicted positions at t + T and the edges' r_ij (m).
+  void SetNeighbours(std::vector<Eigen::Vector2d> positions, std::vector<double> r_ij_m,
+                     std::vector<bool> active);
+
+  int stage_rows() const override { return 0; }
+  int terminal_rows() const override { return 1; }
+  void Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::MatrixXd> dr_dx,
+                Eigen::Ref<Eigen::MatrixXd> dr_du,
+                Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const override;
+
+ private:
+  PositionIndex pos_;
+  int theta_;
+  double weight_;
+  std::vector<Eigen::Vector2d> neighbour_;
+  std::vector<double> r_ij_;
+  std::vector<bool> active_;
+};
+
 // Obstacle potential (85): ∫ P (‖p − z_o‖ − R_o)⁻² dτ, as the residual
 // √(P dt)·φ(d − R_o) with φ(s) = 1/s. (85) is symmetric about the boundary, so
 // a path that tunnels through the obstacle would see a finite, even falling

@@ -6,7 +6,7 @@
 namespace drhc {
 
 CostTermSet::CostTermSet(const CostConfig& cfg, int nx, int nu, PositionIndex pos, int theta_index)
-    : pos_(pos) {
+    : pos_(pos), formation_terminal_at_end_(cfg.formation_terminal_at_end) {
   if (cfg.tracking_q.size() > 0 || cfg.tracking_r.size() > 0) {
     if (cfg.tracking_q.size() != nx || cfg.tracking_r.size() != nx) {
       throw std::invalid_argument("tracking weights need " + std::to_string(nx) +
@@ -47,6 +47,11 @@ CostTermSet::CostTermSet(const CostConfig& cfg, int nx, int nu, PositionIndex po
           "heading_" + std::to_string(i), theta_index, cfg.heading_weight, 1 + cfg.shift_stages));
       views_.push_back(heading_.back().get());
     }
+    r_ij_.push_back(e.r_ij_m);
+  }
+  if (cfg.facing_weight > 0.0 && !cfg.formation.empty()) {
+    facing_ = std::make_unique<FacingTerm>("facing", pos, theta_index, cfg.facing_weight);
+    views_.push_back(facing_.get());
   }
 }
 
@@ -68,12 +73,17 @@ void CostTermSet::Update(double t0, double dt, int N, const StepContext& ctx) {
                                 " neighbour predictions for " + std::to_string(formation_.size()) +
                                 " formation edges");
   }
+  std::vector<Eigen::Vector2d> at_end;
+  std::vector<bool> active;
   for (size_t i = 0; i < formation_.size(); ++i) {
     formation_[i]->set_active(ctx.neighbour_active.empty() || ctx.neighbour_active[i]);
+    at_end.push_back(ctx.neighbours[i](t0 + N * dt));
+    active.push_back(ctx.neighbour_active.empty() || ctx.neighbour_active[i]);
     std::vector<Eigen::Vector2d> pos(N + 1);
     for (int k = 0; k <= N; ++k) pos[k] = ctx.neighbours[i](t0 + k * dt);
-    // (57)'s terminal term compares with the neighbour at t (the start).
-    const Eigen::Vector2d start = pos[0];
+    // (57)'s terminal term compares with the neighbour at t (the start), or
+    // with its prediction at t + T.
+    const Eigen::Vector2d terminal = formation_terminal_at_end_ ? pos[N] : pos[0];
     if (!heading_.empty()) {
       // The neighbour's predicted velocity, by central differences of its
       // predicted positions (one sample apart).
@@ -85,8 +95,9 @@ void CostTermSet::Update(double t0, double dt, int N, const StepContext& ctx) {
       heading_[i]->set_active(ctx.neighbour_active.empty() || ctx.neighbour_active[i]);
       heading_[i]->SetNeighbourVelocity(std::move(vel));
     }
-    formation_[i]->SetNeighbour(std::move(pos), start);
+    formation_[i]->SetNeighbour(std::move(pos), terminal);
   }
+  if (facing_) facing_->SetNeighbours(std::move(at_end), r_ij_, std::move(active));
 }
 
 }  // namespace drhc

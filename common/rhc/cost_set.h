@@ -42,6 +42,13 @@ struct CostConfig {
   double input_rate_weight = 0.0;
   std::vector<ObstacleConfig> obstacles;
   std::vector<FormationEdgeConfig> formation;  // one per neighbour, in order
+  // (57)'s terminal term compares x_i(t + T) with the neighbour at t (false,
+  // as written) or, beyond the thesis, with its prediction at t + T (true).
+  // Against a moving neighbour the literal form pulls the end of the plan
+  // back to where the neighbour is now.
+  bool formation_terminal_at_end = false;
+  // Beyond the thesis: FacingTerm's weight (1/m²); 0: off.
+  double facing_weight = 0.0;
   // Beyond the thesis: heading alignment with each neighbour's motion
   // (s/m², see HeadingAlignmentTerm); 0: off.
   double heading_weight = 0.0;
@@ -78,9 +85,12 @@ class CostTermSet {
   std::unique_ptr<InputRateTerm> rate_;
   std::vector<std::unique_ptr<ObstacleTerm>> obstacles_;
   std::vector<std::unique_ptr<FormationTerm>> formation_;
-  std::vector<std::unique_ptr<HeadingAlignmentTerm>> heading_;   // one per edge, or none
+  std::vector<std::unique_ptr<HeadingAlignmentTerm>> heading_;  // one per edge, or none
+  std::unique_ptr<FacingTerm> facing_;
+  std::vector<double> r_ij_;
   std::vector<const CostTerm*> views_;
   PositionIndex pos_;
+  bool formation_terminal_at_end_;
 };
 
 }  // namespace drhc

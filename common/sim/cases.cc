@@ -163,6 +163,16 @@ ControllerConfig HovercraftFollowerController(const std::vector<double>& r_ij_m)
   // not worth turning around for within a 1 s horizon); 100 brings them to
   // 1-2 cm (hovercraft_formation_3).
   for (double r : r_ij_m) c.cost.formation.push_back({r, 100.0, 100.0});
+  // The terminal term against the neighbour's predicted position at t + T,
+  // not at t as (57) writes it: the literal form pulls the end of the plan
+  // back towards where a moving neighbour is now. hovercraft_formation_3,
+  // lockstep seeds 1-5: final error 0.8-2.8 cm (1.6-3.1 literal), RMS over
+  // the run 2.8-5.0 cm (10.7-13.1).
+  c.cost.formation_terminal_at_end = true;
+  // And a terminal pull to face where the formation error says to go
+  // (FacingTerm): a follower at rest facing away from its place otherwise
+  // stays there (seen in 1 of 6 process runs: 14.5 cm final error).
+  c.cost.facing_weight = 30.0;
   c.solver.hessian = HessianMode::kGradientDifferences;
   return c;
 }
