@@ -1,0 +1,43 @@
+#!/usr/bin/python3
+"""Writes a scenario with N wheeled vehicles to stdout, for measuring how many
+nodes a machine runs without missing step deadlines:
+
+  scripts/scale_scenario.py N > /tmp/chain.yaml && scripts/experiment /tmp/chain.yaml
+
+The leader tracks the circle (76) with (75); follower i keeps r_ij = 0.1 m to
+vehicle i - 1 ((57)/(61)), a chain, so every node solves a problem of the same
+size as in wheeled_formation_2. All vehicles are simulated (exact state,
+inputs applied directly), as the thesis's formation simulations; they start in
+a line behind the leader at (77)'s point. Ports: 9100-9103 for the testbed,
+9110 + i - 1 for node i.
+"""
+import sys
+
+
+def main():
+    if len(sys.argv) != 2 or not sys.argv[1].isdigit() or not 1 <= int(sys.argv[1]) <= 80:
+        sys.exit("usage: scale_scenario.py N   (1 <= N <= 80 vehicles)")
+    n = int(sys.argv[1])
+    out = [f"# {n} wheeled vehicles in a chain (scripts/scale_scenario.py {n}).",
+           "duration_s: 30", "seed: 1", "clock_master: {address: 127.0.0.1:9100}",
+           "plant_sim:", "  address: 127.0.0.1:9101", "  step_s: 0.001", "  truth_hz: 100",
+           "  log: plant.csv", "  vehicles:"]
+    for i in range(1, n + 1):
+        x = 2.37 - 0.1 * (i - 1)
+        out.append(f"    - {{id: {i}, model: wheeled, initial_state: [{x:.2f}, 0.88, 0, 0, 0], "
+                   f"parameter_seed: {i}, simulated: true}}")
+    out += ["vision_emulator:", "  address: 127.0.0.1:9102", "  log: vision.csv", "  nodes:"]
+    out += [f"    - {{id: {i}, address: 127.0.0.1:{9109 + i}}}" for i in range(1, n + 1)]
+    out += ["radio_bridge:", "  address: 127.0.0.1:9103", "  command_timeout_s: 0.25",
+            "  log: radio.csv", "  channels:"]
+    out += [f"    - {{id: {i}, neutral_v: [0, 0]}}" for i in range(1, n + 1)]
+    out += ["fleet:",
+            "  rhc: {horizon_s: 1.0, period_s: 0.1, control_points: 4, interpolation_points: 50}",
+            "  vehicles:", "    - {id: 1, role: leader, reference: {type: circle76}}"]
+    out += [f"    - {{id: {i}, role: follower, neighbours: [{{id: {i - 1}, r_ij: 0.1}}]}}"
+            for i in range(2, n + 1)]
+    print("\n".join(out))
+
+
+if __name__ == "__main__":
+    main()
