@@ -221,7 +221,10 @@ TEST(FleetProcessTest, KilledFollowerIsLostAndItsVehicleGoesNeutral) {
       1e3 * LoadTestbedConfig(scenario.string()).radio.channel.command_timeout_s;
   std::printf("radio: vehicle 2 neutral %.1f ms after its last command (T_cmd %.0f ms)\n", delay_ms,
               t_cmd_ms);
-  EXPECT_LE(delay_ms, t_cmd_ms + 20.0);
+  // T_cmd + one 20 ms frame by design (the first frame after T_cmd; measured
+  // 253-269 ms), + 5 ms for the frame timer's jitter on a loaded machine, as
+  // in testbed_process_test.
+  EXPECT_LE(delay_ms, t_cmd_ms + 20.0 + 5.0);
   CleanUp(dir);
 }
 
