@@ -57,9 +57,9 @@ BOUNDS = {
     "wheeled_formation_3_camera": [("formation_error_final_m", "<=", 0.03),
                                    ("formation_edges.*.final_m", "<=", 0.05)],
     # Six (edges to the leader weighed 3, terminal against the neighbours at
-    # t + T): mean 1.7-2.1 cm, worst edge 3.5-6.3 cm for seeds 1-3.
+    # t + T, K = 3): mean 1.6 cm, worst edge 3.3 cm for seeds 1-4.
     "wheeled_formation_6": [("formation_error_final_m", "<=", 0.03),
-                            ("formation_edges.*.final_m", "<=", 0.08)],
+                            ("formation_edges.*.final_m", "<=", 0.05)],
     "hovercraft_obstacle_line": HOVERCRAFT,
     "hovercraft_obstacle_circle": HOVERCRAFT,
     "hovercraft_obstacle_circle_fast": HOVERCRAFT,
