@@ -7,6 +7,8 @@
                                       identical metrics.json; another seed not
   experiments_test.py modes           the other actuation and prediction
                                       modes run in lockstep within bounds
+  experiments_test.py scale           scripts/scale_scenario.py's chains run
+                                      (every node steps) and a bad N is refused
   experiments_test.py processes       a shortened real-process run of
                                       hovercraft_obstacle_line writes every
                                       plot and a complete metrics.json
@@ -270,6 +272,27 @@ def test_processes(tmp):
     print(f"processes: metrics.json complete, {len(PLOTS)} plots, report.md embeds them")
 
 
+def test_scale(tmp):
+    gen = ROOT / "scripts" / "scale_scenario.py"
+    for bad in ("0", "x", "81"):
+        r = subprocess.run([str(gen), bad], capture_output=True, text=True, timeout=30)
+        if r.returncode == 0 or "usage" not in r.stderr:
+            fail(f"scale_scenario.py {bad}: exit {r.returncode}, stderr {r.stderr!r}")
+    r = subprocess.run([str(gen), "5"], capture_output=True, text=True, timeout=30, check=True)
+    scenario = tmp / "chain5.yaml"
+    scenario.write_text(r.stdout)
+    rc, m = run([str(scenario), "--lockstep", "--duration", "4"], tmp / "chain")
+    if rc != 0 or m is None or m["vehicles"] != 5:
+        fail(f"chain of 5: launcher exited {rc}, metrics {m and m['vehicles']}")
+    check("chain of 5", m, [])
+    # Node i steps from (i - 1)·δ on (once it has its neighbour's first plan).
+    for v in range(1, 6):
+        rows = (tmp / "chain" / f"node_{v}.csv").read_text().splitlines()[1:]
+        if len(rows) < 40 - 2 * v:
+            fail(f"chain of 5: node {v} made {len(rows)} steps in 4 s")
+    print(f"scale: a chain of 5 runs, {m['steps']} steps")
+
+
 def main():
     if len(sys.argv) < 2:
         print(__doc__)
@@ -284,6 +307,8 @@ def main():
             test_modes(tmp)
         elif sys.argv[1] == "processes":
             test_processes(tmp)
+        elif sys.argv[1] == "scale":
+            test_scale(tmp)
         else:
             print(__doc__)
             return 2
