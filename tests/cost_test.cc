@@ -69,9 +69,9 @@ std::vector<std::unique_ptr<CostTerm>> AllTerms(int nx, int nu, PositionIndex po
   auto heading = std::make_unique<HeadingAlignmentTerm>("heading", theta, 0.03);
   heading->SetNeighbourVelocity(std::vector<Eigen::Vector2d>(51, Eigen::Vector2d(0.6, -0.4)));
   terms.push_back(std::move(heading));
-  auto facing = std::make_unique<FacingTerm>("facing", pos, theta, 30.0);
-  facing->SetNeighbours({Eigen::Vector2d(0.4, -0.3), Eigen::Vector2d(-0.2, 0.5)}, {0.1, 0.2},
-                        {true, true});
+  auto facing =
+      std::make_unique<FacingTerm>("facing", pos, theta, 30.0, std::vector<double>{0.1, 0.2});
+  facing->SetNeighbours({Eigen::Vector2d(0.4, -0.3), Eigen::Vector2d(-0.2, 0.5)}, {true, true});
   terms.push_back(std::move(facing));
   return terms;
 }
@@ -154,8 +154,8 @@ TEST(CostTest, FacingIsZeroTowardsTheFormationAndLargestFacingAway) {
   // One neighbour at (1, 0), r = 0.1, the vehicle starting at the origin: it
   // should go towards +x (ψ = 0). Facing away costs w·‖g‖² = 30·0.9²; in
   // formation it costs nothing whatever the heading.
-  FacingTerm t("facing", {0, 1}, 2, 30.0);
-  t.SetNeighbours({Eigen::Vector2d(1.0, 0.0)}, {0.1}, {true});
+  FacingTerm t("facing", {0, 1}, 2, 30.0, {0.1});
+  t.SetNeighbours({Eigen::Vector2d(1.0, 0.0)}, {true});
   Eigen::VectorXd x = Eigen::VectorXd::Zero(5), u = Eigen::VectorXd::Zero(2), x0 = x;
   auto cost = [&](double theta) {
     x[2] = theta;
@@ -167,9 +167,9 @@ TEST(CostTest, FacingIsZeroTowardsTheFormationAndLargestFacingAway) {
   EXPECT_GT(cost(2.0), cost(1.0));
   EXPECT_NEAR(cost(1.0), cost(-1.0), 1e-12);
   EXPECT_EQ(EvalTerm(t, false, x, u, x0).size(), 0);  // terminal only
-  t.SetNeighbours({Eigen::Vector2d(0.1, 0.0)}, {0.1}, {true});
+  t.SetNeighbours({Eigen::Vector2d(0.1, 0.0)}, {true});
   EXPECT_EQ(cost(2.0), 0.0);
-  t.SetNeighbours({Eigen::Vector2d(1.0, 0.0)}, {0.1}, {false});  // a LOST neighbour
+  t.SetNeighbours({Eigen::Vector2d(1.0, 0.0)}, {false});  // a LOST neighbour
   EXPECT_EQ(cost(2.0), 0.0);
 }
 

@@ -206,15 +206,21 @@ void HeadingAlignmentTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> 
   dr_dx(0, theta_) = scale * (-sn * v.y() - c * v.x());
 }
 
-FacingTerm::FacingTerm(std::string name, PositionIndex pos, int theta_index, double weight)
-    : CostTerm(std::move(name)), pos_(pos), theta_(theta_index), weight_(weight) {
+FacingTerm::FacingTerm(std::string name, PositionIndex pos, int theta_index, double weight,
+                       std::vector<double> r_ij_m)
+    : CostTerm(std::move(name)),
+      pos_(pos),
+      theta_(theta_index),
+      weight_(weight),
+      r_ij_(std::move(r_ij_m)) {
   if (!(weight >= 0)) throw std::invalid_argument("facing weight must be >= 0");
 }
 
-void FacingTerm::SetNeighbours(std::vector<Eigen::Vector2d> positions, std::vector<double> r_ij_m,
-                               std::vector<bool> active) {
+void FacingTerm::SetNeighbours(std::vector<Eigen::Vector2d> positions, std::vector<bool> active) {
+  if (positions.size() != r_ij_.size() || active.size() != r_ij_.size()) {
+    throw std::invalid_argument("facing term: one position and flag per formation edge");
+  }
   neighbour_ = std::move(positions);
-  r_ij_ = std::move(r_ij_m);
   active_ = std::move(active);
 }
 
@@ -225,7 +231,7 @@ void FacingTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
   const Eigen::Vector2d p0((*s.x0)[pos_.x], (*s.x0)[pos_.y]);
   Eigen::Vector2d g = Eigen::Vector2d::Zero();
   for (std::size_t j = 0; j < neighbour_.size(); ++j) {
-    if (j < active_.size() && !active_[j]) continue;
+    if (!active_[j]) continue;
     const Eigen::Vector2d d = p0 - neighbour_[j];
     const double n = d.norm();
     if (n > 1e-9) g += (n - r_ij_[j]) * d / n;

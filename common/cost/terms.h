@@ -226,10 +226,12 @@ class HeadingAlignmentTerm : public CostTerm {
 // so no input shows a gain within it (w in 1/m² of ‖g‖², like K).
 class FacingTerm : public CostTerm {
  public:
-  FacingTerm(std::string name, PositionIndex pos, int theta_index, double weight);
-  // The neighbours' predicted positions at t + T and the edges' r_ij (m).
-  void SetNeighbours(std::vector<Eigen::Vector2d> positions, std::vector<double> r_ij_m,
-                     std::vector<bool> active);
+  // One r_ij (m) per formation edge, in order.
+  FacingTerm(std::string name, PositionIndex pos, int theta_index, double weight,
+             std::vector<double> r_ij_m);
+  // Per edge: the neighbour's predicted position at t + T, and whether its
+  // term is on (false: a LOST neighbour).
+  void SetNeighbours(std::vector<Eigen::Vector2d> positions, std::vector<bool> active);
 
   int stage_rows() const override { return 0; }
   int terminal_rows() const override { return 1; }

@@ -47,10 +47,12 @@ CostTermSet::CostTermSet(const CostConfig& cfg, int nx, int nu, PositionIndex po
           "heading_" + std::to_string(i), theta_index, cfg.heading_weight, 1 + cfg.shift_stages));
       views_.push_back(heading_.back().get());
     }
-    r_ij_.push_back(e.r_ij_m);
   }
   if (cfg.facing_weight > 0.0 && !cfg.formation.empty()) {
-    facing_ = std::make_unique<FacingTerm>("facing", pos, theta_index, cfg.facing_weight);
+    std::vector<double> r_ij;
+    for (const FormationEdgeConfig& e : cfg.formation) r_ij.push_back(e.r_ij_m);
+    facing_ = std::make_unique<FacingTerm>("facing", pos, theta_index, cfg.facing_weight,
+                                           std::move(r_ij));
     views_.push_back(facing_.get());
   }
 }
@@ -73,14 +75,17 @@ void CostTermSet::Update(double t0, double dt, int N, const StepContext& ctx) {
                                 " neighbour predictions for " + std::to_string(formation_.size()) +
                                 " formation edges");
   }
-  std::vector<Eigen::Vector2d> at_end;
-  std::vector<bool> active;
+  std::vector<Eigen::Vector2d> at_end;  // for the facing term, if any
+  std::vector<bool> active_edges;
   for (size_t i = 0; i < formation_.size(); ++i) {
-    formation_[i]->set_active(ctx.neighbour_active.empty() || ctx.neighbour_active[i]);
-    at_end.push_back(ctx.neighbours[i](t0 + N * dt));
-    active.push_back(ctx.neighbour_active.empty() || ctx.neighbour_active[i]);
+    const bool active = ctx.neighbour_active.empty() || ctx.neighbour_active[i];
+    formation_[i]->set_active(active);
     std::vector<Eigen::Vector2d> pos(N + 1);
     for (int k = 0; k <= N; ++k) pos[k] = ctx.neighbours[i](t0 + k * dt);
+    if (facing_) {
+      at_end.push_back(pos[N]);
+      active_edges.push_back(active);
+    }
     // (57)'s terminal term compares with the neighbour at t (the start), or
     // with its prediction at t + T.
     const Eigen::Vector2d terminal = formation_terminal_at_end_ ? pos[N] : pos[0];
@@ -92,12 +97,12 @@ void CostTermSet::Update(double t0, double dt, int N, const StepContext& ctx) {
         const double t = t0 + k * dt;
         vel[k] = (ctx.neighbours[i](t + 0.5 * dt) - ctx.neighbours[i](t - 0.5 * dt)) / dt;
       }
-      heading_[i]->set_active(ctx.neighbour_active.empty() || ctx.neighbour_active[i]);
+      heading_[i]->set_active(active);
       heading_[i]->SetNeighbourVelocity(std::move(vel));
     }
     formation_[i]->SetNeighbour(std::move(pos), terminal);
   }
-  if (facing_) facing_->SetNeighbours(std::move(at_end), r_ij_, std::move(active));
+  if (facing_) facing_->SetNeighbours(std::move(at_end), std::move(active_edges));
 }
 
 }  // namespace drhc

@@ -87,7 +87,6 @@ class CostTermSet {
   std::vector<std::unique_ptr<FormationTerm>> formation_;
   std::vector<std::unique_ptr<HeadingAlignmentTerm>> heading_;  // one per edge, or none
   std::unique_ptr<FacingTerm> facing_;
-  std::vector<double> r_ij_;
   std::vector<const CostTerm*> views_;
   PositionIndex pos_;
   bool formation_terminal_at_end_;
