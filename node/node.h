@@ -73,7 +73,7 @@ int RunNode(const Scenario& sc, const FleetVehicle& me, const NodeOptions& opt) 
   });
   // Neighbour watchdog: state changes are printed as they happen (10 ms
   // resolution), not only at step times.
-  loop.Every(std::chrono::milliseconds(10), [&] {
+  loop.Every(std::chrono::microseconds(kNeighbourWatchdogUs), [&] {
     if (const auto now = clock.GlobalNow()) {
       for (const std::string& line : core.NeighbourChanges(*now)) std::cout << line << std::endl;
     }

@@ -60,6 +60,10 @@ Model NominalModel(const FleetVehicle& v) {
   }
 }
 
+// How often a node checks its neighbours (NeighbourChanges) between steps,
+// µs: a silent neighbour is LOST within 500 ms plus this.
+inline constexpr std::int64_t kNeighbourWatchdogUs = 10'000;
+
 template <class Model>
 class NodeCore {
  public:

@@ -229,7 +229,7 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
   for (const auto& [name, us] : {std::pair{"radio frame", frame_us},
                                  {"control period", period_us},
                                  {"truth period", truth_every * step_us},
-                                 {"neighbour watchdog", std::int64_t{10'000}}}) {
+                                 {"neighbour watchdog", kNeighbourWatchdogUs}}) {
     if (us % step_us != 0) {
       throw std::runtime_error("lockstep: the " + std::string(name) + " (" + std::to_string(us) +
                                " µs) is not a multiple of the plant step (" +
@@ -260,36 +260,34 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
       if (!n.due || t < n.busy_until) continue;
       const std::int64_t t_s = *n.due;
       n.due.reset();
-      {
-        std::visit(
-            [&](auto& core) {
-              const auto out = core->Step(t_s, t, [&](const StepResult& r) {
-                result.wall_solve_ms.push_back(r.solve.solve_time_s * 1e3);
-                n.busy_until = t + std::llround((ls.compute_base_s +
-                                                 ls.compute_per_iteration_s * r.solve.iterations) *
-                                                1e6);
-                return n.busy_until;
-              });
-              if (!out) return;
-              const bool sim = simulated[id];
-              Datagram c{.dest = sim ? Dest::kPlantChannel : Dest::kRadio,
-                         .vehicle = id,
+      std::visit(
+          [&](auto& core) {
+            const auto out = core->Step(t_s, t, [&](const StepResult& r) {
+              result.wall_solve_ms.push_back(r.solve.solve_time_s * 1e3);
+              n.busy_until = t + std::llround((ls.compute_base_s +
+                                               ls.compute_per_iteration_s * r.solve.iterations) *
+                                              1e6);
+              return n.busy_until;
+            });
+            if (!out) return;
+            const bool sim = simulated[id];
+            Datagram c{.dest = sim ? Dest::kPlantChannel : Dest::kRadio,
+                       .vehicle = id,
+                       .sent_us = out->sent_us,
+                       .payload = out->command};
+            net.Send(std::move(c), id, sim ? kPlantEnd : kRadioEnd);
+            for (const int to : core->plan_recipients()) {
+              Datagram p{.dest = Dest::kNode,
+                         .vehicle = to,
+                         .from = id,
                          .sent_us = out->sent_us,
-                         .payload = out->command};
-              net.Send(std::move(c), id, sim ? kPlantEnd : kRadioEnd);
-              for (const int to : core->plan_recipients()) {
-                Datagram p{.dest = Dest::kNode,
-                           .vehicle = to,
-                           .from = id,
-                           .sent_us = out->sent_us,
-                           .payload = out->plan};
-                net.Send(std::move(p), id, to);
-              }
-            },
-            n.core);
-      }
+                         .payload = out->plan};
+              net.Send(std::move(p), id, to);
+            }
+          },
+          n.core);
     }
-    if (t >= 0 && t % 10'000 == 0) {  // the neighbour watchdog, as the node's
+    if (t >= 0 && t % kNeighbourWatchdogUs == 0) {  // the neighbour watchdog, as the node's
       for (auto& [id, n] : nodes) {
         std::visit(
             [&](auto& core) {
