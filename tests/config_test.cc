@@ -2,6 +2,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <stdexcept>
 
 #include "common/config/scenario.h"
 #include "common/config/testbed_config.h"
@@ -33,8 +35,14 @@ std::string Write(const std::string& name, const std::string& text) {
 
 std::string Replace(std::string s, const std::string& from, const std::string& to) {
   const auto at = s.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
+  if (at == std::string::npos) throw std::runtime_error("no '" + from + "' to replace");
   return s.replace(at, from.size(), to);
+}
+
+// A committed scenario's text, to edit and Write.
+std::string ScenarioText(const std::string& name) {
+  std::ifstream in(DRHC_SCENARIO_DIR "/" + name + ".yaml");
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 TEST(ConfigTest, LoadsTheTestbedSectionsWithDefaults) {
@@ -136,18 +144,10 @@ TEST(ScenarioTest, PresetsOverridesAndModesComeFromTheFile) {
 }
 
 TEST(ScenarioTest, AnEdgeWeightScalesOnlyThatEdgesFormationTerm) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("drhc_scn_w_" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
-  std::ifstream in(DRHC_SCENARIO_DIR "/wheeled_formation_3.yaml");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string from = "neighbours: [{id: 1, r_ij: 0.1}, {id: 2, r_ij: 0.1}]";
-  ASSERT_NE(text.find(from), std::string::npos);
-  text.replace(text.find(from), from.size(),
-               "neighbours: [{id: 1, r_ij: 0.1, weight: 3}, {id: 2, r_ij: 0.1}]");
-  const std::string path = (dir / "weighted.yaml").string();
-  std::ofstream(path) << text;
-  const Scenario s = LoadScenario(path);
+  const Scenario s = LoadScenario(Write(
+      "weighted", Replace(ScenarioText("wheeled_formation_3"),
+                          "neighbours: [{id: 1, r_ij: 0.1}, {id: 2, r_ij: 0.1}]",
+                          "neighbours: [{id: 1, r_ij: 0.1, weight: 3}, {id: 2, r_ij: 0.1}]")));
   const CostConfig& c = s.vehicles[2].controller.cost;
   ASSERT_EQ(c.formation.size(), 2u);
   EXPECT_DOUBLE_EQ(c.formation[0].stage_weight, 3.0);  // (61)'s P = 1, times 3
@@ -155,22 +155,13 @@ TEST(ScenarioTest, AnEdgeWeightScalesOnlyThatEdgesFormationTerm) {
   // The scenario's K (3, beyond (61)'s 1), times 3 on the weighted edge only.
   EXPECT_DOUBLE_EQ(c.formation[1].terminal_weight, 3.0);
   EXPECT_DOUBLE_EQ(c.formation[0].terminal_weight, 9.0);
-  std::filesystem::remove_all(dir);
 }
 
 TEST(ScenarioTest, SigmaShiftStartsFollowerIAtIMinusOneSigma) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("drhc_scn_" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
-  std::ifstream in(DRHC_SCENARIO_DIR "/hovercraft_formation_3.yaml");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string from = "interpolation_points: 50}";
-  text.replace(text.find(from), from.size(),
-               "interpolation_points: 50, prediction: sigma_shift, sigma_s: 0.06, "
-               "actuation: retarded}");
-  const std::string path = (dir / "sigma.yaml").string();
-  std::ofstream(path) << text;
-  const Scenario s = LoadScenario(path);
+  const Scenario s = LoadScenario(
+      Write("sigma", Replace(ScenarioText("hovercraft_formation_3"), "interpolation_points: 50}",
+                             "interpolation_points: 50, prediction: sigma_shift, sigma_s: 0.06, "
+                             "actuation: retarded}")));
   EXPECT_EQ(s.rhc.prediction, NeighbourPrediction::kSigmaShift);
   EXPECT_EQ(s.rhc.actuation, Actuation::kRetarded);
   // dt = T / N_i = 20 ms: (i − 1)σ is 3 samples for vehicle 2, 6 for vehicle 3.
@@ -180,19 +171,14 @@ TEST(ScenarioTest, SigmaShiftStartsFollowerIAtIMinusOneSigma) {
   // Only the leader avoids the obstacle (87); followers keep formation (88).
   EXPECT_EQ(s.vehicles[0].controller.cost.obstacles.size(), 1u);
   EXPECT_TRUE(s.vehicles[1].controller.cost.obstacles.empty());
-  std::filesystem::remove_all(dir);
 }
 
 // A radio timeout under two RHC periods would put vehicles to neutral on
 // ordinary solve-time jitter (each node sends one Command per period).
 TEST(ScenarioTest, ACommandTimeoutUnderTwoPeriodsIsRejected) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("drhc_scn_t_" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
-  std::ifstream in(DRHC_SCENARIO_DIR "/wheeled_formation_3.yaml");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string path = (dir / "tcmd.yaml").string();
-  std::ofstream(path) << Replace(text, "command_timeout_s: 0.25", "command_timeout_s: 0.1");
+  const std::string text = ScenarioText("wheeled_formation_3");
+  const std::string path =
+      Write("tcmd", Replace(text, "command_timeout_s: 0.25", "command_timeout_s: 0.1"));
   try {
     LoadScenario(path);
     ADD_FAILURE() << "a 0.1 s T_cmd with δ = 0.1 s loaded";
@@ -201,9 +187,8 @@ TEST(ScenarioTest, ACommandTimeoutUnderTwoPeriodsIsRejected) {
     EXPECT_NE(msg.find("radio_bridge.command_timeout_s"), std::string::npos) << msg;
     EXPECT_NE(msg.find("0.1"), std::string::npos) << msg;
   }
-  std::ofstream(path) << Replace(text, "command_timeout_s: 0.25", "command_timeout_s: 0.2");
-  EXPECT_NO_THROW(LoadScenario(path));
-  std::filesystem::remove_all(dir);
+  EXPECT_NO_THROW(LoadScenario(
+      Write("tcmd", Replace(text, "command_timeout_s: 0.25", "command_timeout_s: 0.2"))));
 }
 
 }  // namespace
