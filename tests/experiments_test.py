@@ -128,10 +128,8 @@ def test_scenario(name, tmp):
         if m["mode"] != "lockstep" or m["exit_codes"] != {"lockstep": 0}:
             fail(f"{name}: mode {m['mode']}, exit codes {m['exit_codes']}")
         runs.append(m)
-    if len(runs) == 1:
-        check(name, runs[0], BOUNDS[name])
-    else:
-        check_median(f"{name} (median of seeds {MEDIAN_OF_SEEDS[name]})", runs, BOUNDS[name])
+    label = f"{name} (median of seeds {MEDIAN_OF_SEEDS[name]})" if name in MEDIAN_OF_SEEDS else name
+    check_bounds(label, runs, BOUNDS[name])
 
 
 def test_determinism(tmp):
@@ -157,9 +155,10 @@ def test_determinism(tmp):
 
 
 # (scenario, rhc setting added, bounds): retarded actuation (17) and the
-# constant-velocity and σ-shift (88) neighbour predictions. Measured (seed
-# 1): retarded 4.2 cm mean / 7.7 cm worst edge, constant velocity 2.3 / 2.6,
-# σ shift 4.6 / 7.4; hovercraft with σ shift 2.4 cm, clearance 0.32 m.
+# constant-velocity and σ-shift (88) neighbour predictions. Measured (mean
+# formation error, seeds 1, 2, 3): retarded 4.1, 2.5, 3.9 cm, constant
+# velocity 2.1, 1.9, 1.7 cm, σ shift 3.9, 3.9, 4.0 cm; hovercraft with σ
+# shift 0.7, 0.8, 1.8 cm, clearance ≥ 0.28 m.
 # Each bound applies to the median over seeds 1-3: these runs are chaotic,
 # and the BLAS that MUMPS links (reference BLAS or OpenBLAS, whichever the
 # machine has) changes their rounding. With OpenBLAS, constant velocity at
@@ -183,25 +182,17 @@ MODES = [
 ]
 
 
-def check(name, m, bounds):
+def check_on_time(name, m):
     if m["deadline_misses"] != 0 or m["solver_failures"] != 0:
         fail(f"{name}: {m['deadline_misses']} deadline misses, {m['solver_failures']} solver failures")
-    for path, op, bound in bounds:
-        values = lookup(m, path)
-        if not values or any(v is None for v in values):
-            fail(f"{name}: {path} missing or null: {values}")
-        for v in values:
-            ok = v <= bound if op == "<=" else v > bound
-            print(f"{name}: {path} = {v:.4f} ({op} {bound}: {'ok' if ok else 'NO'})")
-            if not ok:
-                fail(f"{name}: {path} = {v} is not {op} {bound}")
 
 
-def check_median(name, runs, bounds):
+def check_bounds(name, runs, bounds):
     """Every run: no missed deadline, no solver failure; each bound holds for
-    the median over the runs of that run's worst value of the metric."""
+    the median over the runs of that run's worst value of the metric (for
+    one run: every value)."""
     for m in runs:
-        check(name, m, [])
+        check_on_time(name, m)
     for path, op, bound in bounds:
         worst = []
         for m in runs:
@@ -211,7 +202,7 @@ def check_median(name, runs, bounds):
             worst.append(max(values) if op == "<=" else min(values))
         median = sorted(worst)[len(worst) // 2]
         ok = median <= bound if op == "<=" else median > bound
-        print(f"{name}: {path} per seed {[round(w, 4) for w in worst]}, median {median:.4f} "
+        print(f"{name}: {path} per run {[round(w, 4) for w in worst]}, median {median:.4f} "
               f"({op} {bound}: {'ok' if ok else 'NO'})")
         if not ok:
             fail(f"{name}: median {path} = {median} is not {op} {bound}")
@@ -231,7 +222,7 @@ def test_modes(tmp):
             if rc != 0 or m is None:
                 fail(f"{name} with {setting}, seed {seed}: launcher exited {rc}")
             runs.append(m)
-        check_median(f"{name} with {setting} (median of seeds {MODE_SEEDS})", runs, bounds)
+        check_bounds(f"{name} with {setting} (median of seeds {MODE_SEEDS})", runs, bounds)
 
 
 def test_processes(tmp):
@@ -284,7 +275,7 @@ def test_scale(tmp):
     rc, m = run([str(scenario), "--lockstep", "--duration", "4"], tmp / "chain")
     if rc != 0 or m is None or m["vehicles"] != 5:
         fail(f"chain of 5: launcher exited {rc}, metrics {m and m['vehicles']}")
-    check("chain of 5", m, [])
+    check_on_time("chain of 5", m)
     # Node i steps from (i - 1)·δ on (once it has its neighbour's first plan).
     for v in range(1, 6):
         rows = (tmp / "chain" / f"node_{v}.csv").read_text().splitlines()[1:]
