@@ -129,7 +129,7 @@ TEST(FleetProcessTest, ThreeHovercraftPassTheObstacleInFormation) {
   const double error = FinalFormationError(truth, {{2, 1}, {3, 1}, {3, 2}}, 0.1);
   std::printf("min leader clearance %.3f m, final formation error %.4f m\n", min_clearance, error);
   EXPECT_GT(min_clearance, 0.0);
-  // Section 6.3's formation: nine runs measured 0.56-2.06 cm (followers'
+  // Section 6.3's formation: fifteen runs measured 0.56-2.50 cm (followers'
   // terminal against the neighbours at t + T, and FacingTerm).
   EXPECT_LE(error, 0.03);
   CleanUp(dir);
