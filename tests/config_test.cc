@@ -191,5 +191,29 @@ TEST(ScenarioTest, ACommandTimeoutUnderTwoPeriodsIsRejected) {
       Write("tcmd", Replace(text, "command_timeout_s: 0.25", "command_timeout_s: 0.2"))));
 }
 
+// The camera filter is on for hovercraft and off for wheeled vehicles unless
+// a vehicle says otherwise; a bad choice is named.
+TEST(ScenarioTest, StateFilterDefaultsByModelAndIsNamedWhenBad) {
+  EXPECT_TRUE(
+      LoadScenario(DRHC_SCENARIO_DIR "/hovercraft_formation_3.yaml").vehicles[0].state_filter);
+  EXPECT_FALSE(
+      LoadScenario(DRHC_SCENARIO_DIR "/wheeled_formation_3_camera.yaml").vehicles[0].state_filter);
+  const std::string text = ScenarioText("hovercraft_formation_3");
+  const std::string from = "{id: 2, role: follower,";
+  const Scenario off = LoadScenario(
+      Write("filter", Replace(text, from, "{id: 2, state_filter: none, role: follower,")));
+  EXPECT_TRUE(off.vehicles[0].state_filter);
+  EXPECT_FALSE(off.vehicles[1].state_filter);
+  try {
+    LoadScenario(
+        Write("filter", Replace(text, from, "{id: 2, state_filter: median, role: follower,")));
+    ADD_FAILURE() << "state_filter: median loaded";
+  } catch (const std::exception& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("state_filter"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("median"), std::string::npos) << msg;
+  }
+}
+
 }  // namespace
 }  // namespace drhc

@@ -129,8 +129,10 @@ TEST(FleetProcessTest, ThreeHovercraftPassTheObstacleInFormation) {
   const double error = FinalFormationError(truth, {{2, 1}, {3, 1}, {3, 2}}, 0.1);
   std::printf("min leader clearance %.3f m, final formation error %.4f m\n", min_clearance, error);
   EXPECT_GT(min_clearance, 0.0);
-  // Section 6.3's formation: fifteen runs measured 0.56-2.50 cm (followers'
-  // terminal against the neighbours at t + T, and FacingTerm).
+  // Section 6.3's formation: with the camera filter (CameraFilter) three runs
+  // measured 0.37-0.58 cm; from the camera's raw finite differences the
+  // followers chase velocity noise at rest, and sixteen runs measured
+  // 0.56-3.16 cm.
   EXPECT_LE(error, 0.03);
   CleanUp(dir);
 }

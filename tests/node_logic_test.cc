@@ -1,10 +1,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <map>
+#include <numbers>
 
 #include "common/models/integrate.h"
 #include "common/rhc/neighbours.h"
 #include "common/rhc/state_estimate.h"
+#include "common/sim/vision.h"
 
 namespace drhc {
 namespace {
@@ -143,6 +147,99 @@ TEST(NodeLogicTest, StateEstimateRunsTheSentInputsThroughTheActuatorLink) {
   // The direct link applies 8 V at once: a different, faster motion.
   EXPECT_LT((*direct.At(10'100'000) - no_link).cwiseAbs().maxCoeff(), 1e-6);
   EXPECT_GT(std::abs(no_link[3] - truth[3]), 1.0);  // rad/s
+}
+
+}  // namespace
+}  // namespace drhc
+
+namespace drhc {
+namespace {
+
+// A hovercraft turning under constant fans, seen by the emulated camera (25
+// Hz, 2 mm and 0.01 rad of noise, 20-60 ms delay): the filtered state at each
+// capture against the truth, and the camera's own state (finite
+// differences) against it.
+struct CameraRun {
+  double velocity_rms_filtered = 0, velocity_rms_raw = 0;  // m/s, world frame
+  double yaw_rate_rms_filtered = 0, yaw_rate_rms_raw = 0;  // rad/s
+  double position_rms_filtered = 0, position_rms_raw = 0;  // m
+  double heading_max_error_filtered = 0;                   // rad
+  double turned_rad = 0;                                   // the truth's total turn
+  int frames = 0;
+};
+
+CameraRun RunHovercraftPastTheCamera(const HovercraftModel::Input& u, double duration_s) {
+  const HovercraftModel model;
+  VisionConfig cam;
+  cam.seed = 7;
+  VisionEmulator camera(cam);
+  StateEstimator<HovercraftModel> filtered(model, true, {},
+                                           {true, cam.sigma_position_m, cam.sigma_angle_rad});
+  Plan sent;  // the constant inputs, commanded from before the start
+  sent.start_time_s = -1.0;
+  sent.dt_s = 0.5;
+  sent.inputs = u.transpose().replicate(2 * static_cast<int>(duration_s) + 4, 1);
+  sent.states = Eigen::MatrixXd::Zero(sent.inputs.rows() + 1, HovercraftModel::kNx);
+  filtered.OnCommanded(sent, -1.0);
+  HovercraftModel::State x = HovercraftModel::State::Zero();
+  x[HovercraftModel::kX] = 1.0;
+  x[HovercraftModel::kY] = 1.0;
+  std::map<std::int64_t, HovercraftModel::State> truth;
+  CameraRun out;
+  for (std::int64_t t = 0; t <= static_cast<std::int64_t>(duration_s * 1e6); t += 1000) {
+    truth[t] = x;
+    camera.AddTruth(t, {x[3], x[4], x[5]});
+    for (const VisionFrame& f : camera.Poll(t)) {
+      wire::Measurement m;
+      m.capture_time_us = f.capture_us;
+      m.pose = {f.pose.x, f.pose.y, f.pose.theta};
+      m.velocity = {f.velocity.x, f.velocity.y, f.velocity.theta};
+      filtered.OnMeasurement(m);
+      if (f.capture_us < 1'000'000) continue;  // let the filter settle for 1 s
+      const HovercraftModel::State& xt = truth.at(f.capture_us);
+      const HovercraftModel::State est = *filtered.At(f.capture_us);
+      const HovercraftModel::State raw = StateFromCamera(model, m);
+      const auto world = [](const HovercraftModel::State& s) {
+        const double c = std::cos(s[5]), sn = std::sin(s[5]);
+        return Eigen::Vector2d(c * s[0] - sn * s[1], sn * s[0] + c * s[1]);
+      };
+      out.velocity_rms_filtered += (world(est) - world(xt)).squaredNorm();
+      out.velocity_rms_raw += (world(raw) - world(xt)).squaredNorm();
+      out.yaw_rate_rms_filtered += std::pow(est[2] - xt[2], 2);
+      out.yaw_rate_rms_raw += std::pow(raw[2] - xt[2], 2);
+      out.position_rms_filtered += (est.segment<2>(3) - xt.segment<2>(3)).squaredNorm();
+      out.position_rms_raw += (raw.segment<2>(3) - xt.segment<2>(3)).squaredNorm();
+      out.heading_max_error_filtered =
+          std::max(out.heading_max_error_filtered,
+                   std::abs(std::remainder(est[5] - xt[5], 2.0 * std::numbers::pi)));
+      EXPECT_LE(std::abs(est[5]), std::numbers::pi + 1e-9);  // on the camera's branch
+      ++out.frames;
+    }
+    x = Rk4Step(model, x, u, 1e-3);
+  }
+  for (double* v : {&out.velocity_rms_filtered, &out.velocity_rms_raw, &out.yaw_rate_rms_filtered,
+                    &out.yaw_rate_rms_raw, &out.position_rms_filtered, &out.position_rms_raw}) {
+    *v = std::sqrt(*v / out.frames);
+  }
+  out.turned_rad = std::abs(x[5]);
+  return out;
+}
+
+TEST(NodeLogicTest, CameraFilterCutsTheVelocityNoiseOfFiniteDifferences) {
+  // Main fans forward, the tail fan turning it: it circles, its heading
+  // crossing ±π at least twice in 20 s.
+  const CameraRun r = RunHovercraftPastTheCamera(HovercraftModel::Input(1.5, 1.5), 20.0);
+  std::printf(
+      "velocity RMS %.4f vs %.4f m/s, yaw rate %.3f vs %.3f rad/s, position %.4f vs "
+      "%.4f m (filtered vs camera), heading max error %.4f rad, %d frames\n",
+      r.velocity_rms_filtered, r.velocity_rms_raw, r.yaw_rate_rms_filtered, r.yaw_rate_rms_raw,
+      r.position_rms_filtered, r.position_rms_raw, r.heading_max_error_filtered, r.frames);
+  EXPECT_GT(r.frames, 400);
+  EXPECT_GT(r.turned_rad, 4 * std::numbers::pi);
+  EXPECT_LT(r.velocity_rms_filtered, 0.4 * r.velocity_rms_raw);
+  EXPECT_LT(r.yaw_rate_rms_filtered, 0.4 * r.yaw_rate_rms_raw);
+  EXPECT_LT(r.position_rms_filtered, r.position_rms_raw);
+  EXPECT_LT(r.heading_max_error_filtered, 0.03);  // no 2π jumps
 }
 
 }  // namespace

@@ -298,6 +298,8 @@ Scenario LoadScenario(const std::string& path) {
     }
     fv.model = p->second->model;
     fv.simulated = p->second->simulated;
+    fv.state_filter =
+        Choice(v, "state_filter", fv.model == "hovercraft", {{"kalman", true}, {"none", false}});
     if (!s.testbed.vision.nodes.count(fv.id)) {
       v.Fail("id", "vehicle " + std::to_string(fv.id) +
                        " has no vision_emulator.nodes entry (its node's address)");

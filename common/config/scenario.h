@@ -85,8 +85,13 @@ struct FleetVehicle {
   std::optional<ReferenceSpec> reference;  // leaders
   std::vector<FormationEdge> neighbours;   // followers
   bool simulated = false;                  // mixed reality: exact state, inputs applied directly
-  std::optional<InputSchedule> schedule;   // open_loop
-  bool validation_run = false;             // open_loop: held out of identification (sysid)
+  // `state_filter: kalman | none`: the node's own state from Kalman-filtered
+  // camera poses (CameraFilter, common/rhc/state_estimate.h) or from each
+  // measurement as it is (the thesis's finite differences). Default: kalman
+  // for hovercraft, none for the others (see the README for why).
+  bool state_filter = false;
+  std::optional<InputSchedule> schedule;  // open_loop
+  bool validation_run = false;            // open_loop: held out of identification (sysid)
   // The controller's (and state estimator's) model parameters where they
   // differ from the nominal ones: from `nominal_params: FILE`, a file
   // build/bin/sysid writes (identified_MODEL.yaml). Empty: nominal.

@@ -86,7 +86,10 @@ class NodeCore {
                    me.simulated ? ActuatorLink{}
                                 : ActuatorLink{sc.testbed.radio.latency_s +
                                                    0.5 / sc.testbed.radio.channel.frame_hz,
-                                               sc.testbed.radio.channel.rate_limit_v_per_s}),
+                                               sc.testbed.radio.channel.rate_limit_v_per_s},
+                   CameraFilter{me.state_filter && !me.simulated,
+                                sc.testbed.vision.camera.sigma_position_m,
+                                sc.testbed.vision.camera.sigma_angle_rad}),
         log_(log) {
     if (me.reference) {
       ctx_.reference =

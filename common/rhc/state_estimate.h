@@ -1,20 +1,28 @@
 // A node's own state at time t (the step start t_s, or t_s + δ for retarded
-// actuation), from the latest (delayed) camera measurement, predicted from
-// its capture time to t with the nominal model and the inputs this node
+// actuation), from the (delayed) camera measurements, predicted from the
+// latest capture time to t with the nominal model and the inputs this node
 // actually commanded, as the actuator link delivers them (delay
-// compensation). With compensation off it is the
-// measurement as it is (the thesis's uncompensated runs).
+// compensation). With compensation off it is the measurement as it is (the
+// thesis's uncompensated runs).
 //
 // The camera gives the pose and finite-difference world velocities
-// (ẋ, ẏ, θ̇); each model rebuilds its state from them (StateFromCamera). A
-// simulated vehicle (mixed reality) gets its exact state from the plant
-// instead (OnExactState), and is predicted the same way.
+// (ẋ, ẏ, θ̇); each model rebuilds its state from them (StateFromCamera). By
+// default a Kalman filter (CameraFilter) smooths them: at 25 Hz with 2 mm of
+// pose noise, central differences carry ≈ 3.5 cm/s of velocity noise, and
+// a hovercraft holding its place 10 cm from its neighbours chases it (the
+// followers of hovercraft_formation_3 turn at ≈ 1 rad/s on average at rest;
+// with noise-free poses they hold still within 1 mm). A simulated vehicle
+// (mixed reality) gets its exact state from the plant instead
+// (OnExactState), and is predicted the same way, unfiltered.
 #pragma once
 
+#include <Eigen/Dense>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <deque>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <utility>
 
@@ -52,6 +60,63 @@ inline AngleModel::State StateFromCamera(const AngleModel&, const wire::Measurem
   return AngleModel::State(m.velocity[2], m.pose[2]);
 }
 
+// The pose rows of each model's state the camera measures (x, y, θ; the
+// angle model has θ only); the last one is the heading, compared modulo 2π.
+template <class Model>
+struct PoseRows;
+template <>
+struct PoseRows<WheeledModel> {
+  static constexpr std::array<int, 3> kRows{WheeledModel::kX, WheeledModel::kY,
+                                            WheeledModel::kTheta};
+};
+template <>
+struct PoseRows<HovercraftModel> {
+  static constexpr std::array<int, 3> kRows{HovercraftModel::kX, HovercraftModel::kY,
+                                            HovercraftModel::kTheta};
+};
+template <>
+struct PoseRows<AngleModel> {
+  static constexpr std::array<int, 1> kRows{AngleModel::kTheta};
+};
+
+// The filter's process noise, as white-noise densities per state (unit²/s):
+// on the rates, what the nominal model gets wrong (parameters off within
+// their identification bounds, unmodelled friction), σ ≈ 0.03 m/s (0.3
+// rad/s) of velocity (yaw-rate) error built up per second; 1 mm (5 mrad)
+// per √s on the pose. The wheel speeds take the same ground-speed noise
+// through the wheel radius.
+inline constexpr double kRateNoiseMps = 0.03, kYawRateNoiseRadps = 0.3;
+inline constexpr double kPoseNoiseM = 1e-3, kHeadingNoiseRad = 5e-3;
+
+inline WheeledModel::State ProcessNoise(const WheeledModel& m) {
+  const double w = kRateNoiseMps / m.params().wheel_radius_m;  // rad/s per √s
+  WheeledModel::State q;
+  q << kPoseNoiseM * kPoseNoiseM, kPoseNoiseM * kPoseNoiseM, kHeadingNoiseRad * kHeadingNoiseRad,
+      w * w, w * w;
+  return q;
+}
+inline HovercraftModel::State ProcessNoise(const HovercraftModel&) {
+  HovercraftModel::State q;
+  q << kRateNoiseMps * kRateNoiseMps, kRateNoiseMps * kRateNoiseMps,
+      kYawRateNoiseRadps * kYawRateNoiseRadps, kPoseNoiseM * kPoseNoiseM, kPoseNoiseM * kPoseNoiseM,
+      kHeadingNoiseRad * kHeadingNoiseRad;
+  return q;
+}
+inline AngleModel::State ProcessNoise(const AngleModel&) {
+  return AngleModel::State(kYawRateNoiseRadps * kYawRateNoiseRadps,
+                           kHeadingNoiseRad * kHeadingNoiseRad);
+}
+
+// The camera as the filter sees it: pose noise σ (the vision emulator's
+// sigma_position_m and sigma_angle_rad; a floor of 0.1 mm and 1 mrad keeps
+// the update well-posed when the emulator's noise is off). Off: each
+// measurement is taken as it is.
+struct CameraFilter {
+  bool enabled = false;
+  double sigma_position_m = 0.002;
+  double sigma_angle_rad = 0.01;
+};
+
 // What lies between a sent command and the vehicle's motors, as the
 // estimator models it: the link's delay (radio latency plus half a playout
 // frame, since each frame holds its sample) and the per-channel rate limit.
@@ -66,21 +131,37 @@ class StateEstimator {
  public:
   using State = typename Model::State;
   using Input = typename Model::Input;
+  using Covariance = Eigen::Matrix<double, Model::kNx, Model::kNx>;
 
-  StateEstimator(Model nominal, bool compensate_delay, ActuatorLink link = {})
+  StateEstimator(Model nominal, bool compensate_delay, ActuatorLink link = {},
+                 CameraFilter filter = {})
       : model_(nominal),
         compensate_(compensate_delay),
         link_(link),
+        filter_(filter),
         delay_us_(static_cast<std::int64_t>(std::llround(link.delay_s * 1e6))) {}
 
+  // A camera measurement. Filtered: the estimate at the previous capture is
+  // predicted to this one (the model, the commands as the link delivered
+  // them) and corrected by the measured pose; the first measurement starts
+  // it with the camera's own velocities. Older than the estimate: ignored.
   void OnMeasurement(const wire::Measurement& m) {
     if (latest_ && m.capture_time_us <= latest_->first) return;
-    latest_.emplace(m.capture_time_us, StateFromCamera(model_, m));
+    const State z = StateFromCamera(model_, m);
+    if (!filter_.enabled || !latest_ || !filtered_) {
+      latest_.emplace(m.capture_time_us, z);
+      if (filter_.enabled) StartFilter();
+      return;
+    }
+    State x = Predict(latest_->second, latest_->first, m.capture_time_us, &P_);
+    Correct(z, &x);
+    latest_.emplace(m.capture_time_us, x);
   }
   // An exact state at time_us (a simulated vehicle's plant truth).
   void OnExactState(const State& x, std::int64_t time_us) {
     if (latest_ && time_us <= latest_->first) return;
     latest_.emplace(time_us, x);
+    filtered_ = false;
   }
   // A plan whose inputs apply from effective_s (global s) on: on the fly,
   // when it was sent (the previous plan until then); retarded, at its start.
@@ -91,28 +172,79 @@ class StateEstimator {
   // State at t_us (global µs); nullopt before the first measurement.
   std::optional<State> At(std::int64_t t_us) const {
     if (!latest_) return std::nullopt;
-    State x = latest_->second;
-    if (!compensate_) return x;
-    // Predict over [capture, t] in 1 ms steps with the actuator output then:
-    // the commands sent, delayed by the link and rate-limited. The output at
-    // the capture comes from running the link over the settling time before it.
-    constexpr std::int64_t kSettleUs = 200'000;
-    const std::int64_t capture = latest_->first;
-    std::int64_t t = capture - kSettleUs;
-    Input u = Commanded(t - delay_us_);
-    for (; t < capture; t += kStepUs) u = LinkStep(u, t);
-    for (; t < t_us; t += kStepUs) {
-      u = LinkStep(u, t);  // the output over [t, t + step)
-      x = Rk4Step(model_, x, u, kStepUs * 1e-6);
-    }
-    return x;
+    if (!compensate_) return latest_->second;
+    return Predict(latest_->second, latest_->first, t_us, nullptr);
   }
   std::optional<std::int64_t> measurement_age_us(std::int64_t now_us) const {
     if (!latest_) return std::nullopt;
     return now_us - latest_->first;
   }
+  // The filter's covariance at the latest capture (zero when unfiltered).
+  const Covariance& covariance() const { return P_; }
 
  private:
+  static constexpr auto kRows = PoseRows<Model>::kRows;
+  static constexpr int kM = static_cast<int>(kRows.size());
+
+  // x from from_us to to_us in 1 ms steps with the actuator output then:
+  // the commands sent, delayed by the link and rate-limited. The output at
+  // from_us comes from running the link over the settling time before it.
+  // With P, the covariance goes along: P ← A P Aᵀ + Q h per step.
+  State Predict(State x, std::int64_t from_us, std::int64_t to_us, Covariance* P) const {
+    constexpr std::int64_t kSettleUs = 200'000;
+    std::int64_t t = from_us - kSettleUs;
+    Input u = Commanded(t - delay_us_);
+    for (; t < from_us; t += kStepUs) u = LinkStep(u, t);
+    const double h = kStepUs * 1e-6;
+    const State q = ProcessNoise(model_) * h;
+    for (; t < to_us; t += kStepUs) {
+      u = LinkStep(u, t);  // the output over [t, t + step)
+      if (P != nullptr) {
+        typename Model::StateJacobian A;
+        typename Model::InputJacobian B;
+        x = Rk4Step(model_, x, u, h, &A, &B);
+        *P = A * *P * A.transpose();
+        P->diagonal() += q;
+      } else {
+        x = Rk4Step(model_, x, u, h);
+      }
+    }
+    return x;
+  }
+  // The first filtered estimate: the pose as measured, the rates as the
+  // camera's differences give them, with what a second of process noise
+  // builds up as their uncertainty.
+  void StartFilter() {
+    P_ = ProcessNoise(model_).asDiagonal();
+    for (int i = 0; i < kM; ++i) P_(kRows[i], kRows[i]) = PoseVariance(i);
+    filtered_ = true;
+  }
+  double PoseVariance(int i) const {
+    const double s = i == kM - 1 ? std::max(filter_.sigma_angle_rad, 1e-3)
+                                 : std::max(filter_.sigma_position_m, 1e-4);
+    return s * s;
+  }
+  // The Kalman update with the measured pose rows of z (Joseph form).
+  void Correct(const State& z, State* x) {
+    Eigen::Matrix<double, kM, Model::kNx> H = Eigen::Matrix<double, kM, Model::kNx>::Zero();
+    Eigen::Matrix<double, kM, 1> innovation;
+    Eigen::Matrix<double, kM, kM> R = Eigen::Matrix<double, kM, kM>::Zero();
+    for (int i = 0; i < kM; ++i) {
+      H(i, kRows[i]) = 1.0;
+      innovation[i] = z[kRows[i]] - (*x)[kRows[i]];
+      R(i, i) = PoseVariance(i);
+    }
+    // The heading modulo 2π: the camera wraps it to (−π, π].
+    innovation[kM - 1] = std::remainder(innovation[kM - 1], 2.0 * std::numbers::pi);
+    const Eigen::Matrix<double, kM, kM> S = H * P_ * H.transpose() + R;
+    const Eigen::Matrix<double, Model::kNx, kM> K = P_ * H.transpose() * S.inverse();
+    *x += K * innovation;
+    // Back onto the camera's branch of the heading.
+    const int th = kRows[kM - 1];
+    (*x)[th] = z[th] + std::remainder((*x)[th] - z[th], 2.0 * std::numbers::pi);
+    const Covariance I_KH = Covariance::Identity() - K * H;
+    P_ = I_KH * P_ * I_KH.transpose() + K * R * K.transpose();
+  }
   // The newest plan in force at t_us (global µs), at t_us.
   Input Commanded(std::int64_t t_us) const {
     const double t_s = t_us * 1e-6;
@@ -134,9 +266,12 @@ class StateEstimator {
   Model model_;
   bool compensate_;
   ActuatorLink link_;
+  CameraFilter filter_;
   std::int64_t delay_us_;
   std::optional<std::pair<std::int64_t, State>> latest_;  // (capture µs, state)
-  std::deque<std::pair<double, Plan>> commanded_;         // (in force from, plan)
+  bool filtered_ = false;                                 // latest_ is a filter estimate
+  Covariance P_ = Covariance::Zero();
+  std::deque<std::pair<double, Plan>> commanded_;  // (in force from, plan)
 };
 
 using WheeledStateEstimator = StateEstimator<WheeledModel>;
