@@ -161,7 +161,7 @@ ControllerConfig HovercraftFollowerController(const std::vector<double>& r_ij_m)
   // K = 100 with a terminal term of 100 instead of (89)'s K = 1 and none:
   // against C = 1e-3·I, K = 1 leaves 5-7 cm errors at rest (a few cm are
   // not worth turning around for within a 1 s horizon); 100 brings them to
-  // 1-2 cm (hovercraft_formation_3).
+  // 1-2 cm (hovercraft_formation_3, raw camera state; 0.3-0.6 cm filtered).
   for (double r : r_ij_m) c.cost.formation.push_back({r, 100.0, 100.0});
   // The terminal term against the neighbour's predicted position at t + T,
   // not at t as (57) writes it: the literal form pulls the end of the plan
