@@ -165,9 +165,9 @@ ControllerConfig HovercraftFollowerController(const std::vector<double>& r_ij_m)
   for (double r : r_ij_m) c.cost.formation.push_back({r, 100.0, 100.0});
   // The terminal term against the neighbour's predicted position at t + T,
   // not at t as (57) writes it: the literal form pulls the end of the plan
-  // back towards where a moving neighbour is now. hovercraft_formation_3,
-  // lockstep seeds 1-5: final error 0.8-2.8 cm (1.6-3.1 literal), RMS over
-  // the run 2.8-5.0 cm (10.7-13.1).
+  // back towards where a moving neighbour is now. hovercraft_formation_3
+  // (raw camera state), lockstep seeds 1-5: final error 0.8-2.8 cm (1.6-3.1
+  // literal), RMS over the run 2.8-5.0 cm (10.7-13.1).
   c.cost.formation_terminal_at_end = true;
   // And a terminal pull to face where the formation error says to go
   // (FacingTerm): a follower at rest facing away from its place otherwise
