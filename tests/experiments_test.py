@@ -62,13 +62,21 @@ BOUNDS = {
     # t + T, K = 3): mean 1.6 cm, worst edge 3.3 cm for seeds 1-4.
     "wheeled_formation_6": [("formation_error_final_m", "<=", 0.03),
                             ("formation_edges.*.final_m", "<=", 0.05)],
+    # 20 s: the fleet reaches the line at about 15 s, and the triangle is
+    # still closing (worst edge 1.0, 6.2, 7.0 cm for seeds 1-3).
     "hovercraft_obstacle_line": HOVERCRAFT,
-    "hovercraft_obstacle_circle": HOVERCRAFT,
-    "hovercraft_obstacle_circle_fast": HOVERCRAFT,
-    # Section 6.3's 3 cm (the node-fleet issue's bound): 0.9-2.2 cm for seeds 1-5.
-    "hovercraft_formation_3": HOVERCRAFT + [("formation_error_final_m", "<=", 0.03)],
-    # The leader on the model identified from its step tests: the same bounds.
-    "hovercraft_formation_3_identified": HOVERCRAFT + [("formation_error_final_m", "<=", 0.03)],
+    # Settled formations, with the hovercraft camera filter: worst edge
+    # 0.32, 0.40, 0.94 cm (circle) and 0.90, 0.89, 0.69 cm (fast circle) for
+    # seeds 1-3.
+    "hovercraft_obstacle_circle": HOVERCRAFT + FORMATION,
+    "hovercraft_obstacle_circle_fast": HOVERCRAFT + FORMATION,
+    # Section 6.3 (the node-fleet issue's bound is a 3 cm mean): worst edge
+    # 0.55 cm at seed 1, mean 0.35-0.61 cm for seeds 1-5.
+    "hovercraft_formation_3": HOVERCRAFT + FORMATION + [("formation_error_final_m", "<=", 0.03)],
+    # The leader on the model identified from its step tests (worst edge
+    # 0.44, 0.69, 1.05 cm for seeds 1-3).
+    "hovercraft_formation_3_identified": HOVERCRAFT + FORMATION + [
+        ("formation_error_final_m", "<=", 0.03)],
     "compute_time": [("tracking_rms_steady_m", "<=", 0.05)],
     # Open-loop step tests: they only have to run (tests/sysid_test.cc checks
     # what is identified from them).
