@@ -150,11 +150,14 @@ TEST(ScenarioTest, AnEdgeWeightScalesOnlyThatEdgesFormationTerm) {
                           "neighbours: [{id: 1, r_ij: 0.1, weight: 3}, {id: 2, r_ij: 0.1}]")));
   const CostConfig& c = s.vehicles[2].controller.cost;
   ASSERT_EQ(c.formation.size(), 2u);
-  EXPECT_DOUBLE_EQ(c.formation[0].stage_weight, 3.0);  // (61)'s P = 1, times 3
-  EXPECT_DOUBLE_EQ(c.formation[1].stage_weight, 1.0);
-  // The scenario's K (3, beyond (61)'s 1), times 3 on the weighted edge only.
-  EXPECT_DOUBLE_EQ(c.formation[1].terminal_weight, 3.0);
-  EXPECT_DOUBLE_EQ(c.formation[0].terminal_weight, 9.0);
+  // The wheeled follower preset's P = K = 10 (beyond (61)'s 1), times 3 on
+  // the weighted edge only.
+  EXPECT_DOUBLE_EQ(c.formation[0].stage_weight, 30.0);
+  EXPECT_DOUBLE_EQ(c.formation[1].stage_weight, 10.0);
+  EXPECT_DOUBLE_EQ(c.formation[1].terminal_weight, 10.0);
+  EXPECT_DOUBLE_EQ(c.formation[0].terminal_weight, 30.0);
+  EXPECT_TRUE(c.formation_terminal_at_end);
+  EXPECT_EQ(s.vehicles[2].state_filter, StateFilter::kOffsetFree);  // the wheeled default
 }
 
 TEST(ScenarioTest, SigmaShiftStartsFollowerIAtIMinusOneSigma) {
@@ -191,19 +194,21 @@ TEST(ScenarioTest, ACommandTimeoutUnderTwoPeriodsIsRejected) {
       Write("tcmd", Replace(text, "command_timeout_s: 0.25", "command_timeout_s: 0.2"))));
 }
 
-// The camera filter is on for hovercraft and off for wheeled vehicles unless
-// a vehicle says otherwise; a bad choice is named.
+// The camera filter defaults by model (hovercraft kalman, wheeled
+// offset-free) unless a vehicle says otherwise; a bad choice is named, and
+// offset-free is refused for a model without an input offset.
 TEST(ScenarioTest, StateFilterDefaultsByModelAndIsNamedWhenBad) {
-  EXPECT_TRUE(
-      LoadScenario(DRHC_SCENARIO_DIR "/hovercraft_formation_3.yaml").vehicles[0].state_filter);
-  EXPECT_FALSE(
-      LoadScenario(DRHC_SCENARIO_DIR "/wheeled_formation_3_camera.yaml").vehicles[0].state_filter);
+  EXPECT_EQ(LoadScenario(DRHC_SCENARIO_DIR "/hovercraft_formation_3.yaml").vehicles[0].state_filter,
+            StateFilter::kKalman);
+  EXPECT_EQ(
+      LoadScenario(DRHC_SCENARIO_DIR "/wheeled_formation_3_camera.yaml").vehicles[0].state_filter,
+      StateFilter::kOffsetFree);
   const std::string text = ScenarioText("hovercraft_formation_3");
   const std::string from = "{id: 2, role: follower,";
   const Scenario off = LoadScenario(
       Write("filter", Replace(text, from, "{id: 2, state_filter: none, role: follower,")));
-  EXPECT_TRUE(off.vehicles[0].state_filter);
-  EXPECT_FALSE(off.vehicles[1].state_filter);
+  EXPECT_EQ(off.vehicles[0].state_filter, StateFilter::kKalman);
+  EXPECT_EQ(off.vehicles[1].state_filter, StateFilter::kNone);
   try {
     LoadScenario(
         Write("filter", Replace(text, from, "{id: 2, state_filter: median, role: follower,")));
@@ -212,6 +217,13 @@ TEST(ScenarioTest, StateFilterDefaultsByModelAndIsNamedWhenBad) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("state_filter"), std::string::npos) << msg;
     EXPECT_NE(msg.find("median"), std::string::npos) << msg;
+  }
+  try {
+    LoadScenario(
+        Write("filter", Replace(text, from, "{id: 2, state_filter: offset_free, role: follower,")));
+    ADD_FAILURE() << "offset_free loaded for a hovercraft";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("state_filter"), std::string::npos) << e.what();
   }
 }
 

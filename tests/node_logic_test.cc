@@ -244,3 +244,82 @@ TEST(NodeLogicTest, CameraFilterCutsTheVelocityNoiseOfFiniteDifferences) {
 
 }  // namespace
 }  // namespace drhc
+
+namespace drhc {
+namespace {
+
+// A wheeled vehicle whose motors are not the nominal ones (left gain +10 %,
+// right −5 %) under constant inputs: the offset-free filter learns the
+// input disturbance d that makes the nominal model match, a1·(U + d) =
+// a1_true·U, from the camera's poses or from exact states; the plain filter
+// has no such state and its heading drifts off.
+struct MismatchRun {
+  WheeledModel::Input d = WheeledModel::Input::Zero();
+  double heading_rms_rad = 0;  // estimate against the truth, after 5 s
+};
+
+MismatchRun RunMismatchedWheels(bool offset_free, bool exact) {
+  const WheeledModel nominal;
+  WheeledParams true_params;
+  true_params.a1_left *= 1.10;
+  true_params.a1_right *= 0.95;
+  const WheeledModel plant(true_params);
+  const WheeledModel::Input u(3.0, 3.5);
+  VisionConfig cam;
+  cam.seed = 3;
+  VisionEmulator camera(cam);
+  StateEstimator<WheeledModel> est(nominal, true, {},
+                                   {true, cam.sigma_position_m, cam.sigma_angle_rad, offset_free});
+  Plan sent;
+  sent.start_time_s = -1.0;
+  sent.dt_s = 0.5;
+  sent.inputs = u.transpose().replicate(30, 1);
+  sent.states = Eigen::MatrixXd::Zero(31, WheeledModel::kNx);
+  est.OnCommanded(sent, -1.0);
+  WheeledModel::State x;
+  x << 2.5, 2.5, 0.0, 0.0, 0.0;
+  std::map<std::int64_t, WheeledModel::State> truth;
+  MismatchRun out;
+  int n = 0;
+  for (std::int64_t t = 0; t <= 12'000'000; t += 1000) {
+    truth[t] = x;
+    if (exact && t % 10'000 == 0) est.OnExactState(x, t);
+    camera.AddTruth(t, {x[0], x[1], x[2]});
+    for (const VisionFrame& f : camera.Poll(t)) {
+      if (exact) continue;
+      wire::Measurement m;
+      m.capture_time_us = f.capture_us;
+      m.pose = {f.pose.x, f.pose.y, f.pose.theta};
+      m.velocity = {f.velocity.x, f.velocity.y, f.velocity.theta};
+      est.OnMeasurement(m);
+      if (f.capture_us < 5'000'000) continue;
+      const double e = std::remainder((*est.At(f.capture_us))[2] - truth.at(f.capture_us)[2],
+                                      2.0 * std::numbers::pi);
+      out.heading_rms_rad += e * e;
+      ++n;
+    }
+    x = Rk4Step(plant, x, u, 1e-3);
+  }
+  if (n > 0) out.heading_rms_rad = std::sqrt(out.heading_rms_rad / n);
+  out.d = est.input_offset();
+  return out;
+}
+
+TEST(NodeLogicTest, OffsetFreeFilterLearnsTheMotorsMismatchAsAnInputOffset) {
+  // a1·(U + d) = a1_true·U: d = (a1_true/a1 − 1)·U.
+  const WheeledModel::Input expected(0.10 * 3.0, -0.05 * 3.5);
+  const MismatchRun camera = RunMismatchedWheels(true, false);
+  const MismatchRun plain = RunMismatchedWheels(false, false);
+  const MismatchRun exact = RunMismatchedWheels(true, true);
+  std::printf("d camera (%.3f %.3f) V, exact (%.3f %.3f) V, expected (%.3f %.3f) V; heading "
+              "RMS %.4f rad offset-free, %.4f rad plain\n",
+              camera.d[0], camera.d[1], exact.d[0], exact.d[1], expected[0], expected[1],
+              camera.heading_rms_rad, plain.heading_rms_rad);
+  EXPECT_LT((camera.d - expected).cwiseAbs().maxCoeff(), 0.05);
+  EXPECT_LT((exact.d - expected).cwiseAbs().maxCoeff(), 0.01);
+  EXPECT_EQ(plain.d, WheeledModel::Input::Zero());
+  EXPECT_LT(camera.heading_rms_rad, 0.5 * plain.heading_rms_rad);
+}
+
+}  // namespace
+}  // namespace drhc

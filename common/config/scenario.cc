@@ -298,8 +298,16 @@ Scenario LoadScenario(const std::string& path) {
     }
     fv.model = p->second->model;
     fv.simulated = p->second->simulated;
-    fv.state_filter =
-        Choice(v, "state_filter", fv.model == "hovercraft", {{"kalman", true}, {"none", false}});
+    fv.state_filter = Choice(v, "state_filter",
+                             fv.model == "hovercraft" ? StateFilter::kKalman
+                             : fv.model == "wheeled"  ? StateFilter::kOffsetFree
+                                                      : StateFilter::kNone,
+                             {{"kalman", StateFilter::kKalman},
+                              {"offset_free", StateFilter::kOffsetFree},
+                              {"none", StateFilter::kNone}});
+    if (fv.state_filter == StateFilter::kOffsetFree && fv.model != "wheeled") {
+      v.Fail("state_filter", "offset_free takes an input offset, which only the wheeled model has");
+    }
     if (!s.testbed.vision.nodes.count(fv.id)) {
       v.Fail("id", "vehicle " + std::to_string(fv.id) +
                        " has no vision_emulator.nodes entry (its node's address)");

@@ -77,6 +77,8 @@ struct FormationEdge {
   double weight = 1.0;  // scales this edge's P and K (beyond the thesis: (61) weighs all alike)
 };
 
+enum class StateFilter { kNone, kKalman, kOffsetFree };
+
 struct FleetVehicle {
   int id = 0;
   int index = 1;      // i of (88): 1-based position in fleet.vehicles
@@ -85,11 +87,13 @@ struct FleetVehicle {
   std::optional<ReferenceSpec> reference;  // leaders
   std::vector<FormationEdge> neighbours;   // followers
   bool simulated = false;                  // mixed reality: exact state, inputs applied directly
-  // `state_filter: kalman | none`: the node's own state from Kalman-filtered
-  // camera poses (CameraFilter, common/rhc/state_estimate.h) or from each
-  // measurement as it is (the thesis's finite differences). Default: kalman
-  // for hovercraft, none for the others (see the README for why).
-  bool state_filter = false;
+  // `state_filter: kalman | offset_free | none`: the node's own state from
+  // Kalman-filtered camera poses (CameraFilter, common/rhc/state_estimate.h),
+  // the same with an input disturbance estimated and predicted with
+  // (offset-free), or each measurement as it is (the thesis's finite
+  // differences). Default: kalman for hovercraft, none for the others (see
+  // the README for why).
+  StateFilter state_filter = StateFilter::kNone;
   std::optional<InputSchedule> schedule;  // open_loop
   bool validation_run = false;            // open_loop: held out of identification (sysid)
   // The controller's (and state estimator's) model parameters where they

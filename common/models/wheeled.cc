@@ -26,8 +26,9 @@ WheeledModel::State WheeledModel::f(const State& x, const Input& u) const {
   dx[kX] = v * std::cos(x[kTheta]);
   dx[kY] = v * std::sin(x[kTheta]);
   dx[kTheta] = R / (2.0 * p.half_axle_m) * (x[kOmegaR] - x[kOmegaL]);
-  dx[kOmegaL] = p.a1_left * u[0] - p.a2_left * x[kOmegaL] - p.a3_left * Sgn(x[kOmegaL]);
-  dx[kOmegaR] = p.a1_right * u[1] - p.a2_right * x[kOmegaR] - p.a3_right * Sgn(x[kOmegaR]);
+  const Input ue = u + input_offset_;
+  dx[kOmegaL] = p.a1_left * ue[0] - p.a2_left * x[kOmegaL] - p.a3_left * Sgn(x[kOmegaL]);
+  dx[kOmegaR] = p.a1_right * ue[1] - p.a2_right * x[kOmegaR] - p.a3_right * Sgn(x[kOmegaR]);
   return dx;
 }
 
@@ -54,7 +55,8 @@ void WheeledModel::Jacobians(const State& x, const Input& /*u*/, StateJacobian* 
 void WheeledModel::ApplyStiction(const State& before, const Input& u, State* after) const {
   if (friction_ != Friction::kDiscontinuous) return;
   const Params& p = params_;
-  const double drive[2] = {p.a1_left * u[0], p.a1_right * u[1]};
+  const Input ue = u + input_offset_;
+  const double drive[2] = {p.a1_left * ue[0], p.a1_right * ue[1]};
   const double coulomb[2] = {p.a3_left, p.a3_right};
   const int index[2] = {kOmegaL, kOmegaR};
   for (int i = 0; i < 2; ++i) {

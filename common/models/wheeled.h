@@ -47,6 +47,11 @@ class WheeledModel {
   Input InputUpper() const { return Input::Constant(params_.voltage_limit_v); }
   const Params& params() const { return params_; }
   Friction friction() const { return friction_; }
+  // An offset the motors add to every input, f(x, u + d) (V): the input
+  // disturbance an offset-free estimator learns (CameraFilter); zero for the
+  // plant.
+  void set_input_offset(const Input& d) { input_offset_ = d; }
+  const Input& input_offset() const { return input_offset_; }
 
  private:
   double Sgn(double w) const;
@@ -55,6 +60,7 @@ class WheeledModel {
   Params params_;
   Friction friction_;
   double eps_;
+  Input input_offset_ = Input::Zero();
 };
 
 }  // namespace drhc

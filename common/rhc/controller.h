@@ -150,6 +150,19 @@ class RhcController {
   const RhcProblem& problem() const { return problem_; }
   const ControllerConfig& config() const { return cfg_; }
   int consecutive_failures() const { return consecutive_failures_; }
+  // The input disturbance d the estimator learned (offset-free control): the
+  // horizon is predicted with f(x, u + d), for models that take one.
+  void set_input_offset(const typename Model::Input& d) {
+    if constexpr (requires(Model m, Param p) {
+                    m.set_input_offset(d);
+                    p.set_model(m);
+                  }) {
+      model_.set_input_offset(d);
+      Model m = param_.model();
+      m.set_input_offset(d);
+      param_.set_model(m);
+    }
+  }
   // For tests and overload experiments: change the per-solve budget.
   void set_time_budget_s(double s) { solver_.set_time_budget_s(s); }
 

@@ -87,9 +87,13 @@ class NodeCore {
                                 : ActuatorLink{sc.testbed.radio.latency_s +
                                                    0.5 / sc.testbed.radio.channel.frame_hz,
                                                sc.testbed.radio.channel.rate_limit_v_per_s},
-                   CameraFilter{me.state_filter && !me.simulated,
+                   // A simulated vehicle's exact state is not filtered; offset-free
+                   // it still has d estimated.
+                   CameraFilter{(me.state_filter == StateFilter::kKalman && !me.simulated) ||
+                                    me.state_filter == StateFilter::kOffsetFree,
                                 sc.testbed.vision.camera.sigma_position_m,
-                                sc.testbed.vision.camera.sigma_angle_rad}),
+                                sc.testbed.vision.camera.sigma_angle_rad,
+                                me.state_filter == StateFilter::kOffsetFree}),
         log_(log) {
     if (me.reference) {
       ctx_.reference =
@@ -177,6 +181,7 @@ class NodeCore {
     const std::int64_t t_plan = retarded ? t_s + period_us_ : t_s;
     const std::optional<State> x = estimator_.At(t_plan);
     if (!x) return std::nullopt;
+    if (estimator_.offset_free()) controller_.set_input_offset(estimator_.input_offset());
     bool any_neighbour = me_.neighbours.empty();
     std::ostringstream ids, ages, states;
     for (std::size_t i = 0; i < me_.neighbours.size(); ++i) {

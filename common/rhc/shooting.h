@@ -114,6 +114,7 @@ class ShootingParameterization : public Parameterization {
   }
 
   const Model& model() const { return model_; }
+  void set_model(const Model& m) { model_ = m; }
   const HorizonConfig& config() const { return cfg_; }
   const SplineBasis& basis() const { return basis_; }
 

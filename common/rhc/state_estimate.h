@@ -111,10 +111,26 @@ inline AngleModel::State ProcessNoise(const AngleModel&) {
 // sigma_position_m and sigma_angle_rad; a floor of 0.1 mm and 1 mrad keeps
 // the update well-posed when the emulator's noise is off). Off: each
 // measurement is taken as it is.
+//
+// Offset-free (input_disturbance): the filter also estimates an offset d
+// the actuators add to every input, f(x, u + d), a random walk of
+// kDisturbanceNoiseV per √s starting from 0 ± kDisturbanceInitialV, and the
+// controller predicts its horizon with it. It absorbs what the nominal model
+// gets wrong in steady state (a motor gain off by its identification bound)
+// where a fast state forgets any correction within a frame: a wheel settles
+// in 1/a2 ≈ 46 ms. Only models that take an input offset (wheeled).
 struct CameraFilter {
   bool enabled = false;
   double sigma_position_m = 0.002;
   double sigma_angle_rad = 0.01;
+  bool input_disturbance = false;
+};
+inline constexpr double kDisturbanceNoiseV = 0.1, kDisturbanceInitialV = 0.5;
+
+// Whether a model takes an input offset (WheeledModel::set_input_offset).
+template <class Model>
+concept TakesInputOffset = requires(Model m, typename Model::Input d) {
+  m.set_input_offset(d);
 };
 
 // What lies between a sent command and the vehicle's motors, as the
@@ -131,7 +147,9 @@ class StateEstimator {
  public:
   using State = typename Model::State;
   using Input = typename Model::Input;
-  using Covariance = Eigen::Matrix<double, Model::kNx, Model::kNx>;
+  // The filter's state: the model's, then the input disturbance d.
+  static constexpr int kNa = Model::kNx + Model::kNu;
+  using Covariance = Eigen::Matrix<double, kNa, kNa>;
 
   StateEstimator(Model nominal, bool compensate_delay, ActuatorLink link = {},
                  CameraFilter filter = {})
@@ -139,6 +157,7 @@ class StateEstimator {
         compensate_(compensate_delay),
         link_(link),
         filter_(filter),
+        disturbance_(filter.enabled && filter.input_disturbance && TakesInputOffset<Model>),
         delay_us_(static_cast<std::int64_t>(std::llround(link.delay_s * 1e6))) {}
 
   // A camera measurement. Filtered: the estimate at the previous capture is
@@ -157,11 +176,19 @@ class StateEstimator {
     Correct(z, &x);
     latest_.emplace(m.capture_time_us, x);
   }
-  // An exact state at time_us (a simulated vehicle's plant truth).
+  // An exact state at time_us (a simulated vehicle's plant truth), taken as
+  // it is. Offset-free, the filter still learns d from how far the
+  // prediction from the last one missed it.
   void OnExactState(const State& x, std::int64_t time_us) {
     if (latest_ && time_us <= latest_->first) return;
+    if (disturbance_ && latest_ && filtered_) {
+      const State predicted = Predict(latest_->second, latest_->first, time_us, &P_);
+      CorrectExact(x, predicted);
+    } else if (disturbance_) {
+      StartFilter();
+    }
     latest_.emplace(time_us, x);
-    filtered_ = false;
+    filtered_ = disturbance_;
   }
   // A plan whose inputs apply from effective_s (global s) on: on the fly,
   // when it was sent (the previous plan until then); retarded, at its start.
@@ -181,6 +208,9 @@ class StateEstimator {
   }
   // The filter's covariance at the latest capture (zero when unfiltered).
   const Covariance& covariance() const { return P_; }
+  // The estimated input disturbance d (V; zero unless offset-free).
+  const Input& input_offset() const { return d_; }
+  bool offset_free() const { return disturbance_; }
 
  private:
   static constexpr auto kRows = PoseRows<Model>::kRows;
@@ -203,8 +233,16 @@ class StateEstimator {
         typename Model::StateJacobian A;
         typename Model::InputJacobian B;
         x = Rk4Step(model_, x, u, h, &A, &B);
-        *P = A * *P * A.transpose();
-        P->diagonal() += q;
+        // [x; d]⁺ = [A B; 0 I] [x; d]: d enters as an input.
+        Covariance F = Covariance::Identity();
+        F.template topLeftCorner<Model::kNx, Model::kNx>() = A;
+        if (disturbance_) F.template topRightCorner<Model::kNx, Model::kNu>() = B;
+        *P = F * *P * F.transpose();
+        P->diagonal().template head<Model::kNx>() += q;
+        if (disturbance_) {
+          P->diagonal().template tail<Model::kNu>().array() +=
+              kDisturbanceNoiseV * kDisturbanceNoiseV * h;
+        }
       } else {
         x = Rk4Step(model_, x, u, h);
       }
@@ -215,8 +253,13 @@ class StateEstimator {
   // camera's differences give them, with what a second of process noise
   // builds up as their uncertainty.
   void StartFilter() {
-    P_ = ProcessNoise(model_).asDiagonal();
+    P_.setZero();
+    P_.diagonal().template head<Model::kNx>() = ProcessNoise(model_);
     for (int i = 0; i < kM; ++i) P_(kRows[i], kRows[i]) = PoseVariance(i);
+    if (disturbance_) {
+      P_.diagonal().template tail<Model::kNu>().setConstant(kDisturbanceInitialV *
+                                                            kDisturbanceInitialV);
+    }
     filtered_ = true;
   }
   double PoseVariance(int i) const {
@@ -226,7 +269,7 @@ class StateEstimator {
   }
   // The Kalman update with the measured pose rows of z (Joseph form).
   void Correct(const State& z, State* x) {
-    Eigen::Matrix<double, kM, Model::kNx> H = Eigen::Matrix<double, kM, Model::kNx>::Zero();
+    Eigen::Matrix<double, kM, kNa> H = Eigen::Matrix<double, kM, kNa>::Zero();
     Eigen::Matrix<double, kM, 1> innovation;
     Eigen::Matrix<double, kM, kM> R = Eigen::Matrix<double, kM, kM>::Zero();
     for (int i = 0; i < kM; ++i) {
@@ -237,11 +280,35 @@ class StateEstimator {
     // The heading modulo 2π: the camera wraps it to (−π, π].
     innovation[kM - 1] = std::remainder(innovation[kM - 1], 2.0 * std::numbers::pi);
     const Eigen::Matrix<double, kM, kM> S = H * P_ * H.transpose() + R;
-    const Eigen::Matrix<double, Model::kNx, kM> K = P_ * H.transpose() * S.inverse();
-    *x += K * innovation;
+    const Eigen::Matrix<double, kNa, kM> K = P_ * H.transpose() * S.inverse();
+    const Eigen::Matrix<double, kNa, 1> step = K * innovation;
+    *x += step.template head<Model::kNx>();
+    if (disturbance_) {
+      d_ += step.template tail<Model::kNu>();
+      if constexpr (TakesInputOffset<Model>) model_.set_input_offset(d_);
+    }
     // Back onto the camera's branch of the heading.
     const int th = kRows[kM - 1];
     (*x)[th] = z[th] + std::remainder((*x)[th] - z[th], 2.0 * std::numbers::pi);
+    const Covariance I_KH = Covariance::Identity() - K * H;
+    P_ = I_KH * P_ * I_KH.transpose() + K * R * K.transpose();
+  }
+  // The Kalman update of d with a full, exact state z against the prediction
+  // (σ 1e-6 in each state's unit, to keep the update well-posed); the state
+  // itself becomes z.
+  void CorrectExact(const State& z, const State& predicted) {
+    constexpr double kExactSigma = 1e-6;
+    Eigen::Matrix<double, Model::kNx, kNa> H = Eigen::Matrix<double, Model::kNx, kNa>::Zero();
+    H.template leftCols<Model::kNx>().setIdentity();
+    State innovation = z - predicted;
+    const int th = kRows[kM - 1];
+    innovation[th] = std::remainder(innovation[th], 2.0 * std::numbers::pi);
+    const typename Model::StateJacobian R =
+        Model::StateJacobian::Identity() * (kExactSigma * kExactSigma);
+    const typename Model::StateJacobian S = H * P_ * H.transpose() + R;
+    const Eigen::Matrix<double, kNa, Model::kNx> K = P_ * H.transpose() * S.inverse();
+    d_ += (K * innovation).template tail<Model::kNu>();
+    if constexpr (TakesInputOffset<Model>) model_.set_input_offset(d_);
     const Covariance I_KH = Covariance::Identity() - K * H;
     P_ = I_KH * P_ * I_KH.transpose() + K * R * K.transpose();
   }
@@ -267,6 +334,8 @@ class StateEstimator {
   bool compensate_;
   ActuatorLink link_;
   CameraFilter filter_;
+  bool disturbance_;  // offset-free: d is estimated
+  Input d_ = Input::Zero();
   std::int64_t delay_us_;
   std::optional<std::pair<std::int64_t, State>> latest_;  // (capture µs, state)
   bool filtered_ = false;                                 // latest_ is a filter estimate

@@ -129,7 +129,15 @@ ControllerConfig WheeledFollowerController(const std::vector<double>& r_ij_m) {
   ControllerConfig c = WheeledCircleController({});
   c.cost = CostConfig{};  // no reference: (57) with the leader's effort weight
   c.cost.effort_c = WheeledCircleController({}).cost.effort_c;
-  for (double r : r_ij_m) c.cost.formation.push_back({r, 1.0, 1.0});
+  // P = K = 10 instead of (61)'s 1, and the terminal term against the
+  // neighbour's predicted position at t + T, not at t as (57) writes it:
+  // with the offset-free estimator (the nodes' default for wheeled vehicles,
+  // StateFilter::kOffsetFree) the models are right and the leader keeps to
+  // its reference at full speed; against it K = 1 and the literal terminal
+  // leave the followers 2-3.5 cm off (wheeled_formation_3, lockstep seed 1;
+  // P = K = 3: 1.55 cm worst edge, 10: 0.26 cm).
+  for (double r : r_ij_m) c.cost.formation.push_back({r, 10.0, 10.0});
+  c.cost.formation_terminal_at_end = true;
   // Beyond (57): heading alignment with the neighbours' motion (see
   // HeadingAlignmentTerm). Without it followers now and then turn round on
   // the spot and the gap opens by 20 cm, even with exact states; 0.03 s/m²

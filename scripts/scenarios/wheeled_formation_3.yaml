@@ -5,10 +5,9 @@
 # the formation term is smoothed at zero distance (FormationTerm), so that
 # start is well defined. wheeled_formation_3_camera runs them through the
 # camera and radio.
-# Beyond (61): the followers' terminal weight K is 3 instead of 1. With K = 1
-# the worst edge ends at 1.9-3.3 cm over seeds 1-4 in lockstep, with K = 3 at
-# 0.9-1.5 cm (K = 10 starts missing deadlines). Through the camera K = 3 is
-# worse (worst edge 5.4-5.8 cm), so wheeled_formation_3_camera keeps K = 1.
+# The followers use the wheeled follower preset, beyond (61): P = K = 10 and
+# the terminal term against the neighbours at t + T, with the offset-free
+# state estimate (README). Lockstep seeds 1-2: worst edge 0.26 cm.
 #   scripts/experiment wheeled_formation_3 [--lockstep]
 duration_s: 30
 seed: 1
@@ -55,6 +54,5 @@ fleet:
   rhc: {horizon_s: 1.0, period_s: 0.1, control_points: 4, interpolation_points: 50}  # (58)
   vehicles:
     - {id: 1, role: leader, reference: {type: circle76}}
-    - {id: 2, role: follower, neighbours: [{id: 1, r_ij: 0.1}], weights: {formation_terminal_weight: 3}}
-    - {id: 3, role: follower, neighbours: [{id: 1, r_ij: 0.1}, {id: 2, r_ij: 0.1}],
-       weights: {formation_terminal_weight: 3}}
+    - {id: 2, role: follower, neighbours: [{id: 1, r_ij: 0.1}]}
+    - {id: 3, role: follower, neighbours: [{id: 1, r_ij: 0.1}, {id: 2, r_ij: 0.1}]}

@@ -2,8 +2,11 @@
 # all through the emulated camera and radio, as on the testbed (beyond the
 # thesis, whose Fig.84-89 are simulations): the leader tracks the circle
 # (76) with (75); follower 2 keeps r_ij = 0.1 m to 1, follower 3 to 1 and 2
-# (57)/(61). All three start at the same point (77); the formation term is
-# smoothed at zero distance (FormationTerm), so that start is well defined.
+# (57)/(61). Three real vehicles cannot start at one point, as (77) puts
+# them: the leader starts at (77), the followers in their places of the
+# triangle behind it (through the camera the coincident start made follower
+# 2 chase the leader's full-speed reverse from a random side, and its solves
+# took 40-50 iterations for 2 s: 40 missed deadlines at seed 2).
 #   scripts/experiment wheeled_formation_3_camera [--lockstep]
 duration_s: 30
 seed: 1
@@ -15,8 +18,8 @@ plant_sim:
   log: plant.csv
   vehicles:      # (77)
     - {id: 1, model: wheeled, initial_state: [2.37, 0.88, 0, 0, 0], parameter_seed: 1}
-    - {id: 2, model: wheeled, initial_state: [2.37, 0.88, 0, 0, 0], parameter_seed: 2}
-    - {id: 3, model: wheeled, initial_state: [2.37, 0.88, 0, 0, 0], parameter_seed: 3}
+    - {id: 2, model: wheeled, initial_state: [2.2834, 0.93, 0, 0, 0], parameter_seed: 2}
+    - {id: 3, model: wheeled, initial_state: [2.2834, 0.83, 0, 0, 0], parameter_seed: 3}
 vision_emulator:
   address: 127.0.0.1:9102
   rate_hz: 25

@@ -4,15 +4,14 @@
 # 4 5 6, every edge r_ij = 0.1 m. The leader tracks the circle (76) with
 # (75); each follower keeps (57)/(61) to its neighbours. They start in
 # formation behind the leader at (77)'s point.
-# Beyond (57)/(61), three changes that close the gap to the leader (lockstep,
-# seeds 1-4: mean edge error 1.6 cm, worst edge 3.3 cm; as written 7.0-7.7 cm
-# and 22-26 cm, the followers' cluster trailing the leader):
-#   - the followers' terminal term compares with each neighbour's predicted
-#     position at t + T (formation_terminal: neighbour_at_end), not at t:
-#     the leader, which keeps no formation term, moves 0.75 m in a horizon;
-#   - the two edges to the leader weigh 3 (the leader pulls five followers
-#     through two edges against seven among themselves);
-#   - the followers' terminal weight K is 3 (worst edge 3.5-6.3 cm with 1).
+# Beyond (57)/(61): the wheeled follower preset (P = K = 10, terminal
+# against the neighbours at t + T, offset-free state estimate; README) and
+# edge weights that keep the front triangle 1-2-3 stiff: the two edges to
+# the leader, which keeps no formation term and pulls five followers through
+# them, and the edge 2-3 weigh 3. Lockstep seeds 1-5: worst edge 0.46-1.44
+# cm. With the edges to the leader alone weighed, vehicles 2 and 3 now and
+# then settle on one spot (edge 2-3 at 9 cm, seed 3); with none weighed the
+# cluster trails the leader by 5 cm.
 #   scripts/experiment wheeled_formation_6 [--lockstep]
 duration_s: 30
 seed: 1
@@ -71,8 +70,8 @@ fleet:
   rhc: {horizon_s: 1.0, period_s: 0.1, control_points: 4, interpolation_points: 50}  # (58)
   vehicles:
     - {id: 1, role: leader, reference: {type: circle76}}
-    - {id: 2, role: follower, neighbours: [{id: 1, r_ij: 0.1, weight: 3}, {id: 3, r_ij: 0.1}, {id: 4, r_ij: 0.1}, {id: 5, r_ij: 0.1}], weights: {formation_terminal: neighbour_at_end, formation_terminal_weight: 3}}
-    - {id: 3, role: follower, neighbours: [{id: 1, r_ij: 0.1, weight: 3}, {id: 2, r_ij: 0.1}, {id: 5, r_ij: 0.1}, {id: 6, r_ij: 0.1}], weights: {formation_terminal: neighbour_at_end, formation_terminal_weight: 3}}
-    - {id: 4, role: follower, neighbours: [{id: 2, r_ij: 0.1}, {id: 5, r_ij: 0.1}], weights: {formation_terminal: neighbour_at_end, formation_terminal_weight: 3}}
-    - {id: 5, role: follower, neighbours: [{id: 2, r_ij: 0.1}, {id: 3, r_ij: 0.1}, {id: 4, r_ij: 0.1}, {id: 6, r_ij: 0.1}], weights: {formation_terminal: neighbour_at_end, formation_terminal_weight: 3}}
-    - {id: 6, role: follower, neighbours: [{id: 3, r_ij: 0.1}, {id: 5, r_ij: 0.1}], weights: {formation_terminal: neighbour_at_end, formation_terminal_weight: 3}}
+    - {id: 2, role: follower, neighbours: [{id: 1, r_ij: 0.1, weight: 3}, {id: 3, r_ij: 0.1, weight: 3}, {id: 4, r_ij: 0.1}, {id: 5, r_ij: 0.1}]}
+    - {id: 3, role: follower, neighbours: [{id: 1, r_ij: 0.1, weight: 3}, {id: 2, r_ij: 0.1, weight: 3}, {id: 5, r_ij: 0.1}, {id: 6, r_ij: 0.1}]}
+    - {id: 4, role: follower, neighbours: [{id: 2, r_ij: 0.1}, {id: 5, r_ij: 0.1}]}
+    - {id: 5, role: follower, neighbours: [{id: 2, r_ij: 0.1}, {id: 3, r_ij: 0.1}, {id: 4, r_ij: 0.1}, {id: 6, r_ij: 0.1}]}
+    - {id: 6, role: follower, neighbours: [{id: 3, r_ij: 0.1}, {id: 5, r_ij: 0.1}]}
