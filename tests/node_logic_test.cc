@@ -34,7 +34,9 @@ TEST(NodeLogicTest, NeighbourPlansAreReadAtTheirAgeAndGoStaleThenLost) {
   const Eigen::Vector2d p = *t.PositionAt(1, 1'250'000);
   EXPECT_NEAR(p.x(), 0.25, 1e-6);
   EXPECT_NEAR(p.y(), 0.125, 1e-6);
-  EXPECT_NEAR(t.PositionAt(1, 5'000'000)->x(), 1.0, 1e-6);  // held after the plan's end
+  // Past the plan's end (2 s) it goes on at the plan's last velocity.
+  EXPECT_NEAR(t.PositionAt(1, 5'000'000)->x(), 4.0, 1e-5);
+  EXPECT_NEAR(t.PositionAt(1, 5'000'000)->y(), 2.0, 1e-5);
   EXPECT_EQ(t.State(1, 1'200'000), NeighbourState::kFresh);
   EXPECT_EQ(t.State(1, 1'350'000), NeighbourState::kStale);  // > 3 periods
   EXPECT_EQ(t.State(1, 1'600'200), NeighbourState::kLost);   // > 500 ms

@@ -73,8 +73,17 @@ class NeighbourTable {
     const Plan& path = e.path;
     const double t = t_us * 1e-6;
     switch (mode) {
-      case NeighbourPrediction::kSharedPlan:
-        return path.StateAt(t);
+      case NeighbourPrediction::kSharedPlan: {
+        // Past the plan's end (a plan as old as its age ends that much before
+        // t + T; a STALE one much earlier) it goes on at its last velocity
+        // rather than stopping there.
+        const int n = static_cast<int>(path.states.rows());
+        const double end_s = path.start_time_s + (n - 1) * path.dt_s;
+        if (n < 2 || t <= end_s) return path.StateAt(t);
+        const Eigen::Vector2d last = path.states.row(n - 1).transpose();
+        const Eigen::Vector2d v = (last - path.states.row(n - 2).transpose()) / path.dt_s;
+        return Eigen::Vector2d(last + v * (t - end_s));
+      }
       case NeighbourPrediction::kSigmaShift:  // as if it had started σ before it arrived
         return path.StateAt(t - (e.received_us - sigma_us) * 1e-6 + path.start_time_s);
       case NeighbourPrediction::kConstantVelocity: {

@@ -144,6 +144,11 @@ ControllerConfig WheeledFollowerController(const std::vector<double>& r_ij_m) {
   // (0.02-0.1 work; 0.3 and more fight the heading a circle needs) brings
   // wheeled_formation_3 to 1-2 cm per edge. heading_weight: 0 gives (57).
   c.cost.heading_weight = 0.03;
+  // The full Hessian from differences of the exact gradient: with P = K = 10
+  // a follower that has to turn its plan round (the start of (77), a
+  // neighbour going STALE) needs 35-40 Gauss-Newton iterations, a missed
+  // deadline; this way 14 ms at p99 (wheeled_formation_3, lockstep).
+  c.solver.hessian = HessianMode::kGradientDifferences;
   return c;
 }
 
