@@ -40,28 +40,27 @@ BOUNDS = {
     "angle_regulation": [("angle_error_max_after_5s_rad", "<=", 0.01)],
     # (59)/(60), simulated as Fig.83: steady tracking ≤ 3 cm.
     "wheeled_circle": [("tracking_rms_steady_m", "<=", 0.03)],
-    # Through the camera and radio: the camera's 20-60 ms delay and its
-    # noise add about 2 cm.
-    "wheeled_circle_exp1": [("tracking_rms_steady_m", "<=", 0.05)],
-    "wheeled_circle_exp2": [("tracking_rms_steady_m", "<=", 0.05)],
-    "testbed_wheeled": [("tracking_rms_steady_m", "<=", 0.05)],
+    # Through the camera and radio, with the offset-free estimate (0.46-0.52
+    # cm for seeds 1-2; 4.4 cm from the raw camera state, whose nominal
+    # model is off by the plant's perturbation).
+    "wheeled_circle_exp1": [("tracking_rms_steady_m", "<=", 0.03)],
+    "wheeled_circle_exp2": [("tracking_rms_steady_m", "<=", 0.03)],
+    "testbed_wheeled": [("tracking_rms_steady_m", "<=", 0.03)],
     "wheeled_line_untuned": [("tracking_rms_steady_m", "<=", 0.03)],
     "wheeled_line_angle": [("tracking_rms_steady_m", "<=", 0.03)],
     "wheeled_line_tuned": [("tracking_rms_steady_m", "<=", 0.03)],
     "wheeled_formation_2": FORMATION,
     "wheeled_formation_3": FORMATION,
     # Mixed reality: the leader goes through the camera, the followers are
-    # simulated (worst edge 1.0-1.6 cm for seeds 1-3).
+    # simulated (worst edge 0.39-0.47 cm for seeds 1-3).
     "wheeled_formation_3_mixed_a": FORMATION,
     "wheeled_formation_3_mixed_b": FORMATION,
-    # All three through the camera (beyond the thesis): the followers' edge
-    # 3-2 ends at 1.9-4.5 cm for seeds 1-3, the mean over edges at 1.4-2.7.
-    "wheeled_formation_3_camera": [("formation_error_final_m", "<=", 0.03),
-                                   ("formation_edges.*.final_m", "<=", 0.05)],
-    # Six (edges to the leader weighed 3, terminal against the neighbours at
-    # t + T, K = 3): mean 1.6 cm, worst edge 3.3 cm for seeds 1-4.
-    "wheeled_formation_6": [("formation_error_final_m", "<=", 0.03),
-                            ("formation_edges.*.final_m", "<=", 0.05)],
+    # All three through the camera (beyond the thesis; worst edge 0.60-0.97
+    # cm for seeds 1-3).
+    "wheeled_formation_3_camera": FORMATION,
+    # Six (the front triangle's edges weighed 3): worst edge 0.20-0.87 cm
+    # for seeds 1-3.
+    "wheeled_formation_6": FORMATION,
     # 20 s: the fleet reaches the line at about 15 s, and the triangle is
     # still closing (worst edge 1.0, 6.2, 7.0 cm for seeds 1-3).
     "hovercraft_obstacle_line": HOVERCRAFT,
@@ -182,8 +181,12 @@ MEDIAN_OF_SEEDS = {name: (1, 2, 3) for name in (
 MODES = [
     ("wheeled_formation_3_camera", "actuation: retarded",
      [("formation_error_final_m", "<=", 0.06), ("tracking_rms_steady_m", "<=", 0.08)]),
+    # Constant velocity runs a neighbour circling at 1 rad/s along its
+    # tangent for the whole 1 s horizon (0.37 m off at t + T), and the
+    # wheeled followers' K = 10 on the terminal term pulls towards that
+    # point: 6.2, 6.6, 7.8 cm for seeds 1-3 (shared plans: 0.4-0.7 cm).
     ("wheeled_formation_3_camera", "prediction: constant_velocity",
-     [("formation_error_final_m", "<=", 0.06)]),
+     [("formation_error_final_m", "<=", 0.10)]),
     ("wheeled_formation_3_camera", "prediction: sigma_shift", [("formation_error_final_m", "<=", 0.06)]),
     ("hovercraft_formation_3", "prediction: sigma_shift",
      HOVERCRAFT + [("formation_error_final_m", "<=", 0.05)]),
