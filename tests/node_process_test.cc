@@ -63,9 +63,10 @@ TEST(NodeProcessTest, WheeledLeaderTracksTheCircleThroughCameraAndRadio) {
   }
   const double rms = std::sqrt(sum / n);
   std::printf("steps %zu, tracking RMS over the last 8 s: %.4f m\n", err.size(), rms);
-  // Measured 3.7-3.8 cm here (lockstep, seed 1: 4.2 cm); the bound catches a
-  // loop that does not track (tens of cm) or keeps losing its radio.
-  EXPECT_LT(rms, 0.07);
+  // The thesis's 3 cm: measured 0.47-0.64 cm here with the offset-free estimate
+  // (3.7-3.8 cm from the raw camera state); the bound catches a loop that
+  // does not track or keeps losing its radio.
+  EXPECT_LT(rms, 0.03);
   // While the node runs, the radio never falls back to neutral: one Command
   // per period, later or earlier by the solve-time jitter, stays within T_cmd.
   const double last_step_us = err.back().first * 1e6;
