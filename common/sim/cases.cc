@@ -144,11 +144,12 @@ ControllerConfig WheeledFollowerController(const std::vector<double>& r_ij_m) {
   // (0.02-0.1 work; 0.3 and more fight the heading a circle needs) brings
   // wheeled_formation_3 to 1-2 cm per edge. heading_weight: 0 gives (57).
   c.cost.heading_weight = 0.03;
-  // The full Hessian from differences of the exact gradient: with P = K = 10
-  // a follower that has to turn its plan round (the start of (77), a
-  // neighbour going STALE) needs 35-40 Gauss-Newton iterations, a missed
-  // deadline; this way 14 ms at p99 (wheeled_formation_3, lockstep).
-  c.solver.hessian = HessianMode::kGradientDifferences;
+  // Gauss-Newton, as the leader. Scenarios whose followers start on top of
+  // each other, (77), use the Hessian from gradient differences instead
+  // (wheeled_formation_3): there a follower turns its plan round in its
+  // first steps and Gauss-Newton needs 35-40 iterations, a missed deadline.
+  // Not by default: it costs 8 gradients an iteration, and many nodes on
+  // two cores then run into the 50 ms budget (a chain of 16: 104 times).
   return c;
 }
 

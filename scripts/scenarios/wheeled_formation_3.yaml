@@ -7,7 +7,10 @@
 # camera and radio.
 # The followers use the wheeled follower preset, beyond (61): P = K = 10 and
 # the terminal term against the neighbours at t + T, with the offset-free
-# state estimate (README). Lockstep seeds 1-2: worst edge 0.26 cm.
+# state estimate (README). From the coincident start a follower turns its
+# plan round in its first steps, where Gauss-Newton needs 35-40 iterations
+# (a missed deadline): these followers solve with the Hessian from gradient
+# differences. Lockstep seeds 1-3: worst edge 0.22-1.68 cm.
 #   scripts/experiment wheeled_formation_3 [--lockstep]
 duration_s: 30
 seed: 1
@@ -54,5 +57,7 @@ fleet:
   rhc: {horizon_s: 1.0, period_s: 0.1, control_points: 4, interpolation_points: 50}  # (58)
   vehicles:
     - {id: 1, role: leader, reference: {type: circle76}}
-    - {id: 2, role: follower, neighbours: [{id: 1, r_ij: 0.1}]}
-    - {id: 3, role: follower, neighbours: [{id: 1, r_ij: 0.1}, {id: 2, r_ij: 0.1}]}
+    - {id: 2, role: follower, neighbours: [{id: 1, r_ij: 0.1}],
+       solver: {hessian: gradient_differences}}
+    - {id: 3, role: follower, neighbours: [{id: 1, r_ij: 0.1}, {id: 2, r_ij: 0.1}],
+       solver: {hessian: gradient_differences}}

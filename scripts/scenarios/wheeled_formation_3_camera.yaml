@@ -6,7 +6,10 @@
 # them: the leader starts at (77), the followers in their places of the
 # triangle behind it (through the camera the coincident start made follower
 # 2 chase the leader's full-speed reverse from a random side, and its solves
-# took 40-50 iterations for 2 s: 40 missed deadlines at seed 2).
+# took 40-50 iterations for 2 s: 40 missed deadlines at seed 2). The
+# followers solve with the Hessian from gradient differences, as in
+# wheeled_formation_3 (with Gauss-Newton one 39-iteration solve at 0.2 s,
+# seed 2).
 #   scripts/experiment wheeled_formation_3_camera [--lockstep]
 duration_s: 30
 seed: 1
@@ -53,5 +56,7 @@ fleet:
   rhc: {horizon_s: 1.0, period_s: 0.1, control_points: 4, interpolation_points: 50}  # (58)
   vehicles:
     - {id: 1, role: leader, reference: {type: circle76}}
-    - {id: 2, role: follower, neighbours: [{id: 1, r_ij: 0.1}]}
-    - {id: 3, role: follower, neighbours: [{id: 1, r_ij: 0.1}, {id: 2, r_ij: 0.1}]}
+    - {id: 2, role: follower, neighbours: [{id: 1, r_ij: 0.1}],
+       solver: {hessian: gradient_differences}}
+    - {id: 3, role: follower, neighbours: [{id: 1, r_ij: 0.1}, {id: 2, r_ij: 0.1}],
+       solver: {hessian: gradient_differences}}

@@ -1,10 +1,7 @@
 # Mixed reality (Fig.96-97): the leader is a vehicle under the camera and
 # radio, tracking the circle (76) with (75); followers 2 and 3 are simulated
 # vehicles (exact state, inputs applied directly) keeping r_ij = 0.1 m in a
-# triangle with P = K = 1.5 (79). Their solver uses the Gauss-Newton Hessian
-# instead of the follower preset's gradient differences: with these weak
-# weights the latter stops at acceptable points 1-8.6 cm off (seeds 1-3),
-# Gauss-Newton ends at 0.4-0.5 cm. All three start at (77).
+# triangle with P = K = 1.5 (79). All three start at (77).
 #   scripts/experiment wheeled_formation_3_mixed_a
 duration_s: 30
 seed: 1
@@ -52,8 +49,6 @@ fleet:
   vehicles:
     - {id: 1, role: leader, reference: {type: circle76}}
     - {id: 2, role: follower, neighbours: [{id: 1, r_ij: 0.1}],
-       weights: {formation_weight: 1.5, formation_terminal_weight: 1.5},
-       solver: {hessian: gauss_newton}}     # (79)
+       weights: {formation_weight: 1.5, formation_terminal_weight: 1.5}}     # (79)
     - {id: 3, role: follower, neighbours: [{id: 1, r_ij: 0.1}, {id: 2, r_ij: 0.1}],
-       weights: {formation_weight: 1.5, formation_terminal_weight: 1.5},
-       solver: {hessian: gauss_newton}}
+       weights: {formation_weight: 1.5, formation_terminal_weight: 1.5}}

@@ -1,7 +1,6 @@
 # Mixed reality, second run (Fig.98-99): as wheeled_formation_3_mixed_a (the
 # leader under the camera and radio on (76) with (75), followers 2 and 3
-# simulated in a triangle at r_ij = 0.1 m with P = K = 1.5 (79), on the
-# Gauss-Newton Hessian), from (78).
+# simulated in a triangle at r_ij = 0.1 m with P = K = 1.5 (79)), from (78).
 #   scripts/experiment wheeled_formation_3_mixed_b [--lockstep]
 duration_s: 30
 seed: 1
@@ -26,8 +25,6 @@ fleet:
   vehicles:
     - {id: 1, role: leader, reference: {type: circle76}}
     - {id: 2, role: follower, neighbours: [{id: 1, r_ij: 0.1}],
-      weights: {formation_weight: 1.5, formation_terminal_weight: 1.5},
-      solver: {hessian: gauss_newton}}   # (79)
+      weights: {formation_weight: 1.5, formation_terminal_weight: 1.5}}   # (79)
     - {id: 3, role: follower, neighbours: [{id: 1, r_ij: 0.1}, {id: 2, r_ij: 0.1}],
-      weights: {formation_weight: 1.5, formation_terminal_weight: 1.5},
-      solver: {hessian: gauss_newton}}
+      weights: {formation_weight: 1.5, formation_terminal_weight: 1.5}}

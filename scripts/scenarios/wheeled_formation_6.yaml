@@ -11,10 +11,10 @@
 # them, and the edge 2-3 weigh 3. Lockstep seeds 1-5: worst edge 0.46-1.44
 # cm. With the edges to the leader alone weighed, vehicles 2 and 3 now and
 # then settle on one spot (edge 2-3 at 9 cm, seed 3); with none weighed the
-# cluster trails the leader by 5 cm. The followers solve on the Gauss-Newton
-# Hessian: the preset's gradient differences cost 8 gradients an iteration,
-# and six nodes on two cores then took 28-38 ms per solve (p50) and ran into
-# the 50 ms budget 204 times in a 30 s process run.
+# cluster trails the leader by 5 cm. Gauss-Newton (the preset): with the
+# Hessian from gradient differences, 8 gradients an iteration, six nodes on
+# two cores took 28-38 ms per solve (p50) and ran into the 50 ms budget 204
+# times in a 30 s process run.
 #   scripts/experiment wheeled_formation_6 [--lockstep]
 duration_s: 30
 seed: 1
@@ -73,8 +73,8 @@ fleet:
   rhc: {horizon_s: 1.0, period_s: 0.1, control_points: 4, interpolation_points: 50}  # (58)
   vehicles:
     - {id: 1, role: leader, reference: {type: circle76}}
-    - {id: 2, role: follower, neighbours: [{id: 1, r_ij: 0.1, weight: 3}, {id: 3, r_ij: 0.1, weight: 3}, {id: 4, r_ij: 0.1}, {id: 5, r_ij: 0.1}], solver: {hessian: gauss_newton}}
-    - {id: 3, role: follower, neighbours: [{id: 1, r_ij: 0.1, weight: 3}, {id: 2, r_ij: 0.1, weight: 3}, {id: 5, r_ij: 0.1}, {id: 6, r_ij: 0.1}], solver: {hessian: gauss_newton}}
-    - {id: 4, role: follower, neighbours: [{id: 2, r_ij: 0.1}, {id: 5, r_ij: 0.1}], solver: {hessian: gauss_newton}}
-    - {id: 5, role: follower, neighbours: [{id: 2, r_ij: 0.1}, {id: 3, r_ij: 0.1}, {id: 4, r_ij: 0.1}, {id: 6, r_ij: 0.1}], solver: {hessian: gauss_newton}}
-    - {id: 6, role: follower, neighbours: [{id: 3, r_ij: 0.1}, {id: 5, r_ij: 0.1}], solver: {hessian: gauss_newton}}
+    - {id: 2, role: follower, neighbours: [{id: 1, r_ij: 0.1, weight: 3}, {id: 3, r_ij: 0.1, weight: 3}, {id: 4, r_ij: 0.1}, {id: 5, r_ij: 0.1}]}
+    - {id: 3, role: follower, neighbours: [{id: 1, r_ij: 0.1, weight: 3}, {id: 2, r_ij: 0.1, weight: 3}, {id: 5, r_ij: 0.1}, {id: 6, r_ij: 0.1}]}
+    - {id: 4, role: follower, neighbours: [{id: 2, r_ij: 0.1}, {id: 5, r_ij: 0.1}]}
+    - {id: 5, role: follower, neighbours: [{id: 2, r_ij: 0.1}, {id: 3, r_ij: 0.1}, {id: 4, r_ij: 0.1}, {id: 6, r_ij: 0.1}]}
+    - {id: 6, role: follower, neighbours: [{id: 3, r_ij: 0.1}, {id: 5, r_ij: 0.1}]}
