@@ -158,9 +158,7 @@ class RhcController {
                     p.set_model(m);
                   }) {
       model_.set_input_offset(d);
-      Model m = param_.model();
-      m.set_input_offset(d);
-      param_.set_model(m);
+      param_.set_model(model_);  // both are the nominal model
     }
   }
   // For tests and overload experiments: change the per-solve budget.

@@ -165,30 +165,28 @@ class StateEstimator {
   // them) and corrected by the measured pose; the first measurement starts
   // it with the camera's own velocities. Older than the estimate: ignored.
   void OnMeasurement(const wire::Measurement& m) {
-    if (latest_ && m.capture_time_us <= latest_->first) return;
+    if (latest_ && m.capture_time_us <= latest_->time_us) return;
     const State z = StateFromCamera(model_, m);
-    if (!filter_.enabled || !latest_ || !filtered_) {
-      latest_.emplace(m.capture_time_us, z);
+    if (!filter_.enabled || !latest_) {
       if (filter_.enabled) StartFilter();
+      SetLatest(m.capture_time_us, z);
       return;
     }
-    State x = Predict(latest_->second, latest_->first, m.capture_time_us, &P_);
-    Correct(z, &x);
-    latest_.emplace(m.capture_time_us, x);
+    State x = Predict(*latest_, m.capture_time_us, &P_);
+    CorrectPose(z, &x);
+    SetLatest(m.capture_time_us, x);
   }
   // An exact state at time_us (a simulated vehicle's plant truth), taken as
   // it is. Offset-free, the filter still learns d from how far the
   // prediction from the last one missed it.
   void OnExactState(const State& x, std::int64_t time_us) {
-    if (latest_ && time_us <= latest_->first) return;
-    if (disturbance_ && latest_ && filtered_) {
-      const State predicted = Predict(latest_->second, latest_->first, time_us, &P_);
-      CorrectExact(x, predicted);
+    if (latest_ && time_us <= latest_->time_us) return;
+    if (disturbance_ && latest_) {
+      CorrectExact(x, Predict(*latest_, time_us, &P_));
     } else if (disturbance_) {
       StartFilter();
     }
-    latest_.emplace(time_us, x);
-    filtered_ = disturbance_;
+    SetLatest(time_us, x);
   }
   // A plan whose inputs apply from effective_s (global s) on: on the fly,
   // when it was sent (the previous plan until then); retarded, at its start.
@@ -199,12 +197,12 @@ class StateEstimator {
   // State at t_us (global µs); nullopt before the first measurement.
   std::optional<State> At(std::int64_t t_us) const {
     if (!latest_) return std::nullopt;
-    if (!compensate_) return latest_->second;
-    return Predict(latest_->second, latest_->first, t_us, nullptr);
+    if (!compensate_) return latest_->x;
+    return Predict(*latest_, t_us, nullptr);
   }
   std::optional<std::int64_t> measurement_age_us(std::int64_t now_us) const {
     if (!latest_) return std::nullopt;
-    return now_us - latest_->first;
+    return now_us - latest_->time_us;
   }
   // The filter's covariance at the latest capture (zero when unfiltered).
   const Covariance& covariance() const { return P_; }
@@ -216,18 +214,33 @@ class StateEstimator {
   static constexpr auto kRows = PoseRows<Model>::kRows;
   static constexpr int kM = static_cast<int>(kRows.size());
 
-  // x from from_us to to_us in 1 ms steps with the actuator output then:
-  // the commands sent, delayed by the link and rate-limited. The output at
-  // from_us comes from running the link over the settling time before it.
-  // With P, the covariance goes along: P ← A P Aᵀ + Q h per step.
-  State Predict(State x, std::int64_t from_us, std::int64_t to_us, Covariance* P) const {
+  // The latest state (a measurement, an exact state, or the filter's
+  // estimate at that instant) and the actuator output then, which every
+  // prediction from it starts with.
+  struct Latest {
+    std::int64_t time_us = 0;
+    State x;
+    Input u;
+  };
+  // The output at time_us comes from running the link over the settling
+  // time before it. It is fixed once latest_ is: a command in force before
+  // a capture was sent before it, so before its frame arrived.
+  void SetLatest(std::int64_t time_us, const State& x) {
     constexpr std::int64_t kSettleUs = 200'000;
-    std::int64_t t = from_us - kSettleUs;
+    std::int64_t t = time_us - kSettleUs;
     Input u = Commanded(t - delay_us_);
-    for (; t < from_us; t += kStepUs) u = LinkStep(u, t);
+    for (; t < time_us; t += kStepUs) u = LinkStep(u, t);
+    latest_ = Latest{time_us, x, u};
+  }
+  // The latest state predicted to to_us in 1 ms steps with the actuator
+  // output then: the commands sent, delayed by the link and rate-limited.
+  // With P, the covariance goes along: P ← F P Fᵀ + Q h per step.
+  State Predict(const Latest& from, std::int64_t to_us, Covariance* P) const {
+    State x = from.x;
+    Input u = from.u;
     const double h = kStepUs * 1e-6;
     const State q = ProcessNoise(model_) * h;
-    for (; t < to_us; t += kStepUs) {
+    for (std::int64_t t = from.time_us; t < to_us; t += kStepUs) {
       u = LinkStep(u, t);  // the output over [t, t + step)
       if (P != nullptr) {
         typename Model::StateJacobian A;
@@ -260,15 +273,31 @@ class StateEstimator {
       P_.diagonal().template tail<Model::kNu>().setConstant(kDisturbanceInitialV *
                                                             kDisturbanceInitialV);
     }
-    filtered_ = true;
   }
   double PoseVariance(int i) const {
     const double s = i == kM - 1 ? std::max(filter_.sigma_angle_rad, 1e-3)
                                  : std::max(filter_.sigma_position_m, 1e-4);
     return s * s;
   }
-  // The Kalman update with the measured pose rows of z (Joseph form).
-  void Correct(const State& z, State* x) {
+  // The Kalman update of P for a measurement H·[x; d] with noise R (Joseph
+  // form); returns the correction K·innovation, whose d part it applies.
+  template <int M>
+  Eigen::Matrix<double, kNa, 1> Update(const Eigen::Matrix<double, M, kNa>& H,
+                                       const Eigen::Matrix<double, M, M>& R,
+                                       const Eigen::Matrix<double, M, 1>& innovation) {
+    const Eigen::Matrix<double, M, M> S = H * P_ * H.transpose() + R;
+    const Eigen::Matrix<double, kNa, M> K = P_ * H.transpose() * S.inverse();
+    const Covariance I_KH = Covariance::Identity() - K * H;
+    P_ = I_KH * P_ * I_KH.transpose() + K * R * K.transpose();
+    const Eigen::Matrix<double, kNa, 1> step = K * innovation;
+    if (disturbance_) {
+      d_ += step.template tail<Model::kNu>();
+      if constexpr (TakesInputOffset<Model>) model_.set_input_offset(d_);
+    }
+    return step;
+  }
+  // The measured pose rows of z against the prediction x.
+  void CorrectPose(const State& z, State* x) {
     Eigen::Matrix<double, kM, kNa> H = Eigen::Matrix<double, kM, kNa>::Zero();
     Eigen::Matrix<double, kM, 1> innovation;
     Eigen::Matrix<double, kM, kM> R = Eigen::Matrix<double, kM, kM>::Zero();
@@ -279,23 +308,13 @@ class StateEstimator {
     }
     // The heading modulo 2π: the camera wraps it to (−π, π].
     innovation[kM - 1] = std::remainder(innovation[kM - 1], 2.0 * std::numbers::pi);
-    const Eigen::Matrix<double, kM, kM> S = H * P_ * H.transpose() + R;
-    const Eigen::Matrix<double, kNa, kM> K = P_ * H.transpose() * S.inverse();
-    const Eigen::Matrix<double, kNa, 1> step = K * innovation;
-    *x += step.template head<Model::kNx>();
-    if (disturbance_) {
-      d_ += step.template tail<Model::kNu>();
-      if constexpr (TakesInputOffset<Model>) model_.set_input_offset(d_);
-    }
+    *x += Update<kM>(H, R, innovation).template head<Model::kNx>();
     // Back onto the camera's branch of the heading.
     const int th = kRows[kM - 1];
     (*x)[th] = z[th] + std::remainder((*x)[th] - z[th], 2.0 * std::numbers::pi);
-    const Covariance I_KH = Covariance::Identity() - K * H;
-    P_ = I_KH * P_ * I_KH.transpose() + K * R * K.transpose();
   }
-  // The Kalman update of d with a full, exact state z against the prediction
-  // (σ 1e-6 in each state's unit, to keep the update well-posed); the state
-  // itself becomes z.
+  // A full, exact state z against the prediction (σ 1e-6 in each state's
+  // unit keeps the update well-posed): only d is learned, the state becomes z.
   void CorrectExact(const State& z, const State& predicted) {
     constexpr double kExactSigma = 1e-6;
     Eigen::Matrix<double, Model::kNx, kNa> H = Eigen::Matrix<double, Model::kNx, kNa>::Zero();
@@ -303,14 +322,9 @@ class StateEstimator {
     State innovation = z - predicted;
     const int th = kRows[kM - 1];
     innovation[th] = std::remainder(innovation[th], 2.0 * std::numbers::pi);
-    const typename Model::StateJacobian R =
-        Model::StateJacobian::Identity() * (kExactSigma * kExactSigma);
-    const typename Model::StateJacobian S = H * P_ * H.transpose() + R;
-    const Eigen::Matrix<double, kNa, Model::kNx> K = P_ * H.transpose() * S.inverse();
-    d_ += (K * innovation).template tail<Model::kNu>();
-    if constexpr (TakesInputOffset<Model>) model_.set_input_offset(d_);
-    const Covariance I_KH = Covariance::Identity() - K * H;
-    P_ = I_KH * P_ * I_KH.transpose() + K * R * K.transpose();
+    const Eigen::Matrix<double, Model::kNx, Model::kNx> R =
+        Eigen::Matrix<double, Model::kNx, Model::kNx>::Identity() * (kExactSigma * kExactSigma);
+    Update<Model::kNx>(H, R, innovation);
   }
   // The newest plan in force at t_us (global µs), at t_us.
   Input Commanded(std::int64_t t_us) const {
@@ -337,8 +351,7 @@ class StateEstimator {
   bool disturbance_;  // offset-free: d is estimated
   Input d_ = Input::Zero();
   std::int64_t delay_us_;
-  std::optional<std::pair<std::int64_t, State>> latest_;  // (capture µs, state)
-  bool filtered_ = false;                                 // latest_ is a filter estimate
+  std::optional<Latest> latest_;
   Covariance P_ = Covariance::Zero();
   std::deque<std::pair<double, Plan>> commanded_;  // (in force from, plan)
 };
