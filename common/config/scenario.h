@@ -91,8 +91,8 @@ struct FleetVehicle {
   // Kalman-filtered camera poses (CameraFilter, common/rhc/state_estimate.h),
   // the same with an input disturbance estimated and predicted with
   // (offset-free), or each measurement as it is (the thesis's finite
-  // differences). Default: kalman for hovercraft, none for the others (see
-  // the README for why).
+  // differences). Default: kalman for hovercraft, offset_free for wheeled
+  // vehicles, none for the angle model (the README says why).
   StateFilter state_filter = StateFilter::kNone;
   std::optional<InputSchedule> schedule;  // open_loop
   bool validation_run = false;            // open_loop: held out of identification (sysid)

@@ -11,9 +11,10 @@
 // pose noise, central differences carry ≈ 3.5 cm/s of velocity noise, and
 // a hovercraft holding its place 10 cm from its neighbours chases it (the
 // followers of hovercraft_formation_3 turn at ≈ 1 rad/s on average at rest;
-// with noise-free poses they hold still within 1 mm). A simulated vehicle
-// (mixed reality) gets its exact state from the plant instead
-// (OnExactState), and is predicted the same way, unfiltered.
+// with noise-free poses they hold still within 1 mm); offset-free, it also
+// learns an input disturbance (see CameraFilter). A simulated vehicle (mixed
+// reality) gets its exact state from the plant instead (OnExactState), taken
+// as it is and predicted the same way; offset-free, it too has d learned.
 #pragma once
 
 #include <Eigen/Dense>
