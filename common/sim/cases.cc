@@ -149,7 +149,8 @@ ControllerConfig WheeledFollowerController(const std::vector<double>& r_ij_m) {
   // (wheeled_formation_3): there a follower turns its plan round in its
   // first steps and Gauss-Newton needs 35-40 iterations, a missed deadline.
   // Not by default: it costs 8 gradients an iteration, and many nodes on
-  // two cores then run into the 50 ms budget (a chain of 16: 104 times).
+  // two cores then run into the 50 ms budget (wheeled_formation_6 on it:
+  // 170 times in a 30 s process run).
   return c;
 }
 

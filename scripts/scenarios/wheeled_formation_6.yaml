@@ -13,8 +13,8 @@
 # then settle on one spot (edge 2-3 at 9 cm, seed 3); with none weighed the
 # cluster trails the leader by 5 cm. Gauss-Newton (the preset): with the
 # Hessian from gradient differences, 8 gradients an iteration, six nodes on
-# two cores took 28-38 ms per solve (p50) and ran into the 50 ms budget 204
-# times in a 30 s process run.
+# two cores took 9-51 ms per solve (p50) and ran into the 50 ms budget 170
+# times in a 30 s process run (README).
 #   scripts/experiment wheeled_formation_6 [--lockstep]
 duration_s: 30
 seed: 1
