@@ -1,5 +1,6 @@
 add_library(common
   models/angle.cc
+  models/motor.cc
   models/fan_map.cc
   models/hovercraft.cc
   models/nominal_params.cc

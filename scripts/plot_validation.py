@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Plots of simulated against measured responses of the held-out runs
-(thesis Fig.39-46 and 75-82) from build/bin/sysid's validation_ID.csv in a
+(thesis Fig.39-46 and 75-82; rig motors: φ and ω, Fig.39-40) from build/bin/sysid's validation_ID.csv in a
 run folder, and links them from its sysid.md.
 
 usage: scripts/plot_validation.py RUN_DIR
@@ -29,13 +29,16 @@ def main():
     for f in files:
         rows = list(csv.DictReader(open(f)))
         t = [float(r["t_s"]) for r in rows]
-        fig, axes = plt.subplots(1, 3, figsize=(12, 3.5))
-        for ax, (m, s, label) in zip(axes, (("x", "sim_x", "x (m)"), ("y", "sim_y", "y (m)"),
-                                            ("theta", "sim_theta", "θ (rad)"))):
+        # A rig motor (no position; its θ is the wheel's angle φ, its rate ω,
+        # as Fig.39-40) or a vehicle (x, y, θ and the yaw rate).
+        motor = all(float(r["x"]) == 0.0 and float(r["sim_x"]) == 0.0 for r in rows)
+        panels = ((("theta", "sim_theta", "φ (rad)"), ("rate", "sim_rate", "ω (rad/s)")) if motor
+                  else (("x", "sim_x", "x (m)"), ("y", "sim_y", "y (m)"),
+                        ("theta", "sim_theta", "θ (rad)"), ("rate", "sim_rate", "θ̇ (rad/s)")))
+        fig, axes = plt.subplots(1, len(panels), figsize=(4 * len(panels), 3.5))
+        for ax, (m, s, label) in zip(axes, panels):
             meas = np.array([float(r[m]) for r in rows])
             sim = np.array([float(r[s]) for r in rows])
-            if m == "theta":  # the camera wraps θ to (−π, π]; the simulation does not
-                meas, sim = np.unwrap(meas), np.unwrap(sim)
             ax.plot(t, meas, lw=1, label="measured (camera)")
             ax.plot(t, sim, "--", lw=1, label="simulated (identified)")
             ax.set_xlabel("t (s)")

@@ -1,15 +1,15 @@
 // sysid: least-squares identification (thesis chapters 3-4) from the step
-// tests of an open-loop run folder (scripts/experiment sysid_hovercraft or
-// sysid_wheeled). Per model: every identification data set on its own and
-// all of them stacked (common/sysid/identify.h), the thesis's uncertainty
-// (largest deviation of a data set's estimate from the stacked one) and the
-// fit's standard errors, the held-out runs simulated against their
-// measurements, a table per model (true value, identified ± uncertainty,
-// thesis value) in RUN_DIR/sysid.md and the identified parameters in
-// RUN_DIR/identified_MODEL.yaml, a file a scenario can name as a vehicle's
+// tests of an open-loop run folder (scripts/experiment sysid_hovercraft,
+// sysid_wheeled or sysid_motor). Per model (rig motors: per side): every identification data set on
+// its own and all of them stacked (common/sysid/identify.h), the thesis's uncertainty (largest
+// deviation of a data set's estimate from the stacked one) and the fit's standard errors, the
+// held-out runs simulated against their measurements, a table per model (true value, identified ±
+// uncertainty, thesis value) in RUN_DIR/sysid.md and the identified parameters in
+// RUN_DIR/identified_MODEL.yaml (motor_left, motor_right for the rig), a
+// file a scenario can name as a vehicle's
 // nominal model (fleet.vehicles[].nominal_params).
 //
-//   sysid RUN_DIR [--form integral|derivative] [--window FRAMES]
+//   sysid RUN_DIR [--form integral|derivative] [--window FRAMES] [--kernel FRAMES]
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -27,8 +27,9 @@ namespace {
 using namespace drhc;
 
 constexpr const char* kUsage =
-    "usage: sysid RUN_DIR [--form integral|derivative] [--window FRAMES]\n"
+    "usage: sysid RUN_DIR [--form integral|derivative] [--window FRAMES] [--kernel FRAMES]\n"
     "  integral (default): (44)/(55) integrated over windows of FRAMES camera frames (10);\n"
+    "    rig motors: (43) against a modulating function over --kernel frames (200);\n"
     "  derivative: the thesis's form, derivatives by central differences.\n";
 
 std::string Fixed(double v, int digits = 4) {
@@ -37,16 +38,30 @@ std::string Fixed(double v, int digits = 4) {
   return s.str();
 }
 
-// One model's identification, report and parameter file.
+// What one table identifies: the vehicles of a model (a rig motor: of one
+// side), named as the report and the parameter file call them, with the
+// thesis's values.
+template <class Params>
+struct Group {
+  std::string model, title, file_stem;
+  std::string motor_side;  // rig motors only
+  Params thesis;
+  std::string thesis_source;
+};
+
+// One group's identification, report and parameter file.
 template <class Model, class Params>
-void Identify(const Scenario& sc, const std::filesystem::path& dir, const std::string& model,
+void Identify(const Scenario& sc, const std::filesystem::path& dir, const Group<Params>& group,
               const IdOptions& opt, std::ostream& md) {
+  const std::string& model = group.model;
   const ParamFields<Params>& fields = IdentifiedFields(static_cast<const Params*>(nullptr));
   std::vector<IdDataSet> id_sets, val_sets;
   std::vector<int> id_ids, val_ids;
   std::optional<Params> truth;
+  std::map<int, std::string> side;
+  for (const VehicleConfig& pv : sc.testbed.plant.vehicles) side[pv.id] = pv.motor_side;
   for (const FleetVehicle& v : sc.vehicles) {
-    if (v.model != model || !v.schedule) continue;
+    if (v.model != model || !v.schedule || side[v.id] != group.motor_side) continue;
     // An Actuation reaches the plant a link latency after its radio frame
     // and takes effect at the plant's next step (1 ms): against a 50 ms
     // motor time constant that millisecond alone biases a1 and a2 by 2 %.
@@ -66,6 +81,8 @@ void Identify(const Scenario& sc, const std::filesystem::path& dir, const std::s
   const auto identify = [&](const std::vector<IdDataSet>& sets) {
     if constexpr (std::is_same_v<Model, HovercraftModel>) {
       return IdentifyHovercraft(sets, opt);
+    } else if constexpr (std::is_same_v<Model, MotorModel>) {
+      return IdentifyMotor(sets, opt);
     } else {
       const WheeledParams n;
       return IdentifyWheeled(sets, n.wheel_radius_m, n.half_axle_m, opt);
@@ -74,17 +91,18 @@ void Identify(const Scenario& sc, const std::filesystem::path& dir, const std::s
   const ParamSet all = identify(id_sets);
   std::vector<ParamSet> each;
   for (const IdDataSet& s : id_sets) each.push_back(identify({s}));
-  const Params thesis;
-  md << "## " << model << "\n\nIdentification data sets: vehicles";
+  const Params& thesis = group.thesis;
+  md << "## " << group.title << "\n\nIdentification data sets: vehicles";
   for (int id : id_ids) md << ' ' << id;
   md << " of the run (stacked); the true values are the plant's (parameter seed), the thesis's "
-        "the nominal ones (Tables 3 and 6, common/models/nominal_params.h).\n\n"
+        "the nominal ones ("
+     << group.thesis_source << ", common/models/nominal_params.h).\n\n"
      << "| parameter | true | identified | ± spread (thesis) | ± std error | error | thesis |";
   for (int id : id_ids) md << " set " << id << " |";
   md << "\n|---|---|---|---|---|---|---|";
   for (std::size_t i = 0; i < id_ids.size(); ++i) md << "---|";
   md << '\n';
-  std::ofstream params(dir / ("identified_" + model + ".yaml"));
+  std::ofstream params(dir / ("identified_" + group.file_stem + ".yaml"));
   params << "# Identified by build/bin/sysid from " << dir.string() << "\nmodel: " << model << '\n';
   for (const auto& [name, field] : fields) {
     const double t = truth ? (*truth).*field : NAN;
@@ -111,18 +129,19 @@ void Identify(const Scenario& sc, const std::filesystem::path& dir, const std::s
     md << '\n';
   }
   md << '\n';
-  const Model identified(WithIdentified(Params{}, all));
+  const Model identified(WithIdentified(thesis, all));
   for (std::size_t i = 0; i < val_sets.size(); ++i) {
     const ValidationResult r = Validate(identified, val_sets[i]);
     const ValidationResult t = Validate(Model(*truth), val_sets[i]);
     md << "Validation run (vehicle " << val_ids[i] << ", " << Fixed(val_sets[i].back().t_s, 3)
        << " s): position RMS " << Fixed(100 * r.position_rms_m, 3) << " cm, heading RMS "
-       << Fixed(r.heading_rms_rad, 3) << " rad with the identified model; "
-       << Fixed(100 * t.position_rms_m, 3) << " cm, " << Fixed(t.heading_rms_rad, 3)
-       << " rad with the plant's true parameters (what the camera, the radio and the "
-          "friction model leave).\n\n";
+       << Fixed(r.heading_rms_rad, 3) << " rad, rate RMS " << Fixed(r.rate_rms_rad_s, 3)
+       << " rad/s with the identified model; " << Fixed(100 * t.position_rms_m, 3) << " cm, "
+       << Fixed(t.heading_rms_rad, 3) << " rad, " << Fixed(t.rate_rms_rad_s, 3)
+       << " rad/s with the plant's true parameters (what the camera, the radio and the "
+          "friction model leave; the rate is the camera's finite difference).\n\n";
     std::ofstream csv(dir / ("validation_" + std::to_string(val_ids[i]) + ".csv"));
-    csv << "t_s,x,y,theta,sim_x,sim_y,sim_theta\n" << std::setprecision(9);
+    csv << "t_s,x,y,theta,sim_x,sim_y,sim_theta,rate,sim_rate\n" << std::setprecision(9);
     for (const auto& row : r.trace) {
       for (std::size_t c = 0; c < row.size(); ++c) csv << (c ? "," : "") << row[c];
       csv << '\n';
@@ -153,6 +172,8 @@ int main(int argc, char** argv) {
         }
       } else if (a == "--window") {
         opt.window_frames = static_cast<int>(cli::Positive(a, args.Value()));
+      } else if (a == "--kernel") {
+        opt.kernel_frames = static_cast<int>(cli::Positive(a, args.Value()));
       } else if (a.rfind("--", 0) == 0 || !dir_arg.empty()) {
         throw std::invalid_argument("unknown argument '" + a + "'");
       } else {
@@ -169,8 +190,18 @@ int main(int argc, char** argv) {
     const Scenario sc = LoadScenario((dir / "scenario.yaml").string());
     std::ostringstream md;
     md << "# System identification: " << dir.filename().string() << "\n\n";
-    Identify<HovercraftModel, HovercraftParams>(sc, dir, "hovercraft", opt, md);
-    Identify<WheeledModel, WheeledParams>(sc, dir, "wheeled", opt, md);
+    Identify<HovercraftModel, HovercraftParams>(
+        sc, dir, {"hovercraft", "hovercraft (Table 6)", "hovercraft", "", {}, "Table 6"}, opt, md);
+    Identify<WheeledModel, WheeledParams>(
+        sc, dir, {"wheeled", "wheeled (Table 3)", "wheeled", "", {}, "Table 3"}, opt, md);
+    Identify<MotorModel, MotorParams>(sc, dir,
+                                      {"motor", "left motor on the rig (Table 1)", "motor_left",
+                                       "left", MotorParams::Left(), "Table 1"},
+                                      opt, md);
+    Identify<MotorModel, MotorParams>(sc, dir,
+                                      {"motor", "right motor on the rig (Table 2)", "motor_right",
+                                       "right", MotorParams::Right(), "Table 2"},
+                                      opt, md);
     std::ofstream out(dir / "sysid.md");
     out << md.str();
     if (!out.flush()) throw std::runtime_error("cannot write " + (dir / "sysid.md").string());

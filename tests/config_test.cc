@@ -227,5 +227,30 @@ TEST(ScenarioTest, StateFilterDefaultsByModelAndIsNamedWhenBad) {
   }
 }
 
+TEST(ScenarioTest, RigMotorsNameTheirSideAndRunOpenLoopOnly) {
+  const Scenario sc = LoadScenario(DRHC_SCENARIO_DIR "/sysid_motor.yaml");
+  ASSERT_EQ(sc.vehicles.size(), 6u);
+  EXPECT_EQ(sc.vehicles[0].model, "motor");
+  EXPECT_EQ(sc.testbed.plant.vehicles[0].motor_side, "left");
+  EXPECT_EQ(sc.testbed.plant.vehicles[3].motor_side, "right");
+  const std::string text = ScenarioText("sysid_motor");
+  const auto expect_named = [&](const std::string& from, const std::string& to,
+                                const std::vector<std::string>& words) {
+    try {
+      LoadScenario(Write("motor", Replace(text, from, to)));
+      ADD_FAILURE() << to << " loaded";
+    } catch (const std::exception& e) {
+      for (const std::string& w : words) {
+        EXPECT_NE(std::string(e.what()).find(w), std::string::npos) << e.what();
+      }
+    }
+  };
+  expect_named("{id: 1, model: motor, side: left,", "{id: 1, model: motor, side: middle,",
+               {"side", "middle"});
+  expect_named("{id: 1, model: motor, side: left,", "{id: 1, model: motor,", {"side"});
+  expect_named("{id: 1, role: open_loop, schedule: [{from_s: 5, volts: [0.2]}]}",
+               "{id: 1, role: leader, reference: {type: line91}}", {"role", "open_loop"});
+}
+
 }  // namespace
 }  // namespace drhc

@@ -81,6 +81,7 @@ BOUNDS = {
     # what is identified from them).
     "sysid_hovercraft": [],
     "sysid_wheeled": [],
+    "sysid_motor": [],
 }
 
 REQUIRED = ["scenario", "mode", "duration_s", "vehicles", "steps", "tracking_rms_m",

@@ -6,10 +6,12 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 
 #include "common/config/scenario.h"
 #include "common/config/testbed_parts.h"
+#include "common/models/integrate.h"
 #include "common/sim/lockstep_fleet.h"
 #include "common/sysid/identify.h"
 #include "tests/process_util.h"
@@ -132,6 +134,120 @@ TEST(SysidTest, DefaultCameraHovercraftWithinThreeStandardErrorsAndValidates) {
   EXPECT_LT(r.position_rms_m, 0.05);  // the documented bound (README): 5 cm over 20 s
   EXPECT_LT(r.heading_rms_rad, 0.1);
   fs::remove_all(dir);
+}
+
+// The identification data sets (or held-out runs) of a scenario's rig
+// motors of one side, and that side's true parameters.
+std::vector<IdDataSet> MotorDataSets(const Scenario& sc, bool validation, const std::string& side) {
+  std::vector<IdDataSet> out;
+  for (const FleetVehicle& v : sc.vehicles) {
+    const auto pv = std::find_if(sc.testbed.plant.vehicles.begin(), sc.testbed.plant.vehicles.end(),
+                                 [&](const VehicleConfig& c) { return c.id == v.id; });
+    if (v.validation_run != validation || pv->motor_side != side) continue;
+    out.push_back(LoadDataSet(sc.testbed.vision.log, sc.testbed.radio.log, v.id,
+                              sc.testbed.radio.latency_s + sc.testbed.plant.step_s));
+  }
+  return out;
+}
+MotorParams MotorTruth(const Scenario& sc, const std::string& side) {
+  for (const VehicleConfig& v : sc.testbed.plant.vehicles) {
+    if (v.motor_side == side) return std::get<MotorModel>(TrueModel(v)).params();
+  }
+  throw std::runtime_error("no " + side + " motor");
+}
+
+TEST(SysidTest, IdealCameraRecoversTheRigMotorsWithinOnePercent) {
+  const fs::path dir = fs::temp_directory_path() / ("drhc_sysid_m_" + std::to_string(getpid()));
+  const Scenario sc = RunStepTests("sysid_motor", dir, true);
+  for (const std::string side : {"left", "right"}) {
+    const std::vector<IdDataSet> sets = MotorDataSets(sc, false, side);
+    ASSERT_EQ(sets.size(), 2u) << side;  // IC#1, IC#2
+    ExpectIdentified(IdentifyMotor(sets), MotorTruth(sc, side), IdentifiedNames("motor"),
+                     kOnePercent);
+  }
+  fs::remove_all(dir);
+}
+
+TEST(SysidTest, DefaultCameraRigMotorsWithinTheBoundsOfTablesOneAndTwoAndValidate) {
+  const fs::path dir = fs::temp_directory_path() / ("drhc_sysid_mn_" + std::to_string(getpid()));
+  const Scenario sc = RunStepTests("sysid_motor", dir, false);
+  for (const std::string side : {"left", "right"}) {
+    const MotorParamBounds bound =
+        side == "left" ? MotorParamBounds::Left() : MotorParamBounds::Right();
+    const ParamSet id = IdentifyMotor(MotorDataSets(sc, false, side));
+    const MotorParams truth = MotorTruth(sc, side);
+    ExpectIdentified(id, truth, {"a1"}, [&](double, const ParamEstimate&) { return bound.a1; });
+    ExpectIdentified(id, truth, {"a2"}, [&](double, const ParamEstimate&) { return bound.a2; });
+    ExpectIdentified(id, truth, {"a3"}, [&](double, const ParamEstimate&) { return bound.a3; });
+    // The held-out IC#5 (0.5 sin(0.3 t) V, 20 s): the wheel's angle and
+    // speed simulated with the identified parameters against the camera's.
+    const std::vector<IdDataSet> held_out = MotorDataSets(sc, true, side);
+    ASSERT_EQ(held_out.size(), 1u);
+    const ValidationResult r = Validate(MotorModel(WithIdentified(truth, id)), held_out[0]);
+    std::printf("%s IC#5: angle RMS %.4f rad, speed RMS %.3f rad/s\n", side.c_str(),
+                r.heading_rms_rad, r.rate_rms_rad_s);
+    // Documented bounds (README): 0.05 rad on φ (the camera's noise is
+    // 0.01 rad); 0.25 rad/s on ω, whose finite differences alone carry
+    // 0.18 rad/s of the camera's noise.
+    EXPECT_LT(r.heading_rms_rad, 0.05) << side;
+    EXPECT_LT(r.rate_rms_rad_s, 0.25) << side;
+    EXPECT_THROW(IdentifyMotor(held_out), std::invalid_argument) << "a sine is no step test";
+  }
+  fs::remove_all(dir);
+}
+
+// Step tests of one rig motor simulated directly (1 ms RK4, the plant's
+// friction) and seen at 25 Hz with white noise of σ on the wheel's angle,
+// wrapped as the camera wraps it; inputs exact.
+IdDataSet SyntheticStepTest(const MotorModel& m, double volts, double sigma, std::mt19937_64* rng) {
+  std::normal_distribution<double> noise(0.0, sigma);
+  IdDataSet out;
+  MotorModel::State x = MotorModel::State::Zero();
+  constexpr int kStepsPerFrame = 40;
+  for (int frame = 0; frame <= 500; ++frame) {
+    const double t = 0.04 * frame;
+    IdSample s;
+    s.t_s = t;
+    s.theta = std::remainder(x[MotorModel::kPhi] + noise(*rng), 2 * M_PI);
+    s.u[0] = t >= 5.0 ? volts : 0.0;
+    s.u_integral[0] = volts * std::max(0.0, t - 5.0);
+    s.sgn_u_integral[0] = std::max(0.0, t - 5.0);
+    out.push_back(s);
+    for (int k = 0; k < kStepsPerFrame; ++k) {
+      const double tk = t + 1e-3 * k;
+      const MotorModel::Input u(tk >= 5.0 - 1e-9 ? volts : 0.0);
+      const MotorModel::State before = x;
+      x = Rk4Step(m, x, u, 1e-3);
+      m.ApplyStiction(before, u, &x);
+    }
+  }
+  return out;
+}
+
+TEST(SysidTest, RigMotorStandardErrorsMatchTheSpreadOverNoiseDraws) {
+  // The modulating-function rows overlap, so their residuals are
+  // correlated; the reported standard errors must still be about the
+  // estimates' real scatter, not a fraction of it.
+  const MotorModel m(MotorParams::Left());
+  std::mt19937_64 rng(3);
+  const int trials = 40;
+  std::map<std::string, double> sq, reported;
+  for (int t = 0; t < trials; ++t) {
+    const ParamSet id = IdentifyMotor(
+        {SyntheticStepTest(m, 0.2, 0.01, &rng), SyntheticStepTest(m, 0.3, 0.01, &rng)});
+    for (const auto& [name, field] : IdentifiedFields(&m.params())) {
+      const double e = id.at(name).value - m.params().*field;
+      sq[name] += e * e;
+      reported[name] += id.at(name).std_error / trials;
+    }
+  }
+  for (const std::string name : {"a1", "a2", "a3"}) {
+    const double spread = std::sqrt(sq[name] / trials);
+    std::printf("%s: spread %.3g, reported standard error %.3g\n", name.c_str(), spread,
+                reported[name]);
+    EXPECT_GT(spread / reported[name], 0.7) << name;
+    EXPECT_LT(spread / reported[name], 1.4) << name;
+  }
 }
 
 TEST(SysidTest, ABadParameterFileIsNamed) {

@@ -12,6 +12,7 @@
 //     vehicles:
 //       - {id: 1, model: wheeled, initial_state: [1, 1, 0, 0, 0], parameter_seed: 11,
 //          simulated: false}
+//       - {id: 2, model: motor, side: left, initial_state: [0, 0]}   # rig, [ω φ]
 //   vision_emulator:
 //     address: 127.0.0.1:9102
 //     rate_hz: 25, sigma_position_m: 0.002, sigma_angle_rad: 0.01,
@@ -39,7 +40,10 @@ namespace drhc {
 
 struct VehicleConfig {
   int id = 1;
-  std::string model = "wheeled";  // wheeled | hovercraft
+  std::string model = "wheeled";  // wheeled | hovercraft | angle | motor
+  // A motor on the identification rig (model motor): which of the vehicle's
+  // two motors, left (Table 1) or right (Table 2).
+  std::string motor_side;
   std::vector<double> initial_state;
   std::uint64_t parameter_seed = 1;
   // Mixed reality (thesis Fig.96-99): a simulated vehicle bypasses the camera

@@ -9,6 +9,12 @@ VehicleModel TrueModel(const VehicleConfig& v) {
     return WheeledModel(PerturbWithinBounds(WheeledParams{}, v.parameter_seed),
                         Friction::kDiscontinuous);
   }
+  if (v.model == "motor") {
+    const bool left = v.motor_side != "right";
+    return MotorModel(
+        PerturbWithinBounds(left ? MotorParams::Left() : MotorParams::Right(), v.parameter_seed,
+                            left ? MotorParamBounds::Left() : MotorParamBounds::Right()));
+  }
   if (v.model == "angle") return AngleModel(PerturbWithinBounds(AngleParams{}, v.parameter_seed));
   return HovercraftModel(PerturbWithinBounds(HovercraftParams{}, v.parameter_seed));
 }
@@ -20,7 +26,7 @@ int NumInputs(const VehicleConfig& v) {
 bool PoseOfState(const double* s, std::size_t size, Pose* pose) {
   if (size == 5) {
     *pose = {s[0], s[1], s[2]};
-  } else if (size == 2) {  // angle-only [r θ]
+  } else if (size == 2) {  // angle-only [r θ], a rig motor [ω φ]
     *pose = {0.0, 0.0, s[1]};
   } else if (size == 6) {
     *pose = {s[3], s[4], s[5]};

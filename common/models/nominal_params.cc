@@ -36,6 +36,16 @@ HovercraftParams PerturbWithinBounds(const HovercraftParams& nominal, std::uint6
   return p;
 }
 
+MotorParams PerturbWithinBounds(const MotorParams& nominal, std::uint64_t seed,
+                                const MotorParamBounds& b) {
+  std::mt19937_64 rng(seed);
+  MotorParams p = nominal;
+  p.a1 = Uniform(rng, nominal.a1, b.a1);
+  p.a2 = Uniform(rng, nominal.a2, b.a2);
+  p.a3 = Uniform(rng, nominal.a3, b.a3);
+  return p;
+}
+
 AngleParams PerturbWithinBounds(const AngleParams& nominal, std::uint64_t seed,
                                 double relative_bound) {
   std::mt19937_64 rng(seed);

@@ -35,6 +35,28 @@ struct WheeledParamBounds {
   double a1_right = 2.9932, a2_right = 1.758, a3_right = 0.0001;
 };
 
+// One motor off the vehicle, on the rig of section 3.2.1 (MotorModel, (43)):
+// Tables 1 (left) and 2 (right), the mean of the IC#1 and IC#2 columns, as
+// the thesis takes its nominal values. On the vehicle the inertia and the
+// friction grow (section 3.2.2), so WheeledParams (Table 3) differ.
+struct MotorParams {
+  double a1 = 60.51825;           // rad/s² per V (left: (60.0045 + 61.0320)/2)
+  double a2 = 5.184;              // 1/s
+  double a3 = 0.0605;             // rad/s²
+  double voltage_limit_v = 10.0;  // the D/A range, as on the vehicle
+
+  static MotorParams Left() { return {}; }
+  static MotorParams Right() { return {61.6235, 4.971, 0.077}; }
+};
+
+// Error bounds of a rig motor's true parameters: the larger of the two
+// columns' stated bounds in Tables 1 and 2.
+struct MotorParamBounds {
+  double a1 = 0.3083, a2 = 1.073, a3 = 0.003;
+  static MotorParamBounds Left() { return {}; }
+  static MotorParamBounds Right() { return {0.2973, 0.2535, 0.032}; }
+};
+
 // Hovercraft (54), state (83) [u v r x y θ], inputs [U_hM U_hT] in volts.
 //   ṙ = p1·U_hT − p2·r − p3·U_hM,  u̇ = p4·U_hM − p5·u + v·r,  v̇ = −p6·v − u·r.
 // The regressors of (55) are the input voltages, so the fan maps (48)/(53)

@@ -12,6 +12,8 @@ WheeledParams PerturbWithinBounds(const WheeledParams& nominal, std::uint64_t se
                                   const WheeledParamBounds& bounds = {});
 HovercraftParams PerturbWithinBounds(const HovercraftParams& nominal, std::uint64_t seed,
                                      double relative_bound = kHovercraftRelativeBound);
+MotorParams PerturbWithinBounds(const MotorParams& nominal, std::uint64_t seed,
+                                const MotorParamBounds& bounds);
 AngleParams PerturbWithinBounds(const AngleParams& nominal, std::uint64_t seed,
                                 double relative_bound = kAngleRelativeBound);
 

@@ -12,13 +12,15 @@
 
 #include "common/models/angle.h"
 #include "common/models/hovercraft.h"
+#include "common/models/motor.h"
 #include "common/models/wheeled.h"
 
 namespace drhc {
 
 // The angle-only hovercraft (31) is the toy of section 2.5: its camera sees
 // only θ.
-using VehicleModel = std::variant<WheeledModel, HovercraftModel, AngleModel>;
+// A motor on the identification rig (section 3.2.1) is a plant "vehicle" too.
+using VehicleModel = std::variant<WheeledModel, HovercraftModel, AngleModel, MotorModel>;
 
 struct PlantVehicle {
   VehicleModel model;  // true parameters

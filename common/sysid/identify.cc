@@ -206,6 +206,156 @@ ParamSet IdentifyHovercraft(const std::vector<IdDataSet>& sets, const IdOptions&
   return out;
 }
 
+
+namespace {
+
+// The heading unwrapped along the frames (the camera wraps it to (−π, π]).
+std::vector<double> Unwrapped(const IdDataSet& s) {
+  std::vector<double> out(s.size());
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    out[k] =
+        k == 0 ? s[0].theta : out[k - 1] + std::remainder(s[k].theta - s[k - 1].theta, 2 * M_PI);
+  }
+  return out;
+}
+
+// Least squares A θ = b whose target noise is G n with n white (one entry
+// per camera frame): the estimate of SolveLeastSquares, with the standard
+// errors of its covariance σ² (AᵀA)⁻¹ AᵀGGᵀA (AᵀA)⁻¹ and σ² from the
+// residuals, E‖r‖² = σ² tr(M GGᵀ M) with M = I − A(AᵀA)⁻¹Aᵀ.
+LsFit SolveWithCorrelatedNoise(const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
+                               const Eigen::MatrixXd& G) {
+  LsFit fit = SolveLeastSquares(A, b);
+  const Eigen::MatrixXd N = (A.transpose() * A).inverse();
+  const Eigen::MatrixXd M = Eigen::MatrixXd::Identity(A.rows(), A.rows()) - A * N * A.transpose();
+  const Eigen::MatrixXd GG = G * G.transpose();
+  const double trace = (M * GG * M).trace();
+  const Eigen::VectorXd r = A * fit.theta - b;
+  const double sigma2 = trace > 0 ? r.squaredNorm() / trace : 0.0;
+  const Eigen::MatrixXd cov = sigma2 * N * A.transpose() * GG * A * N;
+  fit.std_error = cov.diagonal().cwiseMax(0.0).cwiseSqrt();
+  return fit;
+}
+
+}  // namespace
+
+namespace {
+
+// sgn ω = sgn U needs inputs that do not swing through zero (IdentifyMotor).
+void RequireOneSign(const std::vector<IdDataSet>& sets, int input) {
+  for (const IdDataSet& s : sets) {
+    double lo = 0, hi = 0;
+    for (const IdSample& x : s) {
+      lo = std::min(lo, x.u[input]);
+      hi = std::max(hi, x.u[input]);
+    }
+    // A step from the D/A's half-LSB at zero to −0.4 V reverses the creep
+    // within a millisecond; an input swinging through zero does not.
+    if (lo <= -kMinInputV && hi >= kMinInputV) {
+      throw std::invalid_argument("motor identification takes step tests: an input of " +
+                                  std::to_string(lo) + " to " + std::to_string(hi) +
+                                  " V swings through zero, and then sgn ω is not sgn U");
+    }
+  }
+}
+
+// (43) for one motor against modulating functions (IdentifyMotor): the rows
+// of all data sets, with each row's weights on the frames' angles.
+class ModulatedMotorRows {
+ public:
+  explicit ModulatedMotorRows(int kernel_frames)
+      : L_(std::max(8, kernel_frames)), hop_(std::max(1, L_ / 4)) {}
+
+  // The windows of one data set: the wheel's unwrapped angle per frame and
+  // the input that drives it.
+  void Add(const IdDataSet& s, const std::vector<double>& phi, int input) {
+    for (std::size_t a = 0; a + L_ < s.size(); a += hop_) {
+      const std::size_t b = a + L_;
+      if (!Even(s, a, b)) continue;
+      const double span = s[b].t_s - s[a].t_s, h = span / L_;
+      // Divided by ∫g = 3L/8: means over the window, in the units of (43).
+      const double mean = 3.0 * span / 8.0;
+      Eigen::Vector3d row = Eigen::Vector3d::Zero();
+      double target = 0.0;
+      std::vector<std::pair<int, double>> t2, t1;
+      for (std::size_t k = a; k <= b; ++k) {
+        // Trapezoid weights; g, g' and g'' vanish at both ends, where the
+        // trapezoid rule is then accurate to high order.
+        const double q = ((k == a || k == b) ? 0.5 * h : h) / mean;
+        const double x = M_PI * (s[k].t_s - s[a].t_s) / span, c = M_PI / span;
+        const double sn = std::sin(x), cs = std::cos(x);
+        const double g1 = 4 * sn * sn * sn * cs * c;                                 // g'
+        const double g2 = (12 * sn * sn * cs * cs - 4 * sn * sn * sn * sn) * c * c;  // g''
+        target += q * g2 * phi[k];
+        row[0] -= q * g1 * s[k].u_integral[input];
+        row[1] += q * g1 * phi[k];
+        row[2] += q * g1 * s[k].sgn_u_integral[input];
+        t2.push_back({frames_ + static_cast<int>(k), q * g2});
+        t1.push_back({frames_ + static_cast<int>(k), q * g1});
+      }
+      rows_.push_back(row);
+      targets_.push_back(target);
+      w2_.push_back(std::move(t2));
+      w1_.push_back(std::move(t1));
+    }
+    frames_ += static_cast<int>(s.size());
+  }
+
+  // a1, a2, a3 under the given names; nothing if the input never drove.
+  void Solve(const std::array<std::string, 3>& names, ParamSet* out) const {
+    const int n = static_cast<int>(rows_.size());
+    if (n <= 3) return;
+    Eigen::MatrixXd A(n, 3);
+    Eigen::VectorXd b(n);
+    for (int i = 0; i < n; ++i) {
+      A.row(i) = rows_[i].transpose();
+      b[i] = targets_[i];
+    }
+    if (A.col(0).cwiseAbs().maxCoeff() < kMinInputV) return;
+    const LsFit first = SolveLeastSquares(A, b);
+    // The residual's noise: the target's angles less a2 times the a2
+    // column's (both carry the camera's noise on φ).
+    Eigen::MatrixXd G = Eigen::MatrixXd::Zero(n, frames_);
+    for (int i = 0; i < n; ++i) {
+      for (const auto& [k, w] : w2_[i]) G(i, k) += w;
+      for (const auto& [k, w] : w1_[i]) G(i, k) -= first.theta[1] * w;
+    }
+    const LsFit fit = SolveWithCorrelatedNoise(A, b, G);
+    for (int j = 0; j < 3; ++j) (*out)[names[j]] = {fit.theta[j], fit.std_error[j]};
+  }
+
+ private:
+  int L_, hop_;
+  std::vector<Eigen::Vector3d> rows_;
+  std::vector<double> targets_;
+  std::vector<std::vector<std::pair<int, double>>> w2_, w1_;  // (frame, weight)
+  int frames_ = 0;
+};
+
+}  // namespace
+
+ParamSet IdentifyMotor(const std::vector<IdDataSet>& sets, const IdOptions& opt) {
+  RequireOneSign(sets, 0);
+  ParamSet out;
+  if (opt.form == IdForm::kDerivative) {
+    Equation eq{{"a1", "a2", "a3"}, {}, {}, {true, false, true}};
+    for (const IdDataSet& s : sets) {
+      std::vector<double> w(s.size()), sg(s.size());
+      for (std::size_t k = 0; k < s.size(); ++k) {
+        w[k] = s[k].vtheta;
+        sg[k] = s[k].u[0] > 0 ? 1.0 : s[k].u[0] < 0 ? -1.0 : 0.0;
+      }
+      AddRows(s, {w, {}, {{{}, 1.0, 0}, {w, -1.0, -1, Unwrapped(s)}, {sg, -1.0}}, {0}}, opt, &eq);
+    }
+    Solve(eq, &out);
+    return out;
+  }
+  ModulatedMotorRows rows(opt.kernel_frames);
+  for (const IdDataSet& s : sets) rows.Add(s, Unwrapped(s), 0);
+  rows.Solve({"a1", "a2", "a3"}, &out);
+  return out;
+}
+
 ParamSet IdentifyWheeled(const std::vector<IdDataSet>& sets, double R, double l,
                          const IdOptions& opt) {
   Equation left{{"a1_left", "a2_left", "a3_left"}, {}, {}, {true, false, false}};
@@ -305,7 +455,7 @@ IdDataSet LoadDataSet(const std::string& vision_csv, const std::string& radio_cs
   std::size_t f = 0;
   // ∫ u dt, exact for the piecewise-constant output (each frame holds until
   // the next reaches the plant).
-  Eigen::Vector2d integral = Eigen::Vector2d::Zero();
+  Eigen::Vector2d integral = Eigen::Vector2d::Zero(), sgn_integral = Eigen::Vector2d::Zero();
   double integral_t = NAN;
   std::size_t integral_f = 0;
   for (std::size_t i = 0; i < vision.rows.size(); ++i) {
@@ -339,9 +489,11 @@ IdDataSet LoadDataSet(const std::string& vision_csv, const std::string& radio_cs
       Eigen::Vector2d level = any ? frames[integral_f].second : Eigen::Vector2d::Zero();
       if (std::isnan(level[1])) level[1] = 0.0;
       integral += level * (until - integral_t);
+      sgn_integral += level.cwiseSign() * (until - integral_t);
       integral_t = until;
     }
     s.u_integral = integral;
+    s.sgn_u_integral = sgn_integral;
     out.push_back(s);
   }
   if (out.empty()) {
@@ -371,6 +523,7 @@ std::vector<std::string> IdentifiedNames(const std::string& model) {
   };
   if (model == "hovercraft") add(IdentifiedFields(static_cast<const HovercraftParams*>(nullptr)));
   if (model == "wheeled") add(IdentifiedFields(static_cast<const WheeledParams*>(nullptr)));
+  if (model == "motor") add(IdentifiedFields(static_cast<const MotorParams*>(nullptr)));
   return names;
 }
 
@@ -379,6 +532,12 @@ const ParamFields<WheeledParams>& IdentifiedFields(const WheeledParams*) {
       {"a1_left", &WheeledParams::a1_left},   {"a2_left", &WheeledParams::a2_left},
       {"a3_left", &WheeledParams::a3_left},   {"a1_right", &WheeledParams::a1_right},
       {"a2_right", &WheeledParams::a2_right}, {"a3_right", &WheeledParams::a3_right}};
+  return f;
+}
+
+const ParamFields<MotorParams>& IdentifiedFields(const MotorParams*) {
+  static const ParamFields<MotorParams> f = {
+      {"a1", &MotorParams::a1}, {"a2", &MotorParams::a2}, {"a3", &MotorParams::a3}};
   return f;
 }
 
@@ -398,6 +557,25 @@ HovercraftModel::State StartState<HovercraftModel>(const IdSample& s) {
   x << 0, 0, 0, s.x, s.y, s.theta;
   return x;
 }
+template <>
+MotorModel::State StartState<MotorModel>(const IdSample& s) {
+  return MotorModel::State(0.0, s.theta);
+}
+
+// Where a model keeps the camera's pose and its heading rate; a rig motor
+// has no position (its cross bar's centre stays put).
+template <class Model>
+struct ValidationLayout {
+  static constexpr bool kHasPosition = true;
+  static constexpr PositionIndex kPos = ModelLayout<Model>::kPos;
+  static constexpr int kTheta = ModelLayout<Model>::kTheta;
+};
+template <>
+struct ValidationLayout<MotorModel> {
+  static constexpr bool kHasPosition = false;
+  static constexpr PositionIndex kPos{MotorModel::kPhi, MotorModel::kPhi};
+  static constexpr int kTheta = MotorModel::kPhi;
+};
 
 }  // namespace
 
@@ -405,34 +583,49 @@ template <class Model>
 ValidationResult Validate(const Model& model, const IdDataSet& run) {
   ValidationResult out;
   constexpr double kStep = 1e-3;
+  using Layout = ValidationLayout<Model>;
+  constexpr int th = Layout::kTheta;
   typename Model::State x = StartState<Model>(run.front());
-  constexpr PositionIndex pos = ModelLayout<Model>::kPos;
-  constexpr int th = ModelLayout<Model>::kTheta;
-  double sq_pos = 0, sq_th = 0;
+  const std::vector<double> theta = Unwrapped(run);
+  double sq_pos = 0, sq_th = 0, sq_rate = 0;
   for (std::size_t k = 0; k < run.size(); ++k) {
+    // Over each frame interval the input's mean, exact from the radio's
+    // frames (the plant saw two or so 20 ms radio frames per 40 ms).
+    typename Model::Input u_prev = run[0].u.template head<Model::kNu>();
     if (k > 0) {
-      // The input of the previous frame holds until this one (the radio's
-      // output is piecewise constant on its 20 ms frames; close enough).
-      const typename Model::Input u = run[k - 1].u.head<Model::kNu>();
+      u_prev = ((run[k].u_integral - run[k - 1].u_integral) / (run[k].t_s - run[k - 1].t_s))
+                   .template head<Model::kNu>();
       for (double t = run[k - 1].t_s; t < run[k].t_s - 1e-9; t += kStep) {
         const double h = std::min(kStep, run[k].t_s - t);
         const typename Model::State before = x;
-        x = Rk4Step(model, x, u, h);
-        model.ApplyStiction(before, u, &x);
+        x = Rk4Step(model, x, u_prev, h);
+        model.ApplyStiction(before, u_prev, &x);
       }
     }
-    const double ex = x[pos.x] - run[k].x, ey = x[pos.y] - run[k].y;
-    const double et = std::remainder(x[th] - run[k].theta, 2 * M_PI);
-    sq_pos += ex * ex + ey * ey;
+    double sim_x = 0, sim_y = 0;
+    if constexpr (Layout::kHasPosition) {
+      sim_x = x[Layout::kPos.x];
+      sim_y = x[Layout::kPos.y];
+      const double ex = sim_x - run[k].x, ey = sim_y - run[k].y;
+      sq_pos += ex * ex + ey * ey;
+    }
+    const double et = x[th] - theta[k];
+    const double rate = model.f(x, u_prev)[th];
+    const double er = rate - run[k].vtheta;
     sq_th += et * et;
-    out.trace.push_back({run[k].t_s, run[k].x, run[k].y, run[k].theta, x[pos.x], x[pos.y], x[th]});
+    sq_rate += er * er;
+    out.trace.push_back({run[k].t_s, Layout::kHasPosition ? run[k].x : 0.0,
+                         Layout::kHasPosition ? run[k].y : 0.0, theta[k], sim_x, sim_y, x[th],
+                         run[k].vtheta, rate});
   }
   out.position_rms_m = std::sqrt(sq_pos / run.size());
   out.heading_rms_rad = std::sqrt(sq_th / run.size());
+  out.rate_rms_rad_s = std::sqrt(sq_rate / run.size());
   return out;
 }
 
 template ValidationResult Validate<WheeledModel>(const WheeledModel&, const IdDataSet&);
 template ValidationResult Validate<HovercraftModel>(const HovercraftModel&, const IdDataSet&);
+template ValidationResult Validate<MotorModel>(const MotorModel&, const IdDataSet&);
 
 }  // namespace drhc

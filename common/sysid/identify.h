@@ -42,6 +42,7 @@
 #include <vector>
 
 #include "common/models/hovercraft.h"
+#include "common/models/motor.h"
 #include "common/models/wheeled.h"
 
 namespace drhc {
@@ -61,7 +62,8 @@ struct IdSample {
   double t_s = 0.0;
   double x = 0, y = 0, theta = 0, vx = 0, vy = 0, vtheta = 0;
   Eigen::Vector2d u = Eigen::Vector2d::Zero();
-  Eigen::Vector2d u_integral = Eigen::Vector2d::Zero();  // ∫ u dt from the first frame (V s)
+  Eigen::Vector2d u_integral = Eigen::Vector2d::Zero();      // ∫ u dt from the first frame (V s)
+  Eigen::Vector2d sgn_u_integral = Eigen::Vector2d::Zero();  // ∫ sgn(u) dt (s)
 };
 using IdDataSet = std::vector<IdSample>;  // one vehicle, in time order
 
@@ -76,6 +78,12 @@ enum class IdForm { kDerivative, kIntegral };
 struct IdOptions {
   IdForm form = IdForm::kIntegral;
   int window_frames = 10;  // W of the integral form (0.4 s at 25 Hz)
+  // The rig motor's integral form: the support of its modulating function
+  // (8 s at 25 Hz), windows a quarter of it apart (IdentifyMotor). Shorter
+  // kernels pass more of the camera's noise into the a2 column, which
+  // biases the estimates low (errors in variables): over vision seeds 1-7,
+  // the worst a1 error was 0.76 with 2 s, 0.32 with 4 s, 0.16 with 8 s.
+  int kernel_frames = 200;
 };
 
 // p1..p6 of (54)/(55) from one or more data sets (stacked).
@@ -84,6 +92,28 @@ ParamSet IdentifyHovercraft(const std::vector<IdDataSet>& sets, const IdOptions&
 // sets, with the vehicle's wheel radius R and half axle l_w (m).
 ParamSet IdentifyWheeled(const std::vector<IdDataSet>& sets, double wheel_radius_m,
                          double half_axle_m, const IdOptions& opt = {});
+
+// a1, a2, a3 of (43) for one motor on the rig (MotorModel) from its step
+// tests, the wheel's angle φ seen by the camera (unwrapped here).
+//   derivative (the thesis's (44)): ω̇ = a1 U − a2 ω − a3 sgn ω per frame,
+//     ω the camera's finite-difference rate, ω̇ its central difference.
+//   integral (the default): (43) multiplied by a modulating function g,
+//     g(τ) = sin⁴(π τ / L) over a window of L = kernel_frames frames, and
+//     integrated by parts until no derivative of the data is left (g and g'
+//     vanish at the window's ends):
+//       ∫ g'' φ = a1 (−∫ g' ∫U) − a2 (−∫ g' φ) − a3 (−∫ g' ∫sgn ω),
+//     linear in (a1, a2, a3) like (44), but every term an integral of the
+//     camera's angles (white noise) or of the radio's inputs (exact). Windows
+//     overlap by three quarters; the standard errors account for the
+//     correlation this puts between rows (the angles' noise taken white).
+// sgn ω is taken as sgn U of the radio's output: in a step test from rest
+// the wheel turns with the input's sign from the moment the input arrives
+// (a1 U ≈ 12 rad/s² at 0.2 V against a3 ≈ 0.06 rad/s²; even the D/A's
+// half-LSB at zero, 2.4 mV, beats a3 within Tables 1-2's bounds, and the
+// wheel creeps at about 0.02 rad/s, as the plant shows). A data set whose
+// input changes sign is refused (std::invalid_argument): that is no step
+// test, and sgn ω is unknown near its zero crossings.
+ParamSet IdentifyMotor(const std::vector<IdDataSet>& sets, const IdOptions& opt = {});
 
 // The data set of one vehicle from a run folder's camera log (vision.csv)
 // and radio log (radio.csv): each frame with the radio's output for the
@@ -103,7 +133,9 @@ template <class Params>
 using ParamFields = std::vector<std::pair<std::string, double Params::*>>;
 const ParamFields<HovercraftParams>& IdentifiedFields(const HovercraftParams*);
 const ParamFields<WheeledParams>& IdentifiedFields(const WheeledParams*);
-// Their names for a model ("hovercraft", "wheeled"); empty for any other.
+const ParamFields<MotorParams>& IdentifiedFields(const MotorParams*);
+// Their names for a model ("hovercraft", "wheeled", "motor"); empty for any
+// other.
 std::vector<std::string> IdentifiedNames(const std::string& model);
 
 // The nominal parameters with the identified ones in their place (the rest,
@@ -118,12 +150,14 @@ Params WithIdentified(Params p, const ParamSet& id) {
 
 // Simulated against measured response of a held-out run: the model started
 // from the run's first frame (at rest) and driven by the run's inputs, RK4 at
-// 1 ms; RMS over the frames of the position error (m) and heading error
-// (rad). `trace` (if given) gets one row per frame: t, measured x y θ,
-// simulated x y θ.
+// 1 ms; RMS over the frames of the position error (m), the heading error
+// (rad; a rig motor's wheel angle φ) and the yaw-rate error (rad/s, against
+// the camera's finite-difference rate; a rig motor's ω, as Fig.39-40).
+// `trace` gets one row per frame: t, measured x y θ (θ unwrapped),
+// simulated x y θ, measured and simulated rate.
 struct ValidationResult {
-  double position_rms_m = 0.0, heading_rms_rad = 0.0;
-  std::vector<std::array<double, 7>> trace;
+  double position_rms_m = 0.0, heading_rms_rad = 0.0, rate_rms_rad_s = 0.0;
+  std::vector<std::array<double, 9>> trace;
 };
 template <class Model>
 ValidationResult Validate(const Model& model, const IdDataSet& run);

@@ -1,0 +1,26 @@
+#include "common/models/motor.h"
+
+#include <cmath>
+
+namespace drhc {
+
+MotorModel::State MotorModel::f(const State& x, const Input& u) const {
+  const double w = x[kOmega];
+  // The plant's exact sgn, as the wheeled plant's: zero at rest, where
+  // ApplyStiction holds the wheel unless the drive beats a3.
+  const double sgn = w > 0.0 ? 1.0 : w < 0.0 ? -1.0 : 0.0;
+  return State(params_.a1 * u[0] - params_.a2 * w - params_.a3 * sgn, w);
+}
+
+void MotorModel::Jacobians(const State&, const Input&, StateJacobian* A, InputJacobian* B) const {
+  *A << -params_.a2, 0.0, 1.0, 0.0;
+  *B << params_.a1, 0.0;
+}
+
+void MotorModel::ApplyStiction(const State& before, const Input& u, State* after) const {
+  const double w0 = before[kOmega], w1 = (*after)[kOmega];
+  const bool crossed = (w0 > 0.0 && w1 < 0.0) || (w0 < 0.0 && w1 > 0.0) || w0 == 0.0;
+  if (crossed && std::abs(params_.a1 * u[0]) <= params_.a3) (*after)[kOmega] = 0.0;
+}
+
+}  // namespace drhc
