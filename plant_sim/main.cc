@@ -2,6 +2,7 @@
 // config with RK4 at step_s from the latest Actuation (zero before the first),
 // publishes Truth to vision_emulator at truth_hz, logs ground truth as CSV,
 // counts real-time overruns, and exits cleanly (log flushed) on SIGINT/SIGTERM.
+#include <deque>
 #include <fstream>
 #include <iostream>
 
@@ -43,6 +44,16 @@ int main(int argc, char** argv) {
     std::ofstream log(cfg.plant.log);
     log << kPlantLogHeader << '\n';
     log.precision(9);
+    // Actuations by their arrival (local µs). The stepping below runs behind
+    // the wall clock by up to a timer tick (and catches up in bursts), so an
+    // input applied on arrival would act on plant time before it arrived:
+    // each one takes effect at the first step that starts at or after it.
+    struct Arrived {
+      std::int64_t rx_us;
+      int vehicle;
+      Eigen::VectorXd u;
+    };
+    std::deque<Arrived> arrived;
     ep.Start([&](const wire::Message& m, const net::udp::endpoint&, std::int64_t rx) {
       if (clock.Handle(m, rx)) return;
       if (const auto* a = std::get_if<wire::Actuation>(&m.payload)) {
@@ -52,8 +63,9 @@ int main(int argc, char** argv) {
           return;  // not ours, or the wrong size: ignored (and never trusted)
         }
         if (direct.count(a->vehicle)) return;  // simulated: only its node drives it
-        plant.SetInput(it->second,
-                       Eigen::Map<const Eigen::VectorXd>(a->voltages.data(), a->voltages.size()));
+        arrived.push_back(
+            {rx, it->second,
+             Eigen::Map<const Eigen::VectorXd>(a->voltages.data(), a->voltages.size())});
       } else if (const auto* c = std::get_if<wire::Command>(&m.payload)) {
         const auto ch = direct.find(c->vehicle);
         const auto now = clock.ToGlobal(rx);
@@ -72,6 +84,10 @@ int main(int argc, char** argv) {
       while (sim_local_us + step_us <= now) {
         if (const auto global = clock.ToGlobal(sim_local_us)) {
           for (auto& [id, ch] : direct) plant.SetInput(index[id], ch.Frame(*global));
+        }
+        while (!arrived.empty() && arrived.front().rx_us <= sim_local_us) {
+          plant.SetInput(arrived.front().vehicle, arrived.front().u);
+          arrived.pop_front();
         }
         plant.Advance(cfg.plant.step_s);
         sim_local_us += step_us;

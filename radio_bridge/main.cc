@@ -74,7 +74,9 @@ int main(int argc, char** argv) {
         }
       }
     });
-    loop.Every(std::chrono::milliseconds(1), [&] {
+    // The link's constant latency, to a quarter of a millisecond (a 1 ms
+    // tick spread deliveries over +0..1 ms, which step tests resolve).
+    loop.Every(std::chrono::microseconds(250), [&] {
       const auto now = clock.GlobalNow();
       while (now && !link.empty() && link.front().deliver_us <= *now) {
         ep.Send(link.front().actuation, *now, plant);
