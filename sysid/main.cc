@@ -9,7 +9,7 @@
 // file a scenario can name as a vehicle's
 // nominal model (fleet.vehicles[].nominal_params).
 //
-//   sysid RUN_DIR [--form integral|derivative] [--window FRAMES] [--kernel FRAMES]
+//   sysid RUN_DIR [--form integral|derivative] [--kernel FRAMES]
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -27,9 +27,9 @@ namespace {
 using namespace drhc;
 
 constexpr const char* kUsage =
-    "usage: sysid RUN_DIR [--form integral|derivative] [--window FRAMES] [--kernel FRAMES]\n"
-    "  integral (default): (44)/(55) integrated over windows of FRAMES camera frames (10);\n"
-    "    rig motors: (43) against a modulating function over --kernel frames (200);\n"
+    "usage: sysid RUN_DIR [--form integral|derivative] [--kernel FRAMES]\n"
+    "  integral (default): (43)/(55) against modulating functions over --kernel camera\n"
+    "    frames (200);\n"
     "  derivative: the thesis's form, derivatives by central differences.\n";
 
 std::string Fixed(double v, int digits = 4) {
@@ -170,8 +170,6 @@ int main(int argc, char** argv) {
         } else {
           throw std::invalid_argument("--form must be integral or derivative, got '" + f + "'");
         }
-      } else if (a == "--window") {
-        opt.window_frames = static_cast<int>(cli::Positive(a, args.Value()));
       } else if (a == "--kernel") {
         opt.kernel_frames = static_cast<int>(cli::Positive(a, args.Value()));
       } else if (a.rfind("--", 0) == 0 || !dir_arg.empty()) {
@@ -188,6 +186,13 @@ int main(int argc, char** argv) {
   const std::filesystem::path dir(dir_arg);
   try {
     const Scenario sc = LoadScenario((dir / "scenario.yaml").string());
+    // The camera's σ's weigh position against angle noise in the standard
+    // errors (an ideal camera keeps the defaults' ratio).
+    const VisionConfig& cam = sc.testbed.vision.camera;
+    if (cam.sigma_position_m > 0 || cam.sigma_angle_rad > 0) {
+      opt.sigma_position_m = cam.sigma_position_m;
+      opt.sigma_angle_rad = cam.sigma_angle_rad;
+    }
     std::ostringstream md;
     md << "# System identification: " << dir.filename().string() << "\n\n";
     Identify<HovercraftModel, HovercraftParams>(

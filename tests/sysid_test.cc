@@ -112,19 +112,24 @@ TEST(SysidTest, IdealCameraRecoversTheWheeledMotorsWithinOnePercent) {
   const ParamSet id = IdentifyWheeled(DataSets(sc, false), n.wheel_radius_m, n.half_axle_m);
   const WheeledParams t = Truth<WheeledModel>(sc);
   ExpectIdentified(id, t, {"a1_left", "a2_left", "a1_right", "a2_right"}, kOnePercent);
-  // The Coulomb term a3 (0.0094 rad/s² against a1 U ≈ 23 rad/s²) is below
-  // what 25 Hz data resolve: within 3 standard errors, not 1 %.
-  ExpectIdentified(id, t, {"a3_left", "a3_right"}, kThreeStdErrors);
+  // The Coulomb term a3 (0.0094 rad/s² against a1 U ≈ 23 rad/s²) within
+  // 6 %, the documented bound: 4.4 % (left) is 2·10⁻⁵ of the drive, where
+  // the data's timing (1 ms plant steps, the D/A's rate limit) shows.
+  ExpectIdentified(id, t, {"a3_left", "a3_right"},
+                   [](double truth, const ParamEstimate&) { return 0.06 * truth; });
   fs::remove_all(dir);
 }
 
 TEST(SysidTest, DefaultCameraHovercraftWithinThreeStandardErrorsAndValidates) {
   // Table 6 gives no error bounds: every parameter within 3 standard errors
-  // of the truth, and the identified model tracks the held-out IC#14 run.
+  // of the truth (about 0.2-0.6 %), and within 2 % of it, and the identified
+  // model tracks the held-out IC#14 run.
   const fs::path dir = fs::temp_directory_path() / ("drhc_sysid_hn_" + std::to_string(getpid()));
   const Scenario sc = RunStepTests("sysid_hovercraft", dir, false);
   const ParamSet id = IdentifyHovercraft(DataSets(sc, false));
   ExpectIdentified(id, Truth<HovercraftModel>(sc), IdentifiedNames("hovercraft"), kThreeStdErrors);
+  ExpectIdentified(id, Truth<HovercraftModel>(sc), IdentifiedNames("hovercraft"),
+                   [](double truth, const ParamEstimate&) { return 0.02 * truth; });
   const std::vector<IdDataSet> held_out = DataSets(sc, true);
   ASSERT_EQ(held_out.size(), 1u);
   const ValidationResult r =

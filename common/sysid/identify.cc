@@ -105,9 +105,6 @@ struct Regressor {
   std::vector<double> values;
   double sign = 1.0;
   int input = -1;  // ≥ 0: the column is sign × U_input
-  // The signal's running integral from the first frame, when known better
-  // than the trapezoid rule gives it (a wheel's angle from the poses).
-  std::vector<double> cumulative = {};
 };
 
 // One equation ẏ − c = Σ θ_j regressor_j for one data set, turned into rows.
@@ -120,13 +117,6 @@ struct Signals {
   std::vector<int> exciting_inputs;
 };
 
-// Trapezoid integral of f over frames a..b.
-double Integral(const IdDataSet& s, const std::vector<double>& f, std::size_t a, std::size_t b) {
-  double sum = 0.0;
-  for (std::size_t k = a; k < b; ++k) sum += 0.5 * (f[k] + f[k + 1]) * (s[k + 1].t_s - s[k].t_s);
-  return sum;
-}
-
 // Whether frames a..b are evenly spaced (no dropped frame in the window).
 bool Even(const IdDataSet& s, std::size_t a, std::size_t b) {
   const double h = s[a + 1].t_s - s[a].t_s;
@@ -136,76 +126,28 @@ bool Even(const IdDataSet& s, std::size_t a, std::size_t b) {
   return h > 0;
 }
 
-void AddRows(const IdDataSet& s, const Signals& g, const IdOptions& opt, Equation* eq) {
-  const std::size_t n = s.size();
+// The thesis's rows: one per frame, ẏ by central differences of the
+// camera's (finite-difference) signal.
+void AddDerivativeRows(const IdDataSet& s, const Signals& g, Equation* eq) {
   bool excited = false;
   for (const int i : g.exciting_inputs) {
     for (const IdSample& x : s) excited = excited || std::abs(x.u[i]) >= kMinInputV;
   }
   if (!excited) return;
-  const auto value = [&](const Regressor& r, std::size_t k) {
-    return r.sign * (r.input >= 0 ? s[k].u[r.input] : r.values[k]);
-  };
-  if (opt.form == IdForm::kDerivative) {
-    const auto dy = CentralDifference(s, g.y);
-    for (std::size_t k = 0; k < n; ++k) {
-      if (!dy[k] || !InputSteady(s, k)) continue;
-      Eigen::VectorXd row(g.regressors.size());
-      for (std::size_t j = 0; j < g.regressors.size(); ++j) row[j] = value(g.regressors[j], k);
-      eq->rows.push_back(row);
-      eq->targets.push_back(*dy[k] - (g.c.empty() ? 0.0 : g.c[k]));
-    }
-    return;
-  }
-  const std::size_t w = static_cast<std::size_t>(std::max(1, opt.window_frames));
-  for (std::size_t a = 0; a + w < n; a += w) {
-    const std::size_t b = a + w;
-    if (!Even(s, a, b)) continue;
+  const auto dy = CentralDifference(s, g.y);
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    if (!dy[k] || !InputSteady(s, k)) continue;
     Eigen::VectorXd row(g.regressors.size());
     for (std::size_t j = 0; j < g.regressors.size(); ++j) {
       const Regressor& r = g.regressors[j];
-      row[j] = r.input >= 0 ? r.sign * (s[b].u_integral[r.input] - s[a].u_integral[r.input])
-               : !r.cumulative.empty() ? r.sign * (r.cumulative[b] - r.cumulative[a])
-                                       : r.sign * Integral(s, r.values, a, b);
+      row[j] = r.sign * (r.input >= 0 ? s[k].u[r.input] : r.values[k]);
     }
-    // Divided by the window's length: means over it, in the units of the
-    // derivative form (so the identifiability thresholds read the same).
-    const double span = s[b].t_s - s[a].t_s;
-    eq->rows.push_back(row / span);
-    eq->targets.push_back((g.y[b] - g.y[a] - (g.c.empty() ? 0.0 : Integral(s, g.c, a, b))) / span);
+    eq->rows.push_back(row);
+    eq->targets.push_back(*dy[k] - (g.c.empty() ? 0.0 : g.c[k]));
   }
 }
 
 }  // namespace
-
-ParamSet IdentifyHovercraft(const std::vector<IdDataSet>& sets, const IdOptions& opt) {
-  Equation yaw{{"p1", "p2", "p3"}, {}, {}, {true, false, true}};
-  Equation surge{{"p4", "p5"}, {}, {}, {true, false}};
-  Equation sway{{"p6"}, {}, {}, {false}};
-  for (const IdDataSet& s : sets) {
-    const std::size_t n = s.size();
-    std::vector<double> u(n), v(n), r(n), vr(n), ur(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      const double c = std::cos(s[k].theta), sn = std::sin(s[k].theta);
-      u[k] = c * s[k].vx + sn * s[k].vy;
-      v[k] = -sn * s[k].vx + c * s[k].vy;
-      r[k] = s[k].vtheta;
-      vr[k] = v[k] * r[k];
-      ur[k] = -u[k] * r[k];
-    }
-    // ṙ = p1 U_hT − p2 r − p3 U_hM;  u̇ − v r = p4 U_hM − p5 u;  v̇ + u r = −p6 v.
-    // Sway is driven through u r: it needs the main fans.
-    AddRows(s, {r, {}, {{{}, 1.0, 1}, {r, -1.0}, {{}, -1.0, 0}}, {0, 1}}, opt, &yaw);
-    AddRows(s, {u, vr, {{{}, 1.0, 0}, {u, -1.0}}, {0}}, opt, &surge);
-    AddRows(s, {v, ur, {{v, -1.0}}, {0}}, opt, &sway);
-  }
-  ParamSet out;
-  Solve(yaw, &out);
-  Solve(surge, &out);
-  Solve(sway, &out);
-  return out;
-}
-
 
 namespace {
 
@@ -259,23 +201,34 @@ void RequireOneSign(const std::vector<IdDataSet>& sets, int input) {
   }
 }
 
-// (43) for one motor against modulating functions (IdentifyMotor): the rows
-// of all data sets, with each row's weights on the frames' angles.
-class ModulatedMotorRows {
+// An equation whose left side is an angle's second derivative, φ̈ = Σ θ_j
+// c_j, against modulating functions (IdentifyMotor; the hovercraft's yaw
+// (55), ṙ = θ̈): each column c_j is an input, the sign of an input or the
+// angle's rate, times a sign, and every term is integrated by parts onto g:
+//   ∫ g φ̈ = ∫ g'' φ,   ∫ g U = −∫ g' ∫U,   ∫ g φ̇ = −∫ g' φ.
+// The rows of all data sets, with each row's weights on the frames' angles.
+class ModulatedAngleEquation {
  public:
-  explicit ModulatedMotorRows(int kernel_frames)
-      : L_(std::max(8, kernel_frames)), hop_(std::max(1, L_ / 4)) {}
+  enum class Kind { kInput, kSgnInput, kRate };
+  struct Column {
+    std::string name;
+    Kind kind;
+    int input = 0;  // kInput, kSgnInput
+    double sign = 1.0;
+  };
+  ModulatedAngleEquation(std::vector<Column> columns, int kernel_frames)
+      : columns_(std::move(columns)), L_(std::max(8, kernel_frames)), hop_(std::max(1, L_ / 4)) {}
 
-  // The windows of one data set: the wheel's unwrapped angle per frame and
-  // the input that drives it.
-  void Add(const IdDataSet& s, const std::vector<double>& phi, int input) {
+  // The windows of one data set, with the angle φ per frame (unwrapped).
+  void Add(const IdDataSet& s, const std::vector<double>& phi) {
+    const int p = static_cast<int>(columns_.size());
     for (std::size_t a = 0; a + L_ < s.size(); a += hop_) {
       const std::size_t b = a + L_;
       if (!Even(s, a, b)) continue;
       const double span = s[b].t_s - s[a].t_s, h = span / L_;
-      // Divided by ∫g = 3L/8: means over the window, in the units of (43).
+      // Divided by ∫g = 3L/8: means over the window, in the units of φ̈.
       const double mean = 3.0 * span / 8.0;
-      Eigen::Vector3d row = Eigen::Vector3d::Zero();
+      Eigen::VectorXd row = Eigen::VectorXd::Zero(p);
       double target = 0.0;
       std::vector<std::pair<int, double>> t2, t1;
       for (std::size_t k = a; k <= b; ++k) {
@@ -287,9 +240,13 @@ class ModulatedMotorRows {
         const double g1 = 4 * sn * sn * sn * cs * c;                                 // g'
         const double g2 = (12 * sn * sn * cs * cs - 4 * sn * sn * sn * sn) * c * c;  // g''
         target += q * g2 * phi[k];
-        row[0] -= q * g1 * s[k].u_integral[input];
-        row[1] += q * g1 * phi[k];
-        row[2] += q * g1 * s[k].sgn_u_integral[input];
+        for (int j = 0; j < p; ++j) {
+          const Column& col = columns_[j];
+          const double f = col.kind == Kind::kInput      ? s[k].u_integral[col.input]
+                           : col.kind == Kind::kSgnInput ? s[k].sgn_u_integral[col.input]
+                                                         : phi[k];
+          row[j] -= col.sign * q * g1 * f;
+        }
         t2.push_back({frames_ + static_cast<int>(k), q * g2});
         t1.push_back({frames_ + static_cast<int>(k), q * g1});
       }
@@ -301,8 +258,134 @@ class ModulatedMotorRows {
     frames_ += static_cast<int>(s.size());
   }
 
-  // a1, a2, a3 under the given names; nothing if the input never drove.
-  void Solve(const std::array<std::string, 3>& names, ParamSet* out) const {
+  // The estimates under the columns' names; a column that never moves (an
+  // input no data set drives) is left out, as in Solve.
+  void Solve(ParamSet* out) const {
+    const int n = static_cast<int>(rows_.size());
+    std::vector<int> keep;
+    for (int j = 0; j < static_cast<int>(columns_.size()); ++j) {
+      double m = 0.0;
+      for (const Eigen::VectorXd& r : rows_) m = std::max(m, std::abs(r[j]));
+      if (m >= (columns_[j].kind == Kind::kRate ? kMinState : kMinInputV)) keep.push_back(j);
+    }
+    const int p = static_cast<int>(keep.size());
+    if (p == 0 || n <= p) return;
+    Eigen::MatrixXd A(n, p);
+    Eigen::VectorXd b(n);
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < p; ++j) A(i, j) = rows_[i][keep[j]];
+      b[i] = targets_[i];
+    }
+    const LsFit first = SolveLeastSquares(A, b);
+    // The residual's noise: the target's angles, less each rate column's
+    // (its estimate times its weights on the same angles).
+    Eigen::MatrixXd G = Eigen::MatrixXd::Zero(n, frames_);
+    for (int i = 0; i < n; ++i) {
+      for (const auto& [k, w] : w2_[i]) G(i, k) += w;
+      for (int j = 0; j < p; ++j) {
+        if (columns_[keep[j]].kind != Kind::kRate) continue;
+        for (const auto& [k, w] : w1_[i]) G(i, k) += first.theta[j] * columns_[keep[j]].sign * w;
+      }
+    }
+    const LsFit fit = SolveWithCorrelatedNoise(A, b, G);
+    for (int j = 0; j < p; ++j) {
+      (*out)[columns_[keep[j]].name] = {fit.theta[j], fit.std_error[j]};
+    }
+  }
+
+ private:
+  std::vector<Column> columns_;
+  int L_, hop_;
+  std::vector<Eigen::VectorXd> rows_;
+  std::vector<double> targets_;
+  std::vector<std::vector<std::pair<int, double>>> w2_, w1_;  // (frame, weight)
+  int frames_ = 0;
+};
+
+// The surge and sway equations of (55) turned to the world frame, where they
+// need no yaw rate: with h = (cos θ, sin θ), h⊥ = (−sin θ, cos θ), u = hᵀṗ
+// and v = h⊥ᵀṗ,
+//   p̈ = (u̇ − v r) h + (v̇ + u r) h⊥ = p4 U_hM h − p5 u h − p6 v h⊥,
+// against modulating functions (two rows per window, x and y):
+//   ∫ g'' p = p4 ∫ g U_hM h − p5 ∫ g u h − p6 ∫ g v h⊥.
+// The velocities are the central differences of the camera's positions (as
+// the camera's own). Each row is, to first order, linear in the camera's
+// white noise on x, y (σ_p) and θ (σ_θ), which gives the standard errors as
+// in ModulatedAngleEquation; θ matters most through v, the small sway speed
+// (δv = −u δθ).
+class ModulatedPlanarEquation {
+ public:
+  ModulatedPlanarEquation(int kernel_frames, double sigma_position_m, double sigma_angle_rad)
+      : L_(std::max(8, kernel_frames)),
+        hop_(std::max(1, L_ / 4)),
+        sigma_{sigma_position_m, sigma_position_m, sigma_angle_rad} {}
+
+  void Add(const IdDataSet& s) {
+    const std::size_t n = s.size();
+    if (n < 3) return;
+    bool driven = false;
+    for (const IdSample& x : s) driven = driven || std::abs(x.u[0]) >= kMinInputV;
+    if (!driven) return;  // no main fan: the positions hold only noise
+    const std::vector<double> theta = Unwrapped(s);
+    // The noise of frame k: x at 3(base + k), y at +1, θ at +2.
+    const int base = frames_;
+    for (std::size_t a = 1; a + L_ + 1 < n; a += hop_) {
+      const std::size_t b = a + L_;
+      if (!Even(s, a - 1, b + 1)) continue;
+      const double span = s[b].t_s - s[a].t_s, h = span / L_;
+      const double mean = 3.0 * span / 8.0;
+      Eigen::Matrix<double, 2, 3> rows = Eigen::Matrix<double, 2, 3>::Zero();
+      Eigen::Vector2d target = Eigen::Vector2d::Zero();
+      // Per row i: the noise weights of the target and of each column.
+      std::map<int, double> w[2][4];
+      for (std::size_t k = a; k <= b; ++k) {
+        const double q = ((k == a || k == b) ? 0.5 * h : h) / mean;
+        const double x = M_PI * (s[k].t_s - s[a].t_s) / span, c = M_PI / span;
+        const double sn = std::sin(x), cs = std::cos(x);
+        const double g = sn * sn * sn * sn;
+        const double g2 = (12 * sn * sn * cs * cs - 4 * sn * sn * sn * sn) * c * c;
+        const Eigen::Vector2d hd(std::cos(theta[k]), std::sin(theta[k]));
+        const Eigen::Vector2d hp(-hd[1], hd[0]);
+        const Eigen::Vector2d vel((s[k + 1].x - s[k - 1].x) / (2 * h),
+                                  (s[k + 1].y - s[k - 1].y) / (2 * h));
+        // The input at the frame: the mean of its two frame intervals
+        // (exact integrals from the radio's frames).
+        const double um = (s[k].u_integral[0] - s[k - 1].u_integral[0]) / h;
+        const double up = k < b ? (s[k + 1].u_integral[0] - s[k].u_integral[0]) / h : um;
+        const double U = 0.5 * (um + up);
+        const double u = hd.dot(vel), v = hp.dot(vel);
+        const int kx = 3 * (base + static_cast<int>(k));
+        for (int i = 0; i < 2; ++i) {
+          const double qg = q * g;
+          target[i] += q * g2 * (i == 0 ? s[k].x : s[k].y);
+          rows(i, 0) += qg * U * hd[i];
+          rows(i, 1) -= qg * u * hd[i];
+          rows(i, 2) -= qg * v * hp[i];
+          w[i][0][kx + i] += q * g2;
+          // Through h: ∂h/∂θ = h⊥, ∂h⊥/∂θ = −h, ∂u/∂θ = v, ∂v/∂θ = −u.
+          w[i][1][kx + 2] += qg * U * hp[i];
+          w[i][2][kx + 2] -= qg * (v * hd[i] + u * hp[i]);
+          w[i][3][kx + 2] -= qg * (-u * hp[i] - v * hd[i]);
+          // Through the central differences: u = hᵀ(p_{k+1} − p_{k−1})/2h.
+          for (int j = 0; j < 2; ++j) {
+            const double du = hd[j] / (2 * h), dv = hp[j] / (2 * h);
+            w[i][2][kx + 3 + j] -= qg * hd[i] * du;
+            w[i][2][kx - 3 + j] += qg * hd[i] * du;
+            w[i][3][kx + 3 + j] -= qg * hp[i] * dv;
+            w[i][3][kx - 3 + j] += qg * hp[i] * dv;
+          }
+        }
+      }
+      for (int i = 0; i < 2; ++i) {
+        rows_.push_back(rows.row(i).transpose());
+        targets_.push_back(target[i]);
+        weights_.push_back({w[i][0], w[i][1], w[i][2], w[i][3]});
+      }
+    }
+    frames_ += static_cast<int>(n);
+  }
+
+  void Solve(ParamSet* out) const {
     const int n = static_cast<int>(rows_.size());
     if (n <= 3) return;
     Eigen::MatrixXd A(n, 3);
@@ -311,28 +394,140 @@ class ModulatedMotorRows {
       A.row(i) = rows_[i].transpose();
       b[i] = targets_[i];
     }
-    if (A.col(0).cwiseAbs().maxCoeff() < kMinInputV) return;
     const LsFit first = SolveLeastSquares(A, b);
-    // The residual's noise: the target's angles less a2 times the a2
-    // column's (both carry the camera's noise on φ).
-    Eigen::MatrixXd G = Eigen::MatrixXd::Zero(n, frames_);
+    // The residual b − Aθ: the target's noise less θ_j times column j's, in
+    // units of each noise's σ (so that n is white with unit variance).
+    Eigen::MatrixXd G = Eigen::MatrixXd::Zero(n, 3 * frames_);
     for (int i = 0; i < n; ++i) {
-      for (const auto& [k, w] : w2_[i]) G(i, k) += w;
-      for (const auto& [k, w] : w1_[i]) G(i, k) -= first.theta[1] * w;
+      for (int c = 0; c < 4; ++c) {
+        const double f = c == 0 ? 1.0 : -first.theta[c - 1];
+        for (const auto& [k, wk] : weights_[i][c]) G(i, k) += f * wk * sigma_[k % 3];
+      }
     }
     const LsFit fit = SolveWithCorrelatedNoise(A, b, G);
+    const char* names[3] = {"p4", "p5", "p6"};
     for (int j = 0; j < 3; ++j) (*out)[names[j]] = {fit.theta[j], fit.std_error[j]};
   }
 
  private:
   int L_, hop_;
+  std::array<double, 3> sigma_;
   std::vector<Eigen::Vector3d> rows_;
   std::vector<double> targets_;
-  std::vector<std::vector<std::pair<int, double>>> w2_, w1_;  // (frame, weight)
+  std::vector<std::array<std::map<int, double>, 4>> weights_;
   int frames_ = 0;
 };
 
 }  // namespace
+
+ParamSet IdentifyHovercraft(const std::vector<IdDataSet>& sets, const IdOptions& opt) {
+  ParamSet out;
+  if (opt.form == IdForm::kIntegral) {
+    // Yaw: ∫g''θ = p1 (−∫g'∫U_hT) − p2 (−∫g'θ) − p3 (−∫g'∫U_hM); surge and
+    // sway in the world frame (ModulatedPlanarEquation).
+    using K = ModulatedAngleEquation::Kind;
+    ModulatedAngleEquation yaw(
+        {{"p1", K::kInput, 1, 1.0}, {"p2", K::kRate, 0, -1.0}, {"p3", K::kInput, 0, -1.0}},
+        opt.kernel_frames);
+    ModulatedPlanarEquation planar(opt.kernel_frames, opt.sigma_position_m, opt.sigma_angle_rad);
+    for (const IdDataSet& s : sets) {
+      yaw.Add(s, Unwrapped(s));
+      planar.Add(s);
+    }
+    yaw.Solve(&out);
+    planar.Solve(&out);
+    return out;
+  }
+  Equation yaw{{"p1", "p2", "p3"}, {}, {}, {true, false, true}};
+  Equation surge{{"p4", "p5"}, {}, {}, {true, false}};
+  Equation sway{{"p6"}, {}, {}, {false}};
+  for (const IdDataSet& s : sets) {
+    const std::size_t n = s.size();
+    std::vector<double> u(n), v(n), r(n), vr(n), ur(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const double c = std::cos(s[k].theta), sn = std::sin(s[k].theta);
+      u[k] = c * s[k].vx + sn * s[k].vy;
+      v[k] = -sn * s[k].vx + c * s[k].vy;
+      r[k] = s[k].vtheta;
+      vr[k] = v[k] * r[k];
+      ur[k] = -u[k] * r[k];
+    }
+    // ṙ = p1 U_hT − p2 r − p3 U_hM;  u̇ − v r = p4 U_hM − p5 u;  v̇ + u r = −p6 v.
+    // Sway is driven through u r: it needs the main fans.
+    AddDerivativeRows(s, {r, {}, {{{}, 1.0, 1}, {r, -1.0}, {{}, -1.0, 0}}, {0, 1}}, &yaw);
+    AddDerivativeRows(s, {u, vr, {{{}, 1.0, 0}, {u, -1.0}}, {0}}, &surge);
+    AddDerivativeRows(s, {v, ur, {{v, -1.0}}, {0}}, &sway);
+  }
+  Solve(yaw, &out);
+  Solve(surge, &out);
+  Solve(sway, &out);
+  return out;
+}
+
+ParamSet IdentifyWheeled(const std::vector<IdDataSet>& sets, double R, double l,
+                         const IdOptions& opt) {
+  const bool integral = opt.form == IdForm::kIntegral;
+  if (integral) {
+    RequireOneSign(sets, 0);
+    RequireOneSign(sets, 1);
+  }
+  using K = ModulatedAngleEquation::Kind;
+  ModulatedAngleEquation left_mod({{"a1_left", K::kInput, 0, 1.0},
+                                   {"a2_left", K::kRate, 0, -1.0},
+                                   {"a3_left", K::kSgnInput, 0, -1.0}},
+                                  opt.kernel_frames);
+  ModulatedAngleEquation right_mod({{"a1_right", K::kInput, 1, 1.0},
+                                    {"a2_right", K::kRate, 0, -1.0},
+                                    {"a3_right", K::kSgnInput, 1, -1.0}},
+                                   opt.kernel_frames);
+  Equation left{{"a1_left", "a2_left", "a3_left"}, {}, {}, {true, false, false}};
+  Equation right{{"a1_right", "a2_right", "a3_right"}, {}, {}, {true, false, false}};
+  const auto sgn = [](double w) { return w > 0 ? 1.0 : w < 0 ? -1.0 : 0.0; };
+  for (const IdDataSet& s : sets) {
+    const std::size_t n = s.size();
+    if (integral) {
+      // Wheel angles from the poses: R(φ_R − φ_L)/(2 l) = θ (unwrapped) and
+      // R(φ_R + φ_L)/2 = the distance driven along the heading, exact for
+      // the straight runs and turns on the spot of IC#3 and IC#4.
+      std::vector<double> phl(n), phr(n);
+      double along = 0.0, turned = 0.0;
+      for (std::size_t k = 0; k < n; ++k) {
+        if (k > 0) {
+          const double step = std::remainder(s[k].theta - s[k - 1].theta, 2 * M_PI);
+          const double mid = s[k - 1].theta + 0.5 * step;
+          along += (s[k].x - s[k - 1].x) * std::cos(mid) + (s[k].y - s[k - 1].y) * std::sin(mid);
+          turned += step;
+        }
+        phl[k] = (along - l * turned) / R;
+        phr[k] = (along + l * turned) / R;
+      }
+      left_mod.Add(s, phl);
+      right_mod.Add(s, phr);
+      continue;
+    }
+    std::vector<double> wl(n), wr(n), sl(n), sr(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      // (39) inverted: v = ẋ cos θ + ẏ sin θ, ω_R,L = (v ± l θ̇)/R.
+      const double v = s[k].vx * std::cos(s[k].theta) + s[k].vy * std::sin(s[k].theta);
+      wl[k] = (v - l * s[k].vtheta) / R;
+      wr[k] = (v + l * s[k].vtheta) / R;
+      sl[k] = sgn(wl[k]);
+      sr[k] = sgn(wr[k]);
+    }
+    // ω̇ = a1 U − a2 ω − a3 sgn(ω), per wheel (44).
+    AddDerivativeRows(s, {wl, {}, {{{}, 1.0, 0}, {wl, -1.0}, {sl, -1.0}}, {0}}, &left);
+    AddDerivativeRows(s, {wr, {}, {{{}, 1.0, 1}, {wr, -1.0}, {sr, -1.0}}, {1}}, &right);
+  }
+  ParamSet out;
+  if (integral) {
+    left_mod.Solve(&out);
+    right_mod.Solve(&out);
+  } else {
+    Solve(left, &out);
+    Solve(right, &out);
+  }
+  return out;
+}
 
 ParamSet IdentifyMotor(const std::vector<IdDataSet>& sets, const IdOptions& opt) {
   RequireOneSign(sets, 0);
@@ -345,54 +540,17 @@ ParamSet IdentifyMotor(const std::vector<IdDataSet>& sets, const IdOptions& opt)
         w[k] = s[k].vtheta;
         sg[k] = s[k].u[0] > 0 ? 1.0 : s[k].u[0] < 0 ? -1.0 : 0.0;
       }
-      AddRows(s, {w, {}, {{{}, 1.0, 0}, {w, -1.0, -1, Unwrapped(s)}, {sg, -1.0}}, {0}}, opt, &eq);
+      AddDerivativeRows(s, {w, {}, {{{}, 1.0, 0}, {w, -1.0}, {sg, -1.0}}, {0}}, &eq);
     }
     Solve(eq, &out);
     return out;
   }
-  ModulatedMotorRows rows(opt.kernel_frames);
-  for (const IdDataSet& s : sets) rows.Add(s, Unwrapped(s), 0);
-  rows.Solve({"a1", "a2", "a3"}, &out);
-  return out;
-}
-
-ParamSet IdentifyWheeled(const std::vector<IdDataSet>& sets, double R, double l,
-                         const IdOptions& opt) {
-  Equation left{{"a1_left", "a2_left", "a3_left"}, {}, {}, {true, false, false}};
-  Equation right{{"a1_right", "a2_right", "a3_right"}, {}, {}, {true, false, false}};
-  const auto sgn = [](double w) { return w > 0 ? 1.0 : w < 0 ? -1.0 : 0.0; };
-  for (const IdDataSet& s : sets) {
-    const std::size_t n = s.size();
-    std::vector<double> wl(n), wr(n), sl(n), sr(n), phl(n), phr(n);
-    // Wheel angles from the poses: R(φ_R − φ_L)/(2 l) = θ (unwrapped) and
-    // R(φ_R + φ_L)/2 = the distance driven along the heading, exact for the
-    // straight runs and turns on the spot of IC#3 and IC#4.
-    double along = 0.0, turned = 0.0;
-    for (std::size_t k = 0; k < n; ++k) {
-      if (k > 0) {
-        const double mid =
-            s[k - 1].theta + 0.5 * std::remainder(s[k].theta - s[k - 1].theta, 2 * M_PI);
-        along += (s[k].x - s[k - 1].x) * std::cos(mid) + (s[k].y - s[k - 1].y) * std::sin(mid);
-        turned += std::remainder(s[k].theta - s[k - 1].theta, 2 * M_PI);
-      }
-      phl[k] = (along - l * turned) / R;
-      phr[k] = (along + l * turned) / R;
-    }
-    for (std::size_t k = 0; k < n; ++k) {
-      // (39) inverted: v = ẋ cos θ + ẏ sin θ, ω_R,L = (v ± l θ̇)/R.
-      const double v = s[k].vx * std::cos(s[k].theta) + s[k].vy * std::sin(s[k].theta);
-      wl[k] = (v - l * s[k].vtheta) / R;
-      wr[k] = (v + l * s[k].vtheta) / R;
-      sl[k] = sgn(wl[k]);
-      sr[k] = sgn(wr[k]);
-    }
-    // ω̇ = a1 U − a2 ω − a3 sgn(ω), per wheel (44).
-    AddRows(s, {wl, {}, {{{}, 1.0, 0}, {wl, -1.0, -1, phl}, {sl, -1.0}}, {0}}, opt, &left);
-    AddRows(s, {wr, {}, {{{}, 1.0, 1}, {wr, -1.0, -1, phr}, {sr, -1.0}}, {1}}, opt, &right);
-  }
-  ParamSet out;
-  Solve(left, &out);
-  Solve(right, &out);
+  using K = ModulatedAngleEquation::Kind;
+  ModulatedAngleEquation eq(
+      {{"a1", K::kInput, 0, 1.0}, {"a2", K::kRate, 0, -1.0}, {"a3", K::kSgnInput, 0, -1.0}},
+      opt.kernel_frames);
+  for (const IdDataSet& s : sets) eq.Add(s, Unwrapped(s));
+  eq.Solve(&out);
   return out;
 }
 

@@ -3,30 +3,35 @@
 // finite-difference velocities, as the thesis measured) and the voltages the
 // radio played out.
 //
-//   hovercraft (55), per frame t_k (body velocities u, v from the camera's
-//   world velocities rotated by θ, r = θ̇; derivatives by central differences
-//   of those, as the thesis does):
+//   hovercraft (55):
 //     ṙ           = p1 U_hT − p2 r − p3 U_hM
 //     u̇ − v r     = p4 U_hM − p5 u
 //     v̇ + u r     = −p6 v
-//   wheeled (44)-(46), per wheel (wheel speeds from the camera's velocities
-//   through the kinematics (39) with the known R and l_w):
+//   wheeled (44)-(46), per wheel, and one motor on the rig (43):
 //     ω̇ = a1 U − a2 ω − a3 sgn(ω)
 //
 // Two forms of the same linear equations:
 //   derivative (the thesis): one row per frame, the derivatives by central
-//     differences of the camera's (already finite-difference) velocities.
-//     With the camera's noise the regressors are noisy too, and least squares
-//     then shrinks every estimate towards zero (errors in variables): on
-//     sysid_hovercraft with the default camera the estimates come out 70-95 %
-//     low.
-//   integral (the default): each equation integrated over a window of W
-//     frames, e.g. r(t_b) − r(t_a) = p1 ∫U_hT − p2 ∫r − p3 ∫U_hM. The
-//     regressors become integrals (inputs exactly, from the radio's frames;
-//     states by the trapezoid rule over the frames), which average the noise
-//     out; the noise stays in the target, where it does not bias. Windows
-//     do not overlap, so the residuals are independent for the standard
-//     errors.
+//     differences of the camera's (already finite-difference) velocities
+//     (body velocities u, v from the world ones rotated by θ; wheel speeds
+//     through the kinematics (39) with the known R and l_w). The regressors
+//     carry the camera's noise too, and least squares then shrinks every
+//     estimate towards zero (errors in variables): 40-95 % low on the
+//     committed step tests with the default camera.
+//   integral (the default): each equation multiplied by a modulating
+//     function g(τ) = sin⁴(π τ / L) over a window of L = kernel_frames
+//     frames and integrated by parts until no derivative of the data is
+//     left (g and g' vanish at the window's ends), e.g. for an angle φ with
+//     φ̈ = a1 U − a2 φ̇ − a3 sgn φ̇:
+//       ∫ g'' φ = a1 (−∫ g' ∫U) − a2 (−∫ g' φ) − a3 (−∫ g' ∫sgn U).
+//     Still linear in the parameters, but every term an integral of the
+//     camera's poses (white noise) or of the radio's inputs (exact at the
+//     frames). The yaw, a rig motor and each wheel (its angle from the
+//     poses) take this form; surge and sway are turned to the world frame
+//     first (ModulatedPlanarEquation in identify.cc), which needs no yaw
+//     rate. Windows overlap by three quarters; the standard errors are those
+//     of the correlated residuals this gives, from each row's weights on
+//     the camera's white noise (σ's from IdOptions), not the textbook ones.
 // Each equation is its own linear least-squares problem A θ = b. A
 // parameter whose regressor column is (nearly) zero in a data set (no tail
 // input in IC#10, say) is not identifiable from it and is left out, as
@@ -77,13 +82,16 @@ using ParamSet = std::map<std::string, ParamEstimate>;
 enum class IdForm { kDerivative, kIntegral };
 struct IdOptions {
   IdForm form = IdForm::kIntegral;
-  int window_frames = 10;  // W of the integral form (0.4 s at 25 Hz)
-  // The rig motor's integral form: the support of its modulating function
-  // (8 s at 25 Hz), windows a quarter of it apart (IdentifyMotor). Shorter
+  // The integral form: the support of its modulating function (8 s at
+  // 25 Hz), windows a quarter of it apart. Shorter
   // kernels pass more of the camera's noise into the a2 column, which
-  // biases the estimates low (errors in variables): over vision seeds 1-7,
-  // the worst a1 error was 0.76 with 2 s, 0.32 with 4 s, 0.16 with 8 s.
+  // biases the estimates low (errors in variables): for the rig motors over
+  // vision seeds 1-7, the worst a1 error was 0.76 with 2 s, 0.32 with 4 s,
+  // 0.16 with 8 s.
   int kernel_frames = 200;
+  // The camera's noise (its σ's), whose ratio weighs position against angle
+  // noise in the hovercraft's standard errors.
+  double sigma_position_m = 0.002, sigma_angle_rad = 0.01;
 };
 
 // p1..p6 of (54)/(55) from one or more data sets (stacked).
@@ -95,24 +103,14 @@ ParamSet IdentifyWheeled(const std::vector<IdDataSet>& sets, double wheel_radius
 
 // a1, a2, a3 of (43) for one motor on the rig (MotorModel) from its step
 // tests, the wheel's angle φ seen by the camera (unwrapped here).
-//   derivative (the thesis's (44)): ω̇ = a1 U − a2 ω − a3 sgn ω per frame,
-//     ω the camera's finite-difference rate, ω̇ its central difference.
-//   integral (the default): (43) multiplied by a modulating function g,
-//     g(τ) = sin⁴(π τ / L) over a window of L = kernel_frames frames, and
-//     integrated by parts until no derivative of the data is left (g and g'
-//     vanish at the window's ends):
-//       ∫ g'' φ = a1 (−∫ g' ∫U) − a2 (−∫ g' φ) − a3 (−∫ g' ∫sgn ω),
-//     linear in (a1, a2, a3) like (44), but every term an integral of the
-//     camera's angles (white noise) or of the radio's inputs (exact). Windows
-//     overlap by three quarters; the standard errors account for the
-//     correlation this puts between rows (the angles' noise taken white).
-// sgn ω is taken as sgn U of the radio's output: in a step test from rest
-// the wheel turns with the input's sign from the moment the input arrives
-// (a1 U ≈ 12 rad/s² at 0.2 V against a3 ≈ 0.06 rad/s²; even the D/A's
-// half-LSB at zero, 2.4 mV, beats a3 within Tables 1-2's bounds, and the
-// wheel creeps at about 0.02 rad/s, as the plant shows). A data set whose
-// input changes sign is refused (std::invalid_argument): that is no step
-// test, and sgn ω is unknown near its zero crossings.
+// In the integral form sgn ω is taken as sgn U of the radio's output (the
+// wheels' too): in a step test from rest the wheel turns with the input's
+// sign from the moment the input arrives (a1 U ≈ 12 rad/s² at 0.2 V against
+// a3 ≈ 0.06 rad/s²; even the D/A's half-LSB at zero, 2.4 mV, beats a3 within
+// Tables 1-3's bounds, and the wheel creeps at about 0.02 rad/s, as the
+// plant shows). A data set whose input swings through zero (both signs past
+// 0.05 V) is refused (std::invalid_argument): that is no step test, and
+// sgn ω is unknown near its zero crossings.
 ParamSet IdentifyMotor(const std::vector<IdDataSet>& sets, const IdOptions& opt = {});
 
 // The data set of one vehicle from a run folder's camera log (vision.csv)
