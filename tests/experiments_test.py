@@ -73,7 +73,7 @@ BOUNDS = {
     # 0.55 cm at seed 1, mean 0.35-0.61 cm for seeds 1-5.
     "hovercraft_formation_3": HOVERCRAFT + FORMATION + [("formation_error_final_m", "<=", 0.03)],
     # The leader on the model identified from its step tests (worst edge
-    # 0.44, 0.69, 1.05 cm for seeds 1-3).
+    # 0.41, 0.59, 0.97 cm for seeds 1-3).
     "hovercraft_formation_3_identified": HOVERCRAFT + FORMATION + [
         ("formation_error_final_m", "<=", 0.03)],
     "compute_time": [("tracking_rms_steady_m", "<=", 0.05)],

@@ -3,9 +3,9 @@
 #   scripts/experiment sysid_hovercraft --lockstep --out runs/sysid_h
 #   build/bin/sysid runs/sysid_h   # writes runs/sysid_h/identified_hovercraft.yaml
 model: hovercraft
-p1: 1.47539184
-p2: 2.39026762
-p3: 0.390771665
-p4: 0.160598917
-p5: 1.18478617
-p6: 2.04933538
+p1: 1.50441869
+p2: 2.45310028
+p3: 0.396326802
+p4: 0.144826449
+p5: 1.0715447
+p6: 2.73578424
