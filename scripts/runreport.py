@@ -56,9 +56,10 @@ class Run:
     def _load_truth(self):
         """{vehicle: (t_s array, xy array)} from the plant log. An angle-only
         vehicle's "position" is (θ, 0): distances between two are |θ_i − θ_j|;
-        a rig motor's is its wheel angle (φ, 0)."""
-        cols = {v: {"wheeled": ("s0", "s1"), "angle": ("s1", None), "motor": ("s1", None)}
-                .get(m, ("s3", "s4"))
+        a rig motor's is its wheel angle (φ, 0), a bench fan's its motor's
+        average voltage (V̄, 0)."""
+        cols = {v: {"wheeled": ("s0", "s1"), "angle": ("s1", None), "motor": ("s1", None),
+                    "fan": ("s0", None)}.get(m, ("s3", "s4"))
                 for v, m in self.models.items()}
         rows = {v: [] for v in self.models}
         log = self.dir / pathlib.Path(self.doc["plant_sim"].get("log", "plant.csv")).name
@@ -223,9 +224,9 @@ def _plots(run, metrics):
         plt.close(fig)
         made[name] = title
 
-    if all(m in ("angle", "motor") for m in run.models.values()):
+    if all(m in ("angle", "motor", "fan") for m in run.models.values()):
         # Angle-only vehicles (section 2.5, Fig.11): θ against time; rig
-        # motors (section 3.2.1): the wheel angle φ.
+        # motors (section 3.2.1): the wheel angle φ; bench fans: V̄.
         fig, ax = plt.subplots(figsize=(7, 3.5))
         for v, (ts, xy) in run.truth.items():
             sel = (ts >= 0) & (ts <= run.duration)

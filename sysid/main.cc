@@ -49,13 +49,42 @@ struct Group {
   std::string thesis_source;
 };
 
+// A model's data sets: camera frames, or a bench fan's plant-log samples.
+template <class Model>
+using DataSetOf = std::conditional_t<std::is_same_v<Model, FanBenchModel>, BenchDataSet, IdDataSet>;
+
+// The held-out runs simulated with the identified and with the true model.
+template <class Model>
+void ValidateHeldOut(const Model& identified, const std::vector<IdDataSet>& val_sets,
+                     const std::vector<int>& val_ids, const typename Model::Params& truth,
+                     const std::filesystem::path& dir, std::ostream& md) {
+  for (std::size_t i = 0; i < val_sets.size(); ++i) {
+    const ValidationResult r = drhc::Validate(identified, val_sets[i]);
+    const ValidationResult t = drhc::Validate(Model(truth), val_sets[i]);
+    md << "Validation run (vehicle " << val_ids[i] << ", " << Fixed(val_sets[i].back().t_s, 3)
+       << " s): position RMS " << Fixed(100 * r.position_rms_m, 3) << " cm, heading RMS "
+       << Fixed(r.heading_rms_rad, 3) << " rad, rate RMS " << Fixed(r.rate_rms_rad_s, 3)
+       << " rad/s with the identified model; " << Fixed(100 * t.position_rms_m, 3) << " cm, "
+       << Fixed(t.heading_rms_rad, 3) << " rad, " << Fixed(t.rate_rms_rad_s, 3)
+       << " rad/s with the plant's true parameters (what the camera, the radio and the "
+          "friction model leave; the rate is the camera's finite difference).\n\n";
+    std::ofstream csv(dir / ("validation_" + std::to_string(val_ids[i]) + ".csv"));
+    csv << "t_s,x,y,theta,sim_x,sim_y,sim_theta,rate,sim_rate\n" << std::setprecision(9);
+    for (const auto& row : r.trace) {
+      for (std::size_t c = 0; c < row.size(); ++c) csv << (c ? "," : "") << row[c];
+      csv << '\n';
+    }
+  }
+}
+
 // One group's identification, report and parameter file.
 template <class Model, class Params>
 void Identify(const Scenario& sc, const std::filesystem::path& dir, const Group<Params>& group,
               const IdOptions& opt, std::ostream& md) {
   const std::string& model = group.model;
   const ParamFields<Params>& fields = IdentifiedFields(static_cast<const Params*>(nullptr));
-  std::vector<IdDataSet> id_sets, val_sets;
+  constexpr bool kBench = std::is_same_v<Model, FanBenchModel>;
+  std::vector<DataSetOf<Model>> id_sets, val_sets;
   std::vector<int> id_ids, val_ids;
   std::optional<Params> truth;
   std::map<int, std::string> side;
@@ -69,8 +98,13 @@ void Identify(const Scenario& sc, const std::filesystem::path& dir, const Group<
     const auto in_dir = [&](const std::string& log) {
       return (dir / std::filesystem::path(log).filename()).string();
     };
-    IdDataSet d = LoadDataSet(in_dir(sc.testbed.vision.log), in_dir(sc.testbed.radio.log), v.id,
-                              sc.testbed.radio.latency_s + sc.testbed.plant.step_s);
+    DataSetOf<Model> d;
+    if constexpr (kBench) {
+      d = LoadBenchDataSet(in_dir(sc.testbed.plant.log), v.id);
+    } else {
+      d = LoadDataSet(in_dir(sc.testbed.vision.log), in_dir(sc.testbed.radio.log), v.id,
+                      sc.testbed.radio.latency_s + sc.testbed.plant.step_s);
+    }
     (v.validation_run ? val_sets : id_sets).push_back(std::move(d));
     (v.validation_run ? val_ids : id_ids).push_back(v.id);
     for (const VehicleConfig& pv : sc.testbed.plant.vehicles) {
@@ -78,8 +112,10 @@ void Identify(const Scenario& sc, const std::filesystem::path& dir, const Group<
     }
   }
   if (id_sets.empty()) return;
-  const auto identify = [&](const std::vector<IdDataSet>& sets) {
-    if constexpr (std::is_same_v<Model, HovercraftModel>) {
+  const auto identify = [&](const std::vector<DataSetOf<Model>>& sets) {
+    if constexpr (kBench) {
+      return IdentifyFanMap(sets);
+    } else if constexpr (std::is_same_v<Model, HovercraftModel>) {
       return IdentifyHovercraft(sets, opt);
     } else if constexpr (std::is_same_v<Model, MotorModel>) {
       return IdentifyMotor(sets, opt);
@@ -90,7 +126,7 @@ void Identify(const Scenario& sc, const std::filesystem::path& dir, const Group<
   };
   const ParamSet all = identify(id_sets);
   std::vector<ParamSet> each;
-  for (const IdDataSet& s : id_sets) each.push_back(identify({s}));
+  for (const DataSetOf<Model>& s : id_sets) each.push_back(identify({s}));
   const Params& thesis = group.thesis;
   md << "## " << group.title << "\n\nIdentification data sets: vehicles";
   for (int id : id_ids) md << ' ' << id;
@@ -129,23 +165,11 @@ void Identify(const Scenario& sc, const std::filesystem::path& dir, const Group<
     md << '\n';
   }
   md << '\n';
-  const Model identified(WithIdentified(thesis, all));
-  for (std::size_t i = 0; i < val_sets.size(); ++i) {
-    const ValidationResult r = Validate(identified, val_sets[i]);
-    const ValidationResult t = Validate(Model(*truth), val_sets[i]);
-    md << "Validation run (vehicle " << val_ids[i] << ", " << Fixed(val_sets[i].back().t_s, 3)
-       << " s): position RMS " << Fixed(100 * r.position_rms_m, 3) << " cm, heading RMS "
-       << Fixed(r.heading_rms_rad, 3) << " rad, rate RMS " << Fixed(r.rate_rms_rad_s, 3)
-       << " rad/s with the identified model; " << Fixed(100 * t.position_rms_m, 3) << " cm, "
-       << Fixed(t.heading_rms_rad, 3) << " rad, " << Fixed(t.rate_rms_rad_s, 3)
-       << " rad/s with the plant's true parameters (what the camera, the radio and the "
-          "friction model leave; the rate is the camera's finite difference).\n\n";
-    std::ofstream csv(dir / ("validation_" + std::to_string(val_ids[i]) + ".csv"));
-    csv << "t_s,x,y,theta,sim_x,sim_y,sim_theta,rate,sim_rate\n" << std::setprecision(9);
-    for (const auto& row : r.trace) {
-      for (std::size_t c = 0; c < row.size(); ++c) csv << (c ? "," : "") << row[c];
-      csv << '\n';
-    }
+  if constexpr (kBench) {
+    md << "A set marked – holds fewer than five input levels (a step holds one): (48)'s five "
+          "coefficients are not identifiable from it alone.\n\n";
+  } else {
+    ValidateHeldOut(Model(WithIdentified(thesis, all)), val_sets, val_ids, *truth, dir, md);
   }
 }
 
@@ -207,6 +231,14 @@ int main(int argc, char** argv) {
                                       {"motor", "right motor on the rig (Table 2)", "motor_right",
                                        "right", MotorParams::Right(), "Table 2"},
                                       opt, md);
+    Identify<FanBenchModel, FanBenchParams>(sc, dir,
+                                            {"fan", "tail fan's duty cycle on the bench (Table 4)",
+                                             "fan_tail", "tail", FanBenchParams::Tail(), "Table 4"},
+                                            opt, md);
+    Identify<FanBenchModel, FanBenchParams>(sc, dir,
+                                            {"fan", "main fan's duty cycle on the bench (Table 5)",
+                                             "fan_main", "main", FanBenchParams::Main(), "Table 5"},
+                                            opt, md);
     std::ofstream out(dir / "sysid.md");
     out << md.str();
     if (!out.flush()) throw std::runtime_error("cannot write " + (dir / "sysid.md").string());

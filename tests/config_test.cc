@@ -227,7 +227,7 @@ TEST(ScenarioTest, StateFilterDefaultsByModelAndIsNamedWhenBad) {
   }
 }
 
-TEST(ScenarioTest, RigMotorsNameTheirSideAndRunOpenLoopOnly) {
+TEST(ScenarioTest, RigMotorsAndBenchFansNameTheirSideAndRunOpenLoopOnly) {
   const Scenario sc = LoadScenario(DRHC_SCENARIO_DIR "/sysid_motor.yaml");
   ASSERT_EQ(sc.vehicles.size(), 6u);
   EXPECT_EQ(sc.vehicles[0].model, "motor");
@@ -248,6 +248,14 @@ TEST(ScenarioTest, RigMotorsNameTheirSideAndRunOpenLoopOnly) {
   expect_named("{id: 1, model: motor, side: left,", "{id: 1, model: motor, side: middle,",
                {"side", "middle"});
   expect_named("{id: 1, model: motor, side: left,", "{id: 1, model: motor,", {"side"});
+  const std::string fan = ScenarioText("sysid_fan");
+  try {
+    LoadScenario(Write(
+        "fan", Replace(fan, "{id: 1, model: fan, side: tail,", "{id: 1, model: fan, side: left,")));
+    ADD_FAILURE() << "a fan with side: left loaded";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("tail or main"), std::string::npos) << e.what();
+  }
   expect_named("{id: 1, role: open_loop, schedule: [{from_s: 5, volts: [0.2]}]}",
                "{id: 1, role: leader, reference: {type: line91}}", {"role", "open_loop"});
 }

@@ -82,6 +82,7 @@ BOUNDS = {
     "sysid_hovercraft": [],
     "sysid_wheeled": [],
     "sysid_motor": [],
+    "sysid_fan": [],
 }
 
 REQUIRED = ["scenario", "mode", "duration_s", "vehicles", "steps", "tracking_rms_m",

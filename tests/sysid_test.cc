@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <random>
 
 #include "common/config/scenario.h"
@@ -253,6 +254,34 @@ TEST(SysidTest, RigMotorStandardErrorsMatchTheSpreadOverNoiseDraws) {
     EXPECT_GT(spread / reported[name], 0.7) << name;
     EXPECT_LT(spread / reported[name], 1.4) << name;
   }
+}
+
+TEST(SysidTest, BenchFansDutyCycleFromTheStaircaseNotFromTheThesissSteps) {
+  // The fan tests run open loop through the radio to the bench (no camera:
+  // the nodes play their schedules unseen); the plant log holds the meter.
+  const fs::path dir = fs::temp_directory_path() / ("drhc_sysid_f_" + std::to_string(getpid()));
+  const Scenario sc = RunStepTests("sysid_fan", dir, false);
+  const std::string plant_log = (dir / "plant.csv").string();
+  for (const std::string side : {"tail", "main"}) {
+    std::vector<BenchDataSet> steps, all;
+    std::optional<FanBenchParams> truth;
+    for (const VehicleConfig& v : sc.testbed.plant.vehicles) {
+      if (v.motor_side != side) continue;
+      all.push_back(LoadBenchDataSet(plant_log, v.id));
+      // The schedule of IC#7-IC#9 is one step; the staircase has many.
+      const FleetVehicle* fv = sc.Find(v.id);
+      if (fv->schedule->segments.size() == 1) steps.push_back(all.back());
+      truth = std::get<FanBenchModel>(TrueModel(v)).params();
+    }
+    ASSERT_EQ(steps.size(), 2u) << side;  // IC#7 and IC#8 (tail) or IC#9 (main)
+    // Two step levels for five coefficients: not identifiable, and said so.
+    EXPECT_TRUE(IdentifyFanMap(steps).empty()) << side;
+    // With the staircase, (52) recovers the bench's true map; the meter is
+    // exact, so the bound is what its 20 ms average leaves: 0.1 %.
+    ExpectIdentified(IdentifyFanMap(all), *truth, IdentifiedNames("fan"),
+                     [](double t, const ParamEstimate&) { return 1e-3 * std::abs(t); });
+  }
+  fs::remove_all(dir);
 }
 
 TEST(SysidTest, ABadParameterFileIsNamed) {

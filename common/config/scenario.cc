@@ -117,10 +117,10 @@ ParamSet LoadNominalParams(const ConfigNode& vehicle, const std::string& file,
 
 // Per-vehicle overrides of the preset's weights and solver.
 void ApplyOverrides(const ConfigNode& v, const std::string& model, ControllerConfig* c) {
-  const int nx = model == "wheeled"                     ? WheeledModel::kNx
-                 : model == "angle" || model == "motor" ? AngleModel::kNx
-                                                        : HovercraftModel::kNx;
-  const int nu = model == "angle" || model == "motor" ? AngleModel::kNu : 2;
+  const int nx = model == "wheeled"      ? WheeledModel::kNx
+                 : model == "hovercraft" ? HovercraftModel::kNx
+                                         : AngleModel::kNx;
+  const int nu = model == "wheeled" || model == "hovercraft" ? 2 : AngleModel::kNu;
   if (v.Has("weights")) {
     const ConfigNode w = v["weights"];
     if (w.Has("tracking_q")) c->cost.tracking_q = Diagonal(w, "tracking_q", nx);
@@ -206,9 +206,9 @@ ControllerConfig ControllerPreset(const std::string& model, Role role, const Rhc
   ControllerConfig c;
   if (model == "wheeled") {
     c = role == Role::kLeader ? WheeledCircleController({}) : WheeledFollowerController(r_ij);
-  } else if (model == "angle" || model == "motor") {
-    // A rig motor is only ever open loop (LoadScenario): its preset is never
-    // used, but it has the motor's [ω φ] and one input.
+  } else if (model == "angle" || model == "motor" || model == "fan") {
+    // A rig motor or a bench fan is only ever open loop (LoadScenario): its
+    // preset is never used, but it has one input.
     c = role == Role::kLeader ? AngleRegulationController() : AngleFollowerController();
   } else {
     c = role == Role::kLeader ? HovercraftObstacleController({})
@@ -320,8 +320,9 @@ Scenario LoadScenario(const std::string& path) {
     fv.role = Choice(
         v, "role", Role::kLeader,
         {{"leader", Role::kLeader}, {"follower", Role::kFollower}, {"open_loop", Role::kOpenLoop}});
-    if (fv.model == "motor" && fv.role != Role::kOpenLoop) {
-      v.Fail("role", "a motor on the rig has no controller: its role must be open_loop");
+    if ((fv.model == "motor" || fv.model == "fan") && fv.role != Role::kOpenLoop) {
+      v.Fail("role",
+             "a " + fv.model + " on its test stand has no controller: its role must be open_loop");
     }
     if (fv.role == Role::kOpenLoop) {
       fv.schedule = LoadSchedule(v, NumInputs(*p->second));

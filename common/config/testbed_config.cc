@@ -44,18 +44,26 @@ TestbedConfig LoadTestbedConfig(const std::string& path) {
     vc.id = static_cast<int>(v.Integer("id", 0, 0, 65534));
     vc.model = v.String("model");
     if (vc.model != "wheeled" && vc.model != "hovercraft" && vc.model != "angle" &&
-        vc.model != "motor") {
-      v.Fail("model", "expected wheeled, hovercraft, angle or motor, got '" + vc.model + "'");
+        vc.model != "motor" && vc.model != "fan") {
+      v.Fail("model", "expected wheeled, hovercraft, angle, motor or fan, got '" + vc.model + "'");
     }
-    if (vc.model == "motor") {
+    if (vc.model == "motor" || vc.model == "fan") {
+      // A rig motor is the vehicle's left or right one; a bench fan the
+      // hovercraft's tail or main one.
+      const bool motor = vc.model == "motor";
       vc.motor_side = v.String("side");
-      if (vc.motor_side != "left" && vc.motor_side != "right") {
-        v.Fail("side",
-               "a rig motor is the vehicle's left or right one, got '" + vc.motor_side + "'");
+      if (vc.motor_side != (motor ? "left" : "tail") &&
+          vc.motor_side != (motor ? "right" : "main")) {
+        v.Fail("side", std::string("a ") +
+                           (motor ? "rig motor is left or right" : "bench fan is tail or main") +
+                           ", got '" + vc.motor_side + "'");
       }
     }
     vc.initial_state = v.Numbers("initial_state");
-    const std::size_t nx = vc.model == "wheeled" ? 5 : vc.model == "hovercraft" ? 6 : 2;
+    const std::size_t nx = vc.model == "wheeled"      ? 5
+                           : vc.model == "hovercraft" ? 6
+                           : vc.model == "fan"        ? 1
+                                                      : 2;
     if (vc.initial_state.size() != nx) {
       v.Fail("initial_state", "a " + vc.model + " state has " + std::to_string(nx) +
                                   " entries, got " + std::to_string(vc.initial_state.size()));

@@ -13,6 +13,7 @@
 //       - {id: 1, model: wheeled, initial_state: [1, 1, 0, 0, 0], parameter_seed: 11,
 //          simulated: false}
 //       - {id: 2, model: motor, side: left, initial_state: [0, 0]}   # rig, [ω φ]
+//       - {id: 3, model: fan, side: tail, initial_state: [0]}        # bench, [V̄]
 //   vision_emulator:
 //     address: 127.0.0.1:9102
 //     rate_hz: 25, sigma_position_m: 0.002, sigma_angle_rad: 0.01,
@@ -40,9 +41,10 @@ namespace drhc {
 
 struct VehicleConfig {
   int id = 1;
-  std::string model = "wheeled";  // wheeled | hovercraft | angle | motor
+  std::string model = "wheeled";  // wheeled | hovercraft | angle | motor | fan
   // A motor on the identification rig (model motor): which of the vehicle's
-  // two motors, left (Table 1) or right (Table 2).
+  // two motors, left (Table 1) or right (Table 2); a fan on the bench (model
+  // fan): the hovercraft's tail (Table 4) or main (Table 5) one.
   std::string motor_side;
   std::vector<double> initial_state;
   std::uint64_t parameter_seed = 1;

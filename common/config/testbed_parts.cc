@@ -15,6 +15,12 @@ VehicleModel TrueModel(const VehicleConfig& v) {
         PerturbWithinBounds(left ? MotorParams::Left() : MotorParams::Right(), v.parameter_seed,
                             left ? MotorParamBounds::Left() : MotorParamBounds::Right()));
   }
+  if (v.model == "fan") {
+    const bool tail = v.motor_side != "main";
+    return FanBenchModel(PerturbWithinBounds(
+        tail ? FanBenchParams::Tail() : FanBenchParams::Main(), v.parameter_seed,
+        tail ? FanBenchParamBounds::Tail() : FanBenchParamBounds::Main()));
+  }
   if (v.model == "angle") return AngleModel(PerturbWithinBounds(AngleParams{}, v.parameter_seed));
   return HovercraftModel(PerturbWithinBounds(HovercraftParams{}, v.parameter_seed));
 }

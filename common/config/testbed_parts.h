@@ -23,7 +23,7 @@ int NumInputs(const VehicleConfig& v);
 
 // The pose the camera sees in a state: wheeled [x y θ ...] (5 states),
 // hovercraft [u v r x y θ] (6), angle-only [r θ] or a rig motor [ω φ] (2;
-// x = y = 0, the cross bar's angle as θ). False for
+// x = y = 0, the cross bar's angle as θ). A bench fan [V̄] (1) is not seen. False for
 // any other size.
 bool PoseOfState(const double* state, std::size_t size, Pose* pose);
 

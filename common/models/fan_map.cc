@@ -1,10 +1,16 @@
 #include "common/models/fan_map.h"
 
+#include "common/models/nominal_params.h"
+
 namespace drhc {
 
-FanMap FanMap::Tail() { return FanMap({0.84485, -0.33593, 2.0569, 0.082515, -0.306065}); }
+namespace {
+FanMap FromParams(const FanBenchParams& p) { return FanMap({p.b1, p.b2, p.b3, p.b4, p.b5}); }
+}  // namespace
 
-FanMap FanMap::Main() { return FanMap({-0.07804, 3.3995, 1.9155, 1.385, -0.30785}); }
+FanMap FanMap::Tail() { return FromParams(FanBenchParams::Tail()); }
+
+FanMap FanMap::Main() { return FromParams(FanBenchParams::Main()); }
 
 double FanMap::DutyRatio(double u) const {
   // Horner form of Σ b_i u^i, i = 1..5.

@@ -46,6 +46,18 @@ MotorParams PerturbWithinBounds(const MotorParams& nominal, std::uint64_t seed,
   return p;
 }
 
+FanBenchParams PerturbWithinBounds(const FanBenchParams& nominal, std::uint64_t seed,
+                                   const FanBenchParamBounds& b) {
+  std::mt19937_64 rng(seed);
+  FanBenchParams p = nominal;
+  p.b1 = Uniform(rng, nominal.b1, b.b1);
+  p.b2 = Uniform(rng, nominal.b2, b.b2);
+  p.b3 = Uniform(rng, nominal.b3, b.b3);
+  p.b4 = Uniform(rng, nominal.b4, b.b4);
+  p.b5 = Uniform(rng, nominal.b5, b.b5);
+  return p;
+}
+
 AngleParams PerturbWithinBounds(const AngleParams& nominal, std::uint64_t seed,
                                 double relative_bound) {
   std::mt19937_64 rng(seed);

@@ -57,6 +57,30 @@ struct MotorParamBounds {
   static MotorParamBounds Right() { return {0.2973, 0.2535, 0.032}; }
 };
 
+// One fan's motor on the bench of section 4.2.1 (FanBenchModel): the duty
+// cycle polynomial (48), K_ratio = Σ b_i U_h^i. Tables 4 (tail) and 5
+// (main), the mean of their two columns, as fan_map.h has them. The
+// thesis's own map gives duty ratios above 1 at its step magnitudes (tail
+// K_ratio(1.25 V) = 3.8, main 11.4); the bench reproduces (49) as written.
+struct FanBenchParams {
+  double b1 = 0.84485, b2 = -0.33593, b3 = 2.0569, b4 = 0.082515, b5 = -0.306065;
+  // Not in the thesis: the meter averages the PWM over τ = 20 ms (its
+  // readings settle within 0.1 s of a step).
+  double meter_tau_s = 0.02;
+  double input_limit_v = 3.0;  // the fans' ±3 V, as HovercraftParams
+
+  static FanBenchParams Tail() { return {}; }
+  static FanBenchParams Main() { return {-0.07804, 3.3995, 1.9155, 1.385, -0.30785}; }
+};
+
+// Error bounds of a bench fan's true coefficients: the larger of the two
+// columns' stated bounds in Tables 4 and 5.
+struct FanBenchParamBounds {
+  double b1 = 0.02907, b2 = 0.229, b3 = 0.0973, b4 = 0.0475, b5 = 0.06265;
+  static FanBenchParamBounds Tail() { return {}; }
+  static FanBenchParamBounds Main() { return {0.0074, 1.5391, 0.2753, 0.3173, 0.0595}; }
+};
+
 // Hovercraft (54), state (83) [u v r x y θ], inputs [U_hM U_hT] in volts.
 //   ṙ = p1·U_hT − p2·r − p3·U_hM,  u̇ = p4·U_hM − p5·u + v·r,  v̇ = −p6·v − u·r.
 // The regressors of (55) are the input voltages, so the fan maps (48)/(53)

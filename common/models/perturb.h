@@ -14,6 +14,8 @@ HovercraftParams PerturbWithinBounds(const HovercraftParams& nominal, std::uint6
                                      double relative_bound = kHovercraftRelativeBound);
 MotorParams PerturbWithinBounds(const MotorParams& nominal, std::uint64_t seed,
                                 const MotorParamBounds& bounds);
+FanBenchParams PerturbWithinBounds(const FanBenchParams& nominal, std::uint64_t seed,
+                                   const FanBenchParamBounds& bounds);
 AngleParams PerturbWithinBounds(const AngleParams& nominal, std::uint64_t seed,
                                 double relative_bound = kAngleRelativeBound);
 

@@ -173,13 +173,17 @@ class NodeCore {
   }
 
   // The step of t_s, started at started_us. nullopt when there is nothing to
-  // send: no measurement yet, or a follower without any live neighbour.
+  // send: no measurement yet (closed loop), or a follower without any live
+  // neighbour.
   std::optional<NodeOutput> Step(std::int64_t t_s, std::int64_t started_us,
                                  const SendTime& send_time) {
     if (started_us - t_s > period_us_) ++missed_;  // started more than a period late
     const bool retarded = rhc_.actuation == Actuation::kRetarded;
     const std::int64_t t_plan = retarded ? t_s + period_us_ : t_s;
-    const std::optional<State> x = estimator_.At(t_plan);
+    std::optional<State> x = estimator_.At(t_plan);
+    // An open-loop vehicle plays its schedule whether the camera sees it or
+    // not (a fan on its bench is never seen): its state is only logged.
+    if (!x && me_.schedule) x = State::Zero();
     if (!x) return std::nullopt;
     if (estimator_.offset_free()) controller_.set_input_offset(estimator_.input_offset());
     bool any_neighbour = me_.neighbours.empty();

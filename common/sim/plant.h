@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "common/models/angle.h"
+#include "common/models/fan_bench.h"
 #include "common/models/hovercraft.h"
 #include "common/models/motor.h"
 #include "common/models/wheeled.h"
@@ -19,8 +20,10 @@ namespace drhc {
 
 // The angle-only hovercraft (31) is the toy of section 2.5: its camera sees
 // only θ.
-// A motor on the identification rig (section 3.2.1) is a plant "vehicle" too.
-using VehicleModel = std::variant<WheeledModel, HovercraftModel, AngleModel, MotorModel>;
+// A motor on the identification rig (section 3.2.1) and a fan on its bench
+// (section 4.2.1) are plant "vehicles" too.
+using VehicleModel =
+    std::variant<WheeledModel, HovercraftModel, AngleModel, MotorModel, FanBenchModel>;
 
 struct PlantVehicle {
   VehicleModel model;  // true parameters

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -663,6 +664,51 @@ IdDataSet LoadDataSet(const std::string& vision_csv, const std::string& radio_cs
   return out;
 }
 
+BenchDataSet LoadBenchDataSet(const std::string& plant_csv, int vehicle) {
+  const Table plant = ReadTable(plant_csv, {"t_us", "vehicle", "s0", "u0"});
+  BenchDataSet out;
+  for (std::size_t i = 0; i < plant.rows.size(); ++i) {
+    if (static_cast<int>(plant.At(i, "vehicle")) != vehicle) continue;
+    out.push_back({plant.At(i, "t_us") * 1e-6, plant.At(i, "u0"), plant.At(i, "s0")});
+  }
+  if (out.empty()) {
+    throw std::runtime_error(plant_csv + ": no samples of vehicle " + std::to_string(vehicle));
+  }
+  return out;
+}
+
+ParamSet IdentifyFanMap(const std::vector<BenchDataSet>& sets, double settle_s) {
+  constexpr double kLevelV = FanMap::kLevelV;  // U_level (53), K_ratio signed
+  std::vector<Eigen::Matrix<double, 5, 1>> rows;
+  std::vector<double> targets;
+  std::set<long> levels;  // distinct nonzero inputs, in mV
+  for (const BenchDataSet& s : sets) {
+    double held_since = s.empty() ? 0.0 : s.front().t_s;
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      if (k > 0 && std::abs(s[k].u_h_v - s[k - 1].u_h_v) > 1e-6) held_since = s[k - 1].t_s;
+      if (s[k].t_s - held_since < settle_s) continue;
+      Eigen::Matrix<double, 5, 1> row;
+      double p = 1.0;
+      for (int i = 0; i < 5; ++i) row[i] = p *= s[k].u_h_v;
+      rows.push_back(row);
+      targets.push_back(s[k].motor_v / kLevelV);
+      if (std::abs(s[k].u_h_v) >= kMinInputV) levels.insert(std::lround(s[k].u_h_v * 1e3));
+    }
+  }
+  ParamSet out;
+  if (levels.size() < 5) return out;
+  Eigen::MatrixXd A(rows.size(), 5);
+  Eigen::VectorXd b(rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    A.row(static_cast<Eigen::Index>(i)) = rows[i].transpose();
+    b[static_cast<Eigen::Index>(i)] = targets[i];
+  }
+  const LsFit fit = SolveLeastSquares(A, b);
+  const char* names[5] = {"b1", "b2", "b3", "b4", "b5"};
+  for (int j = 0; j < 5; ++j) out[names[j]] = {fit.theta[j], fit.std_error[j]};
+  return out;
+}
+
 }  // namespace drhc
 
 namespace drhc {
@@ -682,6 +728,7 @@ std::vector<std::string> IdentifiedNames(const std::string& model) {
   if (model == "hovercraft") add(IdentifiedFields(static_cast<const HovercraftParams*>(nullptr)));
   if (model == "wheeled") add(IdentifiedFields(static_cast<const WheeledParams*>(nullptr)));
   if (model == "motor") add(IdentifiedFields(static_cast<const MotorParams*>(nullptr)));
+  if (model == "fan") add(IdentifiedFields(static_cast<const FanBenchParams*>(nullptr)));
   return names;
 }
 
@@ -690,6 +737,15 @@ const ParamFields<WheeledParams>& IdentifiedFields(const WheeledParams*) {
       {"a1_left", &WheeledParams::a1_left},   {"a2_left", &WheeledParams::a2_left},
       {"a3_left", &WheeledParams::a3_left},   {"a1_right", &WheeledParams::a1_right},
       {"a2_right", &WheeledParams::a2_right}, {"a3_right", &WheeledParams::a3_right}};
+  return f;
+}
+
+const ParamFields<FanBenchParams>& IdentifiedFields(const FanBenchParams*) {
+  static const ParamFields<FanBenchParams> f = {{"b1", &FanBenchParams::b1},
+                                                {"b2", &FanBenchParams::b2},
+                                                {"b3", &FanBenchParams::b3},
+                                                {"b4", &FanBenchParams::b4},
+                                                {"b5", &FanBenchParams::b5}};
   return f;
 }
 

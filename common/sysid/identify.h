@@ -46,6 +46,7 @@
 #include <string>
 #include <vector>
 
+#include "common/models/fan_bench.h"
 #include "common/models/hovercraft.h"
 #include "common/models/motor.h"
 #include "common/models/wheeled.h"
@@ -113,6 +114,24 @@ ParamSet IdentifyWheeled(const std::vector<IdDataSet>& sets, double wheel_radius
 // sgn ω is unknown near its zero crossings.
 ParamSet IdentifyMotor(const std::vector<IdDataSet>& sets, const IdOptions& opt = {});
 
+// One fan's bench test (FanBenchModel) from the plant log: per sample the
+// FM voltage U_h the plant applied and the meter's reading of the motor's
+// average voltage (V). The bench is not seen by the camera.
+struct BenchSample {
+  double t_s = 0.0, u_h_v = 0.0, motor_v = 0.0;
+};
+using BenchDataSet = std::vector<BenchSample>;
+// Throws std::runtime_error naming a missing file, column or vehicle.
+BenchDataSet LoadBenchDataSet(const std::string& plant_csv, int vehicle);
+
+// b1..b5 of the duty-cycle polynomial (48) by (52)-(53): one row
+// [U_h U_h² … U_h⁵] b = U_hMotor / U_level per sample whose input has held
+// for settle_s (10 meter time constants: settled to 5·10⁻⁵ of the step),
+// U_level = 7 V with K_ratio signed (fan_map.h), textbook standard errors. Nothing when the
+// data hold fewer than five distinct nonzero input levels: a step test holds
+// one, and five coefficients are then not identifiable from it.
+ParamSet IdentifyFanMap(const std::vector<BenchDataSet>& sets, double settle_s = 0.2);
+
 // The data set of one vehicle from a run folder's camera log (vision.csv)
 // and radio log (radio.csv): each frame with the radio's output for the
 // vehicle as the plant had it at the capture time (the frame in force
@@ -132,8 +151,9 @@ using ParamFields = std::vector<std::pair<std::string, double Params::*>>;
 const ParamFields<HovercraftParams>& IdentifiedFields(const HovercraftParams*);
 const ParamFields<WheeledParams>& IdentifiedFields(const WheeledParams*);
 const ParamFields<MotorParams>& IdentifiedFields(const MotorParams*);
-// Their names for a model ("hovercraft", "wheeled", "motor"); empty for any
-// other.
+const ParamFields<FanBenchParams>& IdentifiedFields(const FanBenchParams*);
+// Their names for a model ("hovercraft", "wheeled", "motor", "fan"); empty
+// for any other.
 std::vector<std::string> IdentifiedNames(const std::string& model);
 
 // The nominal parameters with the identified ones in their place (the rest,
