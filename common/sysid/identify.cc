@@ -148,10 +148,6 @@ void AddDerivativeRows(const IdDataSet& s, const Signals& g, Equation* eq) {
   }
 }
 
-}  // namespace
-
-namespace {
-
 // The heading unwrapped along the frames (the camera wraps it to (−π, π]).
 std::vector<double> Unwrapped(const IdDataSet& s) {
   std::vector<double> out(s.size());
@@ -180,10 +176,6 @@ LsFit SolveWithCorrelatedNoise(const Eigen::MatrixXd& A, const Eigen::VectorXd& 
   return fit;
 }
 
-}  // namespace
-
-namespace {
-
 // sgn ω = sgn U needs inputs that do not swing through zero (IdentifyMotor).
 void RequireOneSign(const std::vector<IdDataSet>& sets, int input) {
   for (const IdDataSet& s : sets) {
@@ -200,6 +192,23 @@ void RequireOneSign(const std::vector<IdDataSet>& sets, int input) {
                                   " V swings through zero, and then sgn ω is not sgn U");
     }
   }
+}
+
+// The modulating function g(τ) = sin⁴(π τ / T) of a window of frames a..b
+// (T = t_b − t_a) at frame k: g, g' and g'' times the frame's trapezoid
+// weight, divided by ∫g = 3T/8 so that a row is a mean over its window, in
+// the units of the equation. g, g' and g'' vanish at both ends, where the
+// trapezoid rule is then accurate to high order.
+struct Modulation {
+  double g, g1, g2;
+};
+Modulation ModulationAt(const IdDataSet& s, std::size_t a, std::size_t b, std::size_t k) {
+  const double span = s[b].t_s - s[a].t_s, h = span / static_cast<double>(b - a);
+  const double q = ((k == a || k == b) ? 0.5 * h : h) / (3.0 * span / 8.0);
+  const double x = M_PI * (s[k].t_s - s[a].t_s) / span, c = M_PI / span;
+  const double sn = std::sin(x), cs = std::cos(x);
+  return {q * sn * sn * sn * sn, q * 4 * sn * sn * sn * cs * c,
+          q * (12 * sn * sn * cs * cs - 4 * sn * sn * sn * sn) * c * c};
 }
 
 // An equation whose left side is an angle's second derivative, φ̈ = Σ θ_j
@@ -226,30 +235,21 @@ class ModulatedAngleEquation {
     for (std::size_t a = 0; a + L_ < s.size(); a += hop_) {
       const std::size_t b = a + L_;
       if (!Even(s, a, b)) continue;
-      const double span = s[b].t_s - s[a].t_s, h = span / L_;
-      // Divided by ∫g = 3L/8: means over the window, in the units of φ̈.
-      const double mean = 3.0 * span / 8.0;
       Eigen::VectorXd row = Eigen::VectorXd::Zero(p);
       double target = 0.0;
       std::vector<std::pair<int, double>> t2, t1;
       for (std::size_t k = a; k <= b; ++k) {
-        // Trapezoid weights; g, g' and g'' vanish at both ends, where the
-        // trapezoid rule is then accurate to high order.
-        const double q = ((k == a || k == b) ? 0.5 * h : h) / mean;
-        const double x = M_PI * (s[k].t_s - s[a].t_s) / span, c = M_PI / span;
-        const double sn = std::sin(x), cs = std::cos(x);
-        const double g1 = 4 * sn * sn * sn * cs * c;                                 // g'
-        const double g2 = (12 * sn * sn * cs * cs - 4 * sn * sn * sn * sn) * c * c;  // g''
-        target += q * g2 * phi[k];
+        const Modulation m = ModulationAt(s, a, b, k);
+        target += m.g2 * phi[k];
         for (int j = 0; j < p; ++j) {
           const Column& col = columns_[j];
           const double f = col.kind == Kind::kInput      ? s[k].u_integral[col.input]
                            : col.kind == Kind::kSgnInput ? s[k].sgn_u_integral[col.input]
                                                          : phi[k];
-          row[j] -= col.sign * q * g1 * f;
+          row[j] -= col.sign * m.g1 * f;
         }
-        t2.push_back({frames_ + static_cast<int>(k), q * g2});
-        t1.push_back({frames_ + static_cast<int>(k), q * g1});
+        t2.push_back({frames_ + static_cast<int>(k), m.g2});
+        t1.push_back({frames_ + static_cast<int>(k), m.g1});
       }
       rows_.push_back(row);
       targets_.push_back(target);
@@ -333,18 +333,13 @@ class ModulatedPlanarEquation {
     for (std::size_t a = 1; a + L_ + 1 < n; a += hop_) {
       const std::size_t b = a + L_;
       if (!Even(s, a - 1, b + 1)) continue;
-      const double span = s[b].t_s - s[a].t_s, h = span / L_;
-      const double mean = 3.0 * span / 8.0;
+      const double h = (s[b].t_s - s[a].t_s) / L_;
       Eigen::Matrix<double, 2, 3> rows = Eigen::Matrix<double, 2, 3>::Zero();
       Eigen::Vector2d target = Eigen::Vector2d::Zero();
       // Per row i: the noise weights of the target and of each column.
       std::map<int, double> w[2][4];
       for (std::size_t k = a; k <= b; ++k) {
-        const double q = ((k == a || k == b) ? 0.5 * h : h) / mean;
-        const double x = M_PI * (s[k].t_s - s[a].t_s) / span, c = M_PI / span;
-        const double sn = std::sin(x), cs = std::cos(x);
-        const double g = sn * sn * sn * sn;
-        const double g2 = (12 * sn * sn * cs * cs - 4 * sn * sn * sn * sn) * c * c;
+        const Modulation m = ModulationAt(s, a, b, k);
         const Eigen::Vector2d hd(std::cos(theta[k]), std::sin(theta[k]));
         const Eigen::Vector2d hp(-hd[1], hd[0]);
         const Eigen::Vector2d vel((s[k + 1].x - s[k - 1].x) / (2 * h),
@@ -357,12 +352,12 @@ class ModulatedPlanarEquation {
         const double u = hd.dot(vel), v = hp.dot(vel);
         const int kx = 3 * (base + static_cast<int>(k));
         for (int i = 0; i < 2; ++i) {
-          const double qg = q * g;
-          target[i] += q * g2 * (i == 0 ? s[k].x : s[k].y);
+          const double qg = m.g;
+          target[i] += m.g2 * (i == 0 ? s[k].x : s[k].y);
           rows(i, 0) += qg * U * hd[i];
           rows(i, 1) -= qg * u * hd[i];
           rows(i, 2) -= qg * v * hp[i];
-          w[i][0][kx + i] += q * g2;
+          w[i][0][kx + i] += m.g2;
           // Through h: ∂h/∂θ = h⊥, ∂h⊥/∂θ = −h, ∂u/∂θ = v, ∂v/∂θ = −u.
           w[i][1][kx + 2] += qg * U * hp[i];
           w[i][2][kx + 2] -= qg * (v * hd[i] + u * hp[i]);
