@@ -256,7 +256,7 @@ TEST(SysidTest, RigMotorStandardErrorsMatchTheSpreadOverNoiseDraws) {
   }
 }
 
-TEST(SysidTest, BenchFansDutyCycleFromTheStaircaseNotFromTheThesissSteps) {
+TEST(SysidTest, BenchFansDutyCycleComesFromTheStaircaseNotTheThesisSteps) {
   // The fan tests run open loop through the radio to the bench (no camera:
   // the nodes play their schedules unseen); the plant log holds the meter.
   const fs::path dir = fs::temp_directory_path() / ("drhc_sysid_f_" + std::to_string(getpid()));
