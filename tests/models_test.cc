@@ -3,9 +3,11 @@
 #include <random>
 
 #include "common/models/angle.h"
+#include "common/models/fan_bench.h"
 #include "common/models/fan_map.h"
 #include "common/models/hovercraft.h"
 #include "common/models/integrate.h"
+#include "common/models/motor.h"
 #include "common/models/perturb.h"
 #include "common/models/wheeled.h"
 #include "tests/test_util.h"
@@ -60,6 +62,32 @@ TEST(ModelsTest, HovercraftJacobiansMatchFiniteDifferences) {
 }
 
 TEST(ModelsTest, AngleJacobiansMatchFiniteDifferences) { CheckJacobians(AngleModel(), 13, 2.0); }
+
+TEST(ModelsTest, FanBenchJacobiansMatchFiniteDifferences) {
+  CheckJacobians(FanBenchModel(FanBenchParams::Main()), 14, 5.0);
+}
+
+TEST(ModelsTest, RigMotorHoldsBelowItsCoulombTermAndSettlesAtItsSteadySpeed) {
+  const MotorModel m(MotorParams::Left());
+  const MotorParams& p = m.params();
+  const auto run = [&](double volts, double seconds) {
+    MotorModel::State x = MotorModel::State::Zero();
+    const MotorModel::Input u(volts);
+    for (int k = 0; k < static_cast<int>(seconds / 1e-3); ++k) {
+      const MotorModel::State before = x;
+      x = Rk4Step(m, x, u, 1e-3);
+      m.ApplyStiction(before, u, &x);
+    }
+    return x;
+  };
+  // A drive of half the Coulomb term does not turn the wheel at all.
+  const MotorModel::State held = run(0.5 * p.a3 / p.a1, 1.0);
+  EXPECT_EQ(held[MotorModel::kOmega], 0.0);
+  EXPECT_EQ(held[MotorModel::kPhi], 0.0);
+  // IC#1's 0.2 V: after 15 time constants the speed is (a1 U − a3) / a2.
+  const MotorModel::State moving = run(0.2, 15.0 / p.a2);
+  EXPECT_NEAR(moving[MotorModel::kOmega], (p.a1 * 0.2 - p.a3) / p.a2, 1e-5);
+}
 
 TEST(ModelsTest, FanMapDerivativeMatchesFiniteDifferences) {
   for (const FanMap& fan : {FanMap::Tail(), FanMap::Main()}) {
