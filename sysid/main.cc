@@ -38,13 +38,13 @@ std::string Fixed(double v, int digits = 4) {
   return s.str();
 }
 
-// What one table identifies: the vehicles of a model (a rig motor: of one
-// side), named as the report and the parameter file call them, with the
-// thesis's values.
+// What one table identifies: the vehicles of a model (rig motors and bench
+// fans: of one side), named as the report and the parameter file call them,
+// with the thesis's values.
 template <class Params>
 struct Group {
   std::string model, title, file_stem;
-  std::string motor_side;  // rig motors only
+  std::string motor_side;  // rig motors (left, right) and bench fans (tail, main)
   Params thesis;
   std::string thesis_source;
 };
