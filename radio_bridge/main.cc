@@ -3,7 +3,6 @@
 // limit, D/A quantization, fail-safe neutral); a seeded link latency and loss
 // between the channel and plant_sim; Actuation to plant_sim. Logs every frame
 // and every received command.
-#include <deque>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -33,11 +32,6 @@ int main(int argc, char** argv) {
     }
     std::mt19937_64 rng(cfg.radio.seed);
     std::uniform_real_distribution<double> U(0.0, 1.0);
-    struct InFlight {
-      std::int64_t deliver_us;
-      wire::Actuation actuation;
-    };
-    std::deque<InFlight> link;  // FIFO: the latency is constant, so no reordering
     std::ofstream log(cfg.radio.log);
     log << kRadioLogHeader << '\n';
     log.precision(9);
@@ -59,7 +53,7 @@ int main(int argc, char** argv) {
     });
     const auto frame_us = std::chrono::microseconds(
         static_cast<std::int64_t>(std::llround(1e6 / cfg.radio.channel.frame_hz)));
-    const auto latency_us = static_cast<std::int64_t>(std::llround(cfg.radio.latency_s * 1e6));
+    const auto latency_us = std::chrono::microseconds(std::llround(cfg.radio.latency_s * 1e6));
     loop.Every(frame_us, [&] {
       const auto now = clock.GlobalNow();
       if (!now) return;  // before sync nothing is sent: the plant holds zero input
@@ -67,20 +61,13 @@ int main(int argc, char** argv) {
         const Eigen::VectorXd v = ch.Frame(*now);
         const bool lost = U(rng) < cfg.radio.loss_probability;
         WriteRadioRow(log, *now, id, ch.neutral(), ch.armed(), lost, v);
-        if (!lost) {
-          link.push_back({*now + latency_us,
-                          wire::Actuation{static_cast<std::uint16_t>(id), *now,
-                                          std::vector<double>(v.data(), v.data() + v.size())}});
-        }
-      }
-    });
-    // The link's constant latency, to a quarter of a millisecond (a 1 ms
-    // tick spread deliveries over +0..1 ms, which step tests resolve).
-    loop.Every(std::chrono::microseconds(250), [&] {
-      const auto now = clock.GlobalNow();
-      while (now && !link.empty() && link.front().deliver_us <= *now) {
-        ep.Send(link.front().actuation, *now, plant);
-        link.pop_front();
+        if (lost) continue;
+        // The link: each frame reaches the plant its latency later.
+        wire::Actuation a{static_cast<std::uint16_t>(id), *now,
+                          std::vector<double>(v.data(), v.data() + v.size())};
+        loop.After(latency_us, [&, a = std::move(a)] {
+          if (const auto sent = clock.GlobalNow()) ep.Send(a, *sent, plant);
+        });
       }
     });
     std::cout << "radio_bridge: " << channels.size() << " channels on " << cfg.radio.address

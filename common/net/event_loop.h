@@ -6,6 +6,7 @@
 #include <csignal>
 #include <functional>
 #include <list>
+#include <memory>
 #include <utility>  // Boost 1.74's Asio uses std::exchange without including <utility>
 
 #include <boost/asio.hpp>
@@ -23,6 +24,14 @@ class EventLoop {
   void Every(std::chrono::microseconds period, std::function<void()> fn) {
     timers_.emplace_back(io_);
     Tick(&timers_.back(), period, std::move(fn));
+  }
+  // fn once, delay from now.
+  void After(std::chrono::microseconds delay, std::function<void()> fn) {
+    auto t = std::make_shared<boost::asio::steady_timer>(io_);
+    t->expires_after(delay);
+    t->async_wait([t, fn = std::move(fn)](const boost::system::error_code& ec) {
+      if (!ec) fn();
+    });
   }
   // Runs until a signal, Stop(), or duration_s seconds (≤ 0: no limit).
   void Run(double duration_s = 0.0) {
