@@ -1,6 +1,6 @@
 #include "common/models/motor.h"
 
-#include <cmath>
+#include "common/models/stiction.h"
 
 namespace drhc {
 
@@ -18,12 +18,10 @@ void MotorModel::Jacobians(const State&, const Input&, StateJacobian* A, InputJa
 }
 
 void MotorModel::ApplyStiction(const State& before, const Input& u, State* after) const {
-  const double w0 = before[kOmega], w1 = (*after)[kOmega];
-  const bool crossed = (w0 > 0.0 && w1 < 0.0) || (w0 < 0.0 && w1 > 0.0) || w0 == 0.0;
-  if (!crossed || std::abs(params_.a1 * u[0]) > params_.a3) return;
+  if (!HeldByStiction(before[kOmega], (*after)[kOmega], params_.a1 * u[0], params_.a3)) return;
   (*after)[kOmega] = 0.0;
   // A wheel held at rest has not turned either (the step's stages had).
-  if (w0 == 0.0) (*after)[kPhi] = before[kPhi];
+  if (before[kOmega] == 0.0) (*after)[kPhi] = before[kPhi];
 }
 
 }  // namespace drhc

@@ -32,8 +32,7 @@ class MotorModel {
   State f(const State& x, const Input& u) const;
   // A = ∂f/∂x, B = ∂f/∂u; the Coulomb term's derivative is taken as zero.
   void Jacobians(const State& x, const Input& u, StateJacobian* A, InputJacobian* B) const;
-  // A wheel whose speed crossed zero (or sat at zero) while the drive a1|U|
-  // cannot overcome the Coulomb friction a3 stops at zero.
+  // Coulomb stiction (stiction.h); a wheel held at rest keeps its angle.
   void ApplyStiction(const State& before, const Input& u, State* after) const;
 
   Input InputLower() const { return Input::Constant(-params_.voltage_limit_v); }

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "common/models/stiction.h"
+
 namespace drhc {
 
 WheeledModel::WheeledModel(Params params, Friction friction, double sgn_smoothing_rad_s)
@@ -60,9 +62,9 @@ void WheeledModel::ApplyStiction(const State& before, const Input& u, State* aft
   const double coulomb[2] = {p.a3_left, p.a3_right};
   const int index[2] = {kOmegaL, kOmegaR};
   for (int i = 0; i < 2; ++i) {
-    const double w0 = before[index[i]], w1 = (*after)[index[i]];
-    const bool crossed = (w0 > 0.0 && w1 < 0.0) || (w0 < 0.0 && w1 > 0.0) || w0 == 0.0;
-    if (crossed && std::abs(drive[i]) <= coulomb[i]) (*after)[index[i]] = 0.0;
+    if (HeldByStiction(before[index[i]], (*after)[index[i]], drive[i], coulomb[i])) {
+      (*after)[index[i]] = 0.0;
+    }
   }
 }
 
