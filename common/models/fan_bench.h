@@ -41,9 +41,7 @@ class FanBenchModel {
   Input InputLower() const { return Input::Constant(-params_.input_limit_v); }
   Input InputUpper() const { return Input::Constant(params_.input_limit_v); }
   const Params& params() const { return params_; }
-  FanMap Map() const {
-    return FanMap({params_.b1, params_.b2, params_.b3, params_.b4, params_.b5});
-  }
+  FanMap Map() const { return FanMap::Of(params_); }
 
  private:
   Params params_;

@@ -1,16 +1,12 @@
 #include "common/models/fan_map.h"
 
-#include "common/models/nominal_params.h"
-
 namespace drhc {
 
-namespace {
-FanMap FromParams(const FanBenchParams& p) { return FanMap({p.b1, p.b2, p.b3, p.b4, p.b5}); }
-}  // namespace
+FanMap FanMap::Of(const FanBenchParams& p) { return FanMap({p.b1, p.b2, p.b3, p.b4, p.b5}); }
 
-FanMap FanMap::Tail() { return FromParams(FanBenchParams::Tail()); }
+FanMap FanMap::Tail() { return Of(FanBenchParams::Tail()); }
 
-FanMap FanMap::Main() { return FromParams(FanBenchParams::Main()); }
+FanMap FanMap::Main() { return Of(FanBenchParams::Main()); }
 
 double FanMap::DutyRatio(double u) const {
   // Horner form of Σ b_i u^i, i = 1..5.

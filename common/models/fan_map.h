@@ -10,6 +10,8 @@
 
 #include <array>
 
+#include "common/models/nominal_params.h"
+
 namespace drhc {
 
 class FanMap {
@@ -18,8 +20,9 @@ class FanMap {
 
   // b[0] = b_1 ... b[4] = b_5.
   explicit FanMap(std::array<double, 5> b) : b_(b) {}
-  static FanMap Tail();  // Table 4
-  static FanMap Main();  // Table 5
+  static FanMap Of(const FanBenchParams& p);  // b_1..b_5 of a bench fan
+  static FanMap Tail();                       // Table 4
+  static FanMap Main();                       // Table 5
 
   double DutyRatio(double u_h_v) const;               // K_ratio (48), signed
   double MotorVoltage(double u_h_v) const;            // U_hMotor (49), V
