@@ -75,10 +75,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (me->model == "wheeled") return RunNode<WheeledModel>(sc, *me, opt);
-    // A rig motor [ω φ] or a bench fan is open loop only: the node plays its
-    // schedule; the angle-only node's [r θ] state carries the camera's view
-    // of the motor's cross bar (a bench is not seen).
-    if (me->model == "angle" || me->model == "motor" || me->model == "fan") {
+    // A test stand runs on the angle-only node (IsTestStand).
+    if (me->model == "angle" || IsTestStand(me->model)) {
       return RunNode<AngleModel>(sc, *me, opt);
     }
     return RunNode<HovercraftModel>(sc, *me, opt);

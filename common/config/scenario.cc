@@ -206,9 +206,9 @@ ControllerConfig ControllerPreset(const std::string& model, Role role, const Rhc
   ControllerConfig c;
   if (model == "wheeled") {
     c = role == Role::kLeader ? WheeledCircleController({}) : WheeledFollowerController(r_ij);
-  } else if (model == "angle" || model == "motor" || model == "fan") {
-    // A rig motor or a bench fan is only ever open loop (LoadScenario): its
-    // preset is never used, but it has one input.
+  } else if (model == "angle" || IsTestStand(model)) {
+    // A test stand is only ever open loop (LoadScenario): its preset is
+    // never used, but it has one input.
     c = role == Role::kLeader ? AngleRegulationController() : AngleFollowerController();
   } else {
     c = role == Role::kLeader ? HovercraftObstacleController({})
@@ -320,7 +320,7 @@ Scenario LoadScenario(const std::string& path) {
     fv.role = Choice(
         v, "role", Role::kLeader,
         {{"leader", Role::kLeader}, {"follower", Role::kFollower}, {"open_loop", Role::kOpenLoop}});
-    if ((fv.model == "motor" || fv.model == "fan") && fv.role != Role::kOpenLoop) {
+    if (IsTestStand(fv.model) && fv.role != Role::kOpenLoop) {
       v.Fail("role",
              "a " + fv.model + " on its test stand has no controller: its role must be open_loop");
     }

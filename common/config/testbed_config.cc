@@ -1,5 +1,9 @@
 #include "common/config/testbed_config.h"
 
+#include <map>
+#include <string>
+#include <vector>
+
 #include "common/config/yaml_config.h"
 #include "common/net/udp_endpoint.h"
 
@@ -43,27 +47,32 @@ TestbedConfig LoadTestbedConfig(const std::string& path) {
     VehicleConfig vc;
     vc.id = static_cast<int>(v.Integer("id", 0, 0, 65534));
     vc.model = v.String("model");
-    if (vc.model != "wheeled" && vc.model != "hovercraft" && vc.model != "angle" &&
-        vc.model != "motor" && vc.model != "fan") {
+    // Each model's state size and, for a test stand, which of its two
+    // motors it is: a rig motor the vehicle's left or right one, a bench fan
+    // the hovercraft's tail or main one.
+    struct Shape {
+      std::size_t nx;
+      std::vector<std::string> sides;
+    };
+    static const std::map<std::string, Shape> kModels = {{"wheeled", {5, {}}},
+                                                         {"hovercraft", {6, {}}},
+                                                         {"angle", {2, {}}},
+                                                         {"motor", {2, {"left", "right"}}},
+                                                         {"fan", {1, {"tail", "main"}}}};
+    const auto shape = kModels.find(vc.model);
+    if (shape == kModels.end()) {
       v.Fail("model", "expected wheeled, hovercraft, angle, motor or fan, got '" + vc.model + "'");
     }
-    if (vc.model == "motor" || vc.model == "fan") {
-      // A rig motor is the vehicle's left or right one; a bench fan the
-      // hovercraft's tail or main one.
-      const bool motor = vc.model == "motor";
+    const std::vector<std::string>& sides = shape->second.sides;
+    if (!sides.empty()) {
       vc.motor_side = v.String("side");
-      if (vc.motor_side != (motor ? "left" : "tail") &&
-          vc.motor_side != (motor ? "right" : "main")) {
-        v.Fail("side", std::string("a ") +
-                           (motor ? "rig motor is left or right" : "bench fan is tail or main") +
-                           ", got '" + vc.motor_side + "'");
+      if (vc.motor_side != sides[0] && vc.motor_side != sides[1]) {
+        v.Fail("side", "a " + vc.model + " is " + sides[0] + " or " + sides[1] + ", got '" +
+                           vc.motor_side + "'");
       }
     }
     vc.initial_state = v.Numbers("initial_state");
-    const std::size_t nx = vc.model == "wheeled"      ? 5
-                           : vc.model == "hovercraft" ? 6
-                           : vc.model == "fan"        ? 1
-                                                      : 2;
+    const std::size_t nx = shape->second.nx;
     if (vc.initial_state.size() != nx) {
       v.Fail("initial_state", "a " + vc.model + " state has " + std::to_string(nx) +
                                   " entries, got " + std::to_string(vc.initial_state.size()));

@@ -54,6 +54,12 @@ struct VehicleConfig {
   bool simulated = false;
 };
 
+// A test stand rather than a vehicle: a motor on its rig (model motor) or
+// a fan on its bench (model fan). It has one input and runs open loop only;
+// its node is the angle-only one, whose [r θ] state carries the camera's
+// view of a rig's cross bar (a bench is not seen).
+inline bool IsTestStand(const std::string& model) { return model == "motor" || model == "fan"; }
+
 struct TestbedConfig {
   std::string file;
   std::optional<wire::Key> key;

@@ -159,7 +159,7 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
     *n.rx_log << "t_us,from,delay_us,clock_offset_us\n";
     if (v.model == "wheeled") {
       n.core = std::make_unique<NodeCore<WheeledModel>>(sc, v, n.log.get());
-    } else if (v.model == "angle" || v.model == "motor" || v.model == "fan") {  // one input
+    } else if (v.model == "angle" || IsTestStand(v.model)) {
       n.core = std::make_unique<NodeCore<AngleModel>>(sc, v, n.log.get());
     } else {
       n.core = std::make_unique<NodeCore<HovercraftModel>>(sc, v, n.log.get());
