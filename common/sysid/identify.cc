@@ -176,6 +176,8 @@ LsFit SolveWithCorrelatedNoise(const Eigen::MatrixXd& A, const Eigen::VectorXd& 
   return fit;
 }
 
+double Sign(double x) { return x > 0 ? 1.0 : x < 0 ? -1.0 : 0.0; }
+
 // sgn ω = sgn U needs inputs that do not swing through zero (IdentifyMotor).
 void RequireOneSign(const std::vector<IdDataSet>& sets, int input) {
   for (const IdDataSet& s : sets) {
@@ -478,7 +480,6 @@ ParamSet IdentifyWheeled(const std::vector<IdDataSet>& sets, double R, double l,
                                    opt.kernel_frames);
   Equation left{{"a1_left", "a2_left", "a3_left"}, {}, {}, {true, false, false}};
   Equation right{{"a1_right", "a2_right", "a3_right"}, {}, {}, {true, false, false}};
-  const auto sgn = [](double w) { return w > 0 ? 1.0 : w < 0 ? -1.0 : 0.0; };
   for (const IdDataSet& s : sets) {
     const std::size_t n = s.size();
     if (integral) {
@@ -507,8 +508,8 @@ ParamSet IdentifyWheeled(const std::vector<IdDataSet>& sets, double R, double l,
       const double v = s[k].vx * std::cos(s[k].theta) + s[k].vy * std::sin(s[k].theta);
       wl[k] = (v - l * s[k].vtheta) / R;
       wr[k] = (v + l * s[k].vtheta) / R;
-      sl[k] = sgn(wl[k]);
-      sr[k] = sgn(wr[k]);
+      sl[k] = Sign(wl[k]);
+      sr[k] = Sign(wr[k]);
     }
     // ω̇ = a1 U − a2 ω − a3 sgn(ω), per wheel (44).
     AddDerivativeRows(s, {wl, {}, {{{}, 1.0, 0}, {wl, -1.0}, {sl, -1.0}}, {0}}, &left);
@@ -534,7 +535,7 @@ ParamSet IdentifyMotor(const std::vector<IdDataSet>& sets, const IdOptions& opt)
       std::vector<double> w(s.size()), sg(s.size());
       for (std::size_t k = 0; k < s.size(); ++k) {
         w[k] = s[k].vtheta;
-        sg[k] = s[k].u[0] > 0 ? 1.0 : s[k].u[0] < 0 ? -1.0 : 0.0;
+        sg[k] = Sign(s[k].u[0]);
       }
       AddDerivativeRows(s, {w, {}, {{{}, 1.0, 0}, {w, -1.0}, {sg, -1.0}}, {0}}, &eq);
     }
