@@ -25,6 +25,7 @@ find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(OpenSSL REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 # Repository root on the include path: #include "common/models/wheeled.h".
 include_directories(${CMAKE_SOURCE_DIR})

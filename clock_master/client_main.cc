@@ -8,10 +8,10 @@
 #include <iostream>
 
 #include "common/clock/clock_estimator.h"
-#include "common/net/cli.h"
+#include "common/util/cli.h"
 #include "common/net/event_loop.h"
 #include "common/net/synced_clock.h"
-#include "common/sim/metrics.h"
+#include "common/util/percentile.h"
 
 namespace {
 
@@ -97,8 +97,8 @@ int main(int argc, char** argv) {
               << "drift_ppm " << est.drift_ppm() << "\n"
               << "error_bound_us " << est.ErrorBound(now) << "\n";
     if (same_host_offset) {
-      std::cout << "sync_error_us p50 " << Percentile(errors, 0.5) << " p99 "
-                << Percentile(errors, 0.99) << " max " << Percentile(errors, 1.0) << " n "
+      std::cout << "sync_error_us p50 " << Percentile(errors, 0.5).value_or(0.0) << " p99 "
+                << Percentile(errors, 0.99).value_or(0.0) << " max " << Percentile(errors, 1.0).value_or(0.0) << " n "
                 << errors.size() << "\n";
     }
     return synced ? 0 : 1;

@@ -3,7 +3,7 @@
 // TimeBeacons to the given addresses.
 #include <iostream>
 
-#include "common/net/cli.h"
+#include "common/util/cli.h"
 #include "common/net/event_loop.h"
 #include "common/net/udp_endpoint.h"
 

@@ -7,10 +7,10 @@
 #include <iostream>
 #include <map>
 
-#include "common/net/cli.h"
+#include "common/util/cli.h"
 #include "common/net/event_loop.h"
 #include "common/net/udp_endpoint.h"
-#include "common/sim/metrics.h"
+#include "common/util/percentile.h"
 
 namespace {
 
@@ -115,9 +115,9 @@ int main(int argc, char** argv) {
     loop.Run();
     std::cout << "samples " << one_way.size() << " of " << count << " (lost " << sent.size()
               << ")\n"
-              << "one_way_us p50 " << Percentile(one_way, 0.5) << " p90 "
-              << Percentile(one_way, 0.9) << " p99 " << Percentile(one_way, 0.99) << " max "
-              << Percentile(one_way, 1.0) << "\n";
+              << "one_way_us p50 " << Percentile(one_way, 0.5).value_or(0.0) << " p90 "
+              << Percentile(one_way, 0.9).value_or(0.0) << " p99 " << Percentile(one_way, 0.99).value_or(0.0) << " max "
+              << Percentile(one_way, 1.0).value_or(0.0) << "\n";
     return one_way.empty() ? 1 : 0;
   } catch (const std::exception& e) {
     std::cerr << "comm_probe: " << e.what() << "\n";

@@ -1,37 +1,47 @@
 add_library(common
-  models/angle.cc
-  models/motor.cc
-  models/fan_map.cc
-  models/hovercraft.cc
-  models/nominal_params.cc
-  models/wheeled.cc
-  spline/cubic_spline.cc
+  app/lockstep_fleet.cc
+  app/process_driver.cc
+  app/summary.cc
   clock/clock_estimator.cc
   config/scenario.cc
-  config/testbed_parts.cc
+  config/scenario_yaml.cc
   config/testbed_config.cc
   config/yaml_config.cc
   cost/terms.cc
+  link/envelope.cc
+  models/angle.cc
+  models/fan_map.cc
+  models/hovercraft.cc
+  models/kind.cc
+  models/motor.cc
+  models/nominal_params.cc
+  models/wheeled.cc
   net/peer_stats.cc
   net/udp_endpoint.cc
+  node/node_config.cc
   rhc/controller.cc
   rhc/cost_set.cc
   rhc/flat_wheeled.cc
   rhc/plan.cc
+  rhc/presets.cc
   rhc/problem.cc
   rhc/reference.cc
-  solver/ipopt_solver.cc
   sim/cases.cc
-  sysid/identify.cc
-  sim/lockstep_fleet.cc
   sim/metrics.cc
   sim/plant.cc
   sim/radio.cc
   sim/vision.cc
+  solver/ipopt_solver.cc
+  spline/cubic_spline.cc
+  sysid/identify.cc
+  testbed/plant_core.cc
+  testbed/radio_core.cc
+  testbed/testbed_parts.cc
+  testbed/vision_core.cc
   wire/codec.cc
 )
 find_package(Threads REQUIRED)
-target_link_libraries(common PUBLIC Eigen3::Eigen Threads::Threads yaml-cpp PRIVATE OpenSSL::Crypto)
+target_link_libraries(common PUBLIC Eigen3::Eigen Threads::Threads yaml-cpp nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto)
 # Ipopt is private: only solver/ipopt_solver.cc includes it. Debian's 3.11
 # headers need HAVE_CSTDDEF to find <cstddef>.
 target_link_libraries(common PRIVATE PkgConfig::IPOPT)

@@ -14,10 +14,11 @@
 #include <string>
 
 #include "common/config/scenario.h"
-#include "common/net/cli.h"
+#include "common/util/cli.h"
 #include "common/sim/cases.h"
-#include "common/sim/lockstep_fleet.h"
+#include "common/app/lockstep_fleet.h"
 #include "common/sim/metrics.h"
+#include "common/util/percentile.h"
 
 namespace {
 
@@ -47,7 +48,7 @@ int RunScenario(const std::string& path, const std::string& out_dir, std::option
   try {
     const double end = end_s.value_or(sc.duration_s);
     const LockstepResult r = RunLockstepFleet(sc, out_dir, end);
-    const auto pct = [&](double q) { return Percentile(r.wall_solve_ms, q); };
+    const auto pct = [&](double q) { return Percentile(r.wall_solve_ms, q).value_or(0.0); };
     std::cout << "lockstep: " << end << " s of " << path << " in " << r.wall_s << " s wall ("
               << end / r.wall_s << "x real time)\n"
               << "lockstep: node steps " << r.steps << ", missed deadlines " << r.missed

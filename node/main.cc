@@ -1,28 +1,31 @@
 // node: the receding-horizon controller of one vehicle as a process
-// (node.h). Reads the whole scenario, validates it, and runs the vehicle's
-// model, role and controller from it.
+// (common/app/node_driver.h). Reads the whole scenario, validates it, and
+// runs the vehicle's model, role and controller from it.
 //
 //   node --scenario FILE --vehicle ID [--duration S] [--end T] [--log FILE]
-//        [--no-delay-compensation]
-//   node --scenario FILE --check     validate the scenario and exit
+//        [--no-delay-compensation] [--set KEY=VALUE ...]
+//   node --scenario FILE --check            validate the scenario and exit
+//   node --scenario FILE --print-resolved   the scenario in long form (YAML)
 #include <iostream>
 
-#include "common/net/cli.h"
-#include "node/node.h"
+#include "common/app/node_driver.h"
+#include "common/config/scenario.h"
+#include "common/util/cli.h"
 
 namespace {
 constexpr const char* kUsage =
     "usage: node --scenario FILE --vehicle ID [--duration S] [--end T] [--log FILE]\n"
-    "            [--no-delay-compensation]\n"
+    "            [--no-delay-compensation] [--set KEY=VALUE ...]\n"
     "  --duration S: stop after S s of wall time; --end T: stop at global time T s\n"
-    "       node --scenario FILE --check\n";
+    "       node --scenario FILE [--set KEY=VALUE ...] --check | --print-resolved\n";
 }
 
 int main(int argc, char** argv) {
   using namespace drhc;
   std::string scenario_path;
   int vehicle = -1;
-  bool check = false, no_compensation = false;
+  bool check = false, print = false, no_compensation = false;
+  std::vector<std::string> overrides;
   NodeOptions opt;
   try {
     cli::Args a(argc, argv);
@@ -41,45 +44,46 @@ int main(int argc, char** argv) {
         opt.end_s = cli::Number(f, a.Value());
       } else if (f == "--log") {
         opt.log_path = a.Value();
+      } else if (f == "--set") {
+        overrides.push_back(a.Value());
       } else if (f == "--no-delay-compensation") {
         no_compensation = true;
       } else if (f == "--check") {
         check = true;
+      } else if (f == "--print-resolved") {
+        print = true;
       } else {
         throw std::invalid_argument("unknown argument '" + f + "'");
       }
     }
     if (scenario_path.empty()) throw std::invalid_argument("--scenario is required");
-    if (vehicle < 0 && !check) throw std::invalid_argument("--vehicle is required");
+    if (vehicle < 0 && !check && !print) throw std::invalid_argument("--vehicle is required");
   } catch (const std::exception& e) {
     std::cerr << "node: " << e.what() << "\n" << kUsage;
     return 2;
   }
   Scenario sc;
-  const FleetVehicle* me = nullptr;
+  NodeConfig cfg;
   try {
-    sc = LoadScenario(scenario_path);
+    if (print) {
+      std::cout << ResolvedScenarioYaml(scenario_path, overrides) << '\n';
+      return 0;
+    }
+    sc = LoadScenario(scenario_path, overrides);
     if (check) {
       std::cout << "node: " << scenario_path << ": " << sc.vehicles.size() << " vehicles, valid\n";
       return 0;
     }
     if (no_compensation) sc.rhc.delay_compensation = false;
-    me = sc.Find(vehicle);
-    if (!me) {
-      throw std::invalid_argument(scenario_path + ": fleet.vehicles has no vehicle " +
-                                  std::to_string(vehicle));
-    }
+    cfg = NodeConfigOf(sc, vehicle);
   } catch (const std::exception& e) {
     std::cerr << "node: " << e.what() << "\n";
     return 2;
   }
   try {
-    if (me->model == "wheeled") return RunNode<WheeledModel>(sc, *me, opt);
-    // A test stand runs on the angle-only node (IsTestStand).
-    if (me->model == "angle" || IsTestStand(me->model)) {
-      return RunNode<AngleModel>(sc, *me, opt);
-    }
-    return RunNode<HovercraftModel>(sc, *me, opt);
+    return VisitNodeModel(cfg.me.model, [&]<class M>(std::type_identity<M>) {
+      return RunNode<M>(sc.testbed, std::move(cfg), opt);
+    });
   } catch (const std::exception& e) {
     std::cerr << "node: " << e.what() << "\n";
     return 1;

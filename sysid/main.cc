@@ -18,8 +18,8 @@
 #include <sstream>
 
 #include "common/config/scenario.h"
-#include "common/config/testbed_parts.h"
-#include "common/net/cli.h"
+#include "common/testbed/testbed_parts.h"
+#include "common/util/cli.h"
 #include "common/sysid/identify.h"
 
 namespace {
@@ -43,8 +43,9 @@ std::string Fixed(double v, int digits = 4) {
 // with the thesis's values.
 template <class Params>
 struct Group {
-  std::string model, title, file_stem;
-  std::string motor_side;  // rig motors (left, right) and bench fans (tail, main)
+  ModelKind model;
+  std::string title, file_stem;
+  int side;  // rig motors and bench fans: the index into Facts(model).sides
   Params thesis;
   std::string thesis_source;
 };
@@ -81,16 +82,16 @@ void ValidateHeldOut(const Model& identified, const std::vector<IdDataSet>& val_
 template <class Model, class Params>
 void Identify(const Scenario& sc, const std::filesystem::path& dir, const Group<Params>& group,
               const IdOptions& opt, std::ostream& md) {
-  const std::string& model = group.model;
+  const std::string model = ToString(group.model);
   const ParamFields<Params>& fields = IdentifiedFields(static_cast<const Params*>(nullptr));
   constexpr bool kBench = std::is_same_v<Model, FanBenchModel>;
   std::vector<DataSetOf<Model>> id_sets, val_sets;
   std::vector<int> id_ids, val_ids;
   std::optional<Params> truth;
-  std::map<int, std::string> side;
-  for (const VehicleConfig& pv : sc.testbed.plant.vehicles) side[pv.id] = pv.motor_side;
+  std::map<int, int> side;
+  for (const VehicleConfig& pv : sc.testbed.plant.vehicles) side[pv.id] = pv.side;
   for (const FleetVehicle& v : sc.vehicles) {
-    if (v.model != model || !v.schedule || side[v.id] != group.motor_side) continue;
+    if (v.model != group.model || !v.schedule || side[v.id] != group.side) continue;
     // An Actuation reaches the plant a link latency after its radio frame
     // and takes effect at the plant's next step (1 ms): against a 50 ms
     // motor time constant that millisecond alone biases a1 and a2 by 2 %.
@@ -220,24 +221,24 @@ int main(int argc, char** argv) {
     std::ostringstream md;
     md << "# System identification: " << dir.filename().string() << "\n\n";
     Identify<HovercraftModel, HovercraftParams>(
-        sc, dir, {"hovercraft", "hovercraft (Table 6)", "hovercraft", "", {}, "Table 6"}, opt, md);
+        sc, dir, {ModelKind::kHovercraft, "hovercraft (Table 6)", "hovercraft", 0, {}, "Table 6"}, opt, md);
     Identify<WheeledModel, WheeledParams>(
-        sc, dir, {"wheeled", "wheeled (Table 3)", "wheeled", "", {}, "Table 3"}, opt, md);
+        sc, dir, {ModelKind::kWheeled, "wheeled (Table 3)", "wheeled", 0, {}, "Table 3"}, opt, md);
     Identify<MotorModel, MotorParams>(sc, dir,
-                                      {"motor", "left motor on the rig (Table 1)", "motor_left",
-                                       "left", MotorParams::Left(), "Table 1"},
+                                      {ModelKind::kMotor, "left motor on the rig (Table 1)", "motor_left",
+                                       0, MotorParams::Left(), "Table 1"},
                                       opt, md);
     Identify<MotorModel, MotorParams>(sc, dir,
-                                      {"motor", "right motor on the rig (Table 2)", "motor_right",
-                                       "right", MotorParams::Right(), "Table 2"},
+                                      {ModelKind::kMotor, "right motor on the rig (Table 2)", "motor_right",
+                                       1, MotorParams::Right(), "Table 2"},
                                       opt, md);
     Identify<FanBenchModel, FanBenchParams>(sc, dir,
-                                            {"fan", "tail fan's duty cycle on the bench (Table 4)",
-                                             "fan_tail", "tail", FanBenchParams::Tail(), "Table 4"},
+                                            {ModelKind::kFan, "tail fan's duty cycle on the bench (Table 4)",
+                                             "fan_tail", 0, FanBenchParams::Tail(), "Table 4"},
                                             opt, md);
     Identify<FanBenchModel, FanBenchParams>(sc, dir,
-                                            {"fan", "main fan's duty cycle on the bench (Table 5)",
-                                             "fan_main", "main", FanBenchParams::Main(), "Table 5"},
+                                            {ModelKind::kFan, "main fan's duty cycle on the bench (Table 5)",
+                                             "fan_main", 1, FanBenchParams::Main(), "Table 5"},
                                             opt, md);
     std::ofstream out(dir / "sysid.md");
     out << md.str();

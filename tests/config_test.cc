@@ -48,7 +48,7 @@ std::string ScenarioText(const std::string& name) {
 TEST(ConfigTest, LoadsTheTestbedSectionsWithDefaults) {
   const TestbedConfig c = LoadTestbedConfig(Write("good", kGood));
   EXPECT_EQ(c.plant.vehicles.size(), 2u);
-  EXPECT_EQ(c.plant.vehicles[1].model, "hovercraft");
+  EXPECT_EQ(c.plant.vehicles[1].model, ModelKind::kHovercraft);
   EXPECT_DOUBLE_EQ(c.plant.step_s, 0.001);
   EXPECT_EQ(c.vision.camera.differencing, Differencing::kBackward);
   EXPECT_DOUBLE_EQ(c.vision.camera.delay_max_s, 0.06);  // T_SD (41)
@@ -230,9 +230,9 @@ TEST(ScenarioTest, StateFilterDefaultsByModelAndIsNamedWhenBad) {
 TEST(ScenarioTest, RigMotorsAndBenchFansNameTheirSideAndRunOpenLoopOnly) {
   const Scenario sc = LoadScenario(DRHC_SCENARIO_DIR "/sysid_motor.yaml");
   ASSERT_EQ(sc.vehicles.size(), 6u);
-  EXPECT_EQ(sc.vehicles[0].model, "motor");
-  EXPECT_EQ(sc.testbed.plant.vehicles[0].motor_side, "left");
-  EXPECT_EQ(sc.testbed.plant.vehicles[3].motor_side, "right");
+  EXPECT_EQ(sc.vehicles[0].model, ModelKind::kMotor);
+  EXPECT_EQ(SideOf(sc.testbed.plant.vehicles[0]), "left");
+  EXPECT_EQ(SideOf(sc.testbed.plant.vehicles[3]), "right");
   const std::string text = ScenarioText("sysid_motor");
   const auto expect_named = [&](const std::string& from, const std::string& to,
                                 const std::vector<std::string>& words) {

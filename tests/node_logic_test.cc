@@ -6,8 +6,8 @@
 #include <numbers>
 
 #include "common/models/integrate.h"
-#include "common/rhc/neighbours.h"
-#include "common/rhc/state_estimate.h"
+#include "common/node/neighbours.h"
+#include "common/node/state_estimate.h"
 #include "common/sim/vision.h"
 
 namespace drhc {

@@ -11,9 +11,9 @@
 #include <random>
 
 #include "common/config/scenario.h"
-#include "common/config/testbed_parts.h"
+#include "common/testbed/testbed_parts.h"
 #include "common/models/integrate.h"
-#include "common/sim/lockstep_fleet.h"
+#include "common/app/lockstep_fleet.h"
 #include "common/sysid/identify.h"
 #include "tests/process_util.h"
 
@@ -102,7 +102,7 @@ TEST(SysidTest, IdealCameraRecoversTheHovercraftWithinOnePercent) {
   const fs::path dir = fs::temp_directory_path() / ("drhc_sysid_h_" + std::to_string(getpid()));
   const Scenario sc = RunStepTests("sysid_hovercraft", dir, true);
   const ParamSet id = IdentifyHovercraft(DataSets(sc, false));
-  ExpectIdentified(id, Truth<HovercraftModel>(sc), IdentifiedNames("hovercraft"), kOnePercent);
+  ExpectIdentified(id, Truth<HovercraftModel>(sc), IdentifiedNames(ModelKind::kHovercraft), kOnePercent);
   fs::remove_all(dir);
 }
 
@@ -128,8 +128,8 @@ TEST(SysidTest, DefaultCameraHovercraftWithinThreeStandardErrorsAndValidates) {
   const fs::path dir = fs::temp_directory_path() / ("drhc_sysid_hn_" + std::to_string(getpid()));
   const Scenario sc = RunStepTests("sysid_hovercraft", dir, false);
   const ParamSet id = IdentifyHovercraft(DataSets(sc, false));
-  ExpectIdentified(id, Truth<HovercraftModel>(sc), IdentifiedNames("hovercraft"), kThreeStdErrors);
-  ExpectIdentified(id, Truth<HovercraftModel>(sc), IdentifiedNames("hovercraft"),
+  ExpectIdentified(id, Truth<HovercraftModel>(sc), IdentifiedNames(ModelKind::kHovercraft), kThreeStdErrors);
+  ExpectIdentified(id, Truth<HovercraftModel>(sc), IdentifiedNames(ModelKind::kHovercraft),
                    [](double truth, const ParamEstimate&) { return 0.02 * truth; });
   const std::vector<IdDataSet> held_out = DataSets(sc, true);
   ASSERT_EQ(held_out.size(), 1u);
@@ -149,7 +149,7 @@ std::vector<IdDataSet> MotorDataSets(const Scenario& sc, bool validation, const 
   for (const FleetVehicle& v : sc.vehicles) {
     const auto pv = std::find_if(sc.testbed.plant.vehicles.begin(), sc.testbed.plant.vehicles.end(),
                                  [&](const VehicleConfig& c) { return c.id == v.id; });
-    if (v.validation_run != validation || pv->motor_side != side) continue;
+    if (v.validation_run != validation || SideOf(*pv) != side) continue;
     out.push_back(LoadDataSet(sc.testbed.vision.log, sc.testbed.radio.log, v.id,
                               sc.testbed.radio.latency_s + sc.testbed.plant.step_s));
   }
@@ -157,7 +157,7 @@ std::vector<IdDataSet> MotorDataSets(const Scenario& sc, bool validation, const 
 }
 MotorParams MotorTruth(const Scenario& sc, const std::string& side) {
   for (const VehicleConfig& v : sc.testbed.plant.vehicles) {
-    if (v.motor_side == side) return std::get<MotorModel>(TrueModel(v)).params();
+    if (SideOf(v) == side) return std::get<MotorModel>(TrueModel(v)).params();
   }
   throw std::runtime_error("no " + side + " motor");
 }
@@ -168,7 +168,7 @@ TEST(SysidTest, IdealCameraRecoversTheRigMotorsWithinOnePercent) {
   for (const std::string side : {"left", "right"}) {
     const std::vector<IdDataSet> sets = MotorDataSets(sc, false, side);
     ASSERT_EQ(sets.size(), 2u) << side;  // IC#1, IC#2
-    ExpectIdentified(IdentifyMotor(sets), MotorTruth(sc, side), IdentifiedNames("motor"),
+    ExpectIdentified(IdentifyMotor(sets), MotorTruth(sc, side), IdentifiedNames(ModelKind::kMotor),
                      kOnePercent);
   }
   fs::remove_all(dir);
@@ -266,7 +266,7 @@ TEST(SysidTest, BenchFansDutyCycleComesFromTheStaircaseNotTheThesisSteps) {
     std::vector<BenchDataSet> steps, all;
     std::optional<FanBenchParams> truth;
     for (const VehicleConfig& v : sc.testbed.plant.vehicles) {
-      if (v.motor_side != side) continue;
+      if (SideOf(v) != side) continue;
       all.push_back(LoadBenchDataSet(plant_log, v.id));
       // The schedule of IC#7-IC#9 is one step; the staircase has many.
       const FleetVehicle* fv = sc.Find(v.id);
@@ -278,7 +278,7 @@ TEST(SysidTest, BenchFansDutyCycleComesFromTheStaircaseNotTheThesisSteps) {
     EXPECT_TRUE(IdentifyFanMap(steps).empty()) << side;
     // With the staircase, (52) recovers the bench's true map; the meter is
     // exact, so the bound is what its 20 ms average leaves: 0.1 %.
-    ExpectIdentified(IdentifyFanMap(all), *truth, IdentifiedNames("fan"),
+    ExpectIdentified(IdentifyFanMap(all), *truth, IdentifiedNames(ModelKind::kFan),
                      [](double t, const ParamEstimate&) { return 1e-3 * std::abs(t); });
   }
   fs::remove_all(dir);

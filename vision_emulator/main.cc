@@ -1,16 +1,17 @@
-// vision_emulator: the 25 Hz overhead camera system. Takes Truth from
-// plant_sim, emulates each vehicle's camera frames (interpolation, noise,
-// finite differences, bounded delay, drops; see common/sim/vision.h) and sends
-// every node its vehicle's Measurement, stamped with the capture time. Logs
-// every frame with its injected delay.
+// vision_emulator: the 25 Hz overhead camera system
+// (common/testbed/vision_core.h). Takes Truth from plant_sim and sends every
+// node its vehicle's Measurement, stamped with the capture time; logs every
+// frame with its injected delay, and at its end writes
+// vision_emulator.summary.json beside its log.
+//
+//   vision_emulator --config FILE [--duration S]
 #include <fstream>
 #include <iostream>
-#include <map>
 
-#include "common/config/synced_process.h"
-#include "common/config/testbed_args.h"
-#include "common/config/testbed_parts.h"
-#include "common/sim/vision.h"
+#include "common/app/process_driver.h"
+#include "common/app/summary.h"
+#include "common/app/testbed_args.h"
+#include "common/testbed/vision_core.h"
 
 int main(int argc, char** argv) {
   using namespace drhc;
@@ -18,54 +19,19 @@ int main(int argc, char** argv) {
   if (const auto rc = ParseTestbedArgs(argc, argv, "vision_emulator", &args)) return *rc;
   const TestbedConfig& cfg = args.config;
   try {
-    SyncedProcess process(cfg, cfg.vision.address, kVisionEmulatorSender);
-    net::EventLoop& loop = process.loop;
-    net::UdpEndpoint& ep = process.ep;
-    net::SyncedClock& clock = process.clock;
-    std::map<int, net::udp::endpoint> nodes;
-    std::map<int, VisionEmulator> cameras;
-    for (const VehicleConfig& v : cfg.plant.vehicles) {
-      const auto node = cfg.vision.nodes.find(v.id);
-      // No camera without a node to send to, nor for a simulated vehicle
-      // (mixed reality: plant_sim sends its node the exact state).
-      if (node == cfg.vision.nodes.end() || v.simulated) continue;
-      nodes[v.id] = net::ParseEndpoint(node->second);
-      VisionConfig c = cfg.vision.camera;
-      c.seed += static_cast<std::uint64_t>(v.id);  // independent noise per vehicle
-      cameras.emplace(v.id, VisionEmulator(c));
-    }
+    ProcessDriver driver(cfg, cfg.vision.address, kVisionEmulatorSender);
     std::ofstream log(cfg.vision.log);
-    log << kVisionLogHeader << '\n';
-    log.precision(9);
-    ep.Start([&](const wire::Message& m, const net::udp::endpoint&, std::int64_t rx) {
-      if (clock.Handle(m, rx)) return;
-      const auto* t = std::get_if<wire::Truth>(&m.payload);
-      if (t == nullptr) return;
-      const auto cam = cameras.find(t->vehicle);
-      if (cam == cameras.end()) return;
-      Pose p;
-      if (!PoseOfState(t->state.data(), t->state.size(), &p)) return;
-      cam->second.AddTruth(t->time_us, p);
-    });
-    loop.Every(std::chrono::milliseconds(1), [&] {
-      const auto now = clock.GlobalNow();
-      if (!now) return;
-      for (auto& [id, cam] : cameras) {
-        for (const VisionFrame& f : cam.Poll(*now)) {
-          wire::Measurement meas;
-          meas.vehicle = static_cast<std::uint16_t>(id);
-          meas.capture_time_us = f.capture_us;
-          meas.pose = {f.pose.x, f.pose.y, f.pose.theta};
-          meas.velocity = {f.velocity.x, f.velocity.y, f.velocity.theta};
-          ep.Send(meas, *now, nodes[id]);
-          WriteVisionRow(log, id, f);
-        }
-      }
-    });
-    std::cout << "vision_emulator: " << cameras.size() << " cameras on " << cfg.vision.address
+    VisionCore core(cfg, &log);
+    driver.Receive([&](const Arrival& a) { core.OnMessage(a); });
+    driver.Every(std::chrono::milliseconds(1),
+                 [&](std::int64_t now, Outbox* out) { core.Tick(now, out); });
+    std::cout << "vision_emulator: " << core.cameras() << " cameras on " << cfg.vision.address
               << std::endl;
-    loop.Run(args.duration_s);
+    driver.Run(args.duration_s);
     log.flush();
+    nlohmann::json summary = VisionSummaryJson(core);
+    summary["datagrams"] = DatagramsJson(driver.ep.decode_stats());
+    WriteSummary(SummaryPath(cfg.vision.log, "vision_emulator"), summary);
   } catch (const std::exception& e) {
     std::cerr << "vision_emulator: " << e.what() << "\n";
     return 1;

@@ -4,9 +4,10 @@
 #include <map>
 #include <set>
 
-#include "common/config/testbed_parts.h"
+#include "common/config/scenario_yaml.h"
+#include "common/config/testbed_config.h"
 #include "common/config/yaml_config.h"
-#include "common/sim/cases.h"
+#include "common/rhc/presets.h"
 
 namespace drhc {
 namespace {
@@ -93,7 +94,8 @@ InputSchedule LoadSchedule(const ConfigNode& vehicle, int num_inputs) {
 // A parameter file (build/bin/sysid's identified_MODEL.yaml): `model` and
 // named parameters; a path relative to the scenario file's folder.
 ParamSet LoadNominalParams(const ConfigNode& vehicle, const std::string& file,
-                           const std::string& scenario_path, const std::string& model) {
+                           const std::string& scenario_path, ModelKind kind) {
+  const std::string model = ToString(kind);
   std::filesystem::path p(file);
   if (p.is_relative()) p = std::filesystem::path(scenario_path).parent_path() / p;
   if (!std::filesystem::exists(p)) {
@@ -103,8 +105,8 @@ ParamSet LoadNominalParams(const ConfigNode& vehicle, const std::string& file,
   if (root.String("model") != model) {
     root.Fail("model", "is '" + root.String("model") + "', the vehicle is " + model);
   }
-  const std::vector<std::string> names = IdentifiedNames(model);
-  if (model != "wheeled" && model != "hovercraft") {
+  const std::vector<std::string> names = IdentifiedNames(kind);
+  if (kind != ModelKind::kWheeled && kind != ModelKind::kHovercraft) {
     vehicle.Fail("nominal_params", "only wheeled and hovercraft models take a parameter file");
   }
   ParamSet out;
@@ -116,11 +118,11 @@ ParamSet LoadNominalParams(const ConfigNode& vehicle, const std::string& file,
 }
 
 // Per-vehicle overrides of the preset's weights and solver.
-void ApplyOverrides(const ConfigNode& v, const std::string& model, ControllerConfig* c) {
-  const int nx = model == "wheeled"      ? WheeledModel::kNx
-                 : model == "hovercraft" ? HovercraftModel::kNx
-                                         : AngleModel::kNx;
-  const int nu = model == "wheeled" || model == "hovercraft" ? 2 : AngleModel::kNu;
+void ApplyOverrides(const ConfigNode& v, ModelKind model, ControllerConfig* c) {
+  // The sizes of the model the node runs (a test stand's is the angle-only one).
+  const auto [nx, nu] = VisitNodeModel(model, []<class M>(std::type_identity<M>) {
+    return std::pair<int, int>(M::kNx, M::kNu);
+  });
   if (v.Has("weights")) {
     const ConfigNode w = v["weights"];
     if (w.Has("tracking_q")) c->cost.tracking_q = Diagonal(w, "tracking_q", nx);
@@ -167,30 +169,6 @@ void ApplyOverrides(const ConfigNode& v, const std::string& model, ControllerCon
 
 }  // namespace
 
-const char* ToString(Actuation a) { return a == Actuation::kOnTheFly ? "on_the_fly" : "retarded"; }
-
-const char* ToString(NeighbourPrediction p) {
-  switch (p) {
-    case NeighbourPrediction::kSharedPlan:
-      return "shared_plan";
-    case NeighbourPrediction::kConstantVelocity:
-      return "constant_velocity";
-    case NeighbourPrediction::kSigmaShift:
-      return "sigma_shift";
-  }
-  return "?";
-}
-
-PositionReference MakeReference(const ReferenceSpec& s) {
-  if (s.type == "circle76") return ThesisCircle76();
-  if (s.type == "line63") return ThesisLine63();
-  if (s.type == "line91") return ThesisLine91();
-  if (s.type == "line91_hold") return ThesisLine91(true);
-  if (s.type == "circle92") return CircleReference({2.5, 2.5}, 1.5, 0.01);
-  if (s.type == "circle") return CircleReference(s.center_m, s.radius_m, s.rate_rad_s);
-  return ConstantReference(s.position_m);
-}
-
 const FleetVehicle* Scenario::Find(int id) const {
   for (const FleetVehicle& v : vehicles) {
     if (v.id == id) return &v;
@@ -198,38 +176,71 @@ const FleetVehicle* Scenario::Find(int id) const {
   return nullptr;
 }
 
-ControllerConfig ControllerPreset(const std::string& model, Role role, const RhcSettings& rhc,
-                                  const std::vector<FormationEdge>& edges,
-                                  const std::vector<ObstacleConfig>& obstacles) {
-  std::vector<double> r_ij;
-  for (const FormationEdge& e : edges) r_ij.push_back(e.r_ij_m);
-  ControllerConfig c;
-  if (model == "wheeled") {
-    c = role == Role::kLeader ? WheeledCircleController({}) : WheeledFollowerController(r_ij);
-  } else if (model == "angle" || IsTestStand(model)) {
-    // A test stand is only ever open loop (LoadScenario): its preset is
-    // never used, but it has one input.
-    c = role == Role::kLeader ? AngleRegulationController() : AngleFollowerController();
-  } else {
-    c = role == Role::kLeader ? HovercraftObstacleController({})
-                              : HovercraftFollowerController(r_ij);
+Scenario LoadFleet(const ConfigNode& root, const std::string& path);
+
+NodeConfig NodeConfigOf(const Scenario& sc, int id) {
+  const FleetVehicle* me = sc.Find(id);
+  if (!me) {
+    throw std::invalid_argument(sc.testbed.file + ": fleet.vehicles has no vehicle " +
+                                std::to_string(id));
   }
-  c.horizon = rhc.horizon;
-  c.period_s = rhc.period_s;
-  // Leaders avoid the world's obstacles with P of (86); followers keep
-  // formation only, as (88) (an obstacle_weight override turns it on).
-  c.cost.obstacles.clear();
-  for (ObstacleConfig o : obstacles) {
-    o.weight = role == Role::kLeader ? o.weight : 0.0;
-    c.cost.obstacles.push_back(o);
+  NodeConfig c;
+  c.me = *me;
+  c.rhc = sc.rhc;
+  const TestbedConfig& tb = sc.testbed;
+  // The radio delivers commands a latency and half a playout frame late, at
+  // its rate limit; a simulated vehicle's apply directly.
+  if (!me->simulated) {
+    c.actuator = {tb.radio.latency_s + 0.5 / tb.radio.channel.frame_hz,
+                  tb.radio.channel.rate_limit_v_per_s};
+  }
+  // A simulated vehicle's exact state is not filtered; offset-free it still
+  // has d estimated.
+  c.filter = {(me->state_filter == StateFilter::kKalman && !me->simulated) ||
+                  me->state_filter == StateFilter::kOffsetFree,
+              tb.vision.camera.sigma_position_m, tb.vision.camera.sigma_angle_rad,
+              me->state_filter == StateFilter::kOffsetFree};
+  for (const FleetVehicle& v : sc.vehicles) {
+    for (const FormationEdge& e : v.neighbours) {
+      if (e.neighbour == id) c.plan_recipients.push_back(v.id);
+    }
   }
   return c;
 }
 
-Scenario LoadScenario(const std::string& path) {
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  const ConfigNode root = ConfigNode::Of(path, ResolveScenarioYaml(path, overrides));
+  Scenario s = LoadFleet(root, path);
+  const std::vector<std::string> unread = root.UnreadKeys();
+  if (!unread.empty()) {
+    const std::string& key = unread.front();
+    for (const auto& [set_key, option] : OverriddenKeys(overrides)) {
+      if (key == set_key || key.rfind(set_key + ".", 0) == 0 || set_key.rfind(key + ".", 0) == 0 ||
+          set_key.rfind(key + "[", 0) == 0) {
+        throw ConfigError("--set " + option + ": unknown key '" + key + "' (no part of " + path +
+                          "'s scenario reads it)");
+      }
+    }
+    throw ConfigError(path + ": key '" + key + "' is not a key the scenario loader knows here" +
+                      (unread.size() > 1 ? " (nor " + std::to_string(unread.size() - 1) +
+                                               " more: " + unread.back() + ")"
+                                         : std::string()) +
+                      " — mistyped, or does not apply to this vehicle's role or model?");
+  }
+  return s;
+}
+
+std::string ResolvedScenarioYaml(const std::string& path,
+                                 const std::vector<std::string>& overrides) {
+  LoadScenario(path, overrides);  // validated first: nothing invalid is printed
+  YAML::Emitter out;
+  out << ResolveScenarioYaml(path, overrides);
+  return out.c_str();
+}
+
+Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
   Scenario s;
-  s.testbed = LoadTestbedConfig(path);
-  const ConfigNode root = ConfigNode::Load(path);
+  s.testbed = LoadTestbedConfig(root);
   s.duration_s = root.Number("duration_s", 20.0, 0.1, 86400.0);
   s.seed = static_cast<std::uint64_t>(root.Integer("seed", 1, 0, 1LL << 52));
   if (root.Has("obstacles")) {
@@ -300,14 +311,11 @@ Scenario LoadScenario(const std::string& path) {
     }
     fv.model = p->second->model;
     fv.simulated = p->second->simulated;
-    fv.state_filter = Choice(v, "state_filter",
-                             fv.model == "hovercraft" ? StateFilter::kKalman
-                             : fv.model == "wheeled"  ? StateFilter::kOffsetFree
-                                                      : StateFilter::kNone,
+    fv.state_filter = Choice(v, "state_filter", Facts(fv.model).default_filter,
                              {{"kalman", StateFilter::kKalman},
                               {"offset_free", StateFilter::kOffsetFree},
                               {"none", StateFilter::kNone}});
-    if (fv.state_filter == StateFilter::kOffsetFree && fv.model != "wheeled") {
+    if (fv.state_filter == StateFilter::kOffsetFree && fv.model != ModelKind::kWheeled) {
       v.Fail("state_filter", "offset_free takes an input offset, which only the wheeled model has");
     }
     if (!s.testbed.vision.nodes.count(fv.id)) {
@@ -320,12 +328,12 @@ Scenario LoadScenario(const std::string& path) {
     fv.role = Choice(
         v, "role", Role::kLeader,
         {{"leader", Role::kLeader}, {"follower", Role::kFollower}, {"open_loop", Role::kOpenLoop}});
-    if (IsTestStand(fv.model) && fv.role != Role::kOpenLoop) {
-      v.Fail("role",
-             "a " + fv.model + " on its test stand has no controller: its role must be open_loop");
+    if (Facts(fv.model).test_stand && fv.role != Role::kOpenLoop) {
+      v.Fail("role", "a " + std::string(ToString(fv.model)) +
+                         " on its test stand has no controller: its role must be open_loop");
     }
     if (fv.role == Role::kOpenLoop) {
-      fv.schedule = LoadSchedule(v, NumInputs(*p->second));
+      fv.schedule = LoadSchedule(v, Facts(fv.model).nu);
       fv.validation_run = Choice(v, "sysid", false, {{"identify", false}, {"validate", true}});
     } else if (fv.role == Role::kLeader) {
       fv.reference = LoadReference(v["reference"]);
@@ -341,7 +349,10 @@ Scenario LoadScenario(const std::string& path) {
         fv.neighbours.push_back(e);
       }
     }
-    fv.controller = ControllerPreset(fv.model, fv.role, s.rhc, fv.neighbours, s.obstacles);
+    std::vector<double> r_ij;
+    for (const FormationEdge& e : fv.neighbours) r_ij.push_back(e.r_ij_m);
+    fv.controller = ControllerPreset(fv.model, fv.role == Role::kLeader, s.rhc.horizon,
+                                     s.rhc.period_s, r_ij, s.obstacles);
     if (s.rhc.prediction == NeighbourPrediction::kSigmaShift && fv.role == Role::kFollower) {
       const double dt = s.rhc.horizon.horizon_s / s.rhc.horizon.interpolation_points;
       // (i − 1)σ with i the 1-based position in fleet.vehicles, in samples.

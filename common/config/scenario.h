@@ -26,7 +26,7 @@
 //
 // Each vehicle's model and initial state are its plant_sim.vehicles entry.
 // A vehicle's controller starts from the preset of its model and role (the
-// thesis's weights; see ControllerPreset) and may override any weight:
+// thesis's weights; common/rhc/presets.h) and may override any weight:
 //       weights: {tracking_q: [..], tracking_r: [..], effort_c: [..],
 //                 angle_weight: .., formation_weight: .., obstacle_weight: ..,
 //                 input_rate_weight: .., heading_weight: ..}   # the last two beyond the thesis
@@ -42,78 +42,10 @@
 #include <string>
 #include <vector>
 
-#include "common/config/testbed_config.h"
-#include "common/rhc/controller.h"
-#include "common/rhc/neighbours.h"
-#include "common/rhc/reference.h"
-#include "common/sysid/identify.h"
-#include "common/sysid/schedule.h"
+#include "common/node/node_config.h"
+#include "common/testbed/testbed_config.h"
 
 namespace drhc {
-
-// open_loop: no controller; the node sends an input schedule (step tests).
-enum class Role { kLeader, kFollower, kOpenLoop };
-// When a solved plan takes effect: on the fly (18), as soon as the solve ends
-// (the previous plan runs until then); retarded (17), one period later (the
-// problem starts from the state predicted at t_s + δ).
-enum class Actuation { kOnTheFly, kRetarded };
-const char* ToString(Actuation a);
-const char* ToString(NeighbourPrediction p);
-
-struct ReferenceSpec {
-  // circle76 (76), line63 (63), line91 (91), line91_hold ((91) held at its
-  // 20 s point), circle92 (92), circle (center, radius_m, rate_rad_s),
-  // constant (position).
-  std::string type = "circle76";
-  Eigen::Vector2d center_m = Eigen::Vector2d::Zero();
-  Eigen::Vector2d position_m = Eigen::Vector2d::Zero();
-  double radius_m = 1.0, rate_rad_s = 0.0;
-};
-PositionReference MakeReference(const ReferenceSpec& spec);
-
-struct FormationEdge {
-  int neighbour = 0;
-  double r_ij_m = 0.1;
-  double weight = 1.0;  // scales this edge's P and K (beyond the thesis: (61) weighs all alike)
-};
-
-enum class StateFilter { kNone, kKalman, kOffsetFree };
-
-struct FleetVehicle {
-  int id = 0;
-  int index = 1;      // i of (88): 1-based position in fleet.vehicles
-  std::string model;  // wheeled | hovercraft (from plant_sim.vehicles)
-  Role role = Role::kLeader;
-  std::optional<ReferenceSpec> reference;  // leaders
-  std::vector<FormationEdge> neighbours;   // followers
-  bool simulated = false;                  // mixed reality: exact state, inputs applied directly
-  // `state_filter: kalman | offset_free | none`: the node's own state from
-  // Kalman-filtered camera poses (CameraFilter, common/rhc/state_estimate.h),
-  // the same with an input disturbance estimated and predicted with
-  // (offset-free), or each measurement as it is (the thesis's finite
-  // differences). Default: kalman for hovercraft, offset_free for wheeled
-  // vehicles, none for the angle model (the README says why).
-  StateFilter state_filter = StateFilter::kNone;
-  std::optional<InputSchedule> schedule;  // open_loop
-  bool validation_run = false;            // open_loop: held out of identification (sysid)
-  // The controller's (and state estimator's) model parameters where they
-  // differ from the nominal ones: from `nominal_params: FILE`, a file
-  // build/bin/sysid writes (identified_MODEL.yaml). Empty: nominal.
-  ParamSet nominal_params;
-  std::string nominal_params_file;
-  ControllerConfig controller;
-};
-
-struct RhcSettings {
-  HorizonConfig horizon;  // T, N_c, N_i
-  double period_s = 0.1;  // δ
-  Actuation actuation = Actuation::kOnTheFly;
-  NeighbourPrediction prediction = NeighbourPrediction::kSharedPlan;
-  // σ = ζ + φ + T_SD (81): ≈ 1 ms transmission, ≈ 5 ms computation and the
-  // camera's 60 ms delay bound (41).
-  double sigma_s = 0.066;
-  bool delay_compensation = true;
-};
 
 // What the lockstep run (one process, virtual time) models that a process
 // run measures: the one-way delay of every datagram (uniform, seeded; FIFO
@@ -143,16 +75,20 @@ struct Scenario {
   const FleetVehicle* Find(int id) const;
 };
 
-// The thesis's controller of a model and role, before overrides: wheeled
-// leader (75) with (66), wheeled follower (57)/(61), hovercraft leader (87)
-// with (84)/(86), hovercraft follower (88)/(89), angle-only leader (32) and
-// follower (33) (section 2.5; r_ij is θ_ij, its reference a constant whose
-// position holds θ_r). horizon and δ from rhc. An open-loop vehicle gets the
-// follower's (without edges), which its node never solves.
-ControllerConfig ControllerPreset(const std::string& model, Role role, const RhcSettings& rhc,
-                                  const std::vector<FormationEdge>& edges,
-                                  const std::vector<ObstacleConfig>& obstacles);
+// What the node of vehicle id needs (NodeConfig): its vehicle, the RHC
+// settings, its actuator link and camera filter from the testbed sections,
+// and the vehicles that use its plan. Throws std::invalid_argument naming the
+// id when the scenario has no such vehicle.
+NodeConfig NodeConfigOf(const Scenario& sc, int id);
 
-Scenario LoadScenario(const std::string& path);
+// Loads and validates a scenario file in its long or compact form
+// (common/config/scenario_yaml.h) with KEY=VALUE overrides applied. A key
+// no part of the loader reads is an error naming the file (or the option
+// that set it), the key and its value.
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
+// The scenario as the processes read it: validated, then printed in the long
+// form (YAML) with the overrides applied, for the launcher and the report.
+std::string ResolvedScenarioYaml(const std::string& path,
+                                 const std::vector<std::string>& overrides = {});
 
 }  // namespace drhc

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "common/config/scenario_yaml.h"
 #include "common/config/yaml_config.h"
 #include "common/net/udp_endpoint.h"
 
@@ -23,9 +24,12 @@ std::string Address(const ConfigNode& n, const std::string& key) {
 }  // namespace
 
 TestbedConfig LoadTestbedConfig(const std::string& path) {
-  const ConfigNode root = ConfigNode::Load(path);
+  return LoadTestbedConfig(ConfigNode::Of(path, ResolveScenarioYaml(path, {})));
+}
+
+TestbedConfig LoadTestbedConfig(const ConfigNode& root) {
   TestbedConfig c;
-  c.file = path;
+  c.file = root.file();
   if (root.Has("key_file")) {
     try {
       c.key = wire::LoadKeyFile(root.String("key_file"));
@@ -46,35 +50,23 @@ TestbedConfig LoadTestbedConfig(const std::string& path) {
     const ConfigNode v = vs[i];
     VehicleConfig vc;
     vc.id = static_cast<int>(v.Integer("id", 0, 0, 65534));
-    vc.model = v.String("model");
-    // Each model's state size and, for a test stand, which of its two
-    // motors it is: a rig motor the vehicle's left or right one, a bench fan
-    // the hovercraft's tail or main one.
-    struct Shape {
-      std::size_t nx;
-      std::vector<std::string> sides;
-    };
-    static const std::map<std::string, Shape> kModels = {{"wheeled", {5, {}}},
-                                                         {"hovercraft", {6, {}}},
-                                                         {"angle", {2, {}}},
-                                                         {"motor", {2, {"left", "right"}}},
-                                                         {"fan", {1, {"tail", "main"}}}};
-    const auto shape = kModels.find(vc.model);
-    if (shape == kModels.end()) {
-      v.Fail("model", "expected wheeled, hovercraft, angle, motor or fan, got '" + vc.model + "'");
-    }
-    const std::vector<std::string>& sides = shape->second.sides;
-    if (!sides.empty()) {
-      vc.motor_side = v.String("side");
-      if (vc.motor_side != sides[0] && vc.motor_side != sides[1]) {
-        v.Fail("side", "a " + vc.model + " is " + sides[0] + " or " + sides[1] + ", got '" +
-                           vc.motor_side + "'");
+    const std::string model = v.String("model");
+    const auto kind = ModelKindNamed(model);
+    if (!kind) v.Fail("model", "expected " + ModelKindNames() + ", got '" + model + "'");
+    vc.model = *kind;
+    const ModelFacts& facts = Facts(vc.model);
+    if (*facts.sides[0]) {
+      const std::string side = v.String("side");
+      if (side != facts.sides[0] && side != facts.sides[1]) {
+        v.Fail("side", "a " + model + " is " + facts.sides[0] + " or " + facts.sides[1] +
+                           ", got '" + side + "'");
       }
+      vc.side = side == facts.sides[0] ? 0 : 1;
     }
     vc.initial_state = v.Numbers("initial_state");
-    const std::size_t nx = shape->second.nx;
+    const std::size_t nx = static_cast<std::size_t>(facts.nx);
     if (vc.initial_state.size() != nx) {
-      v.Fail("initial_state", "a " + vc.model + " state has " + std::to_string(nx) +
+      v.Fail("initial_state", "a " + model + " state has " + std::to_string(nx) +
                                   " entries, got " + std::to_string(vc.initial_state.size()));
     }
     vc.parameter_seed = static_cast<std::uint64_t>(v.Integer("parameter_seed", 1, 0, 1LL << 52));

@@ -1,6 +1,5 @@
-// Settings of the testbed processes (plant_sim, vision_emulator, radio_bridge)
-// from one YAML file; the scenario format of later issues embeds these same
-// sections. Validated once at load; errors name the file, key and value.
+// Loads the settings of the testbed processes (plant_sim, vision_emulator,
+// radio_bridge; common/testbed/testbed_config.h) from a scenario's sections. Validated once at load; errors name the file, key and value.
 //
 //   key_file: fleet.key                 # optional: signing on
 //   clock_master: {address: 127.0.0.1:9100}
@@ -28,62 +27,18 @@
 //     channels: [{id: 1, neutral_v: [0, 0]}]
 #pragma once
 
-#include <map>
-#include <optional>
 #include <string>
-#include <vector>
 
-#include "common/sim/radio.h"
-#include "common/sim/vision.h"
-#include "common/wire/codec.h"
+#include "common/config/yaml_config.h"
+#include "common/testbed/testbed_config.h"
 
 namespace drhc {
 
-struct VehicleConfig {
-  int id = 1;
-  std::string model = "wheeled";  // wheeled | hovercraft | angle | motor | fan
-  // A motor on the identification rig (model motor): which of the vehicle's
-  // two motors, left (Table 1) or right (Table 2); a fan on the bench (model
-  // fan): the hovercraft's tail (Table 4) or main (Table 5) one.
-  std::string motor_side;
-  std::vector<double> initial_state;
-  std::uint64_t parameter_seed = 1;
-  // Mixed reality (thesis Fig.96-99): a simulated vehicle bypasses the camera
-  // and the radio; plant_sim sends its exact state to its node and plays out
-  // the node's Commands itself.
-  bool simulated = false;
-};
-
-// A test stand rather than a vehicle: a motor on its rig (model motor) or
-// a fan on its bench (model fan). It has one input and runs open loop only;
-// its node is the angle-only one, whose [r θ] state carries the camera's
-// view of a rig's cross bar (a bench is not seen).
-inline bool IsTestStand(const std::string& model) { return model == "motor" || model == "fan"; }
-
-struct TestbedConfig {
-  std::string file;
-  std::optional<wire::Key> key;
-  std::string clock_master_address;
-  struct Plant {
-    std::string address, log;
-    double step_s = 0.001, truth_hz = 100.0;
-    std::vector<VehicleConfig> vehicles;
-  } plant;
-  struct Vision {
-    std::string address, log;
-    VisionConfig camera;
-    std::map<int, std::string> nodes;  // vehicle id → its node's address
-  } vision;
-  struct Radio {
-    std::string address, log;
-    RadioConfig channel;  // neutral_v per channel below
-    double latency_s = 0.005, loss_probability = 0.0;
-    std::uint64_t seed = 1;
-    std::vector<std::pair<int, std::vector<double>>> channels;  // vehicle id → neutral
-  } radio;
-};
-
-// Throws ConfigError naming the file, the key and the bad value.
+// The testbed sections of a scenario file (long or compact form:
+// common/config/scenario_yaml.h). Throws ConfigError naming the file, the
+// key and the bad value.
 TestbedConfig LoadTestbedConfig(const std::string& path);
+// The same from a resolved document (the scenario loader reads the file once).
+TestbedConfig LoadTestbedConfig(const ConfigNode& root);
 
 }  // namespace drhc

@@ -4,9 +4,42 @@
 
 namespace drhc {
 
+ConfigNode ConfigNode::Of(const std::string& file, YAML::Node root) {
+  return ConfigNode(file, "", std::move(root), std::make_shared<std::set<std::string>>());
+}
+
+namespace {
+
+void CollectUnread(const YAML::Node& n, const std::string& path, const std::set<std::string>& read,
+                   std::vector<std::string>* out) {
+  if (n.IsMap()) {
+    for (const auto& kv : n) {
+      const std::string key = kv.first.as<std::string>();
+      const std::string child = path.empty() ? key : path + "." + key;
+      if (!read.count(child)) {
+        out->push_back(child);
+      } else {
+        CollectUnread(kv.second, child, read, out);
+      }
+    }
+  } else if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      CollectUnread(n[i], path + "[" + std::to_string(i) + "]", read, out);
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> ConfigNode::UnreadKeys() const {
+  std::vector<std::string> out;
+  CollectUnread(node_, path_, *read_, &out);
+  return out;
+}
+
 ConfigNode ConfigNode::Load(const std::string& path) {
   try {
-    return ConfigNode(path, "", YAML::LoadFile(path));
+    return Of(path, YAML::LoadFile(path));
   } catch (const YAML::BadFile&) {
     throw ConfigError(path + ": cannot be read");
   } catch (const YAML::Exception& e) {
@@ -19,18 +52,19 @@ void ConfigNode::Fail(const std::string& key, const std::string& what) const {
 }
 
 bool ConfigNode::Has(const std::string& key) const {
+  read_->insert(Child(key));
   return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull();
 }
 
 ConfigNode ConfigNode::operator[](const std::string& key) const {
   if (!Has(key)) Fail(key, "is missing");
-  return ConfigNode(file_, Child(key), node_[key]);
+  return ConfigNode(file_, Child(key), node_[key], read_);
 }
 
 std::size_t ConfigNode::size() const { return node_.IsSequence() ? node_.size() : 0; }
 
 ConfigNode ConfigNode::operator[](std::size_t i) const {
-  return ConfigNode(file_, path_ + "[" + std::to_string(i) + "]", node_[i]);
+  return ConfigNode(file_, path_ + "[" + std::to_string(i) + "]", node_[i], read_);
 }
 
 double ConfigNode::Number(const std::string& key) const {

@@ -4,6 +4,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <memory>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -16,10 +18,20 @@ class ConfigError : public std::runtime_error {
 };
 
 // A node of a loaded file together with its dotted path, for messages.
+// Every key a reader asks for (Has, operator[], a getter) is recorded, so that
+// after loading, UnreadKeys lists the keys nobody asked for: mistyped or
+// unknown ones.
 class ConfigNode {
  public:
   // Loads a file; throws ConfigError naming it when it is missing or not YAML.
   static ConfigNode Load(const std::string& path);
+  // A document already in memory, read as if from file (for messages).
+  static ConfigNode Of(const std::string& file, YAML::Node root);
+
+  // The dotted paths (a.b[2].c) of every map key below this node that no
+  // reader asked for, in document order.
+  std::vector<std::string> UnreadKeys() const;
+  const std::string& file() const { return file_; }
 
   bool Has(const std::string& key) const;
   ConfigNode operator[](const std::string& key) const;  // required: throws if missing
@@ -43,13 +55,15 @@ class ConfigNode {
   const std::string& path() const { return path_; }
 
  private:
-  ConfigNode(std::string file, std::string path, YAML::Node node)
-      : file_(std::move(file)), path_(std::move(path)), node_(std::move(node)) {}
+  ConfigNode(std::string file, std::string path, YAML::Node node,
+             std::shared_ptr<std::set<std::string>> read)
+      : file_(std::move(file)), path_(std::move(path)), node_(std::move(node)), read_(std::move(read)) {}
   std::string Child(const std::string& key) const {
     return path_.empty() ? key : path_ + "." + key;
   }
   std::string file_, path_;
   YAML::Node node_;
+  std::shared_ptr<std::set<std::string>> read_;  // the paths asked for, shared by every copy
 };
 
 }  // namespace drhc

@@ -40,4 +40,15 @@ std::function<Eigen::VectorXd(double)> PositionStateReference(PositionReference 
   };
 }
 
+PositionReference MakeReference(const ReferenceSpec& s) {
+  if (s.type == "circle76") return ThesisCircle76();
+  if (s.type == "line63") return ThesisLine63();
+  if (s.type == "line91") return ThesisLine91();
+  if (s.type == "line91_hold") return ThesisLine91(true);
+  if (s.type == "circle92") return CircleReference({2.5, 2.5}, 1.5, 0.01);
+  if (s.type == "circle") return CircleReference(s.center_m, s.radius_m, s.rate_rad_s);
+  return ConstantReference(s.position_m);
+}
+
+
 }  // namespace drhc

@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <string>
 
 namespace drhc {
 
@@ -19,6 +20,19 @@ PositionReference ThesisLine63();
 // arena in two seconds).
 PositionReference ThesisLine91(bool hold_after_20s = false);
 PositionReference ConstantReference(Eigen::Vector2d position_m);
+
+struct ReferenceSpec {
+  // circle76 (76), line63 (63), line91 (91), line91_hold ((91) held at its
+  // 20 s point), circle92 (92), circle (center, radius_m, rate_rad_s),
+  // constant (position).
+  std::string type = "circle76";
+  Eigen::Vector2d center_m = Eigen::Vector2d::Zero();
+  Eigen::Vector2d position_m = Eigen::Vector2d::Zero();
+  double radius_m = 1.0, rate_rad_s = 0.0;
+};
+PositionReference MakeReference(const ReferenceSpec& spec);
+
+
 
 // A full-state reference x_D(t) of num_states entries with only the position
 // (at pos_x, pos_y) filled in from ref, the rest zero, as (59)/(76)/(84).

@@ -4,16 +4,9 @@
 #include <cmath>
 #include <limits>
 
-namespace drhc {
+#include "common/util/percentile.h"
 
-double Percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double idx = q * (v.size() - 1);
-  const size_t lo = static_cast<size_t>(std::floor(idx));
-  const size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (idx - lo) * (v[hi] - v[lo]);
-}
+namespace drhc {
 
 RunMetrics ComputeMetrics(const ClosedLoopLog& log, PositionIndex pos, double window_start_s,
                           const std::vector<ObstacleConfig>& obstacles) {
@@ -43,8 +36,8 @@ RunMetrics ComputeMetrics(const ClosedLoopLog& log, PositionIndex pos, double wi
   if (n > 0) m.tracking_rms_m = std::sqrt(sum / n);
   if (n_w > 0) m.tracking_rms_window_m = std::sqrt(sum_w / n_w);
   if (obstacles.empty()) m.min_obstacle_clearance_m = 0.0;
-  m.solve_ms_p50 = Percentile(solve_ms, 0.5);
-  m.solve_ms_p99 = Percentile(solve_ms, 0.99);
+  m.solve_ms_p50 = Percentile(solve_ms, 0.5).value_or(0.0);
+  m.solve_ms_p99 = Percentile(solve_ms, 0.99).value_or(0.0);
   m.solve_ms_max = solve_ms.empty() ? 0.0 : *std::max_element(solve_ms.begin(), solve_ms.end());
   return m;
 }

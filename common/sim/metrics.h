@@ -21,6 +21,5 @@ struct RunMetrics {
 // Positions live at pos in each record's state; reference in rec.ref.
 RunMetrics ComputeMetrics(const ClosedLoopLog& log, PositionIndex pos, double window_start_s,
                           const std::vector<ObstacleConfig>& obstacles);
-double Percentile(std::vector<double> values, double q);
 
 }  // namespace drhc

@@ -716,15 +716,27 @@ const ParamFields<HovercraftParams>& IdentifiedFields(const HovercraftParams*) {
   return f;
 }
 
-std::vector<std::string> IdentifiedNames(const std::string& model) {
+std::vector<std::string> IdentifiedNames(ModelKind kind) {
   std::vector<std::string> names;
   const auto add = [&](const auto& fields) {
     for (const auto& f : fields) names.push_back(f.first);
   };
-  if (model == "hovercraft") add(IdentifiedFields(static_cast<const HovercraftParams*>(nullptr)));
-  if (model == "wheeled") add(IdentifiedFields(static_cast<const WheeledParams*>(nullptr)));
-  if (model == "motor") add(IdentifiedFields(static_cast<const MotorParams*>(nullptr)));
-  if (model == "fan") add(IdentifiedFields(static_cast<const FanBenchParams*>(nullptr)));
+  switch (kind) {
+    case ModelKind::kHovercraft:
+      add(IdentifiedFields(static_cast<const HovercraftParams*>(nullptr)));
+      break;
+    case ModelKind::kWheeled:
+      add(IdentifiedFields(static_cast<const WheeledParams*>(nullptr)));
+      break;
+    case ModelKind::kMotor:
+      add(IdentifiedFields(static_cast<const MotorParams*>(nullptr)));
+      break;
+    case ModelKind::kFan:
+      add(IdentifiedFields(static_cast<const FanBenchParams*>(nullptr)));
+      break;
+    case ModelKind::kAngle:
+      break;
+  }
   return names;
 }
 

@@ -46,6 +46,7 @@
 #include <string>
 #include <vector>
 
+#include "common/models/kind.h"
 #include "common/models/fan_bench.h"
 #include "common/models/hovercraft.h"
 #include "common/models/motor.h"
@@ -152,9 +153,8 @@ const ParamFields<HovercraftParams>& IdentifiedFields(const HovercraftParams*);
 const ParamFields<WheeledParams>& IdentifiedFields(const WheeledParams*);
 const ParamFields<MotorParams>& IdentifiedFields(const MotorParams*);
 const ParamFields<FanBenchParams>& IdentifiedFields(const FanBenchParams*);
-// Their names for a model ("hovercraft", "wheeled", "motor", "fan"); empty
-// for any other.
-std::vector<std::string> IdentifiedNames(const std::string& model);
+// Their names for a model kind; empty for the angle-only model.
+std::vector<std::string> IdentifiedNames(ModelKind kind);
 
 // The nominal parameters with the identified ones in their place (the rest,
 // R, l_w and the voltage limits, stay nominal).

@@ -14,6 +14,7 @@
 #include "common/rhc/reference.h"
 #include "common/sim/cases.h"
 #include "common/sim/metrics.h"
+#include "common/util/percentile.h"
 
 namespace drhc {
 namespace {
@@ -29,9 +30,9 @@ void Report(benchmark::State& state, const ClosedLoopLog& log, PositionIndex pos
     if (s.t_s >= kSettle) steady_ms.push_back(s.step_ms);
     iterations += s.iterations;
   }
-  state.counters["steady_p99_ms"] = Percentile(steady_ms, 0.99);
-  state.counters["median_ms"] = Percentile(ms, 0.5);
-  state.counters["p99_ms"] = Percentile(ms, 0.99);
+  state.counters["steady_p99_ms"] = Percentile(steady_ms, 0.99).value_or(0.0);
+  state.counters["median_ms"] = Percentile(ms, 0.5).value_or(0.0);
+  state.counters["p99_ms"] = Percentile(ms, 0.99).value_or(0.0);
   state.counters["max_ms"] = *std::max_element(ms.begin(), ms.end());
   state.counters["iterations"] = iterations / log.steps.size();
   state.counters["steps"] = static_cast<double>(log.steps.size());

@@ -1,8 +1,8 @@
-// The node's controller step for one vehicle, socket-free: what a node does
-// with the messages it receives and at each step time, with no clock or
-// network of its own. The node process (node/node.h) wraps it in sockets and
-// the synced clock; the lockstep run (lockstep/fleet.h) drives it in virtual
-// time. Times are global µs.
+// The node application of one vehicle, socket-free: what a node does with the
+// messages it receives and at each step time, with no clock or network of
+// its own. The node process (node/main.cc, common/app/node_driver.h) wraps it
+// in sockets and the synced clock; the lockstep run (common/app/
+// lockstep_fleet.h) drives it in virtual time. Times are global µs.
 //
 // Every δ at t_s = k·δ:
 //   1. the state at the plan start (t_s on the fly (18), t_s + δ retarded
@@ -25,9 +25,11 @@
 #include <type_traits>
 #include <vector>
 
-#include "common/config/scenario.h"
-#include "common/rhc/neighbours.h"
-#include "common/rhc/state_estimate.h"
+#include "common/link/envelope.h"
+#include "common/node/neighbours.h"
+#include "common/node/node_config.h"
+#include "common/node/state_estimate.h"
+#include "common/util/percentile.h"
 #include "common/wire/messages.h"
 
 namespace drhc {
@@ -46,6 +48,22 @@ inline constexpr const char* kNodeLogHeader =
     "t_s,t_plan_s,x,y,theta,ref_x,ref_y,state,measurement_age_ms,solve_ms,iterations,status,"
     "cost,fallback,neutral,u0,u1,actuation,neighbour_ids,neighbour_ages_ms,neighbour_states,"
     "lost_events,missed";
+
+// LOG_rx.csv: every StatePlan received, with its one-way delay (send stamp
+// to arrival, both global) and the node's clock offset (global − local).
+inline constexpr const char* kNodeRxLogHeader = "t_us,from,delay_us,clock_offset_us";
+
+// What a node did over a run, for its summary (every number with its unit).
+struct NodeSummary {
+  int vehicle = 0;
+  std::int64_t steps = 0, missed = 0, fallbacks = 0, neutral_steps = 0;
+  int lost_events = 0;                     // neighbour FRESH/STALE → LOST
+  std::int64_t iterations_total = 0;       // solver iterations, all steps
+  int iterations_max = 0;
+  std::vector<double> solve_ms;            // as logged (measured, or modeled in lockstep)
+  std::vector<double> comm_delay_us;       // StatePlans received
+  std::vector<double> measurement_age_ms;  // at each step
+};
 
 // The model a vehicle's controller and estimator use: nominal, with the
 // parameters of its nominal_params file in their place.
@@ -73,28 +91,22 @@ class NodeCore {
   // after the solve in a process, a modeled compute time in lockstep.
   using SendTime = std::function<std::int64_t(const StepResult&)>;
 
-  NodeCore(const Scenario& sc, const FleetVehicle& me, std::ostream* log)
-      : me_(me),
-        rhc_(sc.rhc),
-        sigma_us_(std::llround(sc.rhc.sigma_s * 1e6)),
-        period_us_(std::llround(me.controller.period_s * 1e6)),
-        table_(me.controller.period_s),
-        controller_(NominalModel<Model>(me), me.controller),
-        // The radio delivers commands a latency and half a playout frame
-        // late, at its rate limit; a simulated vehicle's apply directly.
-        estimator_(NominalModel<Model>(me), sc.rhc.delay_compensation,
-                   me.simulated ? ActuatorLink{}
-                                : ActuatorLink{sc.testbed.radio.latency_s +
-                                                   0.5 / sc.testbed.radio.channel.frame_hz,
-                                               sc.testbed.radio.channel.rate_limit_v_per_s},
-                   // A simulated vehicle's exact state is not filtered; offset-free
-                   // it still has d estimated.
-                   CameraFilter{(me.state_filter == StateFilter::kKalman && !me.simulated) ||
-                                    me.state_filter == StateFilter::kOffsetFree,
-                                sc.testbed.vision.camera.sigma_position_m,
-                                sc.testbed.vision.camera.sigma_angle_rad,
-                                me.state_filter == StateFilter::kOffsetFree}),
-        log_(log) {
+  // log: the per-step CSV, rx_log: LOG_rx.csv (headers written here); either
+  // may be null.
+  NodeCore(NodeConfig cfg, std::ostream* log, std::ostream* rx_log = nullptr)
+      : cfg_(std::move(cfg)),
+        me_(cfg_.me),
+        rhc_(cfg_.rhc),
+        sigma_us_(std::llround(cfg_.rhc.sigma_s * 1e6)),
+        period_us_(std::llround(me_.controller.period_s * 1e6)),
+        table_(me_.controller.period_s),
+        controller_(NominalModel<Model>(me_), me_.controller),
+        estimator_(NominalModel<Model>(me_), cfg_.rhc.delay_compensation, cfg_.actuator,
+                   cfg_.filter),
+        log_(log),
+        rx_log_(rx_log) {
+    const FleetVehicle& me = me_;
+    summary_.vehicle = me.id;
     if (me.reference) {
       ctx_.reference =
           PositionStateReference(MakeReference(*me.reference), Model::kNx, kPos.x, kPos.y);
@@ -118,16 +130,12 @@ class NodeCore {
         ctx_.neighbour_active.push_back(false);
       }
     }
-    for (const FleetVehicle& v : sc.vehicles) {
-      for (const FormationEdge& e : v.neighbours) {
-        if (e.neighbour == me.id) plan_recipients_.push_back(v.id);
-      }
-    }
     seen_.assign(me.neighbours.size(), NeighbourState::kUnknown);
     if (log_) {
       *log_ << kNodeLogHeader << '\n';
       log_->precision(9);
     }
+    if (rx_log_) *rx_log_ << kNodeRxLogHeader << '\n';
   }
 
   // The step context's closures point into this object.
@@ -135,11 +143,19 @@ class NodeCore {
   NodeCore& operator=(const NodeCore&) = delete;
 
   // The vehicles whose cost uses this node's StatePlan.
-  const std::vector<int>& plan_recipients() const { return plan_recipients_; }
+  const std::vector<int>& plan_recipients() const { return cfg_.plan_recipients; }
+  const FleetVehicle& vehicle() const { return me_; }
   std::int64_t period_us() const { return period_us_; }
   std::int64_t steps() const { return steps_; }
   std::int64_t missed() const { return missed_; }
   int lost_events() const { return table_.lost_events(); }
+  NodeSummary summary() const {
+    NodeSummary s = summary_;
+    s.steps = steps_;
+    s.missed = missed_;
+    s.lost_events = table_.lost_events();
+    return s;
+  }
   // Lockstep: log the modeled compute time as solve_ms (the wall time of a
   // virtual-time run says nothing about the run and is not reproducible).
   void LogComputeTimeAsSolveTime() { solve_time_is_compute_ = true; }
@@ -155,6 +171,31 @@ class NodeCore {
     }
   }
   void OnStatePlan(const wire::StatePlan& p, std::int64_t now_us) { table_.OnStatePlan(p, now_us); }
+  // Any message, as it arrived: camera frames, plant truth, neighbours'
+  // plans (each logged in LOG_rx.csv); everything else is not for a node.
+  void OnMessage(const Arrival& a) {
+    if (const auto* m = std::get_if<wire::Measurement>(&a.payload)) {
+      OnMeasurement(*m);
+    } else if (const auto* t = std::get_if<wire::Truth>(&a.payload)) {
+      OnTruth(*t);
+    } else if (const auto* p = std::get_if<wire::StatePlan>(&a.payload)) {
+      OnStatePlan(*p, a.now_us);
+      const std::int64_t delay_us = a.now_us - a.sent_us;
+      summary_.comm_delay_us.push_back(static_cast<double>(delay_us));
+      if (rx_log_) {
+        *rx_log_ << a.now_us << ',' << p->vehicle << ',' << delay_us << ',' << a.clock_offset_us
+                 << '\n';
+      }
+    }
+  }
+  // Where a step's output goes: the Command to the radio (to plant_sim for a
+  // simulated vehicle), the StatePlan to every node that uses it.
+  Outbox Route(const NodeOutput& out) const {
+    Outbox box;
+    box.push_back({me_.simulated ? Party::Plant() : Party::Radio(), out.sent_us, out.command});
+    for (const int to : cfg_.plan_recipients) box.push_back({Party::Node(to), out.sent_us, out.plan});
+    return box;
+  }
 
   // Neighbour state changes since the last call, as printable lines.
   std::vector<std::string> NeighbourChanges(std::int64_t now_us) {
@@ -232,9 +273,17 @@ class NodeCore {
     sp.iterations = static_cast<std::uint16_t>(r.solve.iterations);
     sp.status = static_cast<std::uint8_t>(r.solve.status);
     ++steps_;
-    if (log_) {
-      WriteRow(t_s, t_plan, *x, r, out.sent_us - t_s, ids.str(), ages.str(), states.str());
+    const std::int64_t compute_us = out.sent_us - t_s;
+    summary_.solve_ms.push_back(solve_time_is_compute_ ? compute_us * 1e-3
+                                                       : r.solve.solve_time_s * 1e3);
+    summary_.iterations_total += r.solve.iterations;
+    summary_.iterations_max = std::max(summary_.iterations_max, r.solve.iterations);
+    summary_.fallbacks += r.fallback ? 1 : 0;
+    summary_.neutral_steps += r.neutral ? 1 : 0;
+    if (const auto age = estimator_.measurement_age_us(t_s)) {
+      summary_.measurement_age_ms.push_back(*age * 1e-3);
     }
+    if (log_) WriteRow(t_s, t_plan, *x, r, compute_us, ids.str(), ages.str(), states.str());
     return out;
   }
 
@@ -280,6 +329,7 @@ class NodeCore {
         << table_.lost_events() << ',' << missed_ << '\n';
   }
 
+  const NodeConfig cfg_;
   const FleetVehicle& me_;
   RhcSettings rhc_;
   std::int64_t sigma_us_, period_us_;
@@ -287,9 +337,9 @@ class NodeCore {
   RhcController<Model> controller_;
   StateEstimator<Model> estimator_;
   StepContext ctx_;
-  std::vector<int> plan_recipients_;
   std::vector<NeighbourState> seen_;
-  std::ostream* log_;
+  std::ostream *log_, *rx_log_;
+  NodeSummary summary_;
   std::int64_t steps_ = 0, missed_ = 0;
   bool solve_time_is_compute_ = false;
 };

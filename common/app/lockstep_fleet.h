@@ -1,21 +1,19 @@
 // The lockstep run: a whole scenario in one process, in virtual time, with
-// the components the processes run (Plant, VisionEmulator, RadioChannel and
-// one NodeCore per vehicle) exchanging the same messages through a seeded
-// model of the network, and writing the same logs as the processes into a
-// run folder. Faster than real time and deterministic: a scenario and seed
+// the cores the processes run (PlantCore, VisionCore, RadioCore and one
+// NodeCore per vehicle) exchanging the same envelopes through the seeded link
+// model (common/link/seeded_network.h), and writing the same logs and
+// summaries as the processes into a run folder. This file is only a
+// scheduler: every behaviour is in the cores. Faster than real time and deterministic: a scenario and seed
 // fix every log (the compute time is modeled; see LockstepSettings).
 //
 // Every 1 ms plant step (global time t, from LockstepSettings::start_s):
-//   1. datagrams due by t are delivered (Measurement, Truth and StatePlan to
-//      nodes, Command to the radio or, for a simulated vehicle, straight to
-//      its channel in the plant, Actuation to the plant);
-//   2. on a radio frame, every channel plays out (with seeded loss), and its
-//      output reaches the plant after the link latency;
+//   1. datagrams due by t are delivered to their cores;
+//   2. on a radio frame, the radio core ticks;
 //   3. at t = k·δ (t ≥ 0) every node steps; what it sends leaves at
-//      t + t_c;
-//   4. the plant advances one step; Truth goes to the camera (or to a
-//      simulated vehicle's node) at truth_hz; released camera frames go to
-//      the nodes.
+//      t + t_c; every 10 ms the nodes' neighbour watchdogs run;
+//   4. the plant core steps from t; the vision core ticks at t + step.
+// Envelopes to a party the scenario does not have (a node of a vehicle
+// outside the fleet) are not sent.
 // Differences from a process run, by construction: one exact clock (no
 // synchronization error), the modeled t_c in place of the measured one, and
 // no time budget on Ipopt (a wall-clock limit would make runs differ).

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "common/config/testbed_config.h"
-#include "common/net/cli.h"
+#include "common/util/cli.h"
 
 namespace drhc {
 

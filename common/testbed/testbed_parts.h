@@ -8,9 +8,9 @@
 #include <cstdint>
 #include <ostream>
 
-#include "common/config/testbed_config.h"
 #include "common/sim/plant.h"
 #include "common/sim/vision.h"
+#include "common/testbed/testbed_config.h"
 
 namespace drhc {
 
@@ -18,14 +18,10 @@ namespace drhc {
 // bounds by its parameter seed; wheeled with discontinuous Coulomb friction.
 VehicleModel TrueModel(const VehicleConfig& v);
 
-// How many inputs (V) the vehicle's model takes.
-int NumInputs(const VehicleConfig& v);
-
-// The pose the camera sees in a state: wheeled [x y θ ...] (5 states),
-// hovercraft [u v r x y θ] (6), angle-only [r θ] or a rig motor [ω φ] (2;
-// x = y = 0, the cross bar's angle as θ). A bench fan [V̄] (1) is not seen. False for
-// any other size.
-bool PoseOfState(const double* state, std::size_t size, Pose* pose);
+// The pose the camera sees in a state of a kind (its ModelFacts pose rows; a
+// row it does not see is 0). False when the kind is not seen at all (a bench
+// fan) or the state has the wrong size.
+bool PoseOfState(ModelKind kind, const double* state, std::size_t size, Pose* pose);
 
 // plant.csv: one row per vehicle per Truth, the state padded to 6 columns,
 // then the applied input.

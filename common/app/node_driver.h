@@ -1,0 +1,81 @@
+// The node's Asio driver for one vehicle model: the process wiring
+// (ProcessDriver) around the socket-free node application
+// (common/node/node_core.h).
+//
+// Steps run from global t = 0 on (before it, the node only syncs), every δ
+// at t_s = k·δ, on a 1 ms timer; a step starts when the timer first finds
+// its time passed. The Command goes to the radio (to plant_sim for a
+// simulated vehicle) as soon as the solve ends, the StatePlan to every node
+// that has this vehicle as a neighbour. Besides the per-step log, LOG_rx.csv
+// records every StatePlan received (NodeCore), and node_ID.summary.json the
+// run's numbers (common/app/summary.h).
+#pragma once
+
+#include <fstream>
+#include <iostream>
+#include <optional>
+
+#include "common/app/process_driver.h"
+#include "common/app/summary.h"
+#include "common/node/node_core.h"
+
+namespace drhc {
+
+struct NodeOptions {
+  double duration_s = 0.0;  // 0: until SIGINT/SIGTERM
+  std::string log_path = "node.csv";
+  // Global time (s) at which the node stops: the scenario's end when the
+  // clock master counts experiment time from 0 (clock_master --zero-in).
+  std::optional<double> end_s;
+};
+
+// The first step time after t (floor division: t is negative before the
+// experiment's zero).
+inline std::int64_t NextStepAfter(std::int64_t t, std::int64_t period_us) {
+  return (t >= 0 ? t / period_us : -((-t + period_us - 1) / period_us)) * period_us + period_us;
+}
+
+template <class Model>
+int RunNode(const TestbedConfig& testbed, NodeConfig cfg, const NodeOptions& opt) {
+  const int id = cfg.me.id;
+  const std::string& bind = testbed.vision.nodes.at(id);  // LoadScenario checked it exists
+  ProcessDriver driver(testbed, bind, static_cast<std::uint16_t>(id));
+  std::ofstream log(opt.log_path);
+  if (!log) throw std::runtime_error("cannot write the log " + opt.log_path);
+  std::ofstream rx_log(SiblingLog(opt.log_path, "_rx"));
+  NodeCore<Model> core(std::move(cfg), &log, &rx_log);
+  driver.Receive([&](const Arrival& a) { core.OnMessage(a); });
+  // Neighbour watchdog: state changes are printed as they happen (10 ms
+  // resolution), not only at step times.
+  driver.Every(std::chrono::microseconds(kNeighbourWatchdogUs), [&](std::int64_t now, Outbox*) {
+    for (const std::string& line : core.NeighbourChanges(now)) std::cout << line << std::endl;
+  });
+  std::optional<std::int64_t> next_step;
+  driver.Every(std::chrono::milliseconds(1), [&](std::int64_t now, Outbox* out) {
+    if (!next_step) next_step = NextStepAfter(now, core.period_us());
+    if (now < *next_step) return;
+    const std::int64_t t_s = *next_step;
+    next_step = NextStepAfter(now, core.period_us());
+    if (opt.end_s && t_s >= std::llround(*opt.end_s * 1e6)) return driver.loop.Stop();
+    if (t_s < 0) return;  // the experiment starts at global t = 0
+    const auto step = core.Step(t_s, now, [&](const StepResult&) {
+      return driver.clock.GlobalNow().value_or(now);
+    });
+    if (!step) return;
+    *out = core.Route(*step);
+    log.flush();  // a killed node keeps every step it made
+  });
+  const FleetVehicle& me = core.vehicle();
+  std::cout << "node " << id << ": " << ToString(me.model) << ' ' << ToString(me.role)
+            << (me.simulated ? " (simulated)" : "") << " on " << bind << std::endl;
+  driver.Run(opt.duration_s);
+  log.flush();
+  rx_log.flush();
+  const NodeSummary s = core.summary();
+  std::cout << NodeSummaryLines(s, driver.ep.decode_stats()) << std::flush;
+  WriteSummary(SummaryPath(opt.log_path, "node_" + std::to_string(id)),
+               NodeSummaryJson(s, driver.ep.decode_stats()));
+  return 0;
+}
+
+}  // namespace drhc

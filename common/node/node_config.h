@@ -1,0 +1,104 @@
+// What one node needs to know, built once by the scenario loader
+// (common/config/scenario.h: NodeConfigOf): its vehicle (model, role,
+// reference, neighbours, controller), the fleet's RHC settings, what lies
+// between its commands and the motors, how its camera filter is tuned, and
+// which nodes use its plan. The node application takes this, never the
+// whole scenario.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "common/models/kind.h"
+#include "common/node/neighbours.h"
+#include "common/node/state_estimate.h"
+#include "common/rhc/controller.h"
+#include "common/rhc/reference.h"
+#include "common/sysid/identify.h"
+#include "common/sysid/schedule.h"
+
+namespace drhc {
+
+// open_loop: no controller; the node sends an input schedule (step tests).
+enum class Role { kLeader, kFollower, kOpenLoop };
+// When a solved plan takes effect: on the fly (18), as soon as the solve ends
+// (the previous plan runs until then); retarded (17), one period later (the
+// problem starts from the state predicted at t_s + δ).
+enum class Actuation { kOnTheFly, kRetarded };
+const char* ToString(Actuation a);
+const char* ToString(NeighbourPrediction p);
+const char* ToString(Role r);
+
+struct FormationEdge {
+  int neighbour = 0;
+  double r_ij_m = 0.1;
+  double weight = 1.0;  // scales this edge's P and K (beyond the thesis: (61) weighs all alike)
+};
+
+struct FleetVehicle {
+  int id = 0;
+  int index = 1;                          // i of (88): 1-based position in fleet.vehicles
+  ModelKind model = ModelKind::kWheeled;  // from plant_sim.vehicles
+  Role role = Role::kLeader;
+  std::optional<ReferenceSpec> reference;  // leaders
+  std::vector<FormationEdge> neighbours;   // followers
+  bool simulated = false;                  // mixed reality: exact state, inputs applied directly
+  // `state_filter: kalman | offset_free | none`: the node's own state from
+  // Kalman-filtered camera poses (CameraFilter, common/node/state_estimate.h),
+  // the same with an input disturbance estimated and predicted with
+  // (offset-free), or each measurement as it is (the thesis's finite
+  // differences). Default: the model kind's (ModelFacts::default_filter).
+  StateFilter state_filter = StateFilter::kNone;
+  std::optional<InputSchedule> schedule;  // open_loop
+  bool validation_run = false;            // open_loop: held out of identification (sysid)
+  // The controller's (and state estimator's) model parameters where they
+  // differ from the nominal ones: from `nominal_params: FILE`, a file
+  // build/bin/sysid writes (identified_MODEL.yaml). Empty: nominal.
+  ParamSet nominal_params;
+  std::string nominal_params_file;
+  ControllerConfig controller;
+};
+
+struct RhcSettings {
+  HorizonConfig horizon;  // T, N_c, N_i
+  double period_s = 0.1;  // δ
+  Actuation actuation = Actuation::kOnTheFly;
+  NeighbourPrediction prediction = NeighbourPrediction::kSharedPlan;
+  // σ = ζ + φ + T_SD (81): ≈ 1 ms transmission, ≈ 5 ms computation and the
+  // camera's 60 ms delay bound (41).
+  double sigma_s = 0.066;
+  bool delay_compensation = true;
+};
+
+struct NodeConfig {
+  FleetVehicle me;
+  RhcSettings rhc;
+  // The radio's latency and half a playout frame, at its rate limit; none
+  // for a simulated vehicle (its inputs apply directly).
+  ActuatorLink actuator;
+  CameraFilter filter;
+  std::vector<int> plan_recipients;  // the vehicles whose cost uses this node's StatePlan
+};
+
+// Calls f(std::type_identity<M>{}) with the model M the node of a kind runs:
+// wheeled and hovercraft their own; the angle-only hovercraft and the test
+// stands the angle-only one (its [r θ] carries a rig's cross bar angle; a
+// bench fan is not seen).
+template <class F>
+decltype(auto) VisitNodeModel(ModelKind kind, F&& f) {
+  switch (kind) {
+    case ModelKind::kWheeled:
+      return f(std::type_identity<WheeledModel>{});
+    case ModelKind::kHovercraft:
+      return f(std::type_identity<HovercraftModel>{});
+    case ModelKind::kAngle:
+    case ModelKind::kMotor:
+    case ModelKind::kFan:
+      break;
+  }
+  return f(std::type_identity<AngleModel>{});
+}
+
+}  // namespace drhc

@@ -1,0 +1,78 @@
+#include "common/testbed/plant_core.h"
+
+#include <cmath>
+
+#include "common/testbed/testbed_parts.h"
+
+namespace drhc {
+
+PlantCore::PlantCore(const TestbedConfig& cfg, std::ostream* log)
+    : plant_(cfg.plant.step_s),
+      step_s_(cfg.plant.step_s),
+      step_us_(std::llround(cfg.plant.step_s * 1e6)),
+      truth_every_(std::max<std::int64_t>(1, std::llround(1e6 / cfg.plant.truth_hz) / step_us_)),
+      log_(log) {
+  for (const VehicleConfig& v : cfg.plant.vehicles) {
+    index_[v.id] = plant_.AddVehicle(
+        TrueModel(v), Eigen::Map<const Eigen::VectorXd>(
+                          v.initial_state.data(), static_cast<Eigen::Index>(v.initial_state.size())));
+    if (v.simulated) {
+      direct_.emplace(v.id, RadioChannel(DirectChannel(cfg.radio.channel, Facts(v.model).nu)));
+      truth_to_.emplace(v.id, Party::Node(v.id));
+    } else if (cfg.vision.nodes.count(v.id)) {  // the camera sees only vehicles with a node
+      truth_to_.emplace(v.id, Party::Vision());
+    }
+  }
+  if (log_) {
+    *log_ << kPlantLogHeader << '\n';
+    log_->precision(9);
+  }
+}
+
+void PlantCore::OnMessage(const Arrival& a) {
+  if (const auto* act = std::get_if<wire::Actuation>(&a.payload)) {
+    const auto it = index_.find(act->vehicle);
+    if (it == index_.end() || direct_.count(act->vehicle) ||
+        static_cast<Eigen::Index>(act->voltages.size()) != plant_.vehicle(it->second).u.size()) {
+      return;  // not ours, a simulated vehicle (only its node drives it), or the wrong size
+    }
+    arrived_.push_back({a.now_us, it->second,
+                        Eigen::Map<const Eigen::VectorXd>(
+                            act->voltages.data(), static_cast<Eigen::Index>(act->voltages.size()))});
+  } else if (const auto* c = std::get_if<wire::Command>(&a.payload)) {
+    const auto ch = direct_.find(c->vehicle);
+    if (ch != direct_.end()) ch->second.OnCommand(*c, a.now_us);
+  }
+}
+
+void PlantCore::Step(std::int64_t t_us, Outbox* out) {
+  while (!arrived_.empty() && arrived_.front().at_us <= t_us) {
+    plant_.SetInput(arrived_.front().index, arrived_.front().u);
+    arrived_.pop_front();
+  }
+  for (auto& [id, ch] : direct_) plant_.SetInput(index_.at(id), ch.Frame(t_us));
+  plant_.Advance(step_s_);
+  if (++steps_ % truth_every_ != 0) return;
+  const std::int64_t t = t_us + step_us_;
+  for (const auto& [id, i] : index_) {
+    const PlantVehicle& v = plant_.vehicle(i);
+    if (log_) WritePlantRow(*log_, t, id, v.x, v.u);
+    const auto to = truth_to_.find(id);
+    if (to == truth_to_.end()) continue;
+    out->push_back({to->second, t,
+                    wire::Truth{static_cast<std::uint16_t>(id), t,
+                                std::vector<double>(v.x.data(), v.x.data() + v.x.size()),
+                                std::vector<double>(v.u.data(), v.u.data() + v.u.size())}});
+  }
+}
+
+void PlantCore::Tick(std::int64_t now_us, Outbox* out) {
+  if (!next_us_) next_us_ = now_us;
+  if (now_us - *next_us_ > 2 * step_us_) ++overruns_;
+  while (*next_us_ + step_us_ <= now_us) {
+    Step(*next_us_, out);
+    *next_us_ += step_us_;
+  }
+}
+
+}  // namespace drhc

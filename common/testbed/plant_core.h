@@ -1,0 +1,63 @@
+// plant_sim's behaviour, socket-free: the physical world of a testbed
+// (common/sim/plant.h) with the messages around it.
+//
+// In: Actuation (the radio's applied voltages; each takes effect at the
+// first plant step that starts at or after its arrival) and, for a simulated
+// vehicle (mixed reality), its node's Command, played out here exactly by a
+// direct channel (no D/A, no rate limit, no link) with the radio's fail-safe
+// timeout. Out: every 1/truth_hz, each vehicle's Truth to the camera or, for
+// a simulated vehicle, straight to its node; a plant.csv row per vehicle.
+// Times are global µs.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <ostream>
+
+#include "common/link/envelope.h"
+#include "common/sim/plant.h"
+#include "common/sim/radio.h"
+#include "common/testbed/testbed_config.h"
+
+namespace drhc {
+
+class PlantCore {
+ public:
+  // log: plant.csv (header written here), or null.
+  PlantCore(const TestbedConfig& cfg, std::ostream* log);
+
+  void OnMessage(const Arrival& a);
+  // One plant step of step_s that starts at t_us: inputs due by then, the
+  // direct channels' frames at t_us, RK4; Truth stamped t_us + step on every
+  // truth period.
+  void Step(std::int64_t t_us, Outbox* out);
+  // Real time: every step that has started by now_us (the first call
+  // anchors the plant's time); a call that finds the plant more than two
+  // steps behind counts an overrun.
+  void Tick(std::int64_t now_us, Outbox* out);
+
+  std::int64_t step_us() const { return step_us_; }
+  std::int64_t steps() const { return steps_; }
+  std::int64_t overruns() const { return overruns_; }
+  const Plant& plant() const { return plant_; }
+
+ private:
+  struct Arrived {
+    std::int64_t at_us;
+    int index;
+    Eigen::VectorXd u;
+  };
+  Plant plant_;
+  double step_s_;
+  std::int64_t step_us_, truth_every_;
+  std::map<int, int> index_;            // vehicle id → plant index
+  std::map<int, RadioChannel> direct_;  // simulated vehicles' channels
+  std::map<int, Party> truth_to_;       // where each seen vehicle's Truth goes
+  std::deque<Arrived> arrived_;
+  std::ostream* log_;
+  std::optional<std::int64_t> next_us_;  // Tick: the next step's start
+  std::int64_t steps_ = 0, overruns_ = 0;
+};
+
+}  // namespace drhc

@@ -1,0 +1,57 @@
+#include "common/testbed/radio_core.h"
+
+#include <cmath>
+
+#include "common/testbed/testbed_parts.h"
+
+namespace drhc {
+
+RadioCore::RadioCore(const TestbedConfig& cfg, std::ostream* frames, std::ostream* commands)
+    : frame_us_(std::llround(1e6 / cfg.radio.channel.frame_hz)),
+      latency_us_(std::llround(cfg.radio.latency_s * 1e6)),
+      loss_probability_(cfg.radio.loss_probability),
+      rng_(cfg.radio.seed),
+      frames_log_(frames),
+      commands_log_(commands) {
+  for (const auto& [id, neutral] : cfg.radio.channels) {
+    RadioConfig rc = cfg.radio.channel;
+    rc.neutral_v = Eigen::Map<const Eigen::VectorXd>(neutral.data(),
+                                                     static_cast<Eigen::Index>(neutral.size()));
+    channels_.emplace(id, RadioChannel(rc));
+  }
+  if (frames_log_) {
+    *frames_log_ << kRadioLogHeader << '\n';
+    frames_log_->precision(9);
+  }
+  if (commands_log_) *commands_log_ << kRadioCommandsHeader << '\n';
+}
+
+void RadioCore::OnMessage(const Arrival& a) {
+  const auto* c = std::get_if<wire::Command>(&a.payload);
+  if (c == nullptr) return;
+  const auto ch = channels_.find(c->vehicle);
+  const bool valid = ch != channels_.end() && ch->second.OnCommand(*c, a.now_us);
+  ++commands_;
+  if (!valid) ++invalid_;
+  if (commands_log_) {
+    *commands_log_ << a.now_us << ',' << c->vehicle << ',' << c->start_us << ',' << valid << '\n';
+  }
+}
+
+void RadioCore::Tick(std::int64_t now_us, Outbox* out) {
+  for (auto& [id, ch] : channels_) {
+    const Eigen::VectorXd v = ch.Frame(now_us);
+    const bool lost = uniform_(rng_) < loss_probability_;
+    ++frames_;
+    if (frames_log_) WriteRadioRow(*frames_log_, now_us, id, ch.neutral(), ch.armed(), lost, v);
+    if (lost) {
+      ++lost_;
+      continue;
+    }
+    out->push_back({Party::Plant(), now_us + latency_us_,
+                    wire::Actuation{static_cast<std::uint16_t>(id), now_us,
+                                    std::vector<double>(v.data(), v.data() + v.size())}});
+  }
+}
+
+}  // namespace drhc

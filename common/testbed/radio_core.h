@@ -1,0 +1,52 @@
+// radio_bridge's behaviour, socket-free: the D/A board and FM transmitter.
+// One RadioChannel per configured vehicle (common/sim/radio.h: playout at
+// the frame rate, saturation, rate limit, D/A quantization, fail-safe
+// neutral), then the FM link: each frame is lost with the configured
+// probability (seeded draws, one per frame and channel) or reaches the plant
+// the link latency later.
+//
+// In: Command. Out: on every Tick (one radio frame), each channel's applied
+// voltages as an Actuation to plant_sim, leaving at now + latency; a
+// radio.csv row per frame and channel and a radio_commands.csv row per
+// Command. Times are global µs.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <ostream>
+#include <random>
+
+#include "common/link/envelope.h"
+#include "common/sim/radio.h"
+#include "common/testbed/testbed_config.h"
+
+namespace drhc {
+
+class RadioCore {
+ public:
+  // frames: radio.csv, commands: radio_commands.csv (headers written here),
+  // either may be null.
+  RadioCore(const TestbedConfig& cfg, std::ostream* frames, std::ostream* commands);
+
+  void OnMessage(const Arrival& a);
+  // One radio frame at now_us; call every frame_period_us().
+  void Tick(std::int64_t now_us, Outbox* out);
+
+  std::int64_t frame_period_us() const { return frame_us_; }
+  std::size_t channels() const { return channels_.size(); }
+  std::int64_t frames() const { return frames_; }
+  std::int64_t frames_lost() const { return lost_; }
+  std::int64_t commands_received() const { return commands_; }
+  std::int64_t commands_invalid() const { return invalid_; }
+
+ private:
+  std::map<int, RadioChannel> channels_;
+  std::int64_t frame_us_, latency_us_;
+  double loss_probability_;
+  std::mt19937_64 rng_;
+  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+  std::ostream *frames_log_, *commands_log_;
+  std::int64_t frames_ = 0, lost_ = 0, commands_ = 0, invalid_ = 0;
+};
+
+}  // namespace drhc

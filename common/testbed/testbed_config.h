@@ -1,0 +1,60 @@
+// The settings of the testbed processes (plant_sim, vision_emulator,
+// radio_bridge): plain structs, read from a scenario's testbed sections by
+// common/config/testbed_config.h (LoadTestbedConfig), which documents the
+// YAML.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/models/kind.h"
+#include "common/sim/radio.h"
+#include "common/sim/vision.h"
+#include "common/wire/codec.h"
+
+namespace drhc {
+
+struct VehicleConfig {
+  int id = 1;
+  ModelKind model = ModelKind::kWheeled;
+  // A test stand's side, as an index into Facts(model).sides: a rig motor's
+  // left (0, Table 1) or right (1, Table 2) one, a bench fan's tail (0,
+  // Table 4) or main (1, Table 5) one.
+  int side = 0;
+  std::vector<double> initial_state;
+  std::uint64_t parameter_seed = 1;
+  // Mixed reality (thesis Fig.96-99): a simulated vehicle bypasses the camera
+  // and the radio; plant_sim sends its exact state to its node and plays out
+  // the node's Commands itself.
+  bool simulated = false;
+};
+
+// A test stand's side by name ("left", "tail", ...); empty for a vehicle.
+inline std::string SideOf(const VehicleConfig& v) { return Facts(v.model).sides[v.side]; }
+
+struct TestbedConfig {
+  std::string file;
+  std::optional<wire::Key> key;
+  std::string clock_master_address;
+  struct Plant {
+    std::string address, log;
+    double step_s = 0.001, truth_hz = 100.0;
+    std::vector<VehicleConfig> vehicles;
+  } plant;
+  struct Vision {
+    std::string address, log;
+    VisionConfig camera;
+    std::map<int, std::string> nodes;  // vehicle id → its node's address
+  } vision;
+  struct Radio {
+    std::string address, log;
+    RadioConfig channel;  // neutral_v per channel below
+    double latency_s = 0.005, loss_probability = 0.0;
+    std::uint64_t seed = 1;
+    std::vector<std::pair<int, std::vector<double>>> channels;  // vehicle id → neutral
+  } radio;
+};
+
+}  // namespace drhc
