@@ -1,7 +1,12 @@
 // clock_master: the global time source. Answers 4-timestamp sync requests
 // with its monotonic clock (T2 at receive, T3 at send) and broadcasts
-// TimeBeacons to the given addresses.
+// TimeBeacons to the given addresses. --summary FILE writes
+// clock_master.summary.json: its offset from the host's monotonic clock
+// (written at start, so a same-host run can measure every process's sync
+// error even if the master is killed) and, at its end, its datagram counts.
 #include <iostream>
+
+#include "common/app/summary.h"
 
 #include "common/util/cli.h"
 #include "common/net/event_loop.h"
@@ -12,6 +17,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: clock_master --bind HOST:PORT [--beacon-to HOST:PORT ...] [--beacon-hz HZ]\n"
     "                    [--key FILE] [--offset-us US | --zero-in S] [--duration S]\n"
+    "                    [--summary FILE]\n"
     "  Serves global time (this host's monotonic clock + offset-us) until SIGINT/SIGTERM\n"
     "  or --duration seconds. --zero-in S sets the offset so that global time is 0 s\n"
     "  S seconds after start: an experiment's t = 0, as references like (91) expect.\n";
@@ -26,6 +32,7 @@ int main(int argc, char** argv) {
   double beacon_hz = 10.0, duration_s = 0.0;
   std::int64_t offset_us = 0;
   bool have_bind = false;
+  std::string summary_path;
   try {
     cli::Args a(argc, argv);
     while (a.Next()) {
@@ -49,6 +56,8 @@ int main(int argc, char** argv) {
                     static_cast<std::int64_t>(std::llround(cli::Number(f, a.Value()) * 1e6));
       } else if (f == "--duration") {
         duration_s = cli::Positive(f, a.Value());
+      } else if (f == "--summary") {
+        summary_path = a.Value();
       } else {
         throw std::invalid_argument("unknown argument '" + f + "'");
       }
@@ -76,8 +85,14 @@ int main(int argc, char** argv) {
     // The offset lets a same-host run measure every process's sync error.
     std::cout << "clock_master: serving on " << cfg.bind_address << ":" << ep.local_port()
               << "\nclock_master: global_minus_monotonic_us " << offset_us << std::endl;
+    nlohmann::json summary = {{"global_minus_monotonic_us", offset_us}};
+    if (!summary_path.empty()) WriteSummary(summary_path, summary);
     loop.Run(duration_s);
     const auto& d = ep.decode_stats();
+    if (!summary_path.empty()) {
+      summary["datagrams"] = DatagramsJson(d);
+      WriteSummary(summary_path, summary);
+    }
     std::cout << "clock_master: accepted " << d.accepted << " rejected " << d.total_rejected()
               << std::endl;
   } catch (const std::exception& e) {

@@ -1,9 +1,11 @@
 add_library(common
+  app/core_summaries.cc
   app/lockstep_fleet.cc
   app/process_driver.cc
   app/summary.cc
   clock/clock_estimator.cc
   config/scenario.cc
+  config/scenario_facts.cc
   config/scenario_yaml.cc
   config/testbed_config.cc
   config/yaml_config.cc

@@ -6,10 +6,12 @@
 //        [--no-delay-compensation] [--set KEY=VALUE ...]
 //   node --scenario FILE --check            validate the scenario and exit
 //   node --scenario FILE --print-resolved   the scenario in long form (YAML)
+//   node --scenario FILE --print-facts      its facts for the launcher (YAML)
 #include <iostream>
 
 #include "common/app/node_driver.h"
 #include "common/config/scenario.h"
+#include "common/config/scenario_facts.h"
 #include "common/util/cli.h"
 
 namespace {
@@ -17,14 +19,15 @@ constexpr const char* kUsage =
     "usage: node --scenario FILE --vehicle ID [--duration S] [--end T] [--log FILE]\n"
     "            [--no-delay-compensation] [--set KEY=VALUE ...]\n"
     "  --duration S: stop after S s of wall time; --end T: stop at global time T s\n"
-    "       node --scenario FILE [--set KEY=VALUE ...] --check | --print-resolved\n";
+    "       node --scenario FILE [--set KEY=VALUE ...] --check | --print-resolved |\n"
+    "            --print-facts\n";
 }
 
 int main(int argc, char** argv) {
   using namespace drhc;
   std::string scenario_path;
   int vehicle = -1;
-  bool check = false, print = false, no_compensation = false;
+  bool check = false, print = false, facts = false, no_compensation = false;
   std::vector<std::string> overrides;
   NodeOptions opt;
   try {
@@ -52,12 +55,14 @@ int main(int argc, char** argv) {
         check = true;
       } else if (f == "--print-resolved") {
         print = true;
+      } else if (f == "--print-facts") {
+        facts = true;
       } else {
         throw std::invalid_argument("unknown argument '" + f + "'");
       }
     }
     if (scenario_path.empty()) throw std::invalid_argument("--scenario is required");
-    if (vehicle < 0 && !check && !print) throw std::invalid_argument("--vehicle is required");
+    if (vehicle < 0 && !check && !print && !facts) throw std::invalid_argument("--vehicle is required");
   } catch (const std::exception& e) {
     std::cerr << "node: " << e.what() << "\n" << kUsage;
     return 2;
@@ -70,6 +75,10 @@ int main(int argc, char** argv) {
       return 0;
     }
     sc = LoadScenario(scenario_path, overrides);
+    if (facts) {
+      std::cout << ScenarioFactsYaml(sc) << '\n';
+      return 0;
+    }
     if (check) {
       std::cout << "node: " << scenario_path << ": " << sc.vehicles.size() << " vehicles, valid\n";
       return 0;

@@ -8,7 +8,7 @@
 #include <iostream>
 
 #include "common/app/process_driver.h"
-#include "common/app/summary.h"
+#include "common/app/core_summaries.h"
 #include "common/app/testbed_args.h"
 #include "common/testbed/plant_core.h"
 

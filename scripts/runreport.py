@@ -1,11 +1,15 @@
 """Metrics, plots and report of a run folder, the same for both modes.
 
 A run folder (written by scripts/experiment, as processes or --lockstep)
-holds scenario.yaml (the scenario as run, logs pointing into the folder),
-run.yaml (scenario name, mode, duration, command), exit_codes.yaml, the plant
-log (ground truth), the camera and radio logs, and per vehicle node_ID.csv
-(one row per step), node_ID_rx.csv (StatePlans received, with their one-way
-delay and the node's clock offset) and node_ID.out.
+holds scenario.yaml (the scenario as run, in long form, logs pointing into
+the folder), facts.yaml (what the C++ loader resolved: vehicles, roles,
+edges, obstacles, addresses, seeds; `node --print-facts`), run.yaml (scenario
+name, mode, duration, command), exit_codes.yaml, the plant log (ground
+truth), the camera and radio logs, per vehicle node_ID.csv (one row per
+step), node_ID_rx.csv (StatePlans received, with their one-way delay and the
+node's clock offset) and node_ID.out, and every process's NAME.summary.json.
+This module reads facts.yaml, the logs and the summaries: never the
+scenario's own keys (their owner is the C++ loader) nor printed text.
 
 write_report(run_dir) writes metrics.json, the PNG plots and report.md.
 Every metric is in SI units (or the unit its name says) and null where it
@@ -15,7 +19,6 @@ import csv
 import json
 import math
 import pathlib
-import re
 
 import numpy as np
 import yaml
@@ -24,6 +27,8 @@ FINAL_WINDOW_S = 5.0  # formation_error_final_m: mean over the last 5 s
 
 
 def _pct(values, q):
+    """The project's one percentile (common/util/percentile.h): the order
+    statistic at index floor(q·n), clamped to n − 1; no interpolation."""
     v = np.sort(np.asarray(values, dtype=float))
     return float(v[min(len(v) - 1, int(q * len(v)))]) if len(v) else None
 
@@ -33,21 +38,29 @@ class Run:
 
     def __init__(self, run_dir):
         self.dir = pathlib.Path(run_dir)
-        self.doc = yaml.safe_load((self.dir / "scenario.yaml").read_text())
+        facts = self.dir / "facts.yaml"
+        if not facts.exists():
+            raise FileNotFoundError(f"{facts}: missing (scripts/experiment writes it with node --print-facts)")
+        self.facts = yaml.safe_load(facts.read_text())
         info = self.dir / "run.yaml"
         self.info = yaml.safe_load(info.read_text()) if info.exists() else {}
-        self.duration = float(self.info.get("duration_s", self.doc.get("duration_s", 20.0)))
-        self.period = float(self.doc["fleet"].get("rhc", {}).get("period_s", 0.1))
-        self.fleet = {int(v["id"]): v for v in self.doc["fleet"]["vehicles"]}
-        self.models = {int(v["id"]): v["model"] for v in self.doc["plant_sim"]["vehicles"]}
-        self.edges = [(i, int(n["id"]), float(n.get("r_ij", 0.1)))
-                      for i, v in self.fleet.items() if v.get("role") == "follower"
-                      for n in v.get("neighbours", [])]
-        self.obstacles = [(np.array(o["center"], float), float(o.get("radius", 0.4)))
-                          for o in self.doc.get("obstacles", []) or []]
+        self.duration = float(self.info.get("duration_s", self.facts["duration_s"]))
+        self.period = float(self.facts["period_s"])
+        plant = self.facts["vehicles"]
+        self.fleet = {int(v["id"]): v for v in plant if "role" in v}
+        self.models = {int(v["id"]): v["model"] for v in plant}
+        self.track_rows = {int(v["id"]): v["track_rows"] for v in plant}
+        self.edges = [(i, int(n["id"]), float(n["r_ij"]))
+                      for i, v in self.fleet.items() if v["role"] == "follower"
+                      for n in v["neighbours"]]
+        self.obstacles = [(np.array(o["center"], float), float(o["radius"]))
+                          for o in self.facts["obstacles"]]
+        self.plant_log = pathlib.Path(self.facts["processes"]["plant_sim"]["log"]).name
         self.truth = self._load_truth()
         self.nodes = {v: self._csv(f"node_{v}.csv") for v in self.fleet}
         self.rx = {v: self._csv(f"node_{v}_rx.csv") for v in self.fleet}
+        self.summaries = {p.name[:-len(".summary.json")]: json.loads(p.read_text())
+                          for p in self.dir.glob("*.summary.json")}
 
     def _csv(self, name):
         p = self.dir / name
@@ -58,11 +71,9 @@ class Run:
         vehicle's "position" is (θ, 0): distances between two are |θ_i − θ_j|;
         a rig motor's is its wheel angle (φ, 0), a bench fan's its motor's
         average voltage (V̄, 0)."""
-        cols = {v: {"wheeled": ("s0", "s1"), "angle": ("s1", None), "motor": ("s1", None),
-                    "fan": ("s0", None)}.get(m, ("s3", "s4"))
-                for v, m in self.models.items()}
+        cols = {v: (f"s{x}", f"s{y}" if y >= 0 else None) for v, (x, y) in self.track_rows.items()}
         rows = {v: [] for v in self.models}
-        log = self.dir / pathlib.Path(self.doc["plant_sim"].get("log", "plant.csv")).name
+        log = self.dir / self.plant_log
         if log.exists():
             for r in csv.DictReader(open(log)):
                 v = int(r["vehicle"])
@@ -97,7 +108,7 @@ def _tracking(run, from_s):
     at the plan start t_plan_s, over steps from from_s; None without one."""
     sq = []
     for v, rows in run.nodes.items():
-        if run.fleet[v].get("role", "leader") != "leader":
+        if run.fleet[v]["role"] != "leader":
             continue  # an angle follower logs its neighbour's angle as its reference
         rows = [r for r in rows if r["ref_x"] != "" and float(r["t_plan_s"]) >= from_s]
         if not rows or len(run.truth.get(v, ([],))[0]) == 0:
@@ -109,9 +120,9 @@ def _tracking(run, from_s):
     return math.sqrt(float(np.mean(sq))) if sq else None
 
 
-def _out_value(text, pattern):
-    m = re.search(pattern, text)
-    return int(m.group(1)) if m else None
+def _master_offset(run):
+    """clock_master's global − monotonic offset (µs), from its summary."""
+    return run.summaries.get("clock_master", {}).get("global_minus_monotonic_us")
 
 
 def compute_metrics(run):
@@ -136,36 +147,30 @@ def compute_metrics(run):
                          for k, a in enumerate(ids) for b in ids[k + 1:])
     rows = [r for rs in run.nodes.values() for r in rs]
     solve = [float(r["solve_ms"]) for r in rows]
-    ages = [float(r["measurement_age_ms"]) for r in rows]
+    ages = [float(r["measurement_age_ms"]) for r in rows if r["measurement_age_ms"] != ""]
     delays = [float(r["delay_us"]) for rs in run.rx.values() for r in rs]
     mode = run.info.get("mode", "processes")
     # Sync error (processes on one host): every node's clock offset (global −
-    # local, at each StatePlan it received) against the master's, which it
-    # prints; on several hosts the clocks differ and it is not measurable here.
+    # local, at each StatePlan it received) against the master's, from its
+    # summary; on several hosts the clocks differ and it is not measurable here.
     sync = None
-    master_out = run.dir / "clock_master.out"
-    if mode == "processes" and master_out.exists() and not run.info.get("hosts"):
-        m = re.search(r"global_minus_monotonic_us (-?\d+)", master_out.read_text())
-        if m:
-            truth_offset = int(m.group(1))
-            errs = [abs(float(r["clock_offset_us"]) - truth_offset) for rs in run.rx.values() for r in rs]
-            if errs:
-                sync = {"p50": _pct(errs, 0.5), "p99": _pct(errs, 0.99)}
+    truth_offset = _master_offset(run)
+    if mode == "processes" and truth_offset is not None and not run.info.get("hosts"):
+        errs = [abs(float(r["clock_offset_us"]) - truth_offset) for rs in run.rx.values() for r in rs]
+        if errs:
+            sync = {"p50": _pct(errs, 0.5), "p99": _pct(errs, 0.99)}
     sent = sum(len(run.nodes[v]) * sum(1 for w in run.fleet.values()
-                                       for n in w.get("neighbours", []) if int(n["id"]) == v)
+                                       for n in w["neighbours"] if int(n["id"]) == v)
                for v in run.fleet)
-    accepted = rejected = 0
-    for v in run.fleet:
-        out = run.dir / f"node_{v}.out"
-        text = out.read_text() if out.exists() else ""
-        rejected += _out_value(text, r"datagrams accepted \d+ rejected (\d+)") or 0
+    rejected = sum(run.summaries.get(f"node_{v}", {}).get("datagrams", {}).get("rejected", 0)
+                   for v in run.fleet)
     accepted = len(delays)
     codes_file = run.dir / "exit_codes.yaml"
     codes = yaml.safe_load(codes_file.read_text()) if codes_file.exists() else {}
     # Section 2.5's figure of merit: the angle error after 5 s (angle-only runs).
     angle_error = None
     refs = [float(r["ref_x"]) for v, rs in run.nodes.items() for r in rs
-            if r["ref_x"] != "" and run.fleet[v].get("role", "leader") == "leader"]
+            if r["ref_x"] != "" and run.fleet[v]["role"] == "leader"]
     angle_ids = [v for v, m in run.models.items() if m == "angle"]
     if angle_ids and refs and len(t):
         late = t[t >= 5.0]
@@ -325,7 +330,8 @@ def _plots_common(run, metrics, plt, save, made):
     fig, ax = plt.subplots(figsize=(7, 3.5))
     for v, rows in run.nodes.items():
         if rows:
-            ax.plot([float(r["t_s"]) for r in rows], [float(r["measurement_age_ms"]) for r in rows],
+            aged = [r for r in rows if r["measurement_age_ms"] != ""]
+            ax.plot([float(r["t_s"]) for r in aged], [float(r["measurement_age_ms"]) for r in aged],
                     lw=0.8, label=f"node {v}")
     ax.set_xlabel("t (s)")
     ax.set_ylabel("measurement age at t_s (ms)")
@@ -334,13 +340,12 @@ def _plots_common(run, metrics, plt, save, made):
     save(fig, "measurement_age.png", "Measurement age")
 
     fig, ax = plt.subplots(figsize=(7, 3.5))
-    m = re.search(r"global_minus_monotonic_us (-?\d+)",
-                  (run.dir / "clock_master.out").read_text()) if (run.dir / "clock_master.out").exists() else None
-    if metrics["mode"] == "processes" and m and not run.info.get("hosts"):
+    offset = _master_offset(run)
+    if metrics["mode"] == "processes" and offset is not None and not run.info.get("hosts"):
         for v, rs in run.rx.items():
             if rs:
                 ax.plot([int(r["t_us"]) * 1e-6 for r in rs],
-                        [float(r["clock_offset_us"]) - int(m.group(1)) for r in rs], lw=0.8, label=f"node {v}")
+                        [float(r["clock_offset_us"]) - offset for r in rs], lw=0.8, label=f"node {v}")
         ax.legend(fontsize=7)
     else:
         ax.text(0.5, 0.5, "one exact clock (lockstep)" if metrics["mode"] == "lockstep"

@@ -7,7 +7,7 @@
 #include <memory>
 #include <variant>
 
-#include "common/app/summary.h"
+#include "common/app/core_summaries.h"
 #include "common/link/seeded_network.h"
 #include "common/node/node_core.h"
 #include "common/testbed/plant_core.h"

@@ -16,7 +16,7 @@
 #include <optional>
 
 #include "common/app/process_driver.h"
-#include "common/app/summary.h"
+#include "common/app/core_summaries.h"
 #include "common/node/node_core.h"
 
 namespace drhc {

@@ -1,22 +1,8 @@
 #include "common/app/summary.h"
 
 #include <fstream>
-#include <sstream>
-
-#include "common/util/percentile.h"
 
 namespace drhc {
-namespace {
-
-// {"p50": …, "p99": …, "max": …} of values, null where there are none.
-nlohmann::json Spread(const std::vector<double>& v) {
-  const auto put = [](std::optional<double> x) { return x ? nlohmann::json(*x) : nullptr; };
-  return {{"p50", put(Percentile(v, 0.5))},
-          {"p99", put(Percentile(v, 0.99))},
-          {"max", put(Percentile(v, 1.0))}};
-}
-
-}  // namespace
 
 std::string SiblingLog(std::string path, const std::string& suffix) {
   const auto dot = path.rfind('.');
@@ -36,53 +22,6 @@ nlohmann::json DatagramsJson(const wire::DecodeStats& d) {
     if (d.rejected[i]) rejected[std::string(ToString(static_cast<wire::Reject>(i)))] = d.rejected[i];
   }
   return {{"accepted", d.accepted}, {"rejected", d.total_rejected()}, {"rejected_by", rejected}};
-}
-
-nlohmann::json NodeSummaryJson(const NodeSummary& s, const wire::DecodeStats& datagrams) {
-  return {{"vehicle", s.vehicle},
-          {"steps", s.steps},
-          {"missed_deadlines", s.missed},
-          {"fallbacks", s.fallbacks},
-          {"neutral_steps", s.neutral_steps},
-          {"neighbour_lost_events", s.lost_events},
-          {"iterations", {{"total", s.iterations_total}, {"max", s.iterations_max}}},
-          {"solve_ms", Spread(s.solve_ms)},
-          {"measurement_age_ms", Spread(s.measurement_age_ms)},
-          {"comm_delay_us", Spread(s.comm_delay_us)},
-          {"datagrams", DatagramsJson(datagrams)}};
-}
-
-std::string NodeSummaryLines(const NodeSummary& s, const wire::DecodeStats& d) {
-  std::ostringstream o;
-  o << "node " << s.vehicle << ": steps " << s.steps << " missed " << s.missed << " lost_events "
-    << s.lost_events << '\n'
-    << "node " << s.vehicle << ": datagrams accepted " << d.accepted << " rejected "
-    << d.total_rejected();
-  for (int i = 0; i < wire::kRejectReasons; ++i) {
-    if (d.rejected[i]) o << ' ' << ToString(static_cast<wire::Reject>(i)) << ' ' << d.rejected[i];
-  }
-  o << '\n';
-  return o.str();
-}
-
-nlohmann::json PlantSummaryJson(const PlantCore& plant) {
-  return {{"vehicles", plant.plant().num_vehicles()},
-          {"steps", plant.steps()},
-          {"overruns", plant.overruns()}};
-}
-
-nlohmann::json VisionSummaryJson(const VisionCore& vision) {
-  return {{"cameras", vision.cameras()},
-          {"frames_captured", vision.frames_captured()},
-          {"frames_dropped", vision.frames_dropped()}};
-}
-
-nlohmann::json RadioSummaryJson(const RadioCore& radio) {
-  return {{"channels", radio.channels()},
-          {"frames", radio.frames()},
-          {"frames_lost", radio.frames_lost()},
-          {"commands", radio.commands_received()},
-          {"commands_invalid", radio.commands_invalid()}};
 }
 
 void WriteSummary(const std::filesystem::path& path, const nlohmann::json& j) {

@@ -210,22 +210,45 @@ NodeConfig NodeConfigOf(const Scenario& sc, int id) {
 
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
   const ConfigNode root = ConfigNode::Of(path, ResolveScenarioYaml(path, overrides));
-  Scenario s = LoadFleet(root, path);
-  const std::vector<std::string> unread = root.UnreadKeys();
-  if (!unread.empty()) {
-    const std::string& key = unread.front();
-    for (const auto& [set_key, option] : OverriddenKeys(overrides)) {
-      if (key == set_key || key.rfind(set_key + ".", 0) == 0 || set_key.rfind(key + ".", 0) == 0 ||
-          set_key.rfind(key + "[", 0) == 0) {
-        throw ConfigError("--set " + option + ": unknown key '" + key + "' (no part of " + path +
-                          "'s scenario reads it)");
+  const auto keys = OverriddenKeys(overrides);
+  // The option that set key (or a key around it), if any.
+  const auto option_of = [&](const std::string& key) -> std::optional<std::string> {
+    for (const auto& [set_key, option] : keys) {
+      if (key == set_key || key.rfind(set_key + ".", 0) == 0 || key.rfind(set_key + "[", 0) == 0 ||
+          set_key.rfind(key + ".", 0) == 0 || set_key.rfind(key + "[", 0) == 0) {
+        return option;
       }
     }
-    throw ConfigError(path + ": key '" + key + "' is not a key the scenario loader knows here" +
-                      (unread.size() > 1 ? " (nor " + std::to_string(unread.size() - 1) +
-                                               " more: " + unread.back() + ")"
-                                         : std::string()) +
-                      " — mistyped, or does not apply to this vehicle's role or model?");
+    return std::nullopt;
+  };
+  Scenario s;
+  try {
+    s = LoadFleet(root, path);
+  } catch (const ConfigError& e) {
+    // A bad value an override put there: name the option too.
+    const std::string what = e.what();
+    const auto q = what.find("key '");
+    if (q != std::string::npos) {
+      const auto end = what.find('\'', q + 5);
+      if (const auto option = option_of(what.substr(q + 5, end - q - 5))) {
+        throw ConfigError("--set " + *option + ": " + what);
+      }
+    }
+    throw;
+  }
+  const auto unread = root.UnreadKeys();
+  if (!unread.empty()) {
+    const auto& [key, value] = unread.front();
+    const std::string more = unread.size() > 1 ? " (and " + std::to_string(unread.size() - 1) +
+                                                     " more, the last '" + unread.back().first + "')"
+                                               : std::string();
+    if (const auto option = option_of(key)) {
+      throw ConfigError("--set " + *option + ": unknown key '" + key + "' (value '" + value +
+                        "'): no part of the scenario reads it");
+    }
+    throw ConfigError(path + ": unknown key '" + key + "' (value '" + value +
+                      "'): no part of the scenario reads it here — mistyped, or not for this "
+                      "vehicle's role or model?" + more);
   }
   return s;
 }

@@ -11,13 +11,14 @@ ConfigNode ConfigNode::Of(const std::string& file, YAML::Node root) {
 namespace {
 
 void CollectUnread(const YAML::Node& n, const std::string& path, const std::set<std::string>& read,
-                   std::vector<std::string>* out) {
+                   std::vector<std::pair<std::string, std::string>>* out) {
   if (n.IsMap()) {
     for (const auto& kv : n) {
       const std::string key = kv.first.as<std::string>();
       const std::string child = path.empty() ? key : path + "." + key;
       if (!read.count(child)) {
-        out->push_back(child);
+        const YAML::Node& v = kv.second;
+        out->emplace_back(child, v.IsScalar() ? v.Scalar() : v.IsMap() ? "a map" : "a list");
       } else {
         CollectUnread(kv.second, child, read, out);
       }
@@ -31,8 +32,8 @@ void CollectUnread(const YAML::Node& n, const std::string& path, const std::set<
 
 }  // namespace
 
-std::vector<std::string> ConfigNode::UnreadKeys() const {
-  std::vector<std::string> out;
+std::vector<std::pair<std::string, std::string>> ConfigNode::UnreadKeys() const {
+  std::vector<std::pair<std::string, std::string>> out;
   CollectUnread(node_, path_, *read_, &out);
   return out;
 }

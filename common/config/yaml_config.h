@@ -29,8 +29,9 @@ class ConfigNode {
   static ConfigNode Of(const std::string& file, YAML::Node root);
 
   // The dotted paths (a.b[2].c) of every map key below this node that no
-  // reader asked for, in document order.
-  std::vector<std::string> UnreadKeys() const;
+  // reader asked for, in document order, each with its value as written (a
+  // scalar's text, or "a map" / "a list").
+  std::vector<std::pair<std::string, std::string>> UnreadKeys() const;
   const std::string& file() const { return file_; }
 
   bool Has(const std::string& key) const;

@@ -12,13 +12,14 @@ namespace {
 // Wheeled [x y θ ω_L ω_R] (42); hovercraft [u v r x y θ] (51); angle-only
 // [r θ] (31); rig motor [ω φ] (43); bench fan [V̄] (48).
 constexpr std::array<ModelFacts, 5> kFacts = {{
-    {ModelKind::kWheeled, "wheeled", WheeledModel::kNx, WheeledModel::kNu, {"", ""}, 0, 1, 2, false, StateFilter::kOffsetFree},
+    {ModelKind::kWheeled, "wheeled", WheeledModel::kNx, WheeledModel::kNu, {"", ""}, 0, 1, 2, 0, 1, false, StateFilter::kOffsetFree},
     {ModelKind::kHovercraft, "hovercraft", HovercraftModel::kNx, HovercraftModel::kNu, {"", ""},
-     HovercraftModel::kX, HovercraftModel::kY, HovercraftModel::kTheta, false, StateFilter::kKalman},
+     HovercraftModel::kX, HovercraftModel::kY, HovercraftModel::kTheta, HovercraftModel::kX,
+     HovercraftModel::kY, false, StateFilter::kKalman},
     {ModelKind::kAngle, "angle", AngleModel::kNx, AngleModel::kNu, {"", ""}, -1, -1,
-     AngleModel::kTheta, false, StateFilter::kNone},
-    {ModelKind::kMotor, "motor", MotorModel::kNx, MotorModel::kNu, {"left", "right"}, -1, -1, 1, true, StateFilter::kNone},
-    {ModelKind::kFan, "fan", FanBenchModel::kNx, FanBenchModel::kNu, {"tail", "main"}, -1, -1, -1, true, StateFilter::kNone},
+     AngleModel::kTheta, AngleModel::kTheta, -1, false, StateFilter::kNone},
+    {ModelKind::kMotor, "motor", MotorModel::kNx, MotorModel::kNu, {"left", "right"}, -1, -1, 1, 1, -1, true, StateFilter::kNone},
+    {ModelKind::kFan, "fan", FanBenchModel::kNx, FanBenchModel::kNu, {"tail", "main"}, -1, -1, -1, 0, -1, true, StateFilter::kNone},
 }};
 
 }  // namespace

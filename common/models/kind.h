@@ -28,6 +28,10 @@ struct ModelFacts {
   // The state rows the camera sees as x, y, θ (-1: not seen, reported 0).
   // A rig motor's cross bar angle φ is its θ; a bench fan is not seen.
   int pose_x, pose_y, pose_theta;
+  // The state rows the reports track as the vehicle's "position" (-1: none,
+  // reported 0): x and y for a vehicle, θ for the angle-only hovercraft, a
+  // rig motor's φ, a bench fan's V̄.
+  int track_x, track_y;
   // A test stand (rig motor, bench fan): one input, open loop only, run on
   // the angle-only node.
   bool test_stand;

@@ -321,7 +321,11 @@ class NodeCore {
     log << ',';
     for (int i = 0; i < Model::kNx; ++i) log << (i ? " " : "") << x[i];
     const double solve_ms = solve_time_is_compute_ ? compute_us * 1e-3 : r.solve.solve_time_s * 1e3;
-    log << ',' << *estimator_.measurement_age_us(t_s) * 1e-3 << ',' << solve_ms << ','
+    // Empty before the first measurement (an open-loop vehicle steps without
+    // one; a bench fan is never seen).
+    log << ',';
+    if (const auto age = estimator_.measurement_age_us(t_s)) log << *age * 1e-3;
+    log << ',' << solve_ms << ','
         << r.solve.iterations << ',' << ToString(r.solve.status) << ',' << r.solve.cost << ','
         << r.fallback << ',' << r.neutral << ',' << r.plan.inputs(0, 0) << ',';
     if (Model::kNu > 1) log << r.plan.inputs(0, 1);

@@ -1,0 +1,28 @@
+// What each core reports in its summary (common/app/summary.h): the node's
+// steps, misses, fallbacks, iterations and time percentiles, the testbed
+// processes' counts.
+#pragma once
+
+#include <string>
+
+#include "common/app/summary.h"
+#include "common/node/node_core.h"
+#include "common/testbed/plant_core.h"
+#include "common/testbed/radio_core.h"
+#include "common/testbed/vision_core.h"
+
+namespace drhc {
+
+// Per node: steps, misses, fallbacks, neutral steps, neighbour LOST events,
+// solver iterations, solve time, measurement age and StatePlan delay
+// percentiles, and its datagrams accepted and rejected by reason.
+nlohmann::json NodeSummaryJson(const NodeSummary& s, const wire::DecodeStats& datagrams);
+// The two lines a node prints at its end (a process to stdout, lockstep into
+// node_ID.out).
+std::string NodeSummaryLines(const NodeSummary& s, const wire::DecodeStats& datagrams);
+
+nlohmann::json PlantSummaryJson(const PlantCore& plant);
+nlohmann::json VisionSummaryJson(const VisionCore& vision);
+nlohmann::json RadioSummaryJson(const RadioCore& radio);
+
+}  // namespace drhc
