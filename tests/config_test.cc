@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
@@ -8,6 +9,8 @@
 #include "common/config/scenario.h"
 #include "common/config/testbed_config.h"
 #include "common/config/yaml_config.h"
+#include "common/models/hovercraft.h"
+#include "common/models/kind.h"
 
 namespace drhc {
 namespace {
@@ -43,6 +46,17 @@ std::string Replace(std::string s, const std::string& from, const std::string& t
 std::string ScenarioText(const std::string& name) {
   std::ifstream in(DRHC_SCENARIO_DIR "/" + name + ".yaml");
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The thrown message of f, or "" when it does not throw.
+template <class F>
+std::string ErrorOf(F f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
 }
 
 TEST(ConfigTest, LoadsTheTestbedSectionsWithDefaults) {
@@ -179,19 +193,13 @@ TEST(ScenarioTest, SigmaShiftStartsFollowerIAtIMinusOneSigma) {
 // A radio timeout under two RHC periods would put vehicles to neutral on
 // ordinary solve-time jitter (each node sends one Command per period).
 TEST(ScenarioTest, ACommandTimeoutUnderTwoPeriodsIsRejected) {
-  const std::string text = ScenarioText("wheeled_formation_3");
-  const std::string path =
-      Write("tcmd", Replace(text, "command_timeout_s: 0.25", "command_timeout_s: 0.1"));
-  try {
-    LoadScenario(path);
-    ADD_FAILURE() << "a 0.1 s T_cmd with δ = 0.1 s loaded";
-  } catch (const std::exception& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find("radio_bridge.command_timeout_s"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("0.1"), std::string::npos) << msg;
-  }
-  EXPECT_NO_THROW(LoadScenario(
-      Write("tcmd", Replace(text, "command_timeout_s: 0.25", "command_timeout_s: 0.2"))));
+  const std::string f = DRHC_SCENARIO_DIR "/wheeled_formation_3.yaml";
+  const std::string msg =
+      ErrorOf([&] { LoadScenario(f, {"radio_bridge.command_timeout_s=0.1"}); });
+  ASSERT_FALSE(msg.empty()) << "a 0.1 s T_cmd with δ = 0.1 s loaded";
+  EXPECT_NE(msg.find("radio_bridge.command_timeout_s"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("0.1"), std::string::npos) << msg;
+  EXPECT_NO_THROW(LoadScenario(f, {"radio_bridge.command_timeout_s=0.2"}));
 }
 
 // The camera filter defaults by model (hovercraft kalman, wheeled
@@ -258,6 +266,92 @@ TEST(ScenarioTest, RigMotorsAndBenchFansNameTheirSideAndRunOpenLoopOnly) {
   }
   expect_named("{id: 1, role: open_loop, schedule: [{from_s: 5, volts: [0.2]}]}",
                "{id: 1, role: leader, reference: {type: line91}}", {"role", "open_loop"});
+}
+
+TEST(ScenarioTest, CompactFormDerivesEveryProcessSectionAndPort) {
+  // wheeled_formation_6 is written in the compact form: one entry a vehicle.
+  const Scenario sc = LoadScenario(DRHC_SCENARIO_DIR "/wheeled_formation_6.yaml");
+  ASSERT_EQ(sc.vehicles.size(), 6u);
+  EXPECT_EQ(sc.testbed.clock_master_address, "127.0.0.1:9100");
+  EXPECT_EQ(sc.testbed.plant.address, "127.0.0.1:9101");
+  EXPECT_EQ(sc.testbed.vision.address, "127.0.0.1:9102");
+  EXPECT_EQ(sc.testbed.radio.address, "127.0.0.1:9103");
+  EXPECT_EQ(sc.testbed.vision.nodes.at(6), "127.0.0.1:9115");  // the 6th vehicle's node
+  ASSERT_EQ(sc.testbed.radio.channels.size(), 6u);
+  EXPECT_EQ(sc.testbed.radio.channels[5].second, std::vector<double>({0.0, 0.0}));
+  EXPECT_EQ(sc.testbed.plant.vehicles[4].parameter_seed, 5u);  // defaults to the id
+  EXPECT_TRUE(sc.testbed.plant.vehicles[4].simulated);
+  EXPECT_EQ(sc.Find(2)->neighbours.size(), 4u);
+  EXPECT_DOUBLE_EQ(sc.Find(2)->neighbours[0].weight, 3.0);
+  // Twelve vehicles fit on one screen.
+  const std::string twelve = DRHC_SCENARIO_DIR "/examples/wheeled_lattice_12.yaml";
+  EXPECT_EQ(LoadScenario(twelve).vehicles.size(), 12u);
+  std::ifstream in(twelve);
+  const auto lines = std::count(std::istreambuf_iterator<char>(in), {}, '\n');
+  EXPECT_LE(lines, 40);
+}
+
+TEST(ScenarioTest, UnknownKeysAreErrorsNamingFileKeyAndValue) {
+  const std::string path =
+      Write("typo", Replace(ScenarioText("wheeled_formation_2"), "sigma_position_m: 0.002",
+                            "sigma_positon_m: 0.002"));
+  const std::string e = ErrorOf([&] { LoadScenario(path); });
+  EXPECT_NE(e.find(path), std::string::npos) << e;
+  EXPECT_NE(e.find("vision_emulator.sigma_positon_m"), std::string::npos) << e;
+  EXPECT_NE(e.find("0.002"), std::string::npos) << e;
+  // In a compact vehicle entry: the key lands in its fleet entry.
+  const std::string compact = Write(
+      "typo_compact", Replace(ScenarioText("wheeled_formation_3"), "role: leader", "rol: leader"));
+  const std::string c = ErrorOf([&] { LoadScenario(compact); });
+  EXPECT_NE(c.find("rol"), std::string::npos) << c;
+  // An unknown top-level key of the compact form.
+  const std::string top = Write(
+      "typo_top", Replace(ScenarioText("wheeled_formation_3"), "base_port: 9100", "base_prt: 9100"));
+  const std::string t = ErrorOf([&] { LoadScenario(top); });
+  EXPECT_NE(t.find("base_prt"), std::string::npos) << t;
+}
+
+TEST(ScenarioTest, OverridesSetKeysAndNameTheOptionWhenWrong) {
+  const std::string f = DRHC_SCENARIO_DIR "/wheeled_formation_3.yaml";
+  const Scenario sc = LoadScenario(
+      f, {"rhc.period_s=0.05", "vehicles[2].neighbours[1].r_ij=0.2", "duration_s=7",
+          "fleet.vehicles.0.reference={type: circle, center: [1, 1], radius_m: 0.5}"});
+  EXPECT_DOUBLE_EQ(sc.rhc.period_s, 0.05);
+  EXPECT_DOUBLE_EQ(sc.Find(3)->neighbours[1].r_ij_m, 0.2);
+  EXPECT_DOUBLE_EQ(sc.duration_s, 7.0);
+  EXPECT_EQ(sc.Find(1)->reference->type, "circle");
+  // A key the file leaves to its default can be set.
+  EXPECT_DOUBLE_EQ(LoadScenario(f, {"vision_emulator.drop_probability=0.1"})
+                       .testbed.vision.camera.drop_probability,
+                   0.1);
+  const auto expect = [&](const std::string& option, std::vector<std::string> words) {
+    const std::string e = ErrorOf([&] { LoadScenario(f, {option}); });
+    ASSERT_FALSE(e.empty()) << option << " was accepted";
+    words.push_back("--set " + option);
+    for (const std::string& w : words) EXPECT_NE(e.find(w), std::string::npos) << e;
+  };
+  expect("fleet.rhc.perod_s=0.05", {"fleet.rhc.perod_s", "unknown"});
+  expect("fleet.rhc.period_s=abc", {"fleet.rhc.period_s", "abc"});
+  expect("fleet.vehicles[7].role=leader", {"index"});
+  expect("no_equals_sign", {"KEY=VALUE"});
+  // The resolved form is what the processes read: it loads to the same scenario.
+  const std::string resolved = Write("resolved", ResolvedScenarioYaml(f, {"rhc.period_s=0.05"}));
+  EXPECT_DOUBLE_EQ(LoadScenario(resolved).rhc.period_s, 0.05);
+  EXPECT_EQ(LoadScenario(resolved).testbed.vision.nodes.at(3), "127.0.0.1:9112");
+}
+
+TEST(ModelKindTest, OneTableNamesEveryKindWithItsSizesAndSides) {
+  for (const ModelKind k : {ModelKind::kWheeled, ModelKind::kHovercraft, ModelKind::kAngle,
+                            ModelKind::kMotor, ModelKind::kFan}) {
+    EXPECT_EQ(ModelKindNamed(ToString(k)), k);
+    EXPECT_EQ(Facts(k).kind, k);
+  }
+  EXPECT_EQ(ModelKindNamed("boat"), std::nullopt);
+  EXPECT_EQ(Facts(ModelKind::kHovercraft).nx, 6);
+  EXPECT_EQ(Facts(ModelKind::kHovercraft).pose_x, HovercraftModel::kX);
+  EXPECT_STREQ(Facts(ModelKind::kMotor).sides[1], "right");
+  EXPECT_TRUE(Facts(ModelKind::kFan).test_stand);
+  EXPECT_LT(Facts(ModelKind::kFan).pose_theta, 0);  // a bench fan is not seen
 }
 
 }  // namespace

@@ -213,8 +213,12 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   const auto keys = OverriddenKeys(overrides);
   // The option that set key (or a key around it), if any.
   const auto option_of = [&](const std::string& key) -> std::optional<std::string> {
+    // A compact form's key (vehicles[2].rol) reads after the expansion as its
+    // section's (fleet.vehicles[2].rol): compare without the section too.
+    const auto dot = key.find('.');
+    const std::string tail = dot == std::string::npos ? key : key.substr(dot + 1);
     for (const auto& [set_key, option] : keys) {
-      if (key == set_key || key.rfind(set_key + ".", 0) == 0 || key.rfind(set_key + "[", 0) == 0 ||
+      if (key == set_key || tail == set_key || key.rfind(set_key + ".", 0) == 0 || key.rfind(set_key + "[", 0) == 0 ||
           set_key.rfind(key + ".", 0) == 0 || set_key.rfind(key + "[", 0) == 0) {
         return option;
       }

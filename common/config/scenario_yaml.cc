@@ -14,6 +14,11 @@ namespace {
 const std::set<std::string> kPlantKeys = {"model", "initial_state", "parameter_seed", "simulated",
                                           "side"};
 
+// The top-level keys of the compact form.
+const std::set<std::string> kCompactKeys = {"duration_s", "seed",  "key_file", "obstacles",
+                                            "lockstep",   "host",  "base_port", "rhc",
+                                            "plant",      "camera", "radio",    "vehicles"};
+
 std::string At(const std::string& host, int port) { return host + ":" + std::to_string(port); }
 
 [[noreturn]] void Fail(const std::string& file, const std::string& key, const std::string& what) {
@@ -80,21 +85,19 @@ YAML::Node Expand(const std::string& file, const YAML::Node& in) {
     node["id"] = v["id"];
     node["address"] = At(host, base + 10 + static_cast<int>(k));
     camera["nodes"].push_back(node);
-    const bool simulated = v["simulated"] && v["simulated"].IsScalar() &&
-                           v["simulated"].as<std::string>() == "true";
-    if (!simulated || ch["neutral_v"]) {
-      if (!ch["neutral_v"]) {
-        int nu = 2;
-        if (v["model"] && v["model"].IsScalar()) {
-          if (const auto kind = ModelKindNamed(v["model"].as<std::string>())) nu = Facts(*kind).nu;
-        }
-        ch["neutral_v"] = std::vector<double>(static_cast<std::size_t>(nu), 0.0);
+    // Every vehicle has a radio channel (a simulated one's stays neutral and
+    // unused, as in the long-form files).
+    if (!ch["neutral_v"]) {
+      int nu = 2;
+      if (v["model"] && v["model"].IsScalar()) {
+        if (const auto kind = ModelKindNamed(v["model"].as<std::string>())) nu = Facts(*kind).nu;
       }
-      YAML::Node c;
-      c["id"] = v["id"];
-      c["neutral_v"] = ch["neutral_v"];
-      radio["channels"].push_back(c);
+      ch["neutral_v"] = std::vector<double>(static_cast<std::size_t>(nu), 0.0);
     }
+    YAML::Node c;
+    c["id"] = v["id"];
+    c["neutral_v"] = ch["neutral_v"];
+    radio["channels"].push_back(c);
     fleet["vehicles"].push_back(fv);
   }
   out["plant_sim"] = plant;
@@ -102,9 +105,6 @@ YAML::Node Expand(const std::string& file, const YAML::Node& in) {
   out["radio_bridge"] = radio;
   out["fleet"] = fleet;
   // Anything else at the top would be lost: say so.
-  static const std::set<std::string> kCompactKeys = {
-      "duration_s", "seed", "key_file", "obstacles", "lockstep", "host", "base_port",
-      "rhc",        "plant", "camera",  "radio",     "vehicles"};
   for (const auto& kv : in) {
     const std::string key = kv.first.as<std::string>();
     if (!kCompactKeys.count(key)) {
@@ -200,9 +200,22 @@ YAML::Node ResolveScenarioYaml(const std::string& path, const std::vector<std::s
     throw ConfigError(path + ": not valid YAML: " + e.what());
   }
   if (!root.IsMap()) throw ConfigError(path + ": expected a map of sections");
-  if (root["vehicles"] && !root["plant_sim"]) root = Expand(path, root);
+  // In a compact file, an override of a compact key (vehicles[2].role,
+  // rhc.period_s, camera.seed) applies before the expansion, any other
+  // (vision_emulator.seed, plant_sim.log) after it.
+  const bool compact = root["vehicles"] && !root["plant_sim"];
+  std::vector<std::string> after;
+  for (const std::string& o : overrides) {
+    const std::vector<std::string> key = Segments(o.substr(0, o.find('=')));
+    if (compact && !key.empty() && kCompactKeys.count(key.front())) {
+      Apply(root, o);
+    } else {
+      after.push_back(o);
+    }
+  }
+  if (compact) root = Expand(path, root);
   AbsoluteParamFiles(path, root);
-  for (const std::string& o : overrides) Apply(root, o);
+  for (const std::string& o : after) Apply(root, o);
   return root;
 }
 

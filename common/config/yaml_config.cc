@@ -16,6 +16,7 @@ void CollectUnread(const YAML::Node& n, const std::string& path, const std::set<
     for (const auto& kv : n) {
       const std::string key = kv.first.as<std::string>();
       const std::string child = path.empty() ? key : path + "." + key;
+      if (kv.second.IsNull()) continue;  // null is absent (KEY=null removes a key)
       if (!read.count(child)) {
         const YAML::Node& v = kv.second;
         out->emplace_back(child, v.IsScalar() ? v.Scalar() : v.IsMap() ? "a map" : "a list");
