@@ -28,8 +28,6 @@ add_library(common
   rhc/presets.cc
   rhc/problem.cc
   rhc/reference.cc
-  sim/cases.cc
-  sim/metrics.cc
   sim/plant.cc
   sim/radio.cc
   sim/vision.cc

@@ -1,5 +1,11 @@
 include(GoogleTest)
 
+# The in-process closed loop of a controller against a plant, without the
+# testbed (tests/harness): what the flat-parameterization comparison and the
+# solver benchmark need, and nothing a scenario run does.
+add_library(harness STATIC harness/cases.cc harness/metrics.cc)
+target_link_libraries(harness PUBLIC common)
+
 function(drhc_test name)
   add_executable(${name} ${name}.cc)
   target_link_libraries(${name} PRIVATE common GTest::gtest_main)
@@ -12,6 +18,7 @@ drhc_test(cost_test)
 drhc_test(flat_test)
 drhc_test(solver_test)
 drhc_test(closed_loop_test)
+target_link_libraries(closed_loop_test PRIVATE harness)
 drhc_test(wire_test)
 drhc_test(clock_test)
 # Timing-sensitive process tests run alone (no other test competing for the 2 cores).

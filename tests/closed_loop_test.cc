@@ -5,8 +5,8 @@
 #include <sstream>
 
 #include "common/rhc/reference.h"
-#include "common/sim/cases.h"
-#include "common/sim/metrics.h"
+#include "tests/harness/cases.h"
+#include "tests/harness/metrics.h"
 
 namespace drhc {
 namespace {

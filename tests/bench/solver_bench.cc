@@ -12,8 +12,8 @@
 
 #include "common/models/perturb.h"
 #include "common/rhc/reference.h"
-#include "common/sim/cases.h"
-#include "common/sim/metrics.h"
+#include "tests/harness/cases.h"
+#include "tests/harness/metrics.h"
 #include "common/util/percentile.h"
 
 namespace drhc {

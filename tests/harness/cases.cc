@@ -1,4 +1,4 @@
-#include "common/sim/cases.h"
+#include "tests/harness/cases.h"
 
 #include <cmath>
 #include <numbers>

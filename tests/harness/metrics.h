@@ -5,7 +5,7 @@
 
 #include "common/cost/terms.h"
 #include "common/rhc/cost_set.h"
-#include "common/sim/closed_loop.h"
+#include "tests/harness/closed_loop.h"
 
 namespace drhc {
 

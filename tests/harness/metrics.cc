@@ -1,4 +1,4 @@
-#include "common/sim/metrics.h"
+#include "tests/harness/metrics.h"
 
 #include <algorithm>
 #include <cmath>

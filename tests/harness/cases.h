@@ -17,7 +17,7 @@
 #include "common/cost/terms.h"
 #include "common/rhc/presets.h"
 #include "common/rhc/shooting.h"
-#include "common/sim/closed_loop.h"
+#include "tests/harness/closed_loop.h"
 
 namespace drhc {
 
