@@ -92,3 +92,7 @@ add_test(NAME experiments.processes_report
          COMMAND /usr/bin/python3 ${drhc_experiments_test} processes)
 set_tests_properties(experiments.processes_report PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE
                      ENVIRONMENT "DRHC_BIN=${CMAKE_BINARY_DIR}/bin")
+
+# The layers of common/ (docs/architecture.md): no include cycle between folders,
+# executables include only common/, and the documented graph is current.
+add_test(NAME include_graph COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/include_graph --check)
