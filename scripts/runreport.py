@@ -114,7 +114,7 @@ def _tracking(run, from_s):
         if not rows or len(run.truth.get(v, ([],))[0]) == 0:
             continue
         t = np.array([float(r["t_plan_s"]) for r in rows])
-        angle = run.models.get(v) == "angle"
+        angle = run.track_rows[v][1] < 0  # its "position" is (θ, 0)
         ref = np.array([[float(r["ref_x"]), 0.0 if angle else float(r["ref_y"])] for r in rows])
         sq.extend(np.sum((run.position_at(v, t) - ref) ** 2, axis=1))
     return math.sqrt(float(np.mean(sq))) if sq else None
@@ -171,7 +171,7 @@ def compute_metrics(run):
     angle_error = None
     refs = [float(r["ref_x"]) for v, rs in run.nodes.items() for r in rs
             if r["ref_x"] != "" and run.fleet[v]["role"] == "leader"]
-    angle_ids = [v for v, m in run.models.items() if m == "angle"]
+    angle_ids = [v for v, (_, y) in run.track_rows.items() if y < 0]  # positions (θ, 0)
     if angle_ids and refs and len(t):
         late = t[t >= 5.0]
         if len(late):
