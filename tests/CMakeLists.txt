@@ -25,6 +25,9 @@ drhc_test(clock_test)
 drhc_test(testbed_test)
 drhc_test(node_logic_test)
 drhc_test(config_test)
+drhc_test(cores_test)
+target_compile_definitions(cores_test PRIVATE
+  DRHC_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scripts/scenarios")
 drhc_test(sysid_test)
 target_compile_definitions(sysid_test PRIVATE
   DRHC_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scripts/scenarios")

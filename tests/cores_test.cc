@@ -1,0 +1,201 @@
+// The socket-free cores of the processes and their wiring: where each core's
+// envelopes go and when, driven by hand in virtual time (no sockets, no
+// clock), and the lockstep link model.
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "common/config/scenario.h"
+#include "common/link/seeded_network.h"
+#include "common/node/node_core.h"
+#include "common/testbed/plant_core.h"
+#include "common/testbed/radio_core.h"
+#include "common/testbed/testbed_parts.h"
+#include "common/testbed/vision_core.h"
+
+namespace drhc {
+namespace {
+
+// A scenario of the repository, with overrides.
+Scenario Load(const std::string& name, const std::vector<std::string>& overrides = {}) {
+  return LoadScenario(DRHC_SCENARIO_DIR "/" + name + ".yaml", overrides);
+}
+
+template <class T>
+const T* PayloadOf(const Envelope& e) {
+  return std::get_if<T>(&e.payload);
+}
+
+TEST(CoresTest, PlantSendsTruthToTheCameraOrASimulatedVehiclesNodeAtTheTruthRate) {
+  // wheeled_formation_3_mixed_a: the leader (1) under the camera, 2 and 3 simulated.
+  const Scenario sc = Load("wheeled_formation_3_mixed_a");
+  std::ostringstream log;
+  PlantCore plant(sc.testbed, &log);
+  Outbox out;
+  for (std::int64_t t = 0; t < 10'000; t += plant.step_us()) plant.Step(t, &out);  // 10 ms
+  ASSERT_EQ(out.size(), 3u);  // one Truth per vehicle at 100 Hz
+  EXPECT_EQ(out[0].to, Party::Vision());
+  EXPECT_EQ(out[1].to, Party::Node(2));
+  EXPECT_EQ(out[2].to, Party::Node(3));
+  for (const Envelope& e : out) {
+    EXPECT_EQ(e.send_us, 10'000);
+    ASSERT_NE(PayloadOf<wire::Truth>(e), nullptr);
+    EXPECT_EQ(PayloadOf<wire::Truth>(e)->time_us, 10'000);
+  }
+  EXPECT_NE(log.str().find(kPlantLogHeader), std::string::npos);
+}
+
+TEST(CoresTest, AnActuationActsFromTheFirstStepThatStartsAfterItArrives) {
+  const Scenario sc = Load("testbed_wheeled");
+  PlantCore plant(sc.testbed, nullptr);
+  Outbox out;
+  const wire::Actuation a{1, 0, {3.0, 3.0}};
+  plant.OnMessage(Arrival{a, 0, 2'500, 0});  // arrives between the steps at 2 and 3 ms
+  plant.Step(2'000, &out);
+  EXPECT_EQ(plant.plant().vehicle(0).u, Eigen::Vector2d::Zero());
+  plant.Step(3'000, &out);
+  EXPECT_EQ(plant.plant().vehicle(0).u, Eigen::Vector2d(3.0, 3.0));
+  // Not ours, or the wrong size: ignored.
+  plant.OnMessage(Arrival{wire::Actuation{9, 0, {1.0, 1.0}}, 0, 3'000, 0});
+  plant.OnMessage(Arrival{wire::Actuation{1, 0, {1.0}}, 0, 3'000, 0});
+  plant.Step(4'000, &out);
+  EXPECT_EQ(plant.plant().vehicle(0).u, Eigen::Vector2d(3.0, 3.0));
+}
+
+TEST(CoresTest, PlantTickCatchesUpAndCountsOverruns) {
+  const Scenario sc = Load("testbed_wheeled");
+  PlantCore plant(sc.testbed, nullptr);
+  Outbox out;
+  plant.Tick(0, &out);  // anchors
+  plant.Tick(1'500, &out);
+  EXPECT_EQ(plant.steps(), 1);
+  EXPECT_EQ(plant.overruns(), 0);
+  plant.Tick(10'000, &out);  // 9 steps at once: behind by more than two
+  EXPECT_EQ(plant.steps(), 10);
+  EXPECT_EQ(plant.overruns(), 1);
+}
+
+TEST(CoresTest, RadioFramesReachThePlantAfterTheLinkLatencyOrAreLost) {
+  const Scenario none = Load("testbed_wheeled");
+  RadioCore radio(none.testbed, nullptr, nullptr);
+  Outbox out;
+  radio.Tick(100'000, &out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].to, Party::Plant());
+  EXPECT_EQ(out[0].send_us, 100'000 + std::llround(none.testbed.radio.latency_s * 1e6));
+  // Neutral (0 V) as the D/A makes it: within one step of 20 V / 2^12.
+  for (const double v : PayloadOf<wire::Actuation>(out[0])->voltages) EXPECT_NEAR(v, 0.0, 0.005);
+  // Every frame lost: logged, counted, nothing sent.
+  const Scenario all = Load("testbed_wheeled", {"radio_bridge.loss_probability=1"});
+  std::ostringstream frames;
+  RadioCore lossy(all.testbed, &frames, nullptr);
+  Outbox none_out;
+  for (int k = 0; k < 5; ++k) lossy.Tick(k * lossy.frame_period_us(), &none_out);
+  EXPECT_TRUE(none_out.empty());
+  EXPECT_EQ(lossy.frames_lost(), 5);
+  // neutral 1, armed 0, lost 1
+  EXPECT_NE(frames.str().find("\n20000,1,1,0,1,"), std::string::npos) << frames.str();
+}
+
+TEST(CoresTest, RadioLogsEveryCommandAndCountsTheInvalidOnes) {
+  const Scenario sc = Load("testbed_wheeled");
+  std::ostringstream commands;
+  RadioCore radio(sc.testbed, nullptr, &commands);
+  wire::Command c;
+  c.vehicle = 1;
+  c.start_us = 0;
+  c.dt_us = 20'000;
+  c.num_inputs = 2;
+  c.inputs = {1.0f, 1.0f, 1.0f, 1.0f};
+  radio.OnMessage(Arrival{c, 0, 1'000, 0});
+  wire::Command other = c;
+  other.vehicle = 7;  // no such channel
+  radio.OnMessage(Arrival{other, 0, 2'000, 0});
+  EXPECT_EQ(radio.commands_received(), 2);
+  EXPECT_EQ(radio.commands_invalid(), 1);
+  EXPECT_NE(commands.str().find("1000,1,0,1\n"), std::string::npos) << commands.str();
+  EXPECT_NE(commands.str().find("2000,7,0,0\n"), std::string::npos) << commands.str();
+}
+
+TEST(CoresTest, CameraSendsEachNodeItsFramesStampedWithTheCaptureTime) {
+  const Scenario sc = Load("testbed_wheeled", {"vision_emulator.delay_min_s=0.03",
+                                                "vision_emulator.delay_max_s=0.03"});
+  std::ostringstream log;
+  VisionCore vision(sc.testbed, &log);
+  ASSERT_EQ(vision.cameras(), 1u);
+  Outbox out;
+  for (std::int64_t t = 0; t <= 500'000; t += 1'000) {
+    if (t % 10'000 == 0) {
+      const wire::Truth truth{1, t, {1.0, 2.0, 0.5, 0.0, 0.0}, {0.0, 0.0}};
+      vision.OnMessage(Arrival{truth, t, t, 0});
+      vision.OnMessage(Arrival{wire::Truth{9, t, {0, 0, 0, 0, 0}, {0, 0}}, t, t, 0});  // unseen
+    }
+    vision.Tick(t, &out);
+  }
+  ASSERT_GE(out.size(), 5u);
+  for (const Envelope& e : out) {
+    EXPECT_EQ(e.to, Party::Node(1));
+    const auto* m = PayloadOf<wire::Measurement>(e);
+    ASSERT_NE(m, nullptr);
+    EXPECT_EQ(m->capture_time_us % 40'000, 0);  // 25 Hz frame instants
+    EXPECT_GE(e.send_us - m->capture_time_us, 30'000);  // at least the injected delay
+    EXPECT_NEAR(m->pose[0], 1.0, 0.02);
+  }
+  EXPECT_EQ(vision.frames_dropped(), 0u);
+  EXPECT_NE(log.str().find(kVisionLogHeader), std::string::npos);
+}
+
+TEST(CoresTest, ANodesOutputGoesToTheRadioOrThePlantAndToTheNodesThatUseItsPlan) {
+  const Scenario sc = Load("wheeled_formation_3_mixed_a");
+  // Vehicle 1 is under the camera: its Command goes to the radio; 2 and 3 use its plan.
+  NodeCore<WheeledModel> leader(NodeConfigOf(sc, 1), nullptr);
+  NodeOutput out;
+  out.sent_us = 123;
+  Outbox box = leader.Route(out);
+  ASSERT_EQ(box.size(), 3u);
+  EXPECT_EQ(box[0].to, Party::Radio());
+  EXPECT_NE(PayloadOf<wire::Command>(box[0]), nullptr);
+  EXPECT_EQ(box[1].to, Party::Node(2));
+  EXPECT_EQ(box[2].to, Party::Node(3));
+  EXPECT_NE(PayloadOf<wire::StatePlan>(box[2]), nullptr);
+  for (const Envelope& e : box) EXPECT_EQ(e.send_us, 123);
+  // Vehicle 3 is simulated: straight to the plant, and nobody uses its plan.
+  NodeCore<WheeledModel> last(NodeConfigOf(sc, 3), nullptr);
+  box = last.Route(out);
+  ASSERT_EQ(box.size(), 1u);
+  EXPECT_EQ(box[0].to, Party::Plant());
+}
+
+TEST(CoresTest, ANodeLogsEveryPlanItReceivesWithItsDelay) {
+  const Scenario sc = Load("wheeled_formation_3");
+  std::ostringstream rx;
+  NodeCore<WheeledModel> node(NodeConfigOf(sc, 2), nullptr, &rx);
+  wire::StatePlan p;
+  p.vehicle = 1;
+  node.OnMessage(Arrival{p, 1'000, 1'250, -7});
+  EXPECT_EQ(rx.str(), std::string(kNodeRxLogHeader) + "\n1250,1,250,-7\n");
+  EXPECT_EQ(node.summary().comm_delay_us, std::vector<double>({250.0}));
+}
+
+TEST(CoresTest, TheLinkModelDelaysWithinItsBoundsAndKeepsEachPairInOrder) {
+  SeededNetwork net(50e-6, 300e-6, 7);
+  for (int k = 0; k < 100; ++k) {
+    net.Send(Party::Node(1), {Party::Node(2), k * 10, wire::Heartbeat{}});
+    net.Send(Party::Plant(), {Party::Vision(), k * 10, wire::Heartbeat{}});
+  }
+  std::map<std::pair<Party, Party>, std::int64_t> last;
+  int n = 0;
+  while (const auto d = net.Due(1'000'000)) {
+    ++n;
+    EXPECT_GE(d->at_us - d->sent_us, 50);
+    EXPECT_LE(d->at_us - d->sent_us, 300 + 990);  // FIFO may hold one behind an earlier one
+    std::int64_t& l = last[{d->from, d->to}];
+    EXPECT_GE(d->sent_us, l);  // never reordered within a pair
+    l = d->sent_us;
+  }
+  EXPECT_EQ(n, 200);
+  EXPECT_FALSE(net.Due(1'000'000));
+}
+
+}  // namespace
+}  // namespace drhc
