@@ -18,24 +18,18 @@ def main():
     if len(sys.argv) != 2 or not sys.argv[1].isdigit() or not 1 <= int(sys.argv[1]) <= 80:
         sys.exit("usage: scale_scenario.py N   (1 <= N <= 80 vehicles)")
     n = int(sys.argv[1])
+    # The compact form (docs/scenarios.md): ports from base_port, camera and
+    # radio at their defaults, parameter seeds = ids.
     out = [f"# {n} wheeled vehicles in a chain (scripts/scale_scenario.py {n}).",
-           "duration_s: 30", "seed: 1", "clock_master: {address: 127.0.0.1:9100}",
-           "plant_sim:", "  address: 127.0.0.1:9101", "  step_s: 0.001", "  truth_hz: 100",
-           "  log: plant.csv", "  vehicles:"]
-    for i in range(1, n + 1):
+           "duration_s: 30", "seed: 1", "base_port: 9100",
+           "rhc: {horizon_s: 1.0, period_s: 0.1, control_points: 4, interpolation_points: 50}",
+           "vehicles:",
+           "  - {id: 1, model: wheeled, initial_state: [2.37, 0.88, 0, 0, 0], simulated: true,"
+           " role: leader, reference: {type: circle76}}"]
+    for i in range(2, n + 1):
         x = 2.37 - 0.1 * (i - 1)
-        out.append(f"    - {{id: {i}, model: wheeled, initial_state: [{x:.2f}, 0.88, 0, 0, 0], "
-                   f"parameter_seed: {i}, simulated: true}}")
-    out += ["vision_emulator:", "  address: 127.0.0.1:9102", "  log: vision.csv", "  nodes:"]
-    out += [f"    - {{id: {i}, address: 127.0.0.1:{9109 + i}}}" for i in range(1, n + 1)]
-    out += ["radio_bridge:", "  address: 127.0.0.1:9103", "  command_timeout_s: 0.25",
-            "  log: radio.csv", "  channels:"]
-    out += [f"    - {{id: {i}, neutral_v: [0, 0]}}" for i in range(1, n + 1)]
-    out += ["fleet:",
-            "  rhc: {horizon_s: 1.0, period_s: 0.1, control_points: 4, interpolation_points: 50}",
-            "  vehicles:", "    - {id: 1, role: leader, reference: {type: circle76}}"]
-    out += [f"    - {{id: {i}, role: follower, neighbours: [{{id: {i - 1}, r_ij: 0.1}}]}}"
-            for i in range(2, n + 1)]
+        out.append(f"  - {{id: {i}, model: wheeled, initial_state: [{x:.2f}, 0.88, 0, 0, 0], simulated: true,"
+                   f" role: follower, neighbours: [{{id: {i - 1}, r_ij: 0.1}}]}}")
     print("\n".join(out))
 
 

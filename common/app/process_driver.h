@@ -15,7 +15,7 @@
 
 #include "common/link/envelope.h"
 #include "common/net/synced_clock.h"
-#include "common/testbed/testbed_config.h"
+#include "common/testbed/settings.h"
 
 namespace drhc {
 

@@ -1,4 +1,6 @@
-// A scenario: one YAML file for every process of a run. The testbed sections
+// A scenario: one YAML file for every process of a run, in the long form
+// below or the compact one (one entry per vehicle: scenario_yaml.h); every key
+// is listed in docs/scenarios.md. The long form is the testbed sections
 // (clock_master, plant_sim, vision_emulator, radio_bridge; testbed_config.h)
 // plus the fleet's controllers:
 //
@@ -34,8 +36,9 @@
 //
 // LoadScenario validates everything once, including the cross references
 // (every fleet vehicle is a plant vehicle with a camera or simulated link and
-// a radio channel; every neighbour is a fleet vehicle), and throws
-// ConfigError naming the file, the key and the bad value.
+// a radio channel; every neighbour is a fleet vehicle) and that no key is
+// left unread, and throws ConfigError naming the file (or the --set option),
+// the key and the bad value.
 #pragma once
 
 #include <optional>
@@ -43,7 +46,7 @@
 #include <vector>
 
 #include "common/node/node_config.h"
-#include "common/testbed/testbed_config.h"
+#include "common/testbed/settings.h"
 
 namespace drhc {
 

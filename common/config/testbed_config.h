@@ -1,5 +1,5 @@
 // Loads the settings of the testbed processes (plant_sim, vision_emulator,
-// radio_bridge; common/testbed/testbed_config.h) from a scenario's sections. Validated once at load; errors name the file, key and value.
+// radio_bridge; common/testbed/settings.h) from a scenario's sections. Validated once at load; errors name the file, key and value.
 //
 //   key_file: fleet.key                 # optional: signing on
 //   clock_master: {address: 127.0.0.1:9100}
@@ -30,7 +30,7 @@
 #include <string>
 
 #include "common/config/yaml_config.h"
-#include "common/testbed/testbed_config.h"
+#include "common/testbed/settings.h"
 
 namespace drhc {
 

@@ -18,7 +18,7 @@
 
 #include "common/link/envelope.h"
 #include "common/sim/radio.h"
-#include "common/testbed/testbed_config.h"
+#include "common/testbed/settings.h"
 
 namespace drhc {
 

@@ -10,7 +10,7 @@
 
 #include "common/sim/plant.h"
 #include "common/sim/vision.h"
-#include "common/testbed/testbed_config.h"
+#include "common/testbed/settings.h"
 
 namespace drhc {
 

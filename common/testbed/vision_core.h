@@ -13,7 +13,7 @@
 
 #include "common/link/envelope.h"
 #include "common/sim/vision.h"
-#include "common/testbed/testbed_config.h"
+#include "common/testbed/settings.h"
 
 namespace drhc {
 
