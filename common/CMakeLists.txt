@@ -31,6 +31,7 @@ add_library(common
   sim/plant.cc
   sim/radio.cc
   sim/vision.cc
+  solver/dense_lm.cc
   solver/ipopt_solver.cc
   spline/cubic_spline.cc
   sysid/identify.cc

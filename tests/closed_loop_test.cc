@@ -78,7 +78,10 @@ TEST(ClosedLoopTest, FlatParameterizationTracksTheCircleWithTheNominalPlant) {
   // The flat form (N_c = 6) from a rolling start on the circle, plant equal
   // to the nominal model. (With the perturbed plant it does not yet track:
   // see the README's known limits.)
-  const ControllerConfig c = WheeledFlatController({});
+  ControllerConfig c = WheeledFlatController({});
+  // Tracking is asserted here, not speed: no wall-clock budget, so a loaded
+  // machine cannot turn a slow solve into an unusable one.
+  c.solver.time_budget_s = 0.0;
   auto context = [](int, double, const std::vector<Plan>&) {
     StepContext ctx;
     ctx.reference = PositionStateReference(ThesisCircle76(), WheeledModel::kNx);

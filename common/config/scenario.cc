@@ -155,6 +155,8 @@ void ApplyOverrides(const ConfigNode& v, ModelKind model, ControllerConfig* c) {
   }
   if (v.Has("solver")) {
     const ConfigNode s = v["solver"];
+    c->solver.backend = Choice(s, "backend", c->solver.backend,
+                               {{"ipopt", SolverBackend::kIpopt}, {"dense_lm", SolverBackend::kDenseLm}});
     c->solver.hessian = Choice(s, "hessian", c->solver.hessian,
                                {{"gauss_newton", HessianMode::kGaussNewton},
                                 {"gradient_differences", HessianMode::kGradientDifferences}});

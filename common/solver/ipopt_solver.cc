@@ -5,6 +5,7 @@
 #include <cmath>
 #include <exception>
 
+#include "common/solver/dense_lm.h"
 #include "common/solver/solver.h"
 
 namespace drhc {
@@ -27,6 +28,10 @@ std::string_view ToString(SolveStatus status) {
       return "invalid_problem";
   }
   return "unknown";
+}
+
+std::string_view ToString(SolverBackend b) {
+  return b == SolverBackend::kIpopt ? "ipopt" : "dense_lm";
 }
 
 namespace {
@@ -263,7 +268,12 @@ struct Solver::Impl {
   bool initialized = false;
 };
 
-Solver::Solver(SolverOptions options) : options_(options), impl_(std::make_unique<Impl>()) {
+Solver::Solver(SolverOptions options) : options_(options) {
+  if (options_.backend == SolverBackend::kDenseLm) {
+    dense_ = std::make_unique<DenseLmSolver>(options_);
+    return;
+  }
+  impl_ = std::make_unique<Impl>();
   impl_->app = IpoptApplicationFactory();
   impl_->adapter = new Adapter();
   Ipopt::OptionsList& o = *impl_->app->Options();
@@ -283,7 +293,13 @@ Solver::Solver(SolverOptions options) : options_(options), impl_(std::make_uniqu
 
 Solver::~Solver() = default;
 
+void Solver::set_time_budget_s(double s) {
+  options_.time_budget_s = s;
+  if (dense_) dense_->set_time_budget_s(s);
+}
+
 SolveResult Solver::Solve(const LeastSquaresNlp& nlp, const WarmStart& start) {
+  if (dense_) return dense_->Solve(nlp, start);
   SolveResult result;
   const auto t0 = Clock::now();
   const int n = nlp.num_variables(), m = nlp.num_constraints();

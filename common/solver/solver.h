@@ -20,8 +20,15 @@ enum class HessianMode {
   kLimitedMemory  // Ipopt's L-BFGS; only for the naive baseline.
 };
 
+// Which solver runs behind the facade: Ipopt (interior point, any
+// constraints; the reference), or the dense projected Levenberg-Marquardt of
+// dense_lm.h (box constraints only, Gauss-Newton Hessian).
+enum class SolverBackend { kIpopt, kDenseLm };
+std::string_view ToString(SolverBackend b);
+
 struct SolverOptions {
-  HessianMode hessian = HessianMode::kGaussNewton;
+  SolverBackend backend = SolverBackend::kIpopt;
+  HessianMode hessian = HessianMode::kGaussNewton;  // Ipopt's; the dense backend is Gauss-Newton
   // Levenberg-Marquardt damping added to the Gauss-Newton Hessian's diagonal
   // (cost per variable²). It keeps 2 JᵀJ nonsingular where the cost has flat
   // directions (a follower's bearing around one neighbour); without it Ipopt
@@ -40,6 +47,11 @@ struct SolverOptions {
   // repeated ReOptimizeTNLP solves, so it is not used). ≤ 0 means none.
   double time_budget_s = 0.05;
   bool defaults_only = false;  // the naive baseline: Ipopt's own defaults
+  // The dense backend's stops: an accepted step that lowers the cost by less
+  // than this share of it, or a projected gradient (of Σ r²/2, cost per unit
+  // of variable) whose largest entry is at most lm_gradient_tolerance.
+  double lm_relative_decrease = 1e-6;
+  double lm_gradient_tolerance = 1e-10;
   int print_level = 0;
 };
 
@@ -74,10 +86,13 @@ struct SolveResult {
   WarmStart solution;         // the returned point and its multipliers
 };
 
-// One Ipopt application, reused for every solve of a run (Ipopt's setup and
-// MUMPS's symbolic analysis are paid once while the structure stays fixed).
-// Not thread-safe: MUMPS in Ipopt 3.11 is not, so use one solve at a time per
-// process.
+class DenseLmSolver;
+
+// The backend chosen in the options, reused for every solve of a run. Ipopt:
+// one application (its setup and MUMPS's symbolic analysis are paid once
+// while the structure stays fixed); not thread-safe (MUMPS in Ipopt 3.11 is
+// not), so one solve at a time per process. The dense backend: buffers sized
+// once (dense_lm.h).
 class Solver {
  public:
   explicit Solver(SolverOptions options = {});
@@ -87,12 +102,13 @@ class Solver {
 
   SolveResult Solve(const LeastSquaresNlp& nlp, const WarmStart& start);
   const SolverOptions& options() const { return options_; }
-  void set_time_budget_s(double s) { options_.time_budget_s = s; }
+  void set_time_budget_s(double s);
 
  private:
   struct Impl;
   SolverOptions options_;
-  std::unique_ptr<Impl> impl_;
+  std::unique_ptr<Impl> impl_;  // Ipopt, when it is the backend
+  std::unique_ptr<DenseLmSolver> dense_;
 };
 
 }  // namespace drhc
