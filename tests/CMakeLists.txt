@@ -92,6 +92,10 @@ add_test(NAME experiments.lockstep_modes
          COMMAND /usr/bin/python3 ${drhc_experiments_test} modes)
 set_tests_properties(experiments.lockstep_modes PROPERTIES TIMEOUT 300
                      ENVIRONMENT "DRHC_BIN=${CMAKE_BINARY_DIR}/bin")
+add_test(NAME experiments.dense_backend
+         COMMAND /usr/bin/python3 ${drhc_experiments_test} backends)
+set_tests_properties(experiments.dense_backend PROPERTIES TIMEOUT 600
+                     ENVIRONMENT "DRHC_BIN=${CMAKE_BINARY_DIR}/bin")
 add_test(NAME experiments.processes_report
          COMMAND /usr/bin/python3 ${drhc_experiments_test} processes)
 set_tests_properties(experiments.processes_report PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE

@@ -79,7 +79,6 @@ TEST(DenseLmTest, ReachesTheClosedFormOptimumOfABoxedProblem) {
 
 TEST(DenseLmTest, FindsTheBoundedMinimumOfRosenbrock) {
   SolverOptions o = Dense();
-  o.max_iterations = 200;
   o.lm_relative_decrease = 1e-14;
   Solver s(o);
   const SolveResult r = s.Solve(BoxedRosenbrock(), {Eigen::Vector2d(-1.2, 1.0), {}, {}, {}});
@@ -99,7 +98,7 @@ TEST(DenseLmTest, RefusesGeneralConstraintsAndWrongSizesAsStatuses) {
 
 TEST(DenseLmTest, ReportsAnIterationLimitAsAStatus) {
   SolverOptions o = Dense();
-  o.max_iterations = 1;
+  o.lm_max_iterations = 1;
   o.lm_relative_decrease = 0.0;
   Solver s(o);
   const SolveResult r = s.Solve(BoxedRosenbrock(), {Eigen::Vector2d(-1.2, 1.0), {}, {}, {}});

@@ -7,6 +7,8 @@
                                       identical metrics.json; another seed not
   experiments_test.py modes           the other actuation and prediction
                                       modes run in lockstep within bounds
+  experiments_test.py backends        the thesis's scenarios with every vehicle
+                                      on the dense backend meet the same bounds
   experiments_test.py scale           scripts/scale_scenario.py's chains run
                                       (every node steps) and a bad N is refused
   experiments_test.py processes       a shortened real-process run of
@@ -25,6 +27,8 @@ import shutil
 import subprocess
 import sys
 import tempfile
+
+import yaml
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 EXPERIMENT = ROOT / "scripts" / "experiment"
@@ -181,16 +185,17 @@ MEDIAN_OF_SEEDS = {name: (1, 2, 3) for name in (
     "wheeled_formation_3_mixed_a", "wheeled_formation_3_mixed_b", "wheeled_formation_6",
     "hovercraft_formation_3", "hovercraft_formation_3_identified")}
 MODES = [
-    ("wheeled_formation_3_camera", "actuation: retarded",
+    ("wheeled_formation_3_camera", "fleet.rhc.actuation=retarded",
      [("formation_error_final_m", "<=", 0.06), ("tracking_rms_steady_m", "<=", 0.08)]),
     # Constant velocity runs a neighbour circling at 1 rad/s along its
     # tangent for the whole 1 s horizon (0.37 m off at t + T), and the
     # wheeled followers' K = 10 on the terminal term pulls towards that
     # point: 6.2, 6.6, 7.8 cm for seeds 1-3 (shared plans: 0.4-0.7 cm).
-    ("wheeled_formation_3_camera", "prediction: constant_velocity",
+    ("wheeled_formation_3_camera", "fleet.rhc.prediction=constant_velocity",
      [("formation_error_final_m", "<=", 0.10)]),
-    ("wheeled_formation_3_camera", "prediction: sigma_shift", [("formation_error_final_m", "<=", 0.06)]),
-    ("hovercraft_formation_3", "prediction: sigma_shift",
+    ("wheeled_formation_3_camera", "fleet.rhc.prediction=sigma_shift",
+     [("formation_error_final_m", "<=", 0.06)]),
+    ("hovercraft_formation_3", "fleet.rhc.prediction=sigma_shift",
      HOVERCRAFT + [("formation_error_final_m", "<=", 0.05)]),
 ]
 
@@ -223,19 +228,41 @@ def check_bounds(name, runs, bounds):
 
 def test_modes(tmp):
     for k, (name, setting, bounds) in enumerate(MODES):
-        text = (SCENARIOS / f"{name}.yaml").read_text()
-        changed = text.replace("interpolation_points: 50}", f"interpolation_points: 50, {setting}}}", 1)
-        if changed == text:
-            fail(f"{name}: no rhc line to add '{setting}' to")
-        scenario = tmp / f"mode_{k}.yaml"
-        scenario.write_text(changed)
         runs = []
         for seed in MODE_SEEDS:
-            rc, m = run([str(scenario), "--lockstep", "--seed", str(seed)], tmp / f"mode_{k}_{seed}")
+            rc, m = run([name, "--lockstep", "--seed", str(seed), "--set", setting],
+                        tmp / f"mode_{k}_{seed}")
             if rc != 0 or m is None:
                 fail(f"{name} with {setting}, seed {seed}: launcher exited {rc}")
             runs.append(m)
         check_bounds(f"{name} with {setting} (median of seeds {MODE_SEEDS})", runs, bounds)
+
+
+# The thesis's scenarios with every vehicle on the dense backend (solver:
+# {backend: dense_lm}) against the same bounds as with Ipopt, one seed each.
+DENSE = ["angle_regulation", "wheeled_circle", "testbed_wheeled", "wheeled_line_tuned",
+         "wheeled_formation_2", "wheeled_formation_3", "wheeled_formation_3_camera",
+         "wheeled_formation_3_mixed_a", "wheeled_formation_6", "hovercraft_obstacle_line",
+         "hovercraft_obstacle_circle", "hovercraft_obstacle_circle_fast", "hovercraft_formation_3",
+         "hovercraft_formation_3_identified", "compute_time"]
+
+
+def dense_sets(name):
+    """--set options that put every fleet vehicle of name on the dense backend."""
+    facts = yaml.safe_load(subprocess.run(
+        [str(pathlib.Path(os.environ.get("DRHC_BIN", ROOT / "build" / "bin")) / "node"), "--scenario",
+         str(SCENARIOS / f"{name}.yaml"), "--print-facts"], capture_output=True, text=True,
+        check=True).stdout)
+    fleet = [v for v in facts["vehicles"] if "role" in v]
+    return [a for k in range(len(fleet)) for a in ("--set", f"fleet.vehicles[{k}].solver.backend=dense_lm")]
+
+
+def test_backends(tmp):
+    for name in DENSE:
+        rc, m = run([name, "--lockstep"] + dense_sets(name), tmp / f"dense_{name}")
+        if rc != 0 or m is None:
+            fail(f"{name} on dense_lm: launcher exited {rc}")
+        check_bounds(f"{name} on dense_lm", [m], BOUNDS[name])
 
 
 def test_processes(tmp):
@@ -309,6 +336,8 @@ def main():
             test_determinism(tmp)
         elif sys.argv[1] == "modes":
             test_modes(tmp)
+        elif sys.argv[1] == "backends":
+            test_backends(tmp)
         elif sys.argv[1] == "processes":
             test_processes(tmp)
         elif sys.argv[1] == "scale":

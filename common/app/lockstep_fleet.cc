@@ -30,6 +30,8 @@ struct LockstepNode {
   // than a period is replaced by the latest one due (and counted missed).
   std::optional<std::int64_t> due;
   std::int64_t busy_until = INT64_MIN;
+  // The modeled compute time of a step: base + per iteration (by backend).
+  double compute_base_s = 0.0, compute_per_iteration_s = 0.0;
 };
 
 std::ofstream Open(const std::filesystem::path& p) {
@@ -74,6 +76,9 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
     n.log = std::make_unique<std::ofstream>(Open(dir / (name + ".csv")));
     n.rx_log = std::make_unique<std::ofstream>(Open(dir / (name + "_rx.csv")));
     n.out = std::make_unique<std::ofstream>(Open(dir / (name + ".out")));
+    const bool dense = v.controller.solver.backend == SolverBackend::kDenseLm;
+    n.compute_base_s = dense ? ls.dense_compute_base_s : ls.compute_base_s;
+    n.compute_per_iteration_s = dense ? ls.dense_compute_per_iteration_s : ls.compute_per_iteration_s;
     VisitNodeModel(v.model, [&]<class M>(std::type_identity<M>) {
       auto core = std::make_unique<NodeCore<M>>(NodeConfigOf(sc, v.id), n.log.get(), n.rx_log.get());
       // The wall time of a virtual-time run says nothing about the run and is
@@ -142,8 +147,8 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
           [&](auto& core) {
             const auto out = core->Step(t_s, t, [&](const StepResult& r) {
               result.wall_solve_ms.push_back(r.solve.solve_time_s * 1e3);
-              n.busy_until = t + std::llround((ls.compute_base_s +
-                                               ls.compute_per_iteration_s * r.solve.iterations) *
+              n.busy_until = t + std::llround((n.compute_base_s +
+                                               n.compute_per_iteration_s * r.solve.iterations) *
                                               1e6);
               return n.busy_until;
             });

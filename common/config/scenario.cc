@@ -163,6 +163,10 @@ void ApplyOverrides(const ConfigNode& v, ModelKind model, ControllerConfig* c) {
     c->solver.time_budget_s = s.Number("time_budget_s", c->solver.time_budget_s, 1e-3, 10.0);
     c->solver.max_iterations =
         static_cast<int>(s.Integer("max_iterations", c->solver.max_iterations, 1, 3000));
+    c->solver.lm_max_iterations =
+        static_cast<int>(s.Integer("lm_max_iterations", c->solver.lm_max_iterations, 1, 100000));
+    c->solver.lm_relative_decrease =
+        s.Number("lm_relative_decrease", c->solver.lm_relative_decrease, 0.0, 1.0);
     c->solver.tolerance = s.Number("tolerance", c->solver.tolerance, 1e-12, 1.0);
     c->solver.acceptable_tolerance =
         s.Number("acceptable_tolerance", c->solver.acceptable_tolerance, 1e-12, 1e3);
@@ -291,6 +295,9 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
     ls.compute_base_s = l.Number("compute_base_s", ls.compute_base_s, 0.0, 10.0);
     ls.compute_per_iteration_s =
         l.Number("compute_per_iteration_s", ls.compute_per_iteration_s, 0.0, 10.0);
+    ls.dense_compute_base_s = l.Number("dense_compute_base_s", ls.dense_compute_base_s, 0.0, 10.0);
+    ls.dense_compute_per_iteration_s =
+        l.Number("dense_compute_per_iteration_s", ls.dense_compute_per_iteration_s, 0.0, 10.0);
     ls.start_s = l.Number("start_s", ls.start_s, -10.0, 0.0);
   }
   const ConfigNode fleet = root["fleet"];

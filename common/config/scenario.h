@@ -63,6 +63,12 @@ struct LockstepSettings {
   double network_delay_max_s = 300e-6;
   double compute_base_s = 3.0e-3;
   double compute_per_iteration_s = 2.8e-3;
+  // The same for a node on the dense backend (solver: {backend: dense_lm}):
+  // a least-squares fit of solver_bench's dense_lm step times on their
+  // iterations (0.12-0.65 ms at 1.3-11 iterations; docs/rhc.md), the
+  // controller step alone, not yet measured in node processes.
+  double dense_compute_base_s = 0.05e-3;
+  double dense_compute_per_iteration_s = 0.055e-3;
   double start_s = -0.5;  // the testbed runs from here; steps from t = 0
 };
 

@@ -61,7 +61,7 @@ SolveResult DenseLmSolver::Solve(const LeastSquaresNlp& nlp, const WarmStart& st
   const double base = 0.5 * options_.gauss_newton_damping;  // on f, as Ipopt's on its Hessian
   double nu = 2.0;
   bool fresh = true;  // H_ and g_ belong to p_
-  for (int it = 1; it <= options_.max_iterations; ++it) {
+  for (int it = 1; it <= options_.lm_max_iterations; ++it) {
     if (fresh) {
       g_.noalias() = J_.transpose() * r_;
       H_.noalias() = J_.transpose() * J_;
@@ -119,7 +119,7 @@ SolveResult DenseLmSolver::Solve(const LeastSquaresNlp& nlp, const WarmStart& st
     }
     if (Clock::now() >= deadline) return finish(SolveStatus::kTimeBudgetExceeded, it);
   }
-  return finish(SolveStatus::kMaxIterations, options_.max_iterations);
+  return finish(SolveStatus::kMaxIterations, options_.lm_max_iterations);
 }
 
 }  // namespace drhc

@@ -11,8 +11,8 @@
 //      μ adapted from that ratio (Nielsen's rule).
 // It stops with success when the projected gradient's largest entry is at
 // most gradient_tolerance or an accepted step lowers f by less than
-// relative_decrease·f; with max_iterations or the wall-clock budget as the
-// solver facade does. μ carries over from one solve to the next (warm).
+// relative_decrease·f; it stops at lm_max_iterations or the wall-clock budget
+// with the facade's statuses. μ carries over from one solve to the next (warm).
 // Every buffer is sized at the first solve and reused while the sizes stay
 // the same: a steady-state solve allocates nothing here.
 #pragma once

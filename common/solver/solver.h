@@ -50,7 +50,12 @@ struct SolverOptions {
   // The dense backend's stops: an accepted step that lowers the cost by less
   // than this share of it, or a projected gradient (of Σ r²/2, cost per unit
   // of variable) whose largest entry is at most lm_gradient_tolerance.
-  double lm_relative_decrease = 1e-6;
+  double lm_relative_decrease = 1e-3;
+  // The dense backend's iteration limit. An iteration is one residual and
+  // Jacobian evaluation and a Cholesky of n ≤ 40 (about 0.05 ms here), so the
+  // wall-clock budget, not this, bounds a solve; a follower at rest behind a
+  // leader that sets off needs 50-60 iterations in its first step.
+  int lm_max_iterations = 500;
   double lm_gradient_tolerance = 1e-10;
   int print_level = 0;
 };

@@ -1,35 +1,67 @@
 // solver_bench: warm-started closed-loop step sequences, timed per controller
-// step (cost refresh + warm start + Ipopt solve). Each benchmark runs one
-// closed loop and reports the per-step median_ms, p99_ms and max_ms, the p99
-// after the first 5 s (steady_p99_ms: without the start-up transient), the
-// mean Ipopt iterations, and the tracking RMS over the second half.
+// step (cost refresh + warm start + solve). Each benchmark runs one closed
+// loop and reports the per-step median_ms, p99_ms and max_ms, the p99 after
+// the first 5 s (steady_p99_ms: without the start-up transient), the mean
+// solver iterations, the heap allocations per step after 5 s (allocs, counted
+// by this binary's operator new), and the tracking RMS over the second half.
+// Every case runs with each backend: CASE/ipopt and CASE/dense_lm, in one run.
 //
 //   build/bin/solver_bench --benchmark_format=json
 #include <benchmark/benchmark.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <new>
 #include <numbers>
 
 #include "common/models/perturb.h"
 #include "common/rhc/reference.h"
+#include "common/util/percentile.h"
 #include "tests/harness/cases.h"
 #include "tests/harness/metrics.h"
-#include "common/util/percentile.h"
+
+namespace drhc {
+
+// Every heap allocation of this process, counted (the steps' allocations are
+// the counter's difference around them).
+std::atomic<std::int64_t> g_allocations{0};
+
+}  // namespace drhc
+
+// operator delete frees what this operator new took from malloc (GCC cannot
+// see the pairing through the replacement).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t size) {
+  drhc::g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace drhc {
 namespace {
+
+std::int64_t Allocations() { return g_allocations.load(std::memory_order_relaxed); }
 
 constexpr double kDuration = 30.0;  // s of closed loop per benchmark (300 steps)
 constexpr double kSettle = 5.0;     // s: steps after this count as steady state
 
 void Report(benchmark::State& state, const ClosedLoopLog& log, PositionIndex pos) {
   std::vector<double> ms, steady_ms;
-  double iterations = 0.0;
+  double iterations = 0.0, steady_allocations = 0.0;
   for (const StepRecord& s : log.steps) {
     ms.push_back(s.step_ms);
-    if (s.t_s >= kSettle) steady_ms.push_back(s.step_ms);
+    if (s.t_s >= kSettle) {
+      steady_ms.push_back(s.step_ms);
+      steady_allocations += static_cast<double>(s.allocations);
+    }
     iterations += s.iterations;
   }
+  state.counters["allocs"] = steady_ms.empty() ? 0.0 : steady_allocations / steady_ms.size();
   state.counters["steady_p99_ms"] = Percentile(steady_ms, 0.99).value_or(0.0);
   state.counters["median_ms"] = Percentile(ms, 0.5).value_or(0.0);
   state.counters["p99_ms"] = Percentile(ms, 0.99).value_or(0.0);
@@ -53,6 +85,7 @@ ClosedLoopLog RunWheeled(ControllerConfig c, const WheeledModel::State& x0, bool
                          double duration_s) {
   ClosedLoopConfig lc;
   lc.duration_s = duration_s;
+  lc.allocations = Allocations;
   ClosedLoop<WheeledModel, Policy> loop(
       lc, [](int, double, const std::vector<Plan>&) { return CircleContext(); });
   const WheeledParams p = nominal_plant ? WheeledParams{} : PerturbWithinBounds(WheeledParams{}, 1);
@@ -62,10 +95,15 @@ ClosedLoopLog RunWheeled(ControllerConfig c, const WheeledModel::State& x0, bool
 
 const WheeledModel::State kStart73 = (WheeledModel::State() << 2.051, 0.815, 0, 0, 0).finished();
 
-void BM_WheeledLeader(benchmark::State& state) {
+ControllerConfig With(ControllerConfig c, SolverBackend b) {
+  c.solver.backend = b;
+  return c;
+}
+
+void BM_WheeledLeader(benchmark::State& state, SolverBackend backend) {
   for (auto _ : state) {
-    const ClosedLoopLog log = RunWheeled<ShootingPolicy<WheeledModel>>(WheeledCircleController({}),
-                                                                       kStart73, false, kDuration);
+    const ClosedLoopLog log = RunWheeled<ShootingPolicy<WheeledModel>>(
+        With(WheeledCircleController({}), backend), kStart73, false, kDuration);
     Report(state, log, {0, 1});
   }
 }
@@ -83,10 +121,11 @@ void BM_WheeledLeaderFlat(benchmark::State& state) {
 
 // The same spline problem as WheeledLeader from the same rolling start and
 // nominal plant as WheeledLeaderFlat, for a like-for-like comparison.
-void BM_WheeledLeaderRollingStart(benchmark::State& state) {
+void BM_WheeledLeaderRollingStart(benchmark::State& state, SolverBackend backend) {
   for (auto _ : state) {
     const ClosedLoopLog log = RunWheeled<ShootingPolicy<WheeledModel>>(
-        WheeledCircleController({}), Circle76RollingStart(), true, kDuration);
+        With(WheeledCircleController({}), backend), Circle76RollingStart(), true,
+        kDuration);
     Report(state, log, {0, 1});
   }
 }
@@ -105,9 +144,12 @@ void BM_NaiveIpopt(benchmark::State& state) {
   }
 }
 
-void BM_HovercraftLeaderObstacle(benchmark::State& state) {
+void BM_HovercraftLeaderObstacle(benchmark::State& state, SolverBackend backend) {
   for (auto _ : state) {
-    const CaseResult r = RunHovercraftObstacle({});
+    CaseOptions opt;
+    opt.backend = backend;
+    opt.allocations = Allocations;
+    const CaseResult r = RunHovercraftObstacle(opt);
     Report(state, r.log, {HovercraftModel::kX, HovercraftModel::kY});
   }
 }
@@ -115,8 +157,7 @@ void BM_HovercraftLeaderObstacle(benchmark::State& state) {
 // A wheeled follower (57) with 1, 2 or 4 neighbours moving rigidly with the
 // circle (76); r_ij are the distances of its desired slot (0.2 rad behind
 // on the circle) to them, so the formation is reachable.
-void BM_Follower(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
+void BM_Follower(benchmark::State& state, SolverBackend backend, int n) {
   const Eigen::Vector2d c(1.6, 1.2);
   auto on_circle = [c](double radius, double lag_rad) {
     return [c, radius, lag_rad](double t) {
@@ -130,9 +171,10 @@ void BM_Follower(benchmark::State& state) {
   std::vector<std::function<Eigen::Vector2d(double)>> neighbours(all.begin(), all.begin() + n);
   std::vector<double> r_ij;
   for (const auto& nb : neighbours) r_ij.push_back((slot(0.0) - nb(0.0)).norm());
-  const ControllerConfig cfg = WheeledFollowerController(r_ij);
+  const ControllerConfig cfg = With(WheeledFollowerController(r_ij), backend);
   ClosedLoopConfig lc;
   lc.duration_s = kDuration;
+  lc.allocations = Allocations;
   for (auto _ : state) {
     ClosedLoop<WheeledModel> loop(lc, [neighbours](int, double, const std::vector<Plan>&) {
       StepContext ctx;
@@ -157,27 +199,29 @@ void BM_Follower(benchmark::State& state) {
   }
 }
 
-BENCHMARK(BM_WheeledLeader)->Name("WheeledLeader")->Iterations(1)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_WheeledLeaderFlat)
-    ->Name("WheeledLeaderFlat")
-    ->Iterations(1)
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_WheeledLeaderRollingStart)
-    ->Name("WheeledSplineRollingStart")
-    ->Iterations(1)
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_HovercraftLeaderObstacle)
-    ->Name("HovercraftLeaderObstacle")
-    ->Iterations(1)
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Follower)
-    ->Name("Follower")
-    ->Arg(1)
-    ->Arg(2)
-    ->Arg(4)
-    ->Iterations(1)
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_NaiveIpopt)->Name("NaiveIpopt")->Iterations(1)->Unit(benchmark::kMillisecond);
+// CASE/ipopt and CASE/dense_lm for every case the dense backend can take
+// (the flat form has general constraints: Ipopt only; the naive baseline is
+// Ipopt as it comes).
+const bool kRegistered = [] {
+  const auto ms = [](benchmark::internal::Benchmark* b) {
+    b->Iterations(1)->Unit(benchmark::kMillisecond);
+  };
+  for (const SolverBackend backend : {SolverBackend::kIpopt, SolverBackend::kDenseLm}) {
+    const std::string b(ToString(backend));
+    ms(benchmark::RegisterBenchmark(("WheeledLeader/" + b).c_str(), BM_WheeledLeader, backend));
+    ms(benchmark::RegisterBenchmark(("WheeledSplineRollingStart/" + b).c_str(),
+                                    BM_WheeledLeaderRollingStart, backend));
+    ms(benchmark::RegisterBenchmark(("HovercraftLeaderObstacle/" + b).c_str(),
+                                    BM_HovercraftLeaderObstacle, backend));
+    for (const int n : {1, 2, 4}) {
+      ms(benchmark::RegisterBenchmark(("Follower/" + std::to_string(n) + "/" + b).c_str(),
+                                      BM_Follower, backend, n));
+    }
+  }
+  ms(benchmark::RegisterBenchmark("WheeledLeaderFlat/ipopt", BM_WheeledLeaderFlat));
+  ms(benchmark::RegisterBenchmark("NaiveIpopt", BM_NaiveIpopt));
+  return true;
+}();
 
 }  // namespace
 }  // namespace drhc

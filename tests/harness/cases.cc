@@ -14,6 +14,7 @@ ClosedLoopConfig LoopConfig(const CaseOptions& opt, double default_duration_s) {
   c.duration_s = opt.duration_s > 0.0 ? opt.duration_s : default_duration_s;
   c.measured_compute_delay = opt.measured_compute_delay;
   c.fixed_compute_delay_s = opt.fixed_compute_delay_s;
+  c.allocations = opt.allocations;
   return c;
 }
 
@@ -107,7 +108,8 @@ CaseResult RunHovercraftObstacle(const CaseOptions& opt) {
   const double heading = std::atan2(to_target.y(), to_target.x());
   const HovercraftParams nominal;
   ClosedLoop<HovercraftModel> loop(LoopConfig(opt, 19.0), context);
-  const ControllerConfig c = HovercraftObstacleController(opt);
+  ControllerConfig c = HovercraftObstacleController(opt);
+  c.solver.backend = opt.backend;
   loop.AddVehicle(HovercraftModel(PerturbWithinBounds(nominal, opt.seed)), HovercraftModel(nominal),
                   c,
                   (HovercraftModel::State() << 0, 0, 0, start.x(), start.y(), heading).finished());

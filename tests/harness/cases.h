@@ -28,6 +28,8 @@ struct CaseOptions : PresetOptions {
   double fixed_compute_delay_s = 0.005;
   bool flat = false;             // case (b): flat outputs instead of input splines
   double start_offset_m = 0.15;  // case (c): sideways offset of the start
+  SolverBackend backend = SolverBackend::kIpopt;
+  std::function<std::int64_t()> allocations;  // ClosedLoopConfig::allocations
 };
 
 struct CaseResult {

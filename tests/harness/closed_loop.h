@@ -28,6 +28,9 @@ struct ClosedLoopConfig {
   double plant_step_s = 0.001;  // RK4 step of the plant
   bool measured_compute_delay = true;
   double fixed_compute_delay_s = 0.005;
+  // A counter read before and after each controller step (the benchmark's
+  // count of operator new calls), or none.
+  std::function<std::int64_t()> allocations;
 };
 
 // One control step of one vehicle.
@@ -44,6 +47,7 @@ struct StepRecord {
   SolveStatus status = SolveStatus::kSuccess;
   double cost = 0.0;
   bool fallback = false, neutral = false;
+  std::int64_t allocations = 0;  // heap allocations during the step (when counted)
 };
 
 struct ClosedLoopLog {
@@ -98,10 +102,12 @@ class ClosedLoop {
       for (size_t i = 0; i < n; ++i) {
         Vehicle& v = *vehicles_[i];
         const StepContext ctx = context_(static_cast<int>(i), t_s, shared);
+        const std::int64_t allocations_before = cfg_.allocations ? cfg_.allocations() : 0;
         const auto t0 = std::chrono::steady_clock::now();
         StepResult r = v.controller.Step(t_s, v.x, ctx);
         const double step_s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const std::int64_t allocations = cfg_.allocations ? cfg_.allocations() - allocations_before : 0;
         const double t_c = std::clamp(
             cfg_.measured_compute_delay ? step_s : cfg_.fixed_compute_delay_s, 0.0, cfg_.period_s);
         StepRecord rec;
@@ -118,6 +124,7 @@ class ClosedLoop {
         rec.cost = r.solve.cost;
         rec.fallback = r.fallback;
         rec.neutral = r.neutral;
+        rec.allocations = allocations;
         log.steps.push_back(std::move(rec));
         next[i] = std::move(r.plan);
         switch_time[i] = t_s + t_c;
