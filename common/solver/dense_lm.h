@@ -14,7 +14,7 @@
 // relative_decrease·f; it stops at lm_max_iterations or the wall-clock budget
 // with the facade's statuses. μ carries over from one solve to the next (warm).
 // Every buffer is sized at the first solve and reused while the sizes stay
-// the same: a steady-state solve allocates nothing here.
+// the same: a steady-state solve allocates only the solution it returns.
 #pragma once
 
 #include <Eigen/Cholesky>
