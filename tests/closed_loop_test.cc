@@ -77,7 +77,7 @@ TEST(ClosedLoopTest, SameSeedAndFixedComputeDelayRepeatExactly) {
 TEST(ClosedLoopTest, FlatParameterizationTracksTheCircleWithTheNominalPlant) {
   // The flat form (N_c = 6) from a rolling start on the circle, plant equal
   // to the nominal model. (With the perturbed plant it does not yet track:
-  // see the README's known limits.)
+  // see docs/limits.md.)
   ControllerConfig c = WheeledFlatController({});
   // Tracking is asserted here, not speed: no wall-clock budget, so a loaded
   // machine cannot turn a slow solve into an unusable one.

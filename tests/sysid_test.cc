@@ -137,7 +137,7 @@ TEST(SysidTest, DefaultCameraHovercraftWithinThreeStandardErrorsAndValidates) {
       Validate(HovercraftModel(WithIdentified(HovercraftParams{}, id)), held_out[0]);
   std::printf("IC#14 position RMS %.2f cm, heading RMS %.3f rad\n", 100 * r.position_rms_m,
               r.heading_rms_rad);
-  EXPECT_LT(r.position_rms_m, 0.05);  // the documented bound (README): 5 cm over 20 s
+  EXPECT_LT(r.position_rms_m, 0.05);  // the documented bound (docs/sysid.md): 5 cm over 20 s
   EXPECT_LT(r.heading_rms_rad, 0.1);
   fs::remove_all(dir);
 }
@@ -192,7 +192,7 @@ TEST(SysidTest, DefaultCameraRigMotorsWithinTheBoundsOfTablesOneAndTwoAndValidat
     const ValidationResult r = Validate(MotorModel(WithIdentified(truth, id)), held_out[0]);
     std::printf("%s IC#5: angle RMS %.4f rad, speed RMS %.3f rad/s\n", side.c_str(),
                 r.heading_rms_rad, r.rate_rms_rad_s);
-    // Documented bounds (README): 0.05 rad on φ (the camera's noise is
+    // Documented bounds (docs/sysid.md): 0.05 rad on φ (the camera's noise is
     // 0.01 rad); 0.25 rad/s on ω, whose finite differences alone carry
     // 0.18 rad/s of the camera's noise.
     EXPECT_LT(r.heading_rms_rad, 0.05) << side;

@@ -38,7 +38,7 @@ struct SolverOptions {
   // Ipopt's tol (scaled NLP error). For warm-started RHC steps, 1e-3 with any
   // iterate below acceptable_tolerance accepted ends most steps after one
   // iteration, with the same closed-loop tracking as 1e-6 (which needs 2-5
-  // iterations a step); see README. Tests of exact optima tighten both.
+  // iterations a step); see docs/design.md. Tests of exact optima tighten both.
   double tolerance = 1e-3;
   double acceptable_tolerance = 1e-2;  // accepted after acceptable_iterations
   int acceptable_iterations = 1;       // 0 disables the acceptable stop

@@ -7,7 +7,7 @@
 # camera and radio.
 # The followers use the wheeled follower preset, beyond (61): P = K = 10 and
 # the terminal term against the neighbours at t + T, with the offset-free
-# state estimate (README). From the coincident start a follower turns its
+# state estimate (docs/design.md). From the coincident start a follower turns its
 # plan round in its first steps, where Gauss-Newton needs 35-40 iterations
 # (a missed deadline): these followers solve with the Hessian from gradient
 # differences. Lockstep seeds 1-3: worst edge 0.22-1.68 cm.

@@ -5,7 +5,7 @@
 # (75); each follower keeps (57)/(61) to its neighbours. They start in
 # formation behind the leader at (77)'s point.
 # Beyond (57)/(61): the wheeled follower preset (P = K = 10, terminal
-# against the neighbours at t + T, offset-free state estimate; README) and
+# against the neighbours at t + T, offset-free state estimate; docs/design.md) and
 # edge weights that keep the front triangle 1-2-3 stiff: the two edges to
 # the leader, which keeps no formation term and pulls five followers through
 # them, and the edge 2-3 weigh 3. Lockstep seeds 1-5: worst edge 0.46-1.44
@@ -14,7 +14,7 @@
 # cluster trails the leader by 5 cm. Gauss-Newton (the preset): with the
 # Hessian from gradient differences, 8 gradients an iteration, six nodes on
 # two cores took 9-51 ms per solve (p50) and ran into the 50 ms budget 170
-# times in a 30 s process run (README).
+# times in a 30 s process run (docs/design.md).
 # The compact form (common/config/scenario_yaml.h): one entry per vehicle;
 # ports from base_port, camera and radio at their defaults.
 #   scripts/experiment wheeled_formation_6 [--lockstep]

@@ -109,7 +109,7 @@ void BM_WheeledLeader(benchmark::State& state, SolverBackend backend) {
 }
 
 void BM_WheeledLeaderFlat(benchmark::State& state) {
-  // The flat form does not yet track under model mismatch (see README), so
+  // The flat form does not yet track under model mismatch (docs/limits.md), so
   // it runs against the nominal plant from a rolling start on the circle.
   const ControllerConfig c = WheeledFlatController({});
   for (auto _ : state) {
