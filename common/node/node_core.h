@@ -96,7 +96,6 @@ class NodeCore {
   NodeCore(NodeConfig cfg, std::ostream* log, std::ostream* rx_log = nullptr)
       : cfg_(std::move(cfg)),
         me_(cfg_.me),
-        rhc_(cfg_.rhc),
         sigma_us_(std::llround(cfg_.rhc.sigma_s * 1e6)),
         period_us_(std::llround(me_.controller.period_s * 1e6)),
         table_(me_.controller.period_s),
@@ -117,14 +116,14 @@ class NodeCore {
       if (!me.neighbours.empty()) {
         ctx_.reference = [this, e = me.neighbours.front()](double t) {
           const auto p =
-              table_.PositionAt(e.neighbour, std::llround(t * 1e6), rhc_.prediction, sigma_us_);
+              table_.PositionAt(e.neighbour, std::llround(t * 1e6), cfg_.rhc.prediction, sigma_us_);
           return Eigen::VectorXd(Eigen::Vector2d(0.0, p ? p->x() - e.r_ij_m : 0.0));
         };
       }
     } else {
       for (const FormationEdge& e : me.neighbours) {
         ctx_.neighbours.push_back([this, id = e.neighbour](double t) {
-          return table_.PositionAt(id, std::llround(t * 1e6), rhc_.prediction, sigma_us_)
+          return table_.PositionAt(id, std::llround(t * 1e6), cfg_.rhc.prediction, sigma_us_)
               .value_or(Eigen::Vector2d::Zero());
         });
         ctx_.neighbour_active.push_back(false);
@@ -219,7 +218,7 @@ class NodeCore {
   std::optional<NodeOutput> Step(std::int64_t t_s, std::int64_t started_us,
                                  const SendTime& send_time) {
     if (started_us - t_s > period_us_) ++missed_;  // started more than a period late
-    const bool retarded = rhc_.actuation == Actuation::kRetarded;
+    const bool retarded = cfg_.rhc.actuation == Actuation::kRetarded;
     const std::int64_t t_plan = retarded ? t_s + period_us_ : t_s;
     std::optional<State> x = estimator_.At(t_plan);
     // An open-loop vehicle plays its schedule whether the camera sees it or
@@ -329,13 +328,12 @@ class NodeCore {
         << r.solve.iterations << ',' << ToString(r.solve.status) << ',' << r.solve.cost << ','
         << r.fallback << ',' << r.neutral << ',' << r.plan.inputs(0, 0) << ',';
     if (Model::kNu > 1) log << r.plan.inputs(0, 1);
-    log << ',' << ToString(rhc_.actuation) << ',' << ids << ',' << ages << ',' << states << ','
+    log << ',' << ToString(cfg_.rhc.actuation) << ',' << ids << ',' << ages << ',' << states << ','
         << table_.lost_events() << ',' << missed_ << '\n';
   }
 
   const NodeConfig cfg_;
   const FleetVehicle& me_;
-  RhcSettings rhc_;
   std::int64_t sigma_us_, period_us_;
   NeighbourTable table_;
   RhcController<Model> controller_;
