@@ -12,45 +12,16 @@
 #include "common/rhc/presets.h"
 #include "common/rhc/reference.h"
 #include "common/solver/dense_lm.h"
+#include "tests/test_nlps.h"
 
 namespace drhc {
 namespace {
 
-// min Σ (p_i − a_i)² s.t. lo ≤ p ≤ hi: the answer is clamp(a, lo, hi).
-class BoxedDistance : public LeastSquaresNlp {
- public:
-  BoxedDistance(Eigen::VectorXd a, Eigen::VectorXd lo, Eigen::VectorXd hi)
-      : a_(std::move(a)), lo_(std::move(lo)), hi_(std::move(hi)) {}
-  int num_variables() const override { return static_cast<int>(a_.size()); }
-  int num_residuals() const override { return static_cast<int>(a_.size()); }
-  void VariableBounds(Eigen::VectorXd* lo, Eigen::VectorXd* hi) const override {
-    *lo = lo_;
-    *hi = hi_;
-  }
-  void Residuals(const Eigen::VectorXd& p, Eigen::VectorXd* r, Eigen::MatrixXd* J) const override {
-    *r = p - a_;
-    if (J) *J = Eigen::MatrixXd::Identity(a_.size(), a_.size());
-  }
+using testing::BoxedDistance;
+using testing::Rosenbrock;
 
- private:
-  Eigen::VectorXd a_, lo_, hi_;
-};
-
-// Rosenbrock as residuals (10 (p2 − p1²), 1 − p1), boxed to p1 ≤ 0.5: the
-// bounded minimum is at p1 = 0.5, p2 = 0.25 (cost 0.25).
-class BoxedRosenbrock : public LeastSquaresNlp {
- public:
-  int num_variables() const override { return 2; }
-  int num_residuals() const override { return 2; }
-  void VariableBounds(Eigen::VectorXd* lo, Eigen::VectorXd* hi) const override {
-    *lo = Eigen::Vector2d(-5, -5);
-    *hi = Eigen::Vector2d(0.5, 5);
-  }
-  void Residuals(const Eigen::VectorXd& p, Eigen::VectorXd* r, Eigen::MatrixXd* J) const override {
-    *r = Eigen::Vector2d(10 * (p[1] - p[0] * p[0]), 1 - p[0]);
-    if (J) *J = (Eigen::Matrix2d() << -20 * p[0], 10, -1, 0).finished();
-  }
-};
+// Rosenbrock boxed to p1 ≤ 0.5: the bounded minimum is (0.5, 0.25), cost 0.25.
+const Rosenbrock kBoxedRosenbrock(0.5);
 
 class OneConstraint : public BoxedDistance {
  public:
@@ -81,7 +52,7 @@ TEST(DenseLmTest, FindsTheBoundedMinimumOfRosenbrock) {
   SolverOptions o = Dense();
   o.lm_relative_decrease = 1e-14;
   Solver s(o);
-  const SolveResult r = s.Solve(BoxedRosenbrock(), {Eigen::Vector2d(-1.2, 1.0), {}, {}, {}});
+  const SolveResult r = s.Solve(kBoxedRosenbrock, {Eigen::Vector2d(-1.2, 1.0), {}, {}, {}});
   ASSERT_TRUE(IsUsable(r.status)) << ToString(r.status);
   EXPECT_NEAR(r.solution.p[0], 0.5, 1e-6);
   EXPECT_NEAR(r.solution.p[1], 0.25, 1e-6);
@@ -92,7 +63,7 @@ TEST(DenseLmTest, RefusesGeneralConstraintsAndWrongSizesAsStatuses) {
   Solver s(Dense());
   EXPECT_EQ(s.Solve(OneConstraint(), {Eigen::Vector2d::Zero(), {}, {}, {}}).status,
             SolveStatus::kInvalidProblem);
-  EXPECT_EQ(s.Solve(BoxedRosenbrock(), {Eigen::Vector3d::Zero(), {}, {}, {}}).status,
+  EXPECT_EQ(s.Solve(kBoxedRosenbrock, {Eigen::Vector3d::Zero(), {}, {}, {}}).status,
             SolveStatus::kInvalidProblem);
 }
 
@@ -101,7 +72,7 @@ TEST(DenseLmTest, ReportsAnIterationLimitAsAStatus) {
   o.lm_max_iterations = 1;
   o.lm_relative_decrease = 0.0;
   Solver s(o);
-  const SolveResult r = s.Solve(BoxedRosenbrock(), {Eigen::Vector2d(-1.2, 1.0), {}, {}, {}});
+  const SolveResult r = s.Solve(kBoxedRosenbrock, {Eigen::Vector2d(-1.2, 1.0), {}, {}, {}});
   EXPECT_EQ(r.status, SolveStatus::kMaxIterations);
   EXPECT_EQ(r.iterations, 1);
 }
