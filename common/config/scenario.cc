@@ -182,7 +182,10 @@ const FleetVehicle* Scenario::Find(int id) const {
   return nullptr;
 }
 
+namespace {
+// Everything of a resolved document but the unread-key check.
 Scenario LoadFleet(const ConfigNode& root, const std::string& path);
+}  // namespace
 
 NodeConfig NodeConfigOf(const Scenario& sc, int id) {
   const FleetVehicle* me = sc.Find(id);
@@ -270,6 +273,8 @@ std::string ResolvedScenarioYaml(const std::string& path,
   out << ResolveScenarioYaml(path, overrides);
   return out.c_str();
 }
+
+namespace {
 
 Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
   Scenario s;
@@ -423,5 +428,7 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
   }
   return s;
 }
+
+}  // namespace
 
 }  // namespace drhc

@@ -65,9 +65,10 @@ YAML::Node Expand(const std::string& file, const YAML::Node& in) {
     const YAML::Node v = vs[k];
     const std::string where = "vehicles[" + std::to_string(k) + "]";
     if (!v.IsMap() || !v["id"]) Fail(file, where + ".id", "is missing");
-    YAML::Node pv, fv, ch;
+    YAML::Node pv, fv, ch;  // its plant_sim, fleet and radio channel entries
     pv["id"] = v["id"];
     fv["id"] = v["id"];
+    ch["id"] = v["id"];
     for (const auto& kv : v) {
       const std::string key = kv.first.as<std::string>();
       if (key == "id") continue;
@@ -94,10 +95,7 @@ YAML::Node Expand(const std::string& file, const YAML::Node& in) {
       }
       ch["neutral_v"] = std::vector<double>(static_cast<std::size_t>(nu), 0.0);
     }
-    YAML::Node c;
-    c["id"] = v["id"];
-    c["neutral_v"] = ch["neutral_v"];
-    radio["channels"].push_back(c);
+    radio["channels"].push_back(ch);
     fleet["vehicles"].push_back(fv);
   }
   out["plant_sim"] = plant;
@@ -108,8 +106,9 @@ YAML::Node Expand(const std::string& file, const YAML::Node& in) {
   for (const auto& kv : in) {
     const std::string key = kv.first.as<std::string>();
     if (!kCompactKeys.count(key)) {
-      Fail(file, key, "is not a key of the compact form (one of: duration_s, seed, key_file, "
-                      "obstacles, lockstep, host, base_port, rhc, plant, camera, radio, vehicles)");
+      std::string known;
+      for (const std::string& k : kCompactKeys) known += (known.empty() ? "" : ", ") + k;
+      Fail(file, key, "is not a key of the compact form (one of: " + known + ")");
     }
   }
   return out;

@@ -159,26 +159,19 @@ class NodeCore {
   // virtual-time run says nothing about the run and is not reproducible).
   void LogComputeTimeAsSolveTime() { solve_time_is_compute_ = true; }
 
-  // A camera measurement (ignored for other vehicles and for a simulated one).
-  void OnMeasurement(const wire::Measurement& m) {
-    if (m.vehicle == me_.id && !me_.simulated) estimator_.OnMeasurement(m);
-  }
-  // plant_sim's exact state (used only by a simulated vehicle).
-  void OnTruth(const wire::Truth& t) {
-    if (t.vehicle == me_.id && me_.simulated && static_cast<int>(t.state.size()) == Model::kNx) {
-      estimator_.OnExactState(Eigen::Map<const State>(t.state.data()), t.time_us);
-    }
-  }
-  void OnStatePlan(const wire::StatePlan& p, std::int64_t now_us) { table_.OnStatePlan(p, now_us); }
   // Any message, as it arrived: camera frames, plant truth, neighbours'
   // plans (each logged in LOG_rx.csv); everything else is not for a node.
   void OnMessage(const Arrival& a) {
     if (const auto* m = std::get_if<wire::Measurement>(&a.payload)) {
-      OnMeasurement(*m);
+      // A camera frame: ignored for other vehicles and for a simulated one.
+      if (m->vehicle == me_.id && !me_.simulated) estimator_.OnMeasurement(*m);
     } else if (const auto* t = std::get_if<wire::Truth>(&a.payload)) {
-      OnTruth(*t);
+      // plant_sim's exact state: used only by a simulated vehicle.
+      if (t->vehicle == me_.id && me_.simulated && static_cast<int>(t->state.size()) == Model::kNx) {
+        estimator_.OnExactState(Eigen::Map<const State>(t->state.data()), t->time_us);
+      }
     } else if (const auto* p = std::get_if<wire::StatePlan>(&a.payload)) {
-      OnStatePlan(*p, a.now_us);
+      table_.OnStatePlan(*p, a.now_us);
       const std::int64_t delay_us = a.now_us - a.sent_us;
       summary_.comm_delay_us.push_back(static_cast<double>(delay_us));
       if (rx_log_) {
