@@ -32,6 +32,7 @@ add_library(common
   sim/radio.cc
   sim/vision.cc
   solver/dense_lm.cc
+  solver/ipopt_dense_linear_solver.cc
   solver/ipopt_solver.cc
   spline/cubic_spline.cc
   sysid/identify.cc
@@ -43,7 +44,11 @@ add_library(common
 )
 find_package(Threads REQUIRED)
 target_link_libraries(common PUBLIC Eigen3::Eigen Threads::Threads yaml-cpp nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto)
-# Ipopt is private: only solver/ipopt_solver.cc includes it. Debian's 3.11
-# headers need HAVE_CSTDDEF to find <cstddef>.
+# Ipopt is private: only the two solver/ipopt_*.cc files include it. Debian's
+# 3.11 headers need HAVE_CSTDDEF to find <cstddef>; the algorithm-builder and
+# linear-solver headers Debian does not ship are vendored, unchanged, from the
+# 3.11.9 release that Debian packages (third_party/ipopt-3.11.9).
 target_link_libraries(common PRIVATE PkgConfig::IPOPT)
-set_source_files_properties(solver/ipopt_solver.cc PROPERTIES COMPILE_DEFINITIONS HAVE_CSTDDEF)
+set_source_files_properties(solver/ipopt_solver.cc solver/ipopt_dense_linear_solver.cc PROPERTIES
+  COMPILE_DEFINITIONS HAVE_CSTDDEF
+  COMPILE_OPTIONS "-isystem;${PROJECT_SOURCE_DIR}/third_party/ipopt-3.11.9/include")

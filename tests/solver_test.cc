@@ -61,8 +61,20 @@ class OnACircle : public TwoVariablesOneConstraint {
   }
 };
 
-SolveResult SolveOnACircle(HessianMode mode) {
+// Every test runs with each of Ipopt's linear solvers: the dense LDLᵀ
+// (ipopt_dense_linear_solver.h) and MUMPS.
+class SolverTest : public ::testing::TestWithParam<IpoptLinearSolver> {
+ protected:
+  SolverOptions Options() const {
+    SolverOptions o;
+    o.ipopt_linear_solver = GetParam();
+    return o;
+  }
+};
+
+SolveResult SolveOnACircle(HessianMode mode, IpoptLinearSolver linear) {
   SolverOptions o;
+  o.ipopt_linear_solver = linear;
   o.hessian = mode;
   o.tolerance = 1e-9;
   o.acceptable_iterations = 0;
@@ -73,24 +85,25 @@ SolveResult SolveOnACircle(HessianMode mode) {
   return solver.Solve(OnACircle(), WarmStart{Eigen::Vector2d(0.2, -0.9), {}, {}, {}});
 }
 
-TEST(SolverTest, GradientDifferenceHessianHandlesCurvedConstraints) {
-  const SolveResult r = SolveOnACircle(HessianMode::kGradientDifferences);
+TEST_P(SolverTest, GradientDifferenceHessianHandlesCurvedConstraints) {
+  const SolveResult r = SolveOnACircle(HessianMode::kGradientDifferences, GetParam());
   ASSERT_EQ(r.status, SolveStatus::kSuccess) << ToString(r.status);
   EXPECT_NEAR(r.solution.p[0], std::sqrt(0.5), 1e-6);
   EXPECT_NEAR(r.solution.p[1], std::sqrt(0.5), 1e-6);
   EXPECT_LT(r.iterations, 20);
   // Gauss-Newton leaves out λ∇²g and stalls here: it is meant for the
   // bound-constrained spline problems, not for curved constraints.
-  EXPECT_EQ(SolveOnACircle(HessianMode::kGaussNewton).status, SolveStatus::kMaxIterations);
+  EXPECT_EQ(SolveOnACircle(HessianMode::kGaussNewton, GetParam()).status,
+            SolveStatus::kMaxIterations);
 }
 
-TEST(SolverTest, ReachesTheClosedFormOptimumOfABoxedProblem) {
+TEST_P(SolverTest, ReachesTheClosedFormOptimumOfABoxedProblem) {
   Eigen::VectorXd a(4), lo(4), hi(4);
   a << 0.3, -2.0, 5.0, 0.9;
   lo << -1, -1, -1, -1;
   hi << 1, 1, 1, 1;
   const BoxedDistance nlp(a, lo, hi);
-  SolverOptions o;
+  SolverOptions o = Options();
   o.tolerance = 1e-9;
   o.acceptable_iterations = 0;  // no early stop at the acceptable level
   Solver solver(o);
@@ -103,9 +116,9 @@ TEST(SolverTest, ReachesTheClosedFormOptimumOfABoxedProblem) {
   EXPECT_GT(r.iterations, 0);
 }
 
-TEST(SolverTest, SolvesRosenbrockToItsMinimum) {
+TEST_P(SolverTest, SolvesRosenbrockToItsMinimum) {
   const Rosenbrock nlp;
-  SolverOptions o;
+  SolverOptions o = Options();
   o.max_iterations = 200;
   o.tolerance = 1e-10;
   o.acceptable_iterations = 0;
@@ -116,9 +129,9 @@ TEST(SolverTest, SolvesRosenbrockToItsMinimum) {
   EXPECT_NEAR(r.solution.p[1], 1.0, 1e-5);
 }
 
-TEST(SolverTest, HandlesEqualityConstraints) {
+TEST_P(SolverTest, HandlesEqualityConstraints) {
   const OnALine nlp;
-  SolverOptions o;
+  SolverOptions o = Options();
   o.tolerance = 1e-9;
   o.acceptable_iterations = 0;
   Solver solver(o);
@@ -129,9 +142,9 @@ TEST(SolverTest, HandlesEqualityConstraints) {
   EXPECT_NEAR(r.cost, 0.5, 1e-6);
 }
 
-TEST(SolverTest, ReportsAnImpossibleTimeBudgetAsAStatus) {
+TEST_P(SolverTest, ReportsAnImpossibleTimeBudgetAsAStatus) {
   const Rosenbrock nlp;
-  SolverOptions o;
+  SolverOptions o = Options();
   o.time_budget_s = 1e-9;
   Solver solver(o);
   SolveResult r;
@@ -141,27 +154,27 @@ TEST(SolverTest, ReportsAnImpossibleTimeBudgetAsAStatus) {
   EXPECT_EQ(r.solution.p.size(), 2);  // the last iterate comes back
 }
 
-TEST(SolverTest, ReportsAnIterationLimitAsAStatus) {
+TEST_P(SolverTest, ReportsAnIterationLimitAsAStatus) {
   const Rosenbrock nlp;
-  SolverOptions o;
+  SolverOptions o = Options();
   o.max_iterations = 2;
   Solver solver(o);
   const SolveResult r = solver.Solve(nlp, WarmStart{Eigen::Vector2d(-1.2, 1.0), {}, {}, {}});
   EXPECT_EQ(r.status, SolveStatus::kMaxIterations) << ToString(r.status);
 }
 
-TEST(SolverTest, RejectsAStartOfTheWrongSize) {
+TEST_P(SolverTest, RejectsAStartOfTheWrongSize) {
   const Rosenbrock nlp;
-  Solver solver;
+  Solver solver(Options());
   const SolveResult r = solver.Solve(nlp, WarmStart{Eigen::Vector3d(0, 0, 0), {}, {}, {}});
   EXPECT_EQ(r.status, SolveStatus::kInvalidProblem);
 }
 
-TEST(SolverTest, ReusesItsStructureAcrossSolvesAndWarmStartsFaster) {
+TEST_P(SolverTest, ReusesItsStructureAcrossSolvesAndWarmStartsFaster) {
   // Same structure solved again from the previous solution and multipliers
   // (the receding-horizon pattern) converges in fewer iterations.
   OnALine nlp;
-  SolverOptions o;
+  SolverOptions o = Options();
   o.tolerance = 1e-9;
   o.acceptable_iterations = 0;
   Solver solver(o);
@@ -174,7 +187,7 @@ TEST(SolverTest, ReusesItsStructureAcrossSolvesAndWarmStartsFaster) {
   EXPECT_LE(warm.iterations, cold.iterations);
 }
 
-TEST(SolverTest, SurvivesResidualsThatTurnNonFinite) {
+TEST_P(SolverTest, SurvivesResidualsThatTurnNonFinite) {
   class Bad : public Rosenbrock {
     void Residuals(const Eigen::VectorXd& p, Eigen::VectorXd* r,
                    Eigen::MatrixXd* J) const override {
@@ -183,11 +196,56 @@ TEST(SolverTest, SurvivesResidualsThatTurnNonFinite) {
     }
   };
   const Bad nlp;
-  Solver solver;
+  Solver solver(Options());
   SolveResult r;
   EXPECT_NO_THROW(r = solver.Solve(nlp, WarmStart{Eigen::Vector2d(0.5, 0.5), {}, {}, {}}));
   EXPECT_FALSE(IsUsable(r.status)) << ToString(r.status);
 }
+
+// p1 + p2 = 1 stated twice: the constraint Jacobian has dependent rows, so
+// the KKT matrix is singular until Ipopt regularizes its constraint block
+// (the dense solver must report the zero pivot, not solve through it).
+class OnALineTwice : public LeastSquaresNlp {
+ public:
+  int num_variables() const override { return 2; }
+  int num_residuals() const override { return 2; }
+  int num_constraints() const override { return 2; }
+  void VariableBounds(Eigen::VectorXd* lo, Eigen::VectorXd* hi) const override {
+    *lo = Eigen::Vector2d::Constant(-1e19);
+    *hi = Eigen::Vector2d::Constant(1e19);
+  }
+  void ConstraintBounds(Eigen::VectorXd* lo, Eigen::VectorXd* hi) const override {
+    *lo = *hi = Eigen::Vector2d::Ones();
+  }
+  void Residuals(const Eigen::VectorXd& p, Eigen::VectorXd* r, Eigen::MatrixXd* J) const override {
+    *r = p;
+    if (J) *J = Eigen::Matrix2d::Identity();
+  }
+  void Constraints(const Eigen::VectorXd& p, Eigen::VectorXd* g,
+                   Eigen::MatrixXd* G) const override {
+    *g = Eigen::Vector2d::Constant(p.sum());
+    if (G) *G = Eigen::Matrix2d::Ones();
+  }
+};
+
+TEST_P(SolverTest, HandlesDependentEqualityConstraints) {
+  SolverOptions o = Options();
+  o.tolerance = 1e-9;
+  o.acceptable_iterations = 0;
+  Solver solver(o);
+  const SolveResult r = solver.Solve(OnALineTwice(), WarmStart{Eigen::Vector2d(3, -1), {}, {}, {}});
+  ASSERT_TRUE(IsUsable(r.status)) << ToString(r.status);
+  // Ipopt stops 1e-4 from the optimum along the line here, at the same
+  // point with either linear solver (to 1e-15); it stays on the line.
+  EXPECT_NEAR(r.solution.p.sum(), 1.0, 1e-8);
+  EXPECT_NEAR(r.solution.p[0], 0.5, 1e-3);
+}
+
+INSTANTIATE_TEST_SUITE_P(LinearSolvers, SolverTest,
+                         ::testing::Values(IpoptLinearSolver::kDense, IpoptLinearSolver::kMumps),
+                         [](const ::testing::TestParamInfo<IpoptLinearSolver>& info) {
+                           return std::string(ToString(info.param));
+                         });
 
 }  // namespace
 }  // namespace drhc

@@ -157,6 +157,13 @@ void ApplyOverrides(const ConfigNode& v, ModelKind model, ControllerConfig* c) {
     const ConfigNode s = v["solver"];
     c->solver.backend = Choice(s, "backend", c->solver.backend,
                                {{"ipopt", SolverBackend::kIpopt}, {"dense_lm", SolverBackend::kDenseLm}});
+    c->solver.ipopt_linear_solver =
+        Choice(s, "ipopt_linear_solver", c->solver.ipopt_linear_solver,
+               {{"dense", IpoptLinearSolver::kDense}, {"mumps", IpoptLinearSolver::kMumps}});
+    c->solver.ipopt_mu_oracle =
+        Choice(s, "ipopt_mu_oracle", c->solver.ipopt_mu_oracle,
+               {{"probing", IpoptMuOracle::kProbing},
+                {"quality_function", IpoptMuOracle::kQualityFunction}});
     c->solver.hessian = Choice(s, "hessian", c->solver.hessian,
                                {{"gauss_newton", HessianMode::kGaussNewton},
                                 {"gradient_differences", HessianMode::kGradientDifferences}});

@@ -1,11 +1,18 @@
-// The only file that includes Ipopt: a TNLP adapter over LeastSquaresNlp.
+// The Ipopt backend: a TNLP adapter over LeastSquaresNlp, and the algorithm
+// built with the dense linear solver (or MUMPS). With
+// ipopt_dense_linear_solver.cc, the only file that includes Ipopt.
+#include <IpAlgBuilder.hpp>
 #include <IpIpoptApplication.hpp>
+#include <IpStdAugSystemSolver.hpp>
 #include <IpTNLP.hpp>
+#include <IpTNLPAdapter.hpp>
+#include <IpTSymLinearSolver.hpp>
 #include <chrono>
 #include <cmath>
 #include <exception>
 
 #include "common/solver/dense_lm.h"
+#include "common/solver/ipopt_dense_linear_solver.h"
 #include "common/solver/solver.h"
 
 namespace drhc {
@@ -32,6 +39,14 @@ std::string_view ToString(SolveStatus status) {
 
 std::string_view ToString(SolverBackend b) {
   return b == SolverBackend::kIpopt ? "ipopt" : "dense_lm";
+}
+
+std::string_view ToString(IpoptLinearSolver s) {
+  return s == IpoptLinearSolver::kDense ? "dense" : "mumps";
+}
+
+std::string_view ToString(IpoptMuOracle o) {
+  return o == IpoptMuOracle::kProbing ? "probing" : "quality_function";
 }
 
 namespace {
@@ -89,15 +104,17 @@ class Adapter : public Ipopt::TNLP {
 
   bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
                        Number* g_u) override {
-    Eigen::VectorXd lo(n), hi(n);
-    nlp->VariableBounds(&lo, &hi);
-    Eigen::Map<Eigen::VectorXd>(x_l, n) = lo;
-    Eigen::Map<Eigen::VectorXd>(x_u, n) = hi;
+    lo_.resize(n);
+    hi_.resize(n);
+    nlp->VariableBounds(&lo_, &hi_);
+    Eigen::Map<Eigen::VectorXd>(x_l, n) = lo_;
+    Eigen::Map<Eigen::VectorXd>(x_u, n) = hi_;
     if (m > 0) {
-      Eigen::VectorXd glo(m), ghi(m);
-      nlp->ConstraintBounds(&glo, &ghi);
-      Eigen::Map<Eigen::VectorXd>(g_l, m) = glo;
-      Eigen::Map<Eigen::VectorXd>(g_u, m) = ghi;
+      lo_.resize(m);
+      hi_.resize(m);
+      nlp->ConstraintBounds(&lo_, &hi_);
+      Eigen::Map<Eigen::VectorXd>(g_l, m) = lo_;
+      Eigen::Map<Eigen::VectorXd>(g_u, m) = hi_;
     }
     return true;
   }
@@ -121,14 +138,14 @@ class Adapter : public Ipopt::TNLP {
   }
 
   bool eval_f(Index n, const Number* x, bool /*new_x*/, Number& obj) override {
-    if (!Update(n, x)) return false;
+    if (!Update(n, x, /*jacobian=*/false)) return false;
     obj = r_.squaredNorm();
     return std::isfinite(obj);
   }
 
   bool eval_grad_f(Index n, const Number* x, bool /*new_x*/, Number* grad) override {
-    if (!Update(n, x)) return false;
-    Eigen::Map<Eigen::VectorXd>(grad, n) = 2.0 * J_.transpose() * r_;
+    if (!Update(n, x, /*jacobian=*/true)) return false;
+    Eigen::Map<Eigen::VectorXd>(grad, n).noalias() = 2.0 * J_.transpose() * r_;
     return true;
   }
 
@@ -177,8 +194,8 @@ class Adapter : public Ipopt::TNLP {
       }
       return true;
     }
-    if (!Update(n, x)) return false;
-    Eigen::MatrixXd H;
+    if (!Update(n, x, /*jacobian=*/true)) return false;
+    Eigen::MatrixXd& H = H_;
     if (hessian == HessianMode::kGradientDifferences) {
       const Eigen::Map<const Eigen::VectorXd> lam(lambda, m);
       // Buffers shared by the 2n gradient evaluations of this call.
@@ -209,7 +226,8 @@ class Adapter : public Ipopt::TNLP {
       // directions the cost does not see (a follower's free bearing around a
       // single neighbour), which would otherwise make Ipopt refactorize for
       // inertia correction.
-      H = 2.0 * obj_factor * (J_.transpose() * J_);
+      H.resize(n, n);
+      H.noalias() = (2.0 * obj_factor) * (J_.transpose() * J_);
       H.diagonal().array() += obj_factor * damping;
     }
     Index k = 0;
@@ -238,25 +256,31 @@ class Adapter : public Ipopt::TNLP {
     solution.lambda = Eigen::Map<const Eigen::VectorXd>(lambda, m);
   }
 
-  void ResetCache() { cached_ = false; }
+  void ResetCache() { cached_ = cached_jacobian_ = false; }
 
  private:
   // Ipopt's new_x flag goes to whichever callback comes first (often eval_g),
-  // so the residual cache is keyed on the point itself.
-  bool Update(Index n, const Number* x) {
+  // so the residual cache is keyed on the point itself. The Jacobian (n
+  // sensitivity columns, several times the cost of r alone) is evaluated
+  // only where a gradient or Hessian is asked for: the line search's trial
+  // points need the cost only.
+  bool Update(Index n, const Number* x, bool jacobian) {
     const Eigen::Map<const Eigen::VectorXd> p(x, n);
     if (!cached_ || p != x_) {
       x_ = p;
-      nlp->Residuals(x_, &r_, &J_);
-      cached_ = r_.allFinite() && J_.allFinite();
-      if (!cached_) return false;
+      cached_ = cached_jacobian_ = false;
     }
-    return true;
+    if (cached_ && (cached_jacobian_ || !jacobian)) return true;
+    nlp->Residuals(x_, &r_, jacobian ? &J_ : nullptr);
+    cached_ = r_.allFinite() && (!jacobian || J_.allFinite());
+    cached_jacobian_ = cached_ && jacobian;
+    return cached_;
   }
 
-  bool cached_ = false;
-  Eigen::VectorXd x_, r_;
-  Eigen::MatrixXd J_;
+  bool cached_ = false, cached_jacobian_ = false;
+  // Buffers sized by the first solve of a structure, then reused.
+  Eigen::VectorXd x_, r_, lo_, hi_;
+  Eigen::MatrixXd J_, H_;
 };
 
 }  // namespace
@@ -264,7 +288,9 @@ class Adapter : public Ipopt::TNLP {
 struct Solver::Impl {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
   Ipopt::SmartPtr<Adapter> adapter;
-  int last_n = -1, last_m = -1;  // structure of the last solve, for ReOptimizeTNLP
+  Ipopt::SmartPtr<Ipopt::TNLPAdapter> nlp;      // adapter seen as Ipopt's NLP
+  Ipopt::SmartPtr<Ipopt::AlgorithmBuilder> builder;
+  int last_n = -1, last_m = -1;  // structure of the last solve, for ReOptimizeNLP
   bool initialized = false;
 };
 
@@ -273,6 +299,8 @@ Solver::Solver(SolverOptions options) : options_(options) {
     dense_ = std::make_unique<DenseLmSolver>(options_);
     return;
   }
+  // The naive baseline keeps every Ipopt default, MUMPS included.
+  if (options_.defaults_only) options_.ipopt_linear_solver = IpoptLinearSolver::kMumps;
   impl_ = std::make_unique<Impl>();
   impl_->app = IpoptApplicationFactory();
   impl_->adapter = new Adapter();
@@ -287,8 +315,28 @@ Solver::Solver(SolverOptions options) : options_(options) {
     o.SetNumericValue("acceptable_tol", options_.acceptable_tolerance);
     o.SetIntegerValue("acceptable_iter", options_.acceptable_iterations);
     o.SetStringValue("mu_strategy", "adaptive");
+    o.SetStringValue("mu_oracle", options_.ipopt_mu_oracle == IpoptMuOracle::kProbing
+                                      ? "probing"
+                                      : "quality-function");
+  }
+  if (options_.ipopt_linear_solver == IpoptLinearSolver::kDense) {
+    // Ipopt 3.11 takes a custom augmented-system solver through its
+    // algorithm builder when linear_solver is "custom". The standard
+    // augmented system, solved by our dense LDLᵀ without scaling (MUMPS's
+    // default here is none as well).
+    Ipopt::SmartPtr<Ipopt::SymLinearSolver> linear =
+        new Ipopt::TSymLinearSolver(new IpoptDenseLinearSolver(), nullptr);
+    impl_->builder = new Ipopt::AlgorithmBuilder(new Ipopt::StdAugSystemSolver(*linear));
+    o.SetStringValue("linear_solver", "custom");
+  } else {
+    impl_->builder = new Ipopt::AlgorithmBuilder();
+    o.SetStringValue("linear_solver", "mumps");
   }
   impl_->initialized = impl_->app->Initialize() == Ipopt::Solve_Succeeded;
+  if (impl_->initialized) {
+    impl_->nlp = new Ipopt::TNLPAdapter(Ipopt::GetRawPtr(impl_->adapter),
+                                        Ipopt::ConstPtr(impl_->app->Jnlst()));
+  }
 }
 
 Solver::~Solver() = default;
@@ -336,8 +384,8 @@ SolveResult Solver::Solve(const LeastSquaresNlp& nlp, const WarmStart& start) {
   Ipopt::ApplicationReturnStatus ret;
   try {
     const bool same_structure = impl_->last_n == n && impl_->last_m == m;
-    ret = same_structure ? impl_->app->ReOptimizeTNLP(impl_->adapter)
-                         : impl_->app->OptimizeTNLP(impl_->adapter);
+    ret = same_structure ? impl_->app->ReOptimizeNLP(Ipopt::GetRawPtr(impl_->nlp))
+                         : impl_->app->OptimizeNLP(Ipopt::GetRawPtr(impl_->nlp), impl_->builder);
     impl_->last_n = n;
     impl_->last_m = m;
   } catch (const std::exception&) {

@@ -26,8 +26,24 @@ enum class HessianMode {
 enum class SolverBackend { kIpopt, kDenseLm };
 std::string_view ToString(SolverBackend b);
 
+// The linear solver inside Ipopt for its augmented (KKT) systems: dense LDLᵀ
+// (ipopt_dense_linear_solver.h), or MUMPS, Ipopt's sparse default, kept as
+// the reference it replaces.
+enum class IpoptLinearSolver { kDense, kMumps };
+std::string_view ToString(IpoptLinearSolver s);
+
+// How Ipopt's adaptive barrier update picks μ each iteration: Mehrotra's
+// probing (one extra back-substitution with the factor it already has) or
+// the quality-function search (a golden-section search over μ, each trial a
+// pass over Ipopt's vectors: half of a one-iteration step here). Probing
+// gives the same closed-loop tracking in solver_bench (docs/rhc.md).
+enum class IpoptMuOracle { kProbing, kQualityFunction };
+std::string_view ToString(IpoptMuOracle o);
+
 struct SolverOptions {
   SolverBackend backend = SolverBackend::kIpopt;
+  IpoptLinearSolver ipopt_linear_solver = IpoptLinearSolver::kDense;
+  IpoptMuOracle ipopt_mu_oracle = IpoptMuOracle::kProbing;
   HessianMode hessian = HessianMode::kGaussNewton;  // Ipopt's; the dense backend is Gauss-Newton
   // Levenberg-Marquardt damping added to the Gauss-Newton Hessian's diagonal
   // (cost per variable²). It keeps 2 JᵀJ nonsingular where the cost has flat

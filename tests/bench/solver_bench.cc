@@ -4,7 +4,11 @@
 // the first 5 s (steady_p99_ms: without the start-up transient), the mean
 // solver iterations, the heap allocations per step after 5 s (allocs, counted
 // by this binary's operator new), and the tracking RMS over the second half.
-// Every case runs with each backend: CASE/ipopt and CASE/dense_lm, in one run.
+// Every case runs with each backend in one run: CASE/ipopt (the lean Ipopt
+// path: dense LDLᵀ linear solver, probing μ oracle), CASE/ipopt_mumps (the
+// path before it: MUMPS, quality-function oracle), CASE/ipopt_mumps_probing
+// (MUMPS with the probing oracle: the two changes' shares apart) and
+// CASE/dense_lm (the dense Levenberg-Marquardt).
 //
 //   build/bin/solver_bench --benchmark_format=json
 #include <benchmark/benchmark.h>
@@ -95,12 +99,22 @@ ClosedLoopLog RunWheeled(ControllerConfig c, const WheeledModel::State& x0, bool
 
 const WheeledModel::State kStart73 = (WheeledModel::State() << 2.051, 0.815, 0, 0, 0).finished();
 
-ControllerConfig With(ControllerConfig c, SolverBackend b) {
-  c.solver.backend = b;
+// One backend of the comparison, as it appears in the benchmark's name.
+struct Backend {
+  std::string name;
+  SolverBackend solver;
+  IpoptLinearSolver linear = IpoptLinearSolver::kDense;
+  IpoptMuOracle oracle = IpoptMuOracle::kProbing;
+};
+
+ControllerConfig With(ControllerConfig c, const Backend& b) {
+  c.solver.backend = b.solver;
+  c.solver.ipopt_linear_solver = b.linear;
+  c.solver.ipopt_mu_oracle = b.oracle;
   return c;
 }
 
-void BM_WheeledLeader(benchmark::State& state, SolverBackend backend) {
+void BM_WheeledLeader(benchmark::State& state, const Backend& backend) {
   for (auto _ : state) {
     const ClosedLoopLog log = RunWheeled<ShootingPolicy<WheeledModel>>(
         With(WheeledCircleController({}), backend), kStart73, false, kDuration);
@@ -108,10 +122,10 @@ void BM_WheeledLeader(benchmark::State& state, SolverBackend backend) {
   }
 }
 
-void BM_WheeledLeaderFlat(benchmark::State& state) {
+void BM_WheeledLeaderFlat(benchmark::State& state, const Backend& backend) {
   // The flat form does not yet track under model mismatch (docs/limits.md), so
   // it runs against the nominal plant from a rolling start on the circle.
-  const ControllerConfig c = WheeledFlatController({});
+  const ControllerConfig c = With(WheeledFlatController({}), backend);
   for (auto _ : state) {
     const ClosedLoopLog log =
         RunWheeled<FlatWheeledPolicy>(c, Circle76RollingStart(), true, kDuration);
@@ -121,7 +135,7 @@ void BM_WheeledLeaderFlat(benchmark::State& state) {
 
 // The same spline problem as WheeledLeader from the same rolling start and
 // nominal plant as WheeledLeaderFlat, for a like-for-like comparison.
-void BM_WheeledLeaderRollingStart(benchmark::State& state, SolverBackend backend) {
+void BM_WheeledLeaderRollingStart(benchmark::State& state, const Backend& backend) {
   for (auto _ : state) {
     const ClosedLoopLog log = RunWheeled<ShootingPolicy<WheeledModel>>(
         With(WheeledCircleController({}), backend), Circle76RollingStart(), true,
@@ -144,10 +158,12 @@ void BM_NaiveIpopt(benchmark::State& state) {
   }
 }
 
-void BM_HovercraftLeaderObstacle(benchmark::State& state, SolverBackend backend) {
+void BM_HovercraftLeaderObstacle(benchmark::State& state, const Backend& backend) {
   for (auto _ : state) {
     CaseOptions opt;
-    opt.backend = backend;
+    opt.backend = backend.solver;
+    opt.ipopt_linear_solver = backend.linear;
+    opt.ipopt_mu_oracle = backend.oracle;
     opt.allocations = Allocations;
     const CaseResult r = RunHovercraftObstacle(opt);
     Report(state, r.log, {HovercraftModel::kX, HovercraftModel::kY});
@@ -157,7 +173,7 @@ void BM_HovercraftLeaderObstacle(benchmark::State& state, SolverBackend backend)
 // A wheeled follower (57) with 1, 2 or 4 neighbours moving rigidly with the
 // circle (76); r_ij are the distances of its desired slot (0.2 rad behind
 // on the circle) to them, so the formation is reachable.
-void BM_Follower(benchmark::State& state, SolverBackend backend, int n) {
+void BM_Follower(benchmark::State& state, const Backend& backend, int n) {
   const Eigen::Vector2d c(1.6, 1.2);
   auto on_circle = [c](double radius, double lag_rad) {
     return [c, radius, lag_rad](double t) {
@@ -199,15 +215,21 @@ void BM_Follower(benchmark::State& state, SolverBackend backend, int n) {
   }
 }
 
-// CASE/ipopt and CASE/dense_lm for every case the dense backend can take
-// (the flat form has general constraints: Ipopt only; the naive baseline is
-// Ipopt as it comes).
+// CASE/ipopt, CASE/ipopt_mumps and CASE/dense_lm for every case the dense
+// backend can take (the flat form has general constraints: Ipopt only; the
+// naive baseline is Ipopt as it comes, MUMPS included).
 const bool kRegistered = [] {
   const auto ms = [](benchmark::internal::Benchmark* b) {
     b->Iterations(1)->Unit(benchmark::kMillisecond);
   };
-  for (const SolverBackend backend : {SolverBackend::kIpopt, SolverBackend::kDenseLm}) {
-    const std::string b(ToString(backend));
+  const std::vector<Backend> backends = {
+      {"ipopt", SolverBackend::kIpopt, IpoptLinearSolver::kDense},
+      {"ipopt_mumps", SolverBackend::kIpopt, IpoptLinearSolver::kMumps,
+       IpoptMuOracle::kQualityFunction},
+      {"ipopt_mumps_probing", SolverBackend::kIpopt, IpoptLinearSolver::kMumps},
+      {"dense_lm", SolverBackend::kDenseLm}};
+  for (const Backend& backend : backends) {
+    const std::string& b = backend.name;
     ms(benchmark::RegisterBenchmark(("WheeledLeader/" + b).c_str(), BM_WheeledLeader, backend));
     ms(benchmark::RegisterBenchmark(("WheeledSplineRollingStart/" + b).c_str(),
                                     BM_WheeledLeaderRollingStart, backend));
@@ -218,7 +240,10 @@ const bool kRegistered = [] {
                                       BM_Follower, backend, n));
     }
   }
-  ms(benchmark::RegisterBenchmark("WheeledLeaderFlat/ipopt", BM_WheeledLeaderFlat));
+  ms(benchmark::RegisterBenchmark("WheeledLeaderFlat/ipopt", BM_WheeledLeaderFlat,
+                                  backends[0]));
+  ms(benchmark::RegisterBenchmark("WheeledLeaderFlat/ipopt_mumps", BM_WheeledLeaderFlat,
+                                  backends[1]));
   ms(benchmark::RegisterBenchmark("NaiveIpopt", BM_NaiveIpopt));
   return true;
 }();

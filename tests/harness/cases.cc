@@ -110,6 +110,8 @@ CaseResult RunHovercraftObstacle(const CaseOptions& opt) {
   ClosedLoop<HovercraftModel> loop(LoopConfig(opt, 19.0), context);
   ControllerConfig c = HovercraftObstacleController(opt);
   c.solver.backend = opt.backend;
+  c.solver.ipopt_linear_solver = opt.ipopt_linear_solver;
+  c.solver.ipopt_mu_oracle = opt.ipopt_mu_oracle;
   loop.AddVehicle(HovercraftModel(PerturbWithinBounds(nominal, opt.seed)), HovercraftModel(nominal),
                   c,
                   (HovercraftModel::State() << 0, 0, 0, start.x(), start.y(), heading).finished());

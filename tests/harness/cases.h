@@ -29,6 +29,8 @@ struct CaseOptions : PresetOptions {
   bool flat = false;             // case (b): flat outputs instead of input splines
   double start_offset_m = 0.15;  // case (c): sideways offset of the start
   SolverBackend backend = SolverBackend::kIpopt;
+  IpoptLinearSolver ipopt_linear_solver = IpoptLinearSolver::kDense;
+  IpoptMuOracle ipopt_mu_oracle = IpoptMuOracle::kProbing;
   std::function<std::int64_t()> allocations;  // ClosedLoopConfig::allocations
 };
 
