@@ -20,6 +20,8 @@ drhc_test(solver_test)
 drhc_test(dense_lm_test)
 drhc_test(closed_loop_test)
 target_link_libraries(closed_loop_test PRIVATE harness)
+drhc_test(frozen_problems_test)
+target_link_libraries(frozen_problems_test PRIVATE harness)
 drhc_test(wire_test)
 drhc_test(clock_test)
 # Timing-sensitive process tests run alone (no other test competing for the 2 cores).

@@ -117,7 +117,7 @@ class RhcController {
     const double dt = cfg_.horizon.horizon_s / N;
     param_.set_initial_state(x, t_s);
     costs_.Update(t_s, dt, N, ctx);
-    WarmStart start;
+    WarmStart& start = start_;
     if (last_ws_.p.size() > 0 && cfg_.warm_start) {
       start.p = Policy::Shifted(param_, last_ws_.p, last_plan_.start_time_s, last_plan_, t_s);
       start.z_lower = last_ws_.z_lower;
@@ -125,6 +125,9 @@ class RhcController {
       start.lambda = last_ws_.lambda;
     } else {
       start.p = Policy::ColdGuess(param_);
+      start.z_lower.resize(0);
+      start.z_upper.resize(0);
+      start.lambda.resize(0);
     }
     StepResult out;
     out.solve = solver_.Solve(problem_, start);
@@ -148,6 +151,8 @@ class RhcController {
   }
 
   const RhcProblem& problem() const { return problem_; }
+  // The warm start the last Step's solve began from.
+  const WarmStart& last_start() const { return start_; }
   const ControllerConfig& config() const { return cfg_; }
   int consecutive_failures() const { return consecutive_failures_; }
   // The input disturbance d the estimator learned (offset-free control): the
@@ -201,6 +206,7 @@ class RhcController {
   RhcProblem problem_;
   Solver solver_;
   WarmStart last_ws_;  // the last usable solution (empty: start cold)
+  WarmStart start_;    // where the last solve began (a buffer reused every step)
   Plan last_plan_;     // its plan; starts at that solve's t_s
   int consecutive_failures_ = 0;
 };

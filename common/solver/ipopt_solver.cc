@@ -315,9 +315,16 @@ Solver::Solver(SolverOptions options) : options_(options) {
     o.SetNumericValue("acceptable_tol", options_.acceptable_tolerance);
     o.SetIntegerValue("acceptable_iter", options_.acceptable_iterations);
     o.SetStringValue("mu_strategy", "adaptive");
-    o.SetStringValue("mu_oracle", options_.ipopt_mu_oracle == IpoptMuOracle::kProbing
-                                      ? "probing"
-                                      : "quality-function");
+    if (options_.ipopt_mu_oracle == IpoptMuOracle::kProbing) {
+      // Probing with Ipopt's default globalization (a filter on objective
+      // and constraint violation) stalls at the iteration limit in hard
+      // start-up steps (wheeled_formation_6); globalizing on the KKT error
+      // does not (docs/rhc.md).
+      o.SetStringValue("mu_oracle", "probing");
+      o.SetStringValue("adaptive_mu_globalization", "kkt-error");
+    } else {
+      o.SetStringValue("mu_oracle", "quality-function");
+    }
   }
   if (options_.ipopt_linear_solver == IpoptLinearSolver::kDense) {
     // Ipopt 3.11 takes a custom augmented-system solver through its

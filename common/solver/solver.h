@@ -33,10 +33,12 @@ enum class IpoptLinearSolver { kDense, kMumps };
 std::string_view ToString(IpoptLinearSolver s);
 
 // How Ipopt's adaptive barrier update picks μ each iteration: Mehrotra's
-// probing (one extra back-substitution with the factor it already has) or
-// the quality-function search (a golden-section search over μ, each trial a
-// pass over Ipopt's vectors: half of a one-iteration step here). Probing
-// gives the same closed-loop tracking in solver_bench (docs/rhc.md).
+// probing (one extra back-substitution with the factor it already has),
+// globalized on the KKT error, or Ipopt's default, the quality-function
+// search (a golden-section search over μ, each trial a pass over Ipopt's
+// vectors: half of a one-iteration step here) with its filter
+// globalization. Probing gives the same closed-loop tracking in solver_bench
+// (docs/rhc.md).
 enum class IpoptMuOracle { kProbing, kQualityFunction };
 std::string_view ToString(IpoptMuOracle o);
 

@@ -171,45 +171,23 @@ void BM_HovercraftLeaderObstacle(benchmark::State& state, const Backend& backend
 }
 
 // A wheeled follower (57) with 1, 2 or 4 neighbours moving rigidly with the
-// circle (76); r_ij are the distances of its desired slot (0.2 rad behind
-// on the circle) to them, so the formation is reachable.
+// circle (76), starting in its slot (tests/harness/cases.h).
 void BM_Follower(benchmark::State& state, const Backend& backend, int n) {
-  const Eigen::Vector2d c(1.6, 1.2);
-  auto on_circle = [c](double radius, double lag_rad) {
-    return [c, radius, lag_rad](double t) {
-      return Eigen::Vector2d(c + radius *
-                                     Eigen::Vector2d(std::cos(t - lag_rad), std::sin(t - lag_rad)));
-    };
-  };
-  const auto slot = on_circle(0.75, 0.2);
-  const std::vector<std::function<Eigen::Vector2d(double)>> all = {
-      on_circle(0.75, 0.0), on_circle(0.9, 0.25), on_circle(0.75, 0.4), on_circle(0.6, 0.15)};
-  std::vector<std::function<Eigen::Vector2d(double)>> neighbours(all.begin(), all.begin() + n);
-  std::vector<double> r_ij;
-  for (const auto& nb : neighbours) r_ij.push_back((slot(0.0) - nb(0.0)).norm());
-  const ControllerConfig cfg = With(WheeledFollowerController(r_ij), backend);
-  ClosedLoopConfig lc;
-  lc.duration_s = kDuration;
-  lc.allocations = Allocations;
+  CaseOptions opt;
+  opt.backend = backend.solver;
+  opt.ipopt_linear_solver = backend.linear;
+  opt.ipopt_mu_oracle = backend.oracle;
+  opt.duration_s = kDuration;
+  opt.allocations = Allocations;
   for (auto _ : state) {
-    ClosedLoop<WheeledModel> loop(lc, [neighbours](int, double, const std::vector<Plan>&) {
-      StepContext ctx;
-      ctx.neighbours = neighbours;
-      return ctx;
-    });
-    const Eigen::Vector2d p0 = slot(0.0);
-    WheeledModel::State x0;
-    x0 << p0.x(), p0.y(), -0.2 + std::numbers::pi / 2, 13.0, 17.0;
-    loop.AddVehicle(WheeledModel(PerturbWithinBounds(WheeledParams{}, 1), Friction::kDiscontinuous),
-                    WheeledModel(), cfg, x0);
-    const ClosedLoopLog log = loop.Run();
+    const FollowerCase f = RunFollowerOnCircle(opt, n, 0.0);
+    const ClosedLoopLog& log = f.result.log;
     Report(state, log, {0, 1});
     // Formation error at the end: mean |‖p − p_j‖ − r_ij| over the edges.
     const StepRecord& last = log.steps.back();
     double e = 0.0;
     for (int j = 0; j < n; ++j) {
-      e += std::abs((last.x.head<2>() - neighbours[j](last.t_s)).norm() -
-                    cfg.cost.formation[j].r_ij_m);
+      e += std::abs((last.x.head<2>() - f.neighbours[j](last.t_s)).norm() - f.r_ij[j]);
     }
     state.counters["formation_error_m"] = e / n;
   }

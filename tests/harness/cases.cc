@@ -15,6 +15,7 @@ ClosedLoopConfig LoopConfig(const CaseOptions& opt, double default_duration_s) {
   c.measured_compute_delay = opt.measured_compute_delay;
   c.fixed_compute_delay_s = opt.fixed_compute_delay_s;
   c.allocations = opt.allocations;
+  c.on_step = opt.on_step;
   return c;
 }
 
@@ -141,6 +142,41 @@ void WriteCsv(const ClosedLoopLog& log, std::ostream& out) {
         << ',' << ToString(s.status) << ',' << s.cost << ',' << s.fallback << ',' << s.neutral
         << '\n';
   }
+}
+
+FollowerCase RunFollowerOnCircle(const CaseOptions& opt, int neighbours, double slot_offset_m) {
+  const Eigen::Vector2d c(1.6, 1.2);
+  auto on_circle = [c](double radius, double lag_rad) {
+    return [c, radius, lag_rad](double t) {
+      return Eigen::Vector2d(c + radius *
+                                     Eigen::Vector2d(std::cos(t - lag_rad), std::sin(t - lag_rad)));
+    };
+  };
+  const auto slot = on_circle(0.75, 0.2);
+  const std::vector<std::function<Eigen::Vector2d(double)>> all = {
+      on_circle(0.75, 0.0), on_circle(0.9, 0.25), on_circle(0.75, 0.4), on_circle(0.6, 0.15)};
+  FollowerCase out;
+  out.neighbours.assign(all.begin(), all.begin() + neighbours);
+  for (const auto& nb : out.neighbours) out.r_ij.push_back((slot(0.0) - nb(0.0)).norm());
+  ControllerConfig cfg = WheeledFollowerController(out.r_ij);
+  cfg.solver.backend = opt.backend;
+  cfg.solver.ipopt_linear_solver = opt.ipopt_linear_solver;
+  cfg.solver.ipopt_mu_oracle = opt.ipopt_mu_oracle;
+  ClosedLoop<WheeledModel> loop(LoopConfig(opt, 30.0),
+                                [tracks = out.neighbours](int, double, const std::vector<Plan>&) {
+                                  StepContext ctx;
+                                  ctx.neighbours = tracks;
+                                  return ctx;
+                                });
+  const Eigen::Vector2d p0 = slot(0.0) + slot_offset_m * (slot(0.0) - c).normalized();
+  WheeledModel::State x0;
+  x0 << p0.x(), p0.y(), -0.2 + std::numbers::pi / 2, 13.0, 17.0;
+  loop.AddVehicle(
+      WheeledModel(PerturbWithinBounds(WheeledParams{}, opt.seed), Friction::kDiscontinuous),
+      WheeledModel(), cfg, x0);
+  out.result.log = loop.Run();
+  Label(&out.result.log, {"x", "y", "theta", "omega_l", "omega_r"}, {"U_l", "U_r"});
+  return out;
 }
 
 }  // namespace drhc

@@ -32,6 +32,7 @@ struct CaseOptions : PresetOptions {
   IpoptLinearSolver ipopt_linear_solver = IpoptLinearSolver::kDense;
   IpoptMuOracle ipopt_mu_oracle = IpoptMuOracle::kProbing;
   std::function<std::int64_t()> allocations;  // ClosedLoopConfig::allocations
+  decltype(ClosedLoopConfig::on_step) on_step;  // ClosedLoopConfig::on_step
 };
 
 struct CaseResult {
@@ -43,6 +44,17 @@ struct CaseResult {
 CaseResult RunAngleRegulation(const CaseOptions& opt);
 CaseResult RunWheeledCircle(const CaseOptions& opt);
 CaseResult RunHovercraftObstacle(const CaseOptions& opt);
+// A wheeled follower (57) with 1, 2 or 4 neighbours that move rigidly with
+// the circle (76); its slot is 0.2 rad behind on the circle, the r_ij are the
+// slot's distances to them (reachable), and it starts slot_offset_m outward
+// of its slot. The log's formation_error_m is not computed here; the
+// neighbours' tracks come back for that.
+struct FollowerCase {
+  CaseResult result;
+  std::vector<std::function<Eigen::Vector2d(double)>> neighbours;
+  std::vector<double> r_ij;
+};
+FollowerCase RunFollowerOnCircle(const CaseOptions& opt, int neighbours, double slot_offset_m);
 
 // The controllers of the cases are the presets (common/rhc/presets.h).
 // On (76) at t = 0, heading along it at its speed: a start without the

@@ -31,6 +31,12 @@ struct ClosedLoopConfig {
   // A counter read before and after each controller step (the benchmark's
   // count of operator new calls), or none.
   std::function<std::int64_t()> allocations;
+  // Called after each controller step with the problem it has just solved
+  // (frozen until that vehicle's next step) and the warm start its solve
+  // began from: the frozen-problem tests solve it again with every backend.
+  std::function<void(int vehicle, double t_s, const LeastSquaresNlp& problem,
+                     const WarmStart& start)>
+      on_step;
 };
 
 // One control step of one vehicle.
@@ -108,6 +114,9 @@ class ClosedLoop {
         const double step_s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const std::int64_t allocations = cfg_.allocations ? cfg_.allocations() - allocations_before : 0;
+        if (cfg_.on_step) {
+          cfg_.on_step(static_cast<int>(i), t_s, v.controller.problem(), v.controller.last_start());
+        }
         const double t_c = std::clamp(
             cfg_.measured_compute_delay ? step_s : cfg_.fixed_compute_delay_s, 0.0, cfg_.period_s);
         StepRecord rec;
