@@ -24,7 +24,7 @@
 //       - {id: 4, role: leader, reference: {type: line91},
 //          nominal_params: params/hovercraft_seed1.yaml}   # relative to this file
 //   lockstep: {network_delay_min_s: 5e-5, network_delay_max_s: 3e-4,  # optional
-//              compute_base_s: 0.003, compute_per_iteration_s: 0.0028}
+//              compute_base_s: 0.0012, compute_per_iteration_s: 0.0012}
 //
 // Each vehicle's model and initial state are its plant_sim.vehicles entry.
 // A vehicle's controller starts from the preset of its model and role (the
@@ -55,14 +55,15 @@ namespace drhc {
 // per link, as loopback UDP) and each step's compute time, t_c = base +
 // per_iteration × Ipopt iterations, deterministic so a seed fixes the run.
 // Defaults: a least-squares fit of solve_ms on iterations over the nodes of
-// 12 s process runs of wheeled_formation_3 and hovercraft_formation_3 on a
-// 2-core machine (base 1.9–3.7 ms, 2.3–3.6 ms per iteration; all together
-// 3.1 and 2.7 ms: scripts/fit_compute_model.py).
+// 12 s process runs of wheeled_formation_3_camera and hovercraft_formation_3
+// on a 2-core machine, with Ipopt's lean path (dense LDLᵀ, probing): base
+// 0.3-1.7 ms, 0.8-1.7 ms per iteration; all together 1.2 and 1.2 ms
+// (scripts/fit_compute_model.py; with MUMPS it was 3.1 and 2.7 ms).
 struct LockstepSettings {
   double network_delay_min_s = 50e-6;
   double network_delay_max_s = 300e-6;
-  double compute_base_s = 3.0e-3;
-  double compute_per_iteration_s = 2.8e-3;
+  double compute_base_s = 1.2e-3;
+  double compute_per_iteration_s = 1.2e-3;
   // The same for a node on the dense backend (solver: {backend: dense_lm}):
   // a least-squares fit of solver_bench's dense_lm step times on their
   // iterations (0.12-0.65 ms at 1.3-11 iterations; docs/rhc.md), the
