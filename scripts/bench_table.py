@@ -15,14 +15,18 @@ def main():
         name = b["name"].replace("/iterations:1", "")
         row = "".join(f"{b.get(c, float('nan')):>15.4g}" for c in cols)
         form = f"{b['formation_error_m']:>15.4g}" if "formation_error_m" in b else f"{'':>15}"
-        print(f"{name:<36}{row}{form}")
+        print(f"{name:<44}{row}{form}")
     names = {b["name"].replace("/iterations:1", ""): b for b in data["benchmarks"]}
     # Ratios between cases of one run (the machine is noisy between runs).
-    for num, den in (("NaiveIpopt", "WheeledLeader/ipopt"), ("NaiveIpopt", "WheeledLeader/dense_lm"),
-                     ("WheeledLeader/ipopt", "WheeledLeader/dense_lm"),
-                     ("HovercraftLeaderObstacle/ipopt", "HovercraftLeaderObstacle/dense_lm"),
-                     ("Follower/4/ipopt", "Follower/4/dense_lm"),
-                     ("Follower/4/ipopt", "Follower/1/ipopt")):
+    pairs = [("NaiveIpopt", "WheeledLeader/ipopt"), ("NaiveIpopt", "WheeledLeader/dense_lm")]
+    # Each case: the path before the lean one over the lean one (and the
+    # probing oracle's share alone), and the lean Ipopt over the dense backend.
+    cases = sorted({n.rsplit("/", 1)[0] for n in names if n.endswith("/ipopt")})
+    for case in cases:
+        pairs += [(f"{case}/ipopt_mumps", f"{case}/ipopt"),
+                  (f"{case}/ipopt_mumps", f"{case}/ipopt_mumps_probing"),
+                  (f"{case}/ipopt", f"{case}/dense_lm")]
+    for num, den in pairs:
         if num in names and den in names:
             print(f"{num} / {den} median: {names[num]['median_ms'] / names[den]['median_ms']:.2f}x")
 
