@@ -33,10 +33,12 @@ TrackingTerm::TrackingTerm(std::string name, Eigen::VectorXd stage_weights,
       stage_idx_(Nonzero(q_)),
       terminal_idx_(Nonzero(r_)) {}
 
-void TrackingTerm::SetReference(std::vector<Eigen::VectorXd> reference,
-                                Eigen::VectorXd terminal_reference) {
-  reference_ = std::move(reference);
-  terminal_reference_ = std::move(terminal_reference);
+// The setters copy into the term's own vectors: same sizes every step, so
+// the copies reuse their storage.
+void TrackingTerm::SetReference(const std::vector<Eigen::VectorXd>& reference,
+                                const Eigen::VectorXd& terminal_reference) {
+  reference_ = reference;
+  terminal_reference_ = terminal_reference;
 }
 
 void TrackingTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
@@ -69,9 +71,9 @@ DesiredAngleTerm::DesiredAngleTerm(std::string name, DesiredAngleMode mode, doub
   }
 }
 
-void DesiredAngleTerm::SetReference(std::vector<Eigen::Vector2d> reference,
-                                    Eigen::Vector2d terminal_reference) {
-  reference_ = std::move(reference);
+void DesiredAngleTerm::SetReference(const std::vector<Eigen::Vector2d>& reference,
+                                    const Eigen::Vector2d& terminal_reference) {
+  reference_ = reference;
   terminal_reference_ = terminal_reference;
 }
 
@@ -164,9 +166,9 @@ FormationTerm::FormationTerm(std::string name, PositionIndex pos, double r_ij_m,
   }
 }
 
-void FormationTerm::SetNeighbour(std::vector<Eigen::Vector2d> positions,
-                                 Eigen::Vector2d terminal_position) {
-  neighbour_ = std::move(positions);
+void FormationTerm::SetNeighbour(const std::vector<Eigen::Vector2d>& positions,
+                                 const Eigen::Vector2d& terminal_position) {
+  neighbour_ = positions;
   terminal_neighbour_ = terminal_position;
 }
 
@@ -190,8 +192,8 @@ HeadingAlignmentTerm::HeadingAlignmentTerm(std::string name, int theta_index, do
   if (!(weight >= 0)) throw std::invalid_argument("heading alignment weight must be >= 0");
 }
 
-void HeadingAlignmentTerm::SetNeighbourVelocity(std::vector<Eigen::Vector2d> velocities) {
-  velocity_ = std::move(velocities);
+void HeadingAlignmentTerm::SetNeighbourVelocity(const std::vector<Eigen::Vector2d>& velocities) {
+  velocity_ = velocities;
 }
 
 void HeadingAlignmentTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
@@ -216,12 +218,13 @@ FacingTerm::FacingTerm(std::string name, PositionIndex pos, int theta_index, dou
   if (!(weight >= 0)) throw std::invalid_argument("facing weight must be >= 0");
 }
 
-void FacingTerm::SetNeighbours(std::vector<Eigen::Vector2d> positions, std::vector<bool> active) {
+void FacingTerm::SetNeighbours(const std::vector<Eigen::Vector2d>& positions,
+                               const std::vector<bool>& active) {
   if (positions.size() != r_ij_.size() || active.size() != r_ij_.size()) {
     throw std::invalid_argument("facing term: one position and flag per formation edge");
   }
-  neighbour_ = std::move(positions);
-  active_ = std::move(active);
+  neighbour_ = positions;
+  active_ = active;
 }
 
 void FacingTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,

@@ -61,7 +61,8 @@ class TrackingTerm : public CostTerm {
  public:
   TrackingTerm(std::string name, Eigen::VectorXd stage_weights, Eigen::VectorXd terminal_weights);
   // reference[k] for k = 0..N (index 0 unused); terminal_reference for x_N.
-  void SetReference(std::vector<Eigen::VectorXd> reference, Eigen::VectorXd terminal_reference);
+  void SetReference(const std::vector<Eigen::VectorXd>& reference,
+                    const Eigen::VectorXd& terminal_reference);
 
   int stage_rows() const override { return static_cast<int>(stage_idx_.size()); }
   int terminal_rows() const override { return static_cast<int>(terminal_idx_.size()); }
@@ -95,7 +96,8 @@ class DesiredAngleTerm : public CostTerm {
                    double terminal_weight, PositionIndex pos, int theta_index,
                    double lateral_scale_m = 0.1);
   // Reference positions (x_D, y_D) per stage k = 0..N, and the terminal one.
-  void SetReference(std::vector<Eigen::Vector2d> reference, Eigen::Vector2d terminal_reference);
+  void SetReference(const std::vector<Eigen::Vector2d>& reference,
+                    const Eigen::Vector2d& terminal_reference);
 
   int stage_rows() const override { return stage_weight_ > 0 ? 1 : 0; }
   int terminal_rows() const override { return terminal_weight_ > 0 ? 1 : 0; }
@@ -163,7 +165,8 @@ class FormationTerm : public CostTerm {
   FormationTerm(std::string name, PositionIndex pos, double r_ij_m, double stage_weight,
                 double terminal_weight, int first_stage = 1, double smoothing_m = 1e-3);
   // Neighbour positions at the stage times k = 0..N, and p_j(t) for the terminal.
-  void SetNeighbour(std::vector<Eigen::Vector2d> positions, Eigen::Vector2d terminal_position);
+  void SetNeighbour(const std::vector<Eigen::Vector2d>& positions,
+                    const Eigen::Vector2d& terminal_position);
 
   int stage_rows() const override { return stage_weight_ > 0 ? 1 : 0; }
   int terminal_rows() const override { return terminal_weight_ > 0 ? 1 : 0; }
@@ -198,7 +201,7 @@ class HeadingAlignmentTerm : public CostTerm {
  public:
   HeadingAlignmentTerm(std::string name, int theta_index, double weight, int first_stage = 1);
   // The neighbour's velocity at the stage times k = 0..N.
-  void SetNeighbourVelocity(std::vector<Eigen::Vector2d> velocities);
+  void SetNeighbourVelocity(const std::vector<Eigen::Vector2d>& velocities);
 
   int stage_rows() const override { return 1; }
   int terminal_rows() const override { return 0; }
@@ -231,7 +234,8 @@ class FacingTerm : public CostTerm {
              std::vector<double> r_ij_m);
   // Per edge: the neighbour's predicted position at t + T, and whether its
   // term is on (false: a LOST neighbour).
-  void SetNeighbours(std::vector<Eigen::Vector2d> positions, std::vector<bool> active);
+  void SetNeighbours(const std::vector<Eigen::Vector2d>& positions,
+                     const std::vector<bool>& active);
 
   int stage_rows() const override { return 0; }
   int terminal_rows() const override { return 1; }

@@ -117,7 +117,7 @@ class NodeCore {
         ctx_.reference = [this, e = me.neighbours.front()](double t) {
           const auto p =
               table_.PositionAt(e.neighbour, std::llround(t * 1e6), cfg_.rhc.prediction, sigma_us_);
-          return Eigen::VectorXd(Eigen::Vector2d(0.0, p ? p->x() - e.r_ij_m : 0.0));
+          return ReferenceState(Eigen::Vector2d(0.0, p ? p->x() - e.r_ij_m : 0.0));
         };
       }
     } else {

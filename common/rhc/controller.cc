@@ -2,9 +2,9 @@
 
 namespace drhc {
 
-Eigen::VectorXd FlatWheeledPolicy::Shifted(const Param& p, const Eigen::VectorXd& /*prev*/,
-                                           double /*prev_start*/, const Plan& last_plan,
-                                           double t_s) {
+void FlatWheeledPolicy::Shifted(const Param& p, const Eigen::VectorXd& /*prev*/,
+                                double /*prev_start*/, const Plan& last_plan, double t_s,
+                                Eigen::VectorXd* out) {
   const SplineBasis& b = p.basis();
   const int n = static_cast<int>(last_plan.states.rows());
   const double t_end = last_plan.start_time_s + (n - 1) * last_plan.dt_s;
@@ -18,7 +18,7 @@ Eigen::VectorXd FlatWheeledPolicy::Shifted(const Param& p, const Eigen::VectorXd
     knots.col(j) = t <= t_end ? Eigen::Vector2d(last_plan.StateAt(t).head<2>())
                               : Eigen::Vector2d(end + end_vel * (t - t_end));
   }
-  return p.FromKnotPositions(knots);
+  *out = p.FromKnotPositions(knots);
 }
 
 }  // namespace drhc

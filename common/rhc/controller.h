@@ -72,12 +72,12 @@ struct ShootingPolicy {
     p.VariableBounds(&lo, &hi);
     return Eigen::VectorXd::Zero(p.num_variables()).cwiseMax(lo).cwiseMin(hi);
   }
-  static Eigen::VectorXd Shifted(const Param& p, const Eigen::VectorXd& prev, double prev_start,
-                                 const Plan& /*last_plan*/, double t_s) {
-    Eigen::VectorXd lo, hi;
-    p.VariableBounds(&lo, &hi);
-    const SplineTrajectory traj = p.ToTrajectory(prev, prev_start);
-    return p.FromTrajectory(traj.ShiftedBy(t_s - prev_start)).cwiseMax(lo).cwiseMin(hi);
+  // The previous control points shifted to start at t_s, clamped to the
+  // box, into *out (no allocation in steady state: Param::Shift).
+  static void Shifted(const Param& p, const Eigen::VectorXd& prev, double prev_start,
+                      const Plan& /*last_plan*/, double t_s, Eigen::VectorXd* out) {
+    p.Shift(prev, t_s - prev_start, out);
+    p.ClampToBounds(out);
   }
 };
 
@@ -90,8 +90,8 @@ struct FlatWheeledPolicy {
   // The previous plan's predicted positions at the new knot times; past its
   // end they are extended along its final velocity (a held position would
   // mean stopping).
-  static Eigen::VectorXd Shifted(const Param& p, const Eigen::VectorXd& prev, double prev_start,
-                                 const Plan& last_plan, double t_s);
+  static void Shifted(const Param& p, const Eigen::VectorXd& prev, double prev_start,
+                      const Plan& last_plan, double t_s, Eigen::VectorXd* out);
 };
 
 template <class Model, class Policy = ShootingPolicy<Model>>
@@ -113,13 +113,21 @@ class RhcController {
   RhcController& operator=(const RhcController&) = delete;
 
   StepResult Step(double t_s, const State& x, const StepContext& ctx) {
-    const int N = cfg_.horizon.interpolation_points;
-    const double dt = cfg_.horizon.horizon_s / N;
+    StepResult out;
+    Step(t_s, x, ctx, &out);
+    return out;
+  }
+
+  // The same step into *out, reusing its plan and solution buffers: with the
+  // dense backend a steady-state step then allocates nothing (solver_bench
+  // counts it). Every field of *out is written.
+  void Step(double t_s, const State& x, const StepContext& ctx, StepResult* out) {
     param_.set_initial_state(x, t_s);
-    costs_.Update(t_s, dt, N, ctx);
+    costs_.Update(t_s, cfg_.horizon.horizon_s / cfg_.horizon.interpolation_points,
+                  cfg_.horizon.interpolation_points, ctx);
     WarmStart& start = start_;
     if (last_ws_.p.size() > 0 && cfg_.warm_start) {
-      start.p = Policy::Shifted(param_, last_ws_.p, last_plan_.start_time_s, last_plan_, t_s);
+      Policy::Shifted(param_, last_ws_.p, last_plan_.start_time_s, last_plan_, t_s, &start.p);
       start.z_lower = last_ws_.z_lower;
       start.z_upper = last_ws_.z_upper;
       start.lambda = last_ws_.lambda;
@@ -129,25 +137,24 @@ class RhcController {
       start.z_upper.resize(0);
       start.lambda.resize(0);
     }
-    StepResult out;
-    out.solve = solver_.Solve(problem_, start);
-    if (IsUsable(out.solve.status)) {
+    out->fallback = out->neutral = false;
+    solver_.Solve(problem_, start, &out->solve);
+    if (IsUsable(out->solve.status)) {
       consecutive_failures_ = 0;
-      last_ws_ = out.solve.solution;
-      out.plan = MakePlan(out.solve.solution.p);
-      last_plan_ = out.plan;
-      return out;
+      last_ws_ = out->solve.solution;
+      MakePlan(out->solve.solution.p, &out->plan);
+      last_plan_ = out->plan;
+      return;
     }
     ++consecutive_failures_;
     if (consecutive_failures_ >= cfg_.failures_before_neutral || last_plan_.empty()) {
-      out.neutral = true;
-      out.plan = NeutralPlan(t_s, x);
+      out->neutral = true;
+      out->plan = NeutralPlan(t_s, x);
       last_ws_ = {};  // re-start cold once it recovers
     } else {
-      out.fallback = true;
-      out.plan = last_plan_;
+      out->fallback = true;
+      out->plan = last_plan_;
     }
-    return out;
   }
 
   const RhcProblem& problem() const { return problem_; }
@@ -170,10 +177,11 @@ class RhcController {
   void set_time_budget_s(double s) { solver_.set_time_budget_s(s); }
 
  private:
-  Plan MakePlan(const Eigen::VectorXd& p) const {
-    TrajectorySamples s;
+  // The plan of decision vector p, into *plan (its matrices reused).
+  void MakePlan(const Eigen::VectorXd& p, Plan* out) {
+    TrajectorySamples& s = plan_samples_;
     param_.Evaluate(p, false, &s);
-    Plan plan;
+    Plan& plan = *out;
     plan.start_time_s = s.start_time_s;
     plan.dt_s = s.dt_s;
     const int N = s.num_stages();
@@ -184,7 +192,6 @@ class RhcController {
           s.u[k].cwiseMax(model_.InputLower()).cwiseMin(model_.InputUpper()).transpose();
     }
     for (int k = 0; k <= N; ++k) plan.states.row(k) = s.x[k].transpose();
-    return plan;
   }
 
   // Neutral: zero inputs (inside the limits), state held.
@@ -207,6 +214,7 @@ class RhcController {
   Solver solver_;
   WarmStart last_ws_;  // the last usable solution (empty: start cold)
   WarmStart start_;    // where the last solve began (a buffer reused every step)
+  TrajectorySamples plan_samples_;  // MakePlan's samples, reused
   Plan last_plan_;     // its plan; starts at that solve's t_s
   int consecutive_failures_ = 0;
 };

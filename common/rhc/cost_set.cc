@@ -58,51 +58,53 @@ CostTermSet::CostTermSet(const CostConfig& cfg, int nx, int nu, PositionIndex po
 }
 
 void CostTermSet::Update(double t0, double dt, int N, const StepContext& ctx) {
+  // Every buffer below keeps its size from one step to the next, so a
+  // steady-state update allocates nothing.
   if (tracking_ || angle_) {
     if (!ctx.reference) throw std::invalid_argument("this cost needs a reference trajectory");
-    std::vector<Eigen::VectorXd> ref(N + 1);
-    for (int k = 0; k <= N; ++k) ref[k] = ctx.reference(t0 + k * dt);
-    const Eigen::VectorXd terminal = ctx.terminal_reference.value_or(ref[N]);
+    ref_.resize(N + 1);
+    for (int k = 0; k <= N; ++k) ref_[k] = ctx.reference(t0 + k * dt);
+    terminal_ = ctx.terminal_reference ? *ctx.terminal_reference : ref_[N];
     if (angle_) {
-      std::vector<Eigen::Vector2d> pos(N + 1);
-      for (int k = 0; k <= N; ++k) pos[k] = Eigen::Vector2d(ref[k][pos_.x], ref[k][pos_.y]);
-      angle_->SetReference(std::move(pos), Eigen::Vector2d(terminal[pos_.x], terminal[pos_.y]));
+      positions_.resize(N + 1);
+      for (int k = 0; k <= N; ++k) positions_[k] = Eigen::Vector2d(ref_[k][pos_.x], ref_[k][pos_.y]);
+      angle_->SetReference(positions_, Eigen::Vector2d(terminal_[pos_.x], terminal_[pos_.y]));
     }
-    if (tracking_) tracking_->SetReference(std::move(ref), terminal);
+    if (tracking_) tracking_->SetReference(ref_, terminal_);
   }
   if (ctx.neighbours.size() != formation_.size()) {
     throw std::invalid_argument("step has " + std::to_string(ctx.neighbours.size()) +
                                 " neighbour predictions for " + std::to_string(formation_.size()) +
                                 " formation edges");
   }
-  std::vector<Eigen::Vector2d> at_end;  // for the facing term, if any
-  std::vector<bool> active_edges;
+  at_end_.clear();  // for the facing term, if any
+  active_edges_.clear();
   for (size_t i = 0; i < formation_.size(); ++i) {
     const bool active = ctx.neighbour_active.empty() || ctx.neighbour_active[i];
     formation_[i]->set_active(active);
-    std::vector<Eigen::Vector2d> pos(N + 1);
-    for (int k = 0; k <= N; ++k) pos[k] = ctx.neighbours[i](t0 + k * dt);
+    positions_.resize(N + 1);
+    for (int k = 0; k <= N; ++k) positions_[k] = ctx.neighbours[i](t0 + k * dt);
     if (facing_) {
-      at_end.push_back(pos[N]);
-      active_edges.push_back(active);
+      at_end_.push_back(positions_[N]);
+      active_edges_.push_back(active);
     }
     // (57)'s terminal term compares with the neighbour at t (the start), or
     // with its prediction at t + T.
-    const Eigen::Vector2d terminal = formation_terminal_at_end_ ? pos[N] : pos[0];
+    const Eigen::Vector2d terminal = formation_terminal_at_end_ ? positions_[N] : positions_[0];
     if (!heading_.empty()) {
       // The neighbour's predicted velocity, by central differences of its
       // predicted positions (one sample apart).
-      std::vector<Eigen::Vector2d> vel(N + 1);
+      velocities_.resize(N + 1);
       for (int k = 0; k <= N; ++k) {
         const double t = t0 + k * dt;
-        vel[k] = (ctx.neighbours[i](t + 0.5 * dt) - ctx.neighbours[i](t - 0.5 * dt)) / dt;
+        velocities_[k] = (ctx.neighbours[i](t + 0.5 * dt) - ctx.neighbours[i](t - 0.5 * dt)) / dt;
       }
       heading_[i]->set_active(active);
-      heading_[i]->SetNeighbourVelocity(std::move(vel));
+      heading_[i]->SetNeighbourVelocity(velocities_);
     }
-    formation_[i]->SetNeighbour(std::move(pos), terminal);
+    formation_[i]->SetNeighbour(positions_, terminal);
   }
-  if (facing_) facing_->SetNeighbours(std::move(at_end), std::move(active_edges));
+  if (facing_) facing_->SetNeighbours(at_end_, active_edges_);
 }
 
 }  // namespace drhc

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "common/cost/terms.h"
+#include "common/rhc/reference.h"
 
 namespace drhc {
 
@@ -59,7 +60,7 @@ struct CostConfig {
 // What a controller needs to know at one step besides its own state.
 struct StepContext {
   // Full-state reference x_D(t) at absolute time t (tracking and desired angle).
-  std::function<Eigen::VectorXd(double)> reference;
+  std::function<ReferenceState(double)> reference;
   // Terminal reference; defaults to reference(t + T). The angle example (33)
   // uses the neighbour's state at t, as (57) does.
   std::optional<Eigen::VectorXd> terminal_reference;
@@ -90,6 +91,11 @@ class CostTermSet {
   std::vector<const CostTerm*> views_;
   PositionIndex pos_;
   bool formation_terminal_at_end_;
+  // Update's buffers, reused every step (the terms copy from them).
+  std::vector<Eigen::VectorXd> ref_;
+  Eigen::VectorXd terminal_;
+  std::vector<Eigen::Vector2d> positions_, velocities_, at_end_;
+  std::vector<bool> active_edges_;
 };
 
 }  // namespace drhc

@@ -29,10 +29,10 @@ PositionReference ConstantReference(Eigen::Vector2d p) {
   return [p](double) { return p; };
 }
 
-std::function<Eigen::VectorXd(double)> PositionStateReference(PositionReference ref, int num_states,
-                                                              int pos_x, int pos_y) {
+std::function<ReferenceState(double)> PositionStateReference(PositionReference ref, int num_states,
+                                                             int pos_x, int pos_y) {
   return [ref = std::move(ref), num_states, pos_x, pos_y](double t) {
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(num_states);
+    ReferenceState x = ReferenceState::Zero(num_states);
     const Eigen::Vector2d p = ref(t);
     x[pos_x] = p.x();
     x[pos_y] = p.y();

@@ -34,9 +34,13 @@ PositionReference MakeReference(const ReferenceSpec& spec);
 
 
 
+// A full state of any model (at most 8 entries), held without the heap, so
+// that evaluating a reference N times a step allocates nothing.
+using ReferenceState = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 8, 1>;
+
 // A full-state reference x_D(t) of num_states entries with only the position
 // (at pos_x, pos_y) filled in from ref, the rest zero, as (59)/(76)/(84).
-std::function<Eigen::VectorXd(double)> PositionStateReference(PositionReference ref, int num_states,
-                                                              int pos_x = 0, int pos_y = 1);
+std::function<ReferenceState(double)> PositionStateReference(PositionReference ref, int num_states,
+                                                             int pos_x = 0, int pos_y = 1);
 
 }  // namespace drhc

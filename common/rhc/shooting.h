@@ -10,6 +10,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 
 #include "common/models/integrate.h"
 #include "common/rhc/trajectory.h"
@@ -78,8 +79,9 @@ class ShootingParameterization : public Parameterization {
       out->dx_dp.resize(N + 1);
       out->dx_dp[0].setZero(kNx, num_variables());
     }
-    Eigen::Matrix<double, Eigen::Dynamic, kNu> samples(N, kNu);
-    for (int c = 0; c < kNu; ++c) samples.col(c) = sample_ * p.segment(c * nc, nc);
+    Eigen::Matrix<double, Eigen::Dynamic, kNu>& samples = input_samples_;
+    samples.resize(N, kNu);
+    for (int c = 0; c < kNu; ++c) samples.col(c).noalias() = sample_ * p.segment(c * nc, nc);
     State x = x0_;
     out->x[0] = x;
     typename Model::StateJacobian A;
@@ -105,6 +107,35 @@ class ShootingParameterization : public Parameterization {
     for (int c = 0; c < kNu; ++c) values.row(c) = p.segment(c * nc, nc).transpose();
     return SplineTrajectory(basis_, start_s, std::move(values));
   }
+  // p clamped to VariableBounds, in place.
+  void ClampToBounds(Eigen::VectorXd* p) const {
+    const int nc = cfg_.control_points;
+    for (int c = 0; c < kNu; ++c) {
+      p->segment(c * nc, nc) = p->segment(c * nc, nc)
+                                   .cwiseMax(model_.InputLower()[c])
+                                   .cwiseMin(model_.InputUpper()[c]);
+    }
+  }
+  // The control points of a problem that started at start_s re-anchored
+  // delta_s later, into *out: the warm-start shift of receding horizon
+  // control, without building trajectories. Every spline value is linear in
+  // the control points, so shifted = W(δ) c per channel, with W's row j the
+  // basis row at δ + τ_j (held at the end value past the horizon); W is kept
+  // for the last δ, so a steady run computes it once and allocates nothing.
+  // δ = t − t_prev comes from floating-point times and differs from one step
+  // to the next in its last bits: within 1 ns it is the same shift.
+  void Shift(const Eigen::VectorXd& p, double delta_s, Eigen::VectorXd* out) const {
+    const int nc = cfg_.control_points;
+    if (shift_.rows() != nc || std::abs(delta_s - shift_delta_s_) > 1e-9) {
+      shift_.resize(nc, nc);
+      for (int j = 0; j < nc; ++j) shift_.row(j) = basis_.Row(delta_s + basis_.knot_time_s(j));
+      shift_delta_s_ = delta_s;
+    }
+    out->resize(num_variables());
+    for (int c = 0; c < kNu; ++c) {
+      out->segment(c * nc, nc).noalias() = shift_ * p.segment(c * nc, nc);
+    }
+  }
   // The inverse of ToTrajectory (for warm starts from a shifted plan).
   Eigen::VectorXd FromTrajectory(const SplineTrajectory& traj) const {
     Eigen::VectorXd p(num_variables());
@@ -127,6 +158,10 @@ class ShootingParameterization : public Parameterization {
   std::vector<Eigen::MatrixXd> du_dp_;
   State x0_ = State::Zero();
   double start_time_s_ = 0.0;
+  // Buffers reused by every evaluation and shift (one controller per object).
+  mutable Eigen::Matrix<double, Eigen::Dynamic, kNu> input_samples_;
+  mutable Eigen::MatrixXd shift_;
+  mutable double shift_delta_s_ = 0.0;
 };
 
 }  // namespace drhc

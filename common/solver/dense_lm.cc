@@ -31,14 +31,22 @@ void DenseLmSolver::Resize(int n, int m) {
   llt_ = Eigen::LLT<Eigen::MatrixXd>(n);
 }
 
-SolveResult DenseLmSolver::Solve(const LeastSquaresNlp& nlp, const WarmStart& start) {
-  SolveResult result;
+void DenseLmSolver::Solve(const LeastSquaresNlp& nlp, const WarmStart& start,
+                          SolveResult* out) {
+  SolveResult& result = *out;
   const auto t0 = Clock::now();
   const int n = nlp.num_variables(), m = nlp.num_residuals();
+  // No bound or constraint multipliers: they stay empty.
+  result.solution.z_lower.resize(0);
+  result.solution.z_upper.resize(0);
+  result.solution.lambda.resize(0);
+  result.iterations = 0;
+  result.cost = 0.0;
+  result.solve_time_s = 0.0;
   if (n <= 0 || m <= 0 || start.p.size() != n || nlp.num_constraints() > 0) {
     result.status = SolveStatus::kInvalidProblem;  // general constraints: Ipopt only
-    result.solution = start;
-    return result;
+    result.solution.p = start.p;
+    return;
   }
   Resize(n, m);
   const auto deadline = options_.time_budget_s > 0.0
@@ -55,7 +63,6 @@ SolveResult DenseLmSolver::Solve(const LeastSquaresNlp& nlp, const WarmStart& st
     result.cost = f;
     result.solution.p = p_;
     result.solve_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
-    return result;
   };
   if (!std::isfinite(f) || !J_.allFinite()) return finish(SolveStatus::kNumericalError, 0);
   const double base = 0.5 * options_.gauss_newton_damping;  // on f, as Ipopt's on its Hessian

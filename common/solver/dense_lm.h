@@ -29,7 +29,8 @@ class DenseLmSolver {
  public:
   explicit DenseLmSolver(const SolverOptions& options) : options_(options) {}
 
-  SolveResult Solve(const LeastSquaresNlp& nlp, const WarmStart& start);
+  // Writes every field of *out; its solution vectors are reused.
+  void Solve(const LeastSquaresNlp& nlp, const WarmStart& start, SolveResult* out);
   void set_time_budget_s(double s) { options_.time_budget_s = s; }
 
  private:

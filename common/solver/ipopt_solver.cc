@@ -354,13 +354,26 @@ void Solver::set_time_budget_s(double s) {
 }
 
 SolveResult Solver::Solve(const LeastSquaresNlp& nlp, const WarmStart& start) {
-  if (dense_) return dense_->Solve(nlp, start);
   SolveResult result;
+  Solve(nlp, start, &result);
+  return result;
+}
+
+void Solver::Solve(const LeastSquaresNlp& nlp, const WarmStart& start, SolveResult* out) {
+  if (dense_) {
+    dense_->Solve(nlp, start, out);
+    return;
+  }
+  SolveResult& result = *out;  // scalars reset; solution vectors reused
+  result.status = SolveStatus::kInvalidProblem;
+  result.iterations = 0;
+  result.solve_time_s = 0.0;
+  result.cost = 0.0;
   const auto t0 = Clock::now();
   const int n = nlp.num_variables(), m = nlp.num_constraints();
   if (!impl_->initialized || n <= 0 || start.p.size() != n) {
-    result.status = SolveStatus::kInvalidProblem;
-    return result;
+    result.solution = WarmStart{};
+    return;
   }
   Adapter& a = *impl_->adapter;
   a.nlp = &nlp;
@@ -403,14 +416,14 @@ SolveResult Solver::Solve(const LeastSquaresNlp& nlp, const WarmStart& start) {
   if (ret == Ipopt::Invalid_Problem_Definition || ret == Ipopt::Invalid_Option ||
       ret == Ipopt::Not_Enough_Degrees_Of_Freedom) {
     result.status = SolveStatus::kInvalidProblem;
+    result.solution = WarmStart{};
     impl_->last_n = impl_->last_m = -1;
-    return result;
+    return;
   }
   result.status = a.status;
   result.cost = a.cost;
   result.solution = a.solution;
   if (result.solution.p.size() != n) result.solution = start;
-  return result;
 }
 
 }  // namespace drhc

@@ -124,6 +124,9 @@ class Solver {
   Solver& operator=(const Solver&) = delete;
 
   SolveResult Solve(const LeastSquaresNlp& nlp, const WarmStart& start);
+  // The same, into *out, reusing its solution vectors: with the dense
+  // backend a steady-state solve then allocates nothing.
+  void Solve(const LeastSquaresNlp& nlp, const WarmStart& start, SolveResult* out);
   const SolverOptions& options() const { return options_; }
   void set_time_budget_s(double s);
 

@@ -2,8 +2,9 @@
 // step (cost refresh + warm start + solve). Each benchmark runs one closed
 // loop and reports the per-step median_ms, p99_ms and max_ms, the p99 after
 // the first 5 s (steady_p99_ms: without the start-up transient), the mean
-// solver iterations, the heap allocations per step after 5 s (allocs, counted
-// by this binary's operator new), and the tracking RMS over the second half.
+// solver iterations, the heap allocations per step after 5 s (allocs, every
+// malloc of the process, counted below), and the tracking RMS over the
+// second half.
 // Every case runs with each backend in one run: CASE/ipopt (the lean Ipopt
 // path: dense LDLᵀ linear solver, probing μ oracle), CASE/ipopt_mumps (the
 // path before it: MUMPS, quality-function oracle), CASE/ipopt_mumps_probing
@@ -16,7 +17,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
-#include <new>
+#include <cerrno>
 #include <numbers>
 
 #include "common/models/perturb.h"
@@ -33,18 +34,43 @@ std::atomic<std::int64_t> g_allocations{0};
 
 }  // namespace drhc
 
-// operator delete frees what this operator new took from malloc (GCC cannot
-// see the pairing through the replacement).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t size) {
+// The counter sits under malloc itself, so that it sees every allocation:
+// operator new (which calls malloc), Eigen's dynamic matrices (which call
+// malloc directly, not operator new) and Ipopt's. These definitions in the
+// executable take the place of glibc's for the whole process; each counts,
+// then calls glibc's own implementation. free needs no counting.
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t n, std::size_t size);
+void* __libc_realloc(void* p, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+
+void* malloc(std::size_t size) {
   drhc::g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
+  return __libc_malloc(size);
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+void* calloc(std::size_t n, std::size_t size) {
+  drhc::g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t size) {
+  drhc::g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(p, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) {
+  drhc::g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_memalign(alignment, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  return memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
+  void* p = memalign(alignment, size);
+  if (p == nullptr) return ENOMEM;
+  *out = p;
+  return 0;
+}
+}
 
 namespace drhc {
 namespace {
@@ -56,16 +82,19 @@ constexpr double kSettle = 5.0;     // s: steps after this count as steady state
 
 void Report(benchmark::State& state, const ClosedLoopLog& log, PositionIndex pos) {
   std::vector<double> ms, steady_ms;
-  double iterations = 0.0, steady_allocations = 0.0;
+  double iterations = 0.0, steady_allocations = 0.0, allocating_steps = 0.0;
   for (const StepRecord& s : log.steps) {
     ms.push_back(s.step_ms);
     if (s.t_s >= kSettle) {
       steady_ms.push_back(s.step_ms);
       steady_allocations += static_cast<double>(s.allocations);
+      if (s.allocations > 0) allocating_steps += 1.0;
     }
     iterations += s.iterations;
   }
   state.counters["allocs"] = steady_ms.empty() ? 0.0 : steady_allocations / steady_ms.size();
+  // Steps after 5 s that allocated at all: a mean of a few can be one step.
+  state.counters["allocating_steps"] = allocating_steps;
   state.counters["steady_p99_ms"] = Percentile(steady_ms, 0.99).value_or(0.0);
   state.counters["median_ms"] = Percentile(ms, 0.5).value_or(0.0);
   state.counters["p99_ms"] = Percentile(ms, 0.99).value_or(0.0);

@@ -33,7 +33,7 @@ CaseResult RunAngleRegulation(const CaseOptions& opt) {
   auto context = [&](int i, double /*t_s*/, const std::vector<Plan>& shared) {
     StepContext ctx;
     if (i == 0) {
-      ctx.reference = [](double) { return Eigen::VectorXd(Eigen::Vector2d(0.0, kThetaR)); };
+      ctx.reference = [](double) { return ReferenceState(Eigen::Vector2d(0.0, kThetaR)); };
       return ctx;
     }
     // H2 tracks H1's shared plan (33); before the first plan arrives it
@@ -41,7 +41,7 @@ CaseResult RunAngleRegulation(const CaseOptions& opt) {
     const Plan h1 = shared[0];
     ctx.reference = [h1](double t) {
       const double th1 = h1.empty() ? 0.5 : h1.StateAt(t)[AngleModel::kTheta];
-      return Eigen::VectorXd(Eigen::Vector2d(0.0, th1 - kTheta12));
+      return ReferenceState(Eigen::Vector2d(0.0, th1 - kTheta12));
     };
     return ctx;
   };

@@ -85,6 +85,7 @@ class ClosedLoop {
     Model plant;  // true parameters, discontinuous friction
     Controller controller;
     State x;
+    StepResult result;  // the last step's, its buffers reused by the next
   };
 
   ClosedLoop(ClosedLoopConfig cfg, ContextFn context) : cfg_(cfg), context_(std::move(context)) {}
@@ -110,7 +111,8 @@ class ClosedLoop {
         const StepContext ctx = context_(static_cast<int>(i), t_s, shared);
         const std::int64_t allocations_before = cfg_.allocations ? cfg_.allocations() : 0;
         const auto t0 = std::chrono::steady_clock::now();
-        StepResult r = v.controller.Step(t_s, v.x, ctx);
+        StepResult& r = v.result;
+        v.controller.Step(t_s, v.x, ctx, &r);
         const double step_s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const std::int64_t allocations = cfg_.allocations ? cfg_.allocations() - allocations_before : 0;
@@ -135,7 +137,7 @@ class ClosedLoop {
         rec.neutral = r.neutral;
         rec.allocations = allocations;
         log.steps.push_back(std::move(rec));
-        next[i] = std::move(r.plan);
+        next[i] = r.plan;
         switch_time[i] = t_s + t_c;
       }
       for (size_t i = 0; i < n; ++i) {
