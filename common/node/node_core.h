@@ -233,8 +233,12 @@ class NodeCore {
       states << sep << ToString(st);
     }
     if (!any_neighbour) return std::nullopt;
-    const StepResult r =
-        me_.schedule ? ScheduleStep(t_plan) : controller_.Step(t_plan * 1e-6, *x, ctx_);
+    if (me_.schedule) {
+      step_ = ScheduleStep(t_plan);
+    } else {
+      controller_.Step(t_plan * 1e-6, *x, ctx_, &step_);  // reuses step_'s buffers
+    }
+    const StepResult& r = step_;
     NodeOutput out;
     out.sent_us = send_time(r);
     if (out.sent_us > t_s + period_us_) ++missed_;  // the solve overran the period
@@ -330,6 +334,7 @@ class NodeCore {
   std::int64_t sigma_us_, period_us_;
   NeighbourTable table_;
   RhcController<Model> controller_;
+  StepResult step_;  // the last step's result; its plan and solution buffers are reused
   StateEstimator<Model> estimator_;
   StepContext ctx_;
   std::vector<NeighbourState> seen_;
