@@ -101,6 +101,43 @@ TEST(ConfigTest, BadValuesNameTheFileTheKeyAndTheValue) {
   }
 }
 
+TEST(ConfigTest, IdCollisionsInputCountsAndSharedAddressesAreRejected) {
+  struct Case {
+    std::string from, to, key, value;
+  };
+  const Case cases[] = {
+      // A vehicle id that is a testbed process's sender id (radio_bridge's).
+      {"{id: 1, model: wheeled", "{id: 65283, model: wheeled", "plant_sim.vehicles[0].id",
+       "65283"},
+      {"{id: 2, model: hovercraft", "{id: 1, model: hovercraft", "plant_sim.vehicles[1].id",
+       "listed twice"},
+      // A wheeled vehicle has two inputs: three neutral voltages never arm it.
+      {"neutral_v: [0, 0]", "neutral_v: [0, 0, 0]", "radio_bridge.channels[0].neutral_v",
+       "got 3 voltages"},
+      {"channels: [{id: 1,", "channels: [{id: 7,", "radio_bridge.channels[0].id",
+       "vehicle 7 has no plant_sim.vehicles entry"},
+      {"channels: [{id: 1, neutral_v: [0, 0]}]",
+       "channels: [{id: 1, neutral_v: [0, 0]}, {id: 1, neutral_v: [0, 0]}]",
+       "radio_bridge.channels[1].id", "two channels"},
+      {"nodes: [{id: 1, address: 127.0.0.1:9110}]", "nodes: [{id: 1, address: 127.0.0.1:9103}]",
+       "radio_bridge.address", "127.0.0.1:9103 is already node 1's address"},
+      {"address: 127.0.0.1:9102", "address: 127.0.0.1:9101", "vision_emulator.address",
+       "plant_sim's address"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = Write("collide", Replace(kGood, c.from, c.to));
+    try {
+      LoadTestbedConfig(path);
+      ADD_FAILURE() << "accepted: " << c.to;
+    } catch (const ConfigError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(path), std::string::npos) << msg;
+      EXPECT_NE(msg.find(c.key), std::string::npos) << msg;
+      EXPECT_NE(msg.find(c.value), std::string::npos) << msg;
+    }
+  }
+}
+
 TEST(ConfigTest, TheCommittedTestbedConfigLoads) {
   const TestbedConfig c = LoadTestbedConfig(DRHC_SCENARIO_DIR "/testbed_wheeled.yaml");
   EXPECT_EQ(c.plant.vehicles.size(), 1u);

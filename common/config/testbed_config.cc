@@ -21,6 +21,35 @@ std::string Address(const ConfigNode& n, const std::string& key) {
   return a;
 }
 
+// A vehicle's id, which is also its node's sender id on the wire: ids from
+// 0xFF00 up are the testbed processes' own (plant_sim 0xFF01, vision_emulator
+// 0xFF02, radio_bridge 0xFF03, clock_master 0xFFFF).
+int VehicleId(const ConfigNode& n) {
+  const std::int64_t id = n.Integer("id", 0, 0, 65535);
+  if (id >= 0xFF00) {
+    n.Fail("id", "vehicle ids go up to 65279: " + std::to_string(id) +
+                     " is in 65280-65535 (0xFF00-0xFFFF), the testbed processes' sender ids");
+  }
+  return static_cast<int>(id);
+}
+
+// Every address a process binds, once: a second process on one address
+// would never see its datagrams.
+class AddressBook {
+ public:
+  void Add(const ConfigNode& n, const std::string& key, const std::string& address,
+           const std::string& owner) {
+    const auto e = net::ParseEndpoint(address);
+    for (const auto& [other, who] : seen_) {
+      if (other == e) n.Fail(key, address + " is already " + who + "'s address");
+    }
+    seen_.emplace_back(e, owner);
+  }
+
+ private:
+  std::vector<std::pair<net::udp::endpoint, std::string>> seen_;
+};
+
 }  // namespace
 
 TestbedConfig LoadTestbedConfig(const std::string& path) {
@@ -38,9 +67,12 @@ TestbedConfig LoadTestbedConfig(const ConfigNode& root) {
     }
   }
   c.clock_master_address = Address(root["clock_master"], "address");
+  AddressBook addresses;
+  addresses.Add(root["clock_master"], "address", c.clock_master_address, "clock_master");
 
   const ConfigNode p = root["plant_sim"];
   c.plant.address = Address(p, "address");
+  addresses.Add(p, "address", c.plant.address, "plant_sim");
   c.plant.log = p.String("log", "plant.csv");
   c.plant.step_s = p.Number("step_s", 0.001, 1e-5, 1e-3);  // ≥ 1 kHz
   c.plant.truth_hz = p.Number("truth_hz", 100.0, 100.0, 1000.0);
@@ -49,7 +81,10 @@ TestbedConfig LoadTestbedConfig(const ConfigNode& root) {
   for (std::size_t i = 0; i < vs.size(); ++i) {
     const ConfigNode v = vs[i];
     VehicleConfig vc;
-    vc.id = static_cast<int>(v.Integer("id", 0, 0, 65534));
+    vc.id = VehicleId(v);
+    for (const VehicleConfig& other : c.plant.vehicles) {
+      if (other.id == vc.id) v.Fail("id", "vehicle " + std::to_string(vc.id) + " is listed twice");
+    }
     const std::string model = v.String("model");
     const auto kind = ModelKindNamed(model);
     if (!kind) v.Fail("model", "expected " + ModelKindNames() + ", got '" + model + "'");
@@ -76,6 +111,7 @@ TestbedConfig LoadTestbedConfig(const ConfigNode& root) {
 
   const ConfigNode v = root["vision_emulator"];
   c.vision.address = Address(v, "address");
+  addresses.Add(v, "address", c.vision.address, "vision_emulator");
   c.vision.log = v.String("log", "vision.csv");
   VisionConfig& cam = c.vision.camera;
   cam.rate_hz = v.Number("rate_hz", 25.0, 1.0, 200.0);
@@ -92,10 +128,12 @@ TestbedConfig LoadTestbedConfig(const ConfigNode& root) {
   cam.seed = static_cast<std::uint64_t>(v.Integer("seed", 1, 0, 1LL << 52));
   const ConfigNode nodes = v["nodes"];
   for (std::size_t i = 0; i < nodes.size(); ++i) {
-    const int id = static_cast<int>(nodes[i].Integer("id", 0, 0, 65534));
-    if (!c.vision.nodes.emplace(id, Address(nodes[i], "address")).second) {
+    const int id = VehicleId(nodes[i]);
+    const std::string address = Address(nodes[i], "address");
+    if (!c.vision.nodes.emplace(id, address).second) {
       nodes[i].Fail("id", "vehicle " + std::to_string(id) + " is listed twice");
     }
+    addresses.Add(nodes[i], "address", address, "node " + std::to_string(id));
   }
   // A simulated vehicle's truth goes to its node (mixed reality).
   for (std::size_t i = 0; i < vs.size(); ++i) {
@@ -108,6 +146,7 @@ TestbedConfig LoadTestbedConfig(const ConfigNode& root) {
 
   const ConfigNode r = root["radio_bridge"];
   c.radio.address = Address(r, "address");
+  addresses.Add(r, "address", c.radio.address, "radio_bridge");
   c.radio.log = r.String("log", "radio.csv");
   RadioConfig& ch = c.radio.channel;
   ch.frame_hz = r.Number("frame_hz", 50.0, 1.0, 1000.0);
@@ -124,11 +163,28 @@ TestbedConfig LoadTestbedConfig(const ConfigNode& root) {
   c.radio.seed = static_cast<std::uint64_t>(r.Integer("seed", 1, 0, 1LL << 52));
   const ConfigNode chans = r["channels"];
   for (std::size_t i = 0; i < chans.size(); ++i) {
-    const std::vector<double> neutral = chans[i].Numbers("neutral_v");
-    if (neutral.empty() || neutral.size() > wire::kMaxInputSize) {
-      chans[i].Fail("neutral_v", "needs 1-4 voltages");
+    const int id = VehicleId(chans[i]);
+    const VehicleConfig* vehicle = nullptr;
+    for (const VehicleConfig& vc : c.plant.vehicles) {
+      if (vc.id == id) vehicle = &vc;
     }
-    c.radio.channels.emplace_back(static_cast<int>(chans[i].Integer("id", 0, 0, 65534)), neutral);
+    if (vehicle == nullptr) {
+      chans[i].Fail("id", "vehicle " + std::to_string(id) + " has no plant_sim.vehicles entry");
+    }
+    for (const auto& [other, v_other] : c.radio.channels) {
+      if (other == id) chans[i].Fail("id", "vehicle " + std::to_string(id) + " has two channels");
+    }
+    // One neutral voltage per input of the vehicle: with any other count
+    // the channel's frames never match the vehicle and it never arms.
+    const std::vector<double> neutral = chans[i].Numbers("neutral_v");
+    const ModelFacts& facts = Facts(vehicle->model);
+    if (neutral.size() != static_cast<std::size_t>(facts.nu)) {
+      chans[i].Fail("neutral_v", "vehicle " + std::to_string(id) + " is a " +
+                                     std::string(facts.name) + " with " +
+                                     std::to_string(facts.nu) + " inputs, got " +
+                                     std::to_string(neutral.size()) + " voltages");
+    }
+    c.radio.channels.emplace_back(id, neutral);
   }
   return c;
 }
