@@ -107,14 +107,55 @@ TEST(CoresTest, RadioLogsEveryCommandAndCountsTheInvalidOnes) {
   c.dt_us = 20'000;
   c.num_inputs = 2;
   c.inputs = {1.0f, 1.0f, 1.0f, 1.0f};
-  radio.OnMessage(Arrival{c, 0, 1'000, 0});
+  radio.OnMessage(Arrival{c, 0, 1'000, 0, Party::Node(1)});
   wire::Command other = c;
   other.vehicle = 7;  // no such channel
-  radio.OnMessage(Arrival{other, 0, 2'000, 0});
+  radio.OnMessage(Arrival{other, 0, 2'000, 0, Party::Node(7)});
   EXPECT_EQ(radio.commands_received(), 2);
   EXPECT_EQ(radio.commands_invalid(), 1);
+  EXPECT_EQ(radio.commands_wrong_sender(), 0);
   EXPECT_NE(commands.str().find("1000,1,0,1\n"), std::string::npos) << commands.str();
   EXPECT_NE(commands.str().find("2000,7,0,0\n"), std::string::npos) << commands.str();
+}
+
+TEST(CoresTest, RadioTakesAVehiclesCommandsOnlyFromThatVehiclesNode) {
+  const Scenario sc = Load("testbed_wheeled");
+  RadioCore radio(sc.testbed, nullptr, nullptr);
+  wire::Command c;
+  c.vehicle = 1;
+  c.dt_us = 20'000;
+  c.num_inputs = 2;
+  c.inputs.assign(100, 3.0f);
+  // Forged: vehicle 1's commands from node 2, from the plant's sender id and
+  // from an unknown sender, each often enough to arm a channel.
+  const std::optional<Party> forgers[] = {Party::Node(2), Party::Plant(), std::nullopt};
+  std::int64_t t = 0;
+  for (const auto& from : forgers) {
+    for (int k = 0; k < 10; ++k, t += 20'000) {
+      c.start_us = t;
+      radio.OnMessage(Arrival{c, t, t, 0, from});
+    }
+  }
+  EXPECT_EQ(radio.commands_received(), 30);
+  EXPECT_EQ(radio.commands_wrong_sender(), 30);
+  EXPECT_EQ(radio.commands_invalid(), 30);
+  // The channel stayed disarmed: its frames are the neutral 0 V (to the D/A's
+  // 12-bit step over ±10 V, 4.9 mV).
+  Outbox out;
+  radio.Tick(t, &out);
+  ASSERT_EQ(out.size(), 1u);
+  for (const double v : std::get<wire::Actuation>(out[0].payload).voltages) {
+    EXPECT_NEAR(v, 0.0, 0.005);
+  }
+  // The same commands from node 1 arm it and come through.
+  for (int k = 0; k < 10; ++k, t += 20'000) {
+    c.start_us = t;
+    radio.OnMessage(Arrival{c, t, t, 0, Party::Node(1)});
+  }
+  out.clear();
+  radio.Tick(t, &out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_GT(std::get<wire::Actuation>(out[0].payload).voltages[0], 1.0);
 }
 
 TEST(CoresTest, CameraSendsEachNodeItsFramesStampedWithTheCaptureTime) {

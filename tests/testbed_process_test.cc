@@ -36,7 +36,9 @@ std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
   return rows;
 }
 
-TEST(TestbedProcessTest, StepCommandMovesTheVehicleAndSilenceGoesNeutral) {
+TEST(TestbedProcessTest, StepCommandMovesTheVehicleForgedOnesDoNotAndSilenceGoesNeutral) {
+  // Also: another node's commands for this vehicle are dropped (a forger
+  // sends them before the step).
   const auto dir =
       std::filesystem::temp_directory_path() / ("drhc_testbed_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
@@ -72,13 +74,23 @@ TEST(TestbedProcessTest, StepCommandMovesTheVehicleAndSilenceGoesNeutral) {
     if (const auto* meas = std::get_if<wire::Measurement>(&m.payload))
       frames.push_back({rx, *meas});
   });
+  // A forger: node 2's sender id, commanding vehicle 1 before the step.
+  net::EndpointConfig fc;
+  net::SetBind(&fc, port(9));
+  fc.sender_id = 2;
+  net::UdpEndpoint forger(loop.io(), fc);
   const net::udp::endpoint bridge = net::ParseEndpoint(port(8));
   const std::int64_t t0 = net::MonotonicNowUs();
   const double U = 2.0;  // V on both motors, from 1.5 s to 3.5 s
   std::int64_t last_command_us = 0;
+  int forged = 0;
   loop.Every(std::chrono::milliseconds(20), [&] {
     const std::int64_t now = net::MonotonicNowUs();
     const double t = (now - t0) * 1e-6;
+    if (t >= 0.5 && t < 1.4) {  // 5 V from the wrong sender: must not move it
+      forger.Send(wire::Command{1, now, 20'000, 2, std::vector<float>(20, 5.0f)}, now, bridge);
+      ++forged;
+    }
     if (t >= 1.5 && t < 3.5) {
       wire::Command c{1, now, 20'000, 2, std::vector<float>(20, static_cast<float>(U))};
       node.Send(c, now, bridge);
@@ -115,7 +127,18 @@ TEST(TestbedProcessTest, StepCommandMovesTheVehicleAndSilenceGoesNeutral) {
   }
   ASSERT_GT(n_before, 10);
   ASSERT_GT(n_step, 10);
+  // At rest through the forged commands, which the bridge logged as invalid.
   EXPECT_NEAR(v_before / n_before, 0.0, 0.01);
+  ASSERT_GT(forged, 30);
+  int forged_logged = 0;
+  for (const auto& row : ReadCsv((dir / "radio_commands.csv").string())) {
+    const double t = (std::stoll(row[0]) - t0) * 1e-6;
+    if (t > 0.5 && t < 1.4) {
+      EXPECT_EQ(row[3], "0") << "a forged command was accepted at t = " << t;
+      ++forged_logged;
+    }
+  }
+  EXPECT_GT(forged_logged, 30);
   EXPECT_NEAR(v_step / n_step, v_ss, 0.1 * v_ss) << "steady speed (m/s)";
   // Silence after the last command: the bridge's log shows neutral within
   // T_cmd + one frame (+ 5 ms for the command's trip and timer jitter).

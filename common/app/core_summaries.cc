@@ -61,7 +61,8 @@ nlohmann::json RadioSummaryJson(const RadioCore& radio) {
           {"frames", radio.frames()},
           {"frames_lost", radio.frames_lost()},
           {"commands", radio.commands_received()},
-          {"commands_invalid", radio.commands_invalid()}};
+          {"commands_invalid", radio.commands_invalid()},
+          {"commands_wrong_sender", radio.commands_wrong_sender()}};
 }
 
 }  // namespace drhc

@@ -97,7 +97,7 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
   };
   const auto deliver = [&](const Datagram& d) {
     ++result.datagrams;
-    const Arrival a{d.payload, d.sent_us, d.at_us, 0};
+    const Arrival a{d.payload, d.sent_us, d.at_us, 0, d.from};
     switch (d.to.kind) {
       case Party::Kind::kPlant:
         return plant.OnMessage(a);

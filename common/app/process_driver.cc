@@ -30,7 +30,8 @@ void ProcessDriver::Receive(std::function<void(const Arrival&)> fn) {
     if (clock.Handle(m, rx)) return;
     const auto now = clock.ToGlobal(rx);
     if (!now) return;
-    fn(Arrival{m.payload, m.header.send_time_us, *now, *now - rx});
+    fn(Arrival{m.payload, m.header.send_time_us, *now, *now - rx,
+               PartyOfSender(m.header.sender)});
   });
 }
 

@@ -19,11 +19,6 @@
 
 namespace drhc {
 
-// Sender ids of the testbed processes (nodes use their vehicle id).
-inline constexpr std::uint16_t kPlantSimSender = 0xFF01;
-inline constexpr std::uint16_t kVisionEmulatorSender = 0xFF02;
-inline constexpr std::uint16_t kRadioBridgeSender = 0xFF03;
-
 class ProcessDriver {
  public:
   ProcessDriver(const TestbedConfig& cfg, const std::string& bind, std::uint16_t sender_id);

@@ -16,4 +16,19 @@ std::string ToString(const Party& p) {
   return "node_" + std::to_string(p.node);
 }
 
+std::optional<Party> PartyOfSender(std::uint16_t sender) {
+  switch (sender) {
+    case kPlantSimSender:
+      return Party::Plant();
+    case kVisionEmulatorSender:
+      return Party::Vision();
+    case kRadioBridgeSender:
+      return Party::Radio();
+    default:
+      break;
+  }
+  if (sender >= kFirstTestbedSender) return std::nullopt;
+  return Party::Node(sender);
+}
+
 }  // namespace drhc

@@ -8,6 +8,8 @@
 // both.
 #pragma once
 
+#include <optional>
+
 #include <compare>
 #include <cstdint>
 #include <string>
@@ -31,6 +33,16 @@ struct Party {
 };
 std::string ToString(const Party& p);  // "plant_sim", "node_3", ...
 
+// Sender ids on the wire: the testbed processes' own, and for a node its
+// vehicle id (below 0xFF00; the loader rejects larger vehicle ids).
+inline constexpr std::uint16_t kPlantSimSender = 0xFF01;
+inline constexpr std::uint16_t kVisionEmulatorSender = 0xFF02;
+inline constexpr std::uint16_t kRadioBridgeSender = 0xFF03;
+inline constexpr std::uint16_t kFirstTestbedSender = 0xFF00;
+// The party that sends with this id: none for clock_master (0xFFFF) and the
+// other reserved ids.
+std::optional<Party> PartyOfSender(std::uint16_t sender);
+
 // One message to send. send_us is when it leaves, in global µs: now for most,
 // later for a frame that crosses the radio link's latency first.
 struct Envelope {
@@ -48,6 +60,9 @@ struct Arrival {
   std::int64_t sent_us = 0;
   std::int64_t now_us = 0;
   std::int64_t clock_offset_us = 0;
+  // Who sent it: the datagram's sender id in a process (authenticated when
+  // the run is signed), the sending party in lockstep; none if unknown.
+  std::optional<Party> from;
 };
 
 }  // namespace drhc

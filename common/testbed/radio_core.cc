@@ -29,9 +29,12 @@ RadioCore::RadioCore(const TestbedConfig& cfg, std::ostream* frames, std::ostrea
 void RadioCore::OnMessage(const Arrival& a) {
   const auto* c = std::get_if<wire::Command>(&a.payload);
   if (c == nullptr) return;
-  const auto ch = channels_.find(c->vehicle);
-  const bool valid = ch != channels_.end() && ch->second.OnCommand(*c, a.now_us);
   ++commands_;
+  // Only vehicle v's node may command vehicle v.
+  const bool own = a.from && *a.from == Party::Node(c->vehicle);
+  if (!own) ++wrong_sender_;
+  const auto ch = channels_.find(c->vehicle);
+  const bool valid = own && ch != channels_.end() && ch->second.OnCommand(*c, a.now_us);
   if (!valid) ++invalid_;
   if (commands_log_) {
     *commands_log_ << a.now_us << ',' << c->vehicle << ',' << c->start_us << ',' << valid << '\n';

@@ -5,7 +5,8 @@
 // probability (seeded draws, one per frame and channel) or reaches the plant
 // the link latency later.
 //
-// In: Command. Out: on every Tick (one radio frame), each channel's applied
+// In: Command, accepted only from the node of the vehicle it commands (the
+// arrival's sender; any other sender's is dropped and counted). Out: on every Tick (one radio frame), each channel's applied
 // voltages as an Actuation to plant_sim, leaving at now + latency; a
 // radio.csv row per frame and channel and a radio_commands.csv row per
 // Command. Times are global µs.
@@ -38,6 +39,9 @@ class RadioCore {
   std::int64_t frames_lost() const { return lost_; }
   std::int64_t commands_received() const { return commands_; }
   std::int64_t commands_invalid() const { return invalid_; }
+  // Commands whose sender is not the node of the vehicle they command
+  // (dropped before any channel sees them; counted in commands_invalid too).
+  std::int64_t commands_wrong_sender() const { return wrong_sender_; }
 
  private:
   std::map<int, RadioChannel> channels_;
@@ -46,7 +50,7 @@ class RadioCore {
   std::mt19937_64 rng_;
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   std::ostream *frames_log_, *commands_log_;
-  std::int64_t frames_ = 0, lost_ = 0, commands_ = 0, invalid_ = 0;
+  std::int64_t frames_ = 0, lost_ = 0, commands_ = 0, invalid_ = 0, wrong_sender_ = 0;
 };
 
 }  // namespace drhc
