@@ -74,9 +74,14 @@ int main(int argc, char** argv) {
       csv << "t1_us,t2_us,t3_us,t4_us,offset_us,delay_us,error_us\n";
     }
     const std::int64_t start = net::MonotonicNowUs();
-    ep.Start([&](const wire::Message& m, const net::udp::endpoint&, std::int64_t rx) {
+    std::int64_t rejected_seen = 0;
+    ep.Start([&](const wire::Message& m, const net::udp::endpoint& from, std::int64_t rx) {
       const auto* rep = std::get_if<wire::TimeSyncReply>(&m.payload);
-      if (rep == nullptr || !clock.Handle(m, rx)) return;
+      if (rep == nullptr || !clock.Handle(m, from, rx)) return;
+      if (clock.rejected_replies() != rejected_seen) {  // dropped: not a sample
+        rejected_seen = clock.rejected_replies();
+        return;
+      }
       double error = 0.0;
       const auto global = clock.ToGlobal(rx);
       if (same_host_offset && global) {
@@ -95,7 +100,8 @@ int main(int argc, char** argv) {
     std::cout << "status " << (synced ? "SYNCED" : "UNSYNCED") << "\n"
               << "samples " << est.samples() << "\n"
               << "drift_ppm " << est.drift_ppm() << "\n"
-              << "error_bound_us " << est.ErrorBound(now) << "\n";
+              << "error_bound_us " << est.ErrorBound(now) << "\n"
+              << "rejected_replies " << clock.rejected_replies() << "\n";
     if (same_host_offset) {
       std::cout << "sync_error_us p50 " << Percentile(errors, 0.5).value_or(0.0) << " p99 "
                 << Percentile(errors, 0.99).value_or(0.0) << " max " << Percentile(errors, 1.0).value_or(0.0) << " n "

@@ -27,7 +27,7 @@ constexpr const char* kUsage =
 int main(int argc, char** argv) {
   using namespace drhc;
   net::EndpointConfig cfg;
-  cfg.sender_id = 0xFFFF;  // the master
+  cfg.sender_id = wire::kClockMasterSender;
   std::vector<net::udp::endpoint> beacon_to;
   double beacon_hz = 10.0, duration_s = 0.0;
   std::int64_t offset_us = 0;

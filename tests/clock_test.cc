@@ -6,6 +6,7 @@
 #include <random>
 
 #include "common/clock/clock_estimator.h"
+#include "common/clock/sync_requests.h"
 
 namespace drhc {
 namespace {
@@ -117,6 +118,22 @@ TEST(ClockTest, IsUnsyncedBeforeAnySampleAndDropsImpossibleOnes) {
   EXPECT_EQ(est.Status(0), SyncStatus::kUnsynced);
   EXPECT_FALSE(est.ToGlobal(0));
   EXPECT_FALSE(est.AddSample({100, 50, 60, 90}));  // T4 − T1 < T3 − T2: negative delay
+}
+
+TEST(ClockTest, AReplyMatchesOneOutstandingRequestOnce) {
+  OutstandingSyncRequests r;
+  EXPECT_FALSE(r.Match(100));  // nothing sent yet: a forged reply
+  r.Sent(100);
+  r.Sent(200);
+  EXPECT_FALSE(r.Match(150));  // a t1 never sent
+  EXPECT_TRUE(r.Match(200));   // replies may come out of order
+  EXPECT_FALSE(r.Match(200));  // a replay of it
+  EXPECT_TRUE(r.Match(100));
+  // Only the last kSize requests stay outstanding.
+  for (int i = 0; i < OutstandingSyncRequests::kSize + 1; ++i) r.Sent(1000 + i);
+  EXPECT_FALSE(r.Match(1000));
+  EXPECT_TRUE(r.Match(1001));
+  EXPECT_TRUE(r.Match(1000 + OutstandingSyncRequests::kSize));
 }
 
 TEST(ClockTest, MonotonicGlobalTimeNeverRunsBackwards) {

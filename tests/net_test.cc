@@ -5,6 +5,7 @@
 #include <regex>
 #include <thread>
 
+#include "common/net/event_loop.h"
 #include "common/net/udp_endpoint.h"
 #include "tests/process_util.h"
 
@@ -123,6 +124,41 @@ TEST(NetTest, SignedSyncWorksWithTheKeyAndFailsWithAnother) {
   const std::string out = master.output();
   EXPECT_GT(Field(out, "rejected (\\d+)"), 20.0) << out;
   std::filesystem::remove_all(dir);
+}
+
+// Forged TimeSyncReplies (the master's sender id, from another address, a
+// 5 s offset, answering no request) at 100 Hz against a syncing client: it
+// drops and counts every one and stays synced to the real master.
+TEST(NetTest, ForgedSyncRepliesAreDroppedAndCounted) {
+  const std::string master_port = std::to_string(TestPort(4)),
+                    client_port = std::to_string(TestPort(5));
+  Process master({DRHC_CLOCK_MASTER, "--bind", "127.0.0.1:" + master_port, "--duration", "20"});
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  Process client({DRHC_CLOCK_CLIENT, "--master", "127.0.0.1:" + master_port, "--bind",
+                  "127.0.0.1:" + client_port, "--duration", "4", "--same-host", "0"});
+  net::EventLoop loop;
+  net::EndpointConfig fc;
+  net::SetBind(&fc, "127.0.0.1:" + std::to_string(TestPort(6)));
+  fc.sender_id = wire::kClockMasterSender;
+  net::UdpEndpoint forger(loop.io(), fc);
+  const auto to = net::ParseEndpoint("127.0.0.1:" + client_port);
+  int forged = 0;
+  const std::int64_t start = net::MonotonicNowUs();
+  loop.Every(std::chrono::milliseconds(10), [&] {
+    const std::int64_t now = net::MonotonicNowUs();
+    forger.Send(wire::TimeSyncReply{now, now + 5'000'000, now + 5'000'000}, now, to);
+    ++forged;
+    if (now - start > 3'500'000) loop.Stop();
+  });
+  loop.Run(5.0);
+  ASSERT_EQ(client.Wait(std::chrono::seconds(15)), 0) << client.output();
+  const std::string out = client.output();
+  EXPECT_NE(out.find("status SYNCED"), std::string::npos) << out;
+  EXPECT_LE(Field(out, "sync_error_us p50 \\S+ p99 (\\S+)"), 100.0) << out;
+  ASSERT_GT(forged, 250);
+  // Those sent while the client ran (it starts ~0.1 s late and ends at 4 s).
+  EXPECT_GE(Field(out, "rejected_replies (\\d+)"), forged - 60.0) << out;
+  master.Kill();
 }
 
 TEST(NetTest, CommProbeMeasuresLoopbackDelay) {

@@ -350,6 +350,24 @@ TEST(WireTest, SenderRestartIsAcceptedAndItsOldPacketsStayRejected) {
   EXPECT_EQ(dec.last_reject(), Reject::kBadTag);
 }
 
+// Unsigned, anyone can claim a sender's id. A datagram with sender 1's id
+// and a huge epoch from another address must not lock the real sender 1 out:
+// the replay window is kept per sender and source address.
+TEST(WireTest, AnotherAddressClaimingASendersIdCannotLockItOut) {
+  Decoder dec;
+  const std::uint64_t real = (std::uint64_t{0x7F000001} << 16) | 9100;  // 127.0.0.1:9100
+  const std::uint64_t forger = (std::uint64_t{0x7F000001} << 16) | 9999;
+  Encoder sender(1, 1000), impostor(1, ~std::uint64_t{0} >> 1);
+  ASSERT_TRUE(dec.Decode(sender.Encode(Heartbeat{}, 1), false, real));
+  EXPECT_TRUE(dec.Decode(impostor.Encode(Heartbeat{}, 2), false, forger));
+  EXPECT_TRUE(dec.Decode(sender.Encode(Heartbeat{}, 3), false, real));
+  // From the same address, a later epoch is a restart (only signing tells
+  // a forged one apart): the old epoch is then a replay.
+  EXPECT_TRUE(dec.Decode(impostor.Encode(Heartbeat{}, 4), false, real));
+  EXPECT_FALSE(dec.Decode(sender.Encode(Heartbeat{}, 5), false, real));
+  EXPECT_EQ(dec.last_reject(), Reject::kReplay);
+}
+
 TEST(WireTest, LoadsAKeyFileAndNamesTheProblemWithABadOne) {
   const auto dir = std::filesystem::temp_directory_path() / "drhc_wire_test";
   std::filesystem::create_directories(dir);

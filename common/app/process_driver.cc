@@ -25,9 +25,9 @@ ProcessDriver::ProcessDriver(const TestbedConfig& cfg, const std::string& bind,
 }
 
 void ProcessDriver::Receive(std::function<void(const Arrival&)> fn) {
-  ep.Start([this, fn = std::move(fn)](const wire::Message& m, const net::udp::endpoint&,
+  ep.Start([this, fn = std::move(fn)](const wire::Message& m, const net::udp::endpoint& from,
                                       std::int64_t rx) {
-    if (clock.Handle(m, rx)) return;
+    if (clock.Handle(m, from, rx)) return;
     const auto now = clock.ToGlobal(rx);
     if (!now) return;
     fn(Arrival{m.payload, m.header.send_time_us, *now, *now - rx,

@@ -1,11 +1,14 @@
 // Global time inside a process: sends sync requests to clock_master at a
 // fixed rate on the process's endpoint, feeds the replies to a ClockEstimator,
-// and hands out global time that never runs backwards once synced.
+// and hands out global time that never runs backwards once synced. A reply
+// counts only if it comes from the master's address with the master's sender
+// id and answers an outstanding request (sync_requests.h).
 #pragma once
 
 #include <optional>
 
 #include "common/clock/clock_estimator.h"
+#include "common/clock/sync_requests.h"
 #include "common/net/event_loop.h"
 #include "common/net/udp_endpoint.h"
 
@@ -17,16 +20,25 @@ class SyncedClock {
       : ep_(ep), master_(master) {
     loop->Every(std::chrono::microseconds(static_cast<std::int64_t>(1e6 / rate_hz)), [this] {
       const std::int64_t now = MonotonicNowUs();
+      requests_.Sent(now);
       ep_->Send(wire::TimeSyncRequest{now}, GlobalNow().value_or(0), master_);
     });
   }
-  // Consumes TimeSyncReplies; returns whether m was one.
-  bool Handle(const wire::Message& m, std::int64_t receive_local_us) {
+  // Consumes TimeSyncReplies (from is the datagram's source); returns whether
+  // m was one. One from anyone but the master, or answering no outstanding
+  // request, is dropped and counted.
+  bool Handle(const wire::Message& m, const udp::endpoint& from, std::int64_t receive_local_us) {
     const auto* r = std::get_if<wire::TimeSyncReply>(&m.payload);
     if (r == nullptr) return false;
+    if (from != master_ || m.header.sender != wire::kClockMasterSender ||
+        !requests_.Match(r->t1_us)) {
+      ++rejected_replies_;
+      return true;
+    }
     estimator_.AddSample({r->t1_us, r->t2_us, r->t3_us, receive_local_us});
     return true;
   }
+  std::int64_t rejected_replies() const { return rejected_replies_; }
   // Global µs for a local µs; nullopt until synced (and when holdover ran out).
   std::optional<std::int64_t> ToGlobal(std::int64_t local_us) {
     if (estimator_.Status(local_us) != SyncStatus::kSynced) return std::nullopt;
@@ -40,6 +52,8 @@ class SyncedClock {
   udp::endpoint master_;
   ClockEstimator estimator_;
   MonotonicGlobalClock monotonic_;
+  OutstandingSyncRequests requests_;
+  std::int64_t rejected_replies_ = 0;
 };
 
 }  // namespace drhc::net

@@ -51,8 +51,14 @@ void UdpEndpoint::Receive() {
                                  // A full buffer (one byte beyond the largest valid datagram) means
                                  // the datagram did not fit: the kernel truncated it.
                                  const bool truncated = n == buffer_.size();
-                                 const auto msg =
-                                     decoder_.Decode(std::span(buffer_.data(), n), truncated);
+                                 // The replay window's source key: IPv4 address and port.
+                                 const std::uint64_t source =
+                                     from_.address().is_v4()
+                                         ? (std::uint64_t{from_.address().to_v4().to_uint()} << 16) |
+                                               from_.port()
+                                         : 0;
+                                 const auto msg = decoder_.Decode(std::span(buffer_.data(), n),
+                                                                  truncated, source);
                                  if (msg) {
                                    stats_.OnAccepted(msg->header, now);
                                    handler_(*msg, from_, now);

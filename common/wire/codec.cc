@@ -385,7 +385,8 @@ std::uint16_t ClaimedSender(std::span<const std::uint8_t> d) {
   return d.size() >= 8 ? Read<std::uint16_t>(d, 6) : 0;
 }
 
-std::optional<Message> Decoder::Decode(std::span<const std::uint8_t> d, bool truncated) {
+std::optional<Message> Decoder::Decode(std::span<const std::uint8_t> d, bool truncated,
+                                       std::uint64_t source) {
   if (truncated) return Fail(Reject::kTruncated);
   if (d.size() < kHeaderSize + kCrcSize) return Fail(Reject::kShort);
   if (d.size() > kMaxDatagramSize) return Fail(Reject::kOversize);
@@ -424,20 +425,21 @@ std::optional<Message> Decoder::Decode(std::span<const std::uint8_t> d, bool tru
           config_.known_senders.end()) {
     return Fail(Reject::kUnknownSender);
   }
-  if (IsReplay(h)) return Fail(Reject::kReplay);
+  const std::uint64_t key = (source << 16) | h.sender;
+  if (IsReplay(h, key)) return Fail(Reject::kReplay);
   std::optional<Payload> payload = GetPayload(h.type, d.subspan(kHeaderSize, h.payload_size));
   // Send times are global µs and negative before the experiment's zero
   // (clock_master --zero-in); beyond ±kMaxSendTimeUs they are garbage.
   if (!payload || h.send_time_us < -kMaxSendTimeUs || h.send_time_us > kMaxSendTimeUs) {
     return Fail(Reject::kBadField);
   }
-  Commit(h);
+  Commit(h, key);
   ++stats_.accepted;
   return Message{h, std::move(*payload)};
 }
 
-bool Decoder::IsReplay(const Header& h) const {
-  const auto it = windows_.find(h.sender);
+bool Decoder::IsReplay(const Header& h, std::uint64_t key) const {
+  const auto it = windows_.find(key);
   if (it == windows_.end()) return false;
   const Window& w = it->second;
   if (h.epoch != w.epoch) return h.epoch < w.epoch;  // later epoch: a restart
@@ -446,8 +448,8 @@ bool Decoder::IsReplay(const Header& h) const {
   return age >= kReplayWindow || ((w.seen >> age) & 1u) != 0;
 }
 
-void Decoder::Commit(const Header& h) {
-  auto [it, fresh] = windows_.try_emplace(h.sender);
+void Decoder::Commit(const Header& h, std::uint64_t key) {
+  auto [it, fresh] = windows_.try_emplace(key);
   Window& w = it->second;
   if (fresh || h.epoch > w.epoch) {
     w = Window{h.epoch, h.sequence, 1u};

@@ -34,6 +34,8 @@
 namespace drhc::wire {
 
 inline constexpr std::uint16_t kMagic = 0xD7C3;
+// clock_master's sender id (the testbed processes' are in link/envelope.h).
+inline constexpr std::uint16_t kClockMasterSender = 0xFFFF;
 inline constexpr std::uint8_t kVersion = 1;
 inline constexpr std::size_t kHeaderSize = 36;
 inline constexpr std::size_t kCrcSize = 4;
@@ -122,9 +124,14 @@ struct DecoderConfig {
 class Decoder {
  public:
   explicit Decoder(DecoderConfig config = {});
-  // truncated: the receive call reported MSG_TRUNC. nullopt when rejected;
-  // last_reject() then says why.
-  std::optional<Message> Decode(std::span<const std::uint8_t> datagram, bool truncated = false);
+  // truncated: the receive call reported MSG_TRUNC. source: where the
+  // datagram came from (IPv4 address << 16 | port; 0 if unknown). The replay
+  // window is kept per sender id and source, so datagrams claiming a sender's
+  // id from another address (unsigned, a forger can claim any id) cannot
+  // advance that sender's epoch or sequence and lock it out. nullopt when
+  // rejected; last_reject() then says why.
+  std::optional<Message> Decode(std::span<const std::uint8_t> datagram, bool truncated = false,
+                                std::uint64_t source = 0);
   const DecodeStats& stats() const { return stats_; }
   Reject last_reject() const { return last_reject_; }
 
@@ -135,13 +142,13 @@ class Decoder {
     std::uint64_t seen = 0;  // bit i: highest − i was accepted
   };
   std::optional<Message> Fail(Reject r);
-  bool IsReplay(const Header& h) const;
-  void Commit(const Header& h);
+  bool IsReplay(const Header& h, std::uint64_t key) const;
+  void Commit(const Header& h, std::uint64_t key);
 
   DecoderConfig config_;
   DecodeStats stats_;
   Reject last_reject_ = Reject::kShort;
-  std::unordered_map<std::uint16_t, Window> windows_;
+  std::unordered_map<std::uint64_t, Window> windows_;  // by source << 16 | sender
 };
 
 // CRC-32C (Castagnoli), as used by iSCSI and ext4.
