@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <fstream>
 #include <iterator>
+#include <span>
 #include <stdexcept>
 
 #include "common/config/scenario.h"
@@ -70,24 +71,14 @@ TEST(ConfigTest, LoadsTheTestbedSectionsWithDefaults) {
   EXPECT_FALSE(c.key.has_value());
 }
 
-TEST(ConfigTest, BadValuesNameTheFileTheKeyAndTheValue) {
-  struct Case {
-    std::string from, to, key, value;
-  };
-  const Case cases[] = {
-      {"address: 127.0.0.1:9101", "address: nowhere", "plant_sim.address", "nowhere"},
-      {"model: hovercraft", "model: boat", "plant_sim.vehicles[1].model", "boat"},
-      {"initial_state: [1, 1, 0, 0, 0]", "initial_state: [1, 1]", "initial_state", "got 2"},
-      {"differencing: backward", "differencing: sideways", "vision_emulator.differencing",
-       "sideways"},
-      {"neutral_v: [0, 0]", "neutral_v: [0, x]", "neutral_v[1]", "x"},
-      {"address: 127.0.0.1:9103", "address: 127.0.0.1:9103\n  dac_bits: 40",
-       "radio_bridge.dac_bits", "40"},
-      {"address: 127.0.0.1:9102", "address: 127.0.0.1:9102\n  delay_max_s: -1",
-       "vision_emulator.delay_max_s", "-1"},
-      {"radio_bridge:", "radio_bridgex:", "radio_bridge", "missing"},
-  };
-  for (const Case& c : cases) {
+// kGood with `from` replaced by `to` must be refused, and the error must name
+// the file, the key and the value.
+struct BadCase {
+  std::string from, to, key, value;
+};
+
+void ExpectEachRejected(std::span<const BadCase> cases) {
+  for (const BadCase& c : cases) {
     const std::string path = Write("bad", Replace(kGood, c.from, c.to));
     try {
       LoadTestbedConfig(path);
@@ -101,11 +92,25 @@ TEST(ConfigTest, BadValuesNameTheFileTheKeyAndTheValue) {
   }
 }
 
-TEST(ConfigTest, IdCollisionsInputCountsAndSharedAddressesAreRejected) {
-  struct Case {
-    std::string from, to, key, value;
+TEST(ConfigTest, BadValuesNameTheFileTheKeyAndTheValue) {
+  const BadCase cases[] = {
+      {"address: 127.0.0.1:9101", "address: nowhere", "plant_sim.address", "nowhere"},
+      {"model: hovercraft", "model: boat", "plant_sim.vehicles[1].model", "boat"},
+      {"initial_state: [1, 1, 0, 0, 0]", "initial_state: [1, 1]", "initial_state", "got 2"},
+      {"differencing: backward", "differencing: sideways", "vision_emulator.differencing",
+       "sideways"},
+      {"neutral_v: [0, 0]", "neutral_v: [0, x]", "neutral_v[1]", "x"},
+      {"address: 127.0.0.1:9103", "address: 127.0.0.1:9103\n  dac_bits: 40",
+       "radio_bridge.dac_bits", "40"},
+      {"address: 127.0.0.1:9102", "address: 127.0.0.1:9102\n  delay_max_s: -1",
+       "vision_emulator.delay_max_s", "-1"},
+      {"radio_bridge:", "radio_bridgex:", "radio_bridge", "missing"},
   };
-  const Case cases[] = {
+  ExpectEachRejected(cases);
+}
+
+TEST(ConfigTest, IdCollisionsInputCountsAndSharedAddressesAreRejected) {
+  const BadCase cases[] = {
       // A vehicle id that is a testbed process's sender id (radio_bridge's).
       {"{id: 1, model: wheeled", "{id: 65283, model: wheeled", "plant_sim.vehicles[0].id",
        "65283"},
@@ -124,18 +129,7 @@ TEST(ConfigTest, IdCollisionsInputCountsAndSharedAddressesAreRejected) {
       {"address: 127.0.0.1:9102", "address: 127.0.0.1:9101", "vision_emulator.address",
        "plant_sim's address"},
   };
-  for (const Case& c : cases) {
-    const std::string path = Write("collide", Replace(kGood, c.from, c.to));
-    try {
-      LoadTestbedConfig(path);
-      ADD_FAILURE() << "accepted: " << c.to;
-    } catch (const ConfigError& e) {
-      const std::string msg = e.what();
-      EXPECT_NE(msg.find(path), std::string::npos) << msg;
-      EXPECT_NE(msg.find(c.key), std::string::npos) << msg;
-      EXPECT_NE(msg.find(c.value), std::string::npos) << msg;
-    }
-  }
+  ExpectEachRejected(cases);
 }
 
 TEST(ConfigTest, TheCommittedTestbedConfigLoads) {
