@@ -102,6 +102,10 @@ add_test(NAME experiments.processes_report
          COMMAND /usr/bin/python3 ${drhc_experiments_test} processes)
 set_tests_properties(experiments.processes_report PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE
                      ENVIRONMENT "DRHC_BIN=${CMAKE_BINARY_DIR}/bin")
+add_test(NAME experiments.signed_processes
+         COMMAND /usr/bin/python3 ${drhc_experiments_test} signed)
+set_tests_properties(experiments.signed_processes PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE
+                     ENVIRONMENT "DRHC_BIN=${CMAKE_BINARY_DIR}/bin")
 
 # The layers of common/ (docs/architecture.md): no include cycle between folders,
 # executables include only common/, and the documented graph is current.

@@ -14,6 +14,9 @@
   experiments_test.py processes       a shortened real-process run of
                                       hovercraft_obstacle_line writes every
                                       plot and a complete metrics.json
+  experiments_test.py signed          a signed real-process run (key_file)
+                                      syncs and steps: the launcher gives
+                                      clock_master the key
 
 Each run goes to a temporary folder that is removed afterwards; the process
 run uses loopback ports of its own (from its pid) and the launcher stops
@@ -303,6 +306,31 @@ def test_processes(tmp):
     print(f"processes: metrics.json complete, {len(PLOTS)} plots, report.md embeds them")
 
 
+def test_signed(tmp):
+    # A signed scenario through the launcher: every process, clock_master
+    # included, gets the key, so the node syncs and steps (before, the master
+    # ran unsigned and the nodes never synced).
+    base = 20000 + (os.getpid() % 1200) * 10  # this test's own ports, as test_processes
+    text = (SCENARIOS / "wheeled_circle.yaml").read_text()
+    text = re.sub(r"127\.0\.0\.1:91(0[0-3]|1[0-5])",
+                  lambda mt: f"127.0.0.1:{base + (int(mt.group(1)) if int(mt.group(1)) < 10 else int(mt.group(1)) - 6)}",
+                  text)
+    key = tmp / "run.key"
+    key.write_text(os.urandom(32).hex() + "\n")
+    key.chmod(0o600)
+    scenario = tmp / "wheeled_circle_signed.yaml"
+    scenario.write_text(f"key_file: {key}\n" + text)
+    rc, m = run([str(scenario), "--duration", "4"], tmp / "run", timeout=120)
+    if rc != 0 or m is None:
+        fail(f"signed process run exited {rc}")
+    if any(m["exit_codes"].values()):
+        fail(f"exit codes {m['exit_codes']}")
+    if not m["steps"] or m["steps"] < 30:
+        fail(f"the signed node stepped {m['steps']} times in 4 s")
+    master = json.loads((tmp / "run" / "clock_master.summary.json").read_text())
+    print(f"signed: {m['steps']} node steps, clock_master summary {master}")
+
+
 def test_scale(tmp):
     gen = ROOT / "scripts" / "scale_scenario.py"
     for bad in ("0", "x", "81"):
@@ -342,6 +370,8 @@ def main():
             test_processes(tmp)
         elif sys.argv[1] == "scale":
             test_scale(tmp)
+        elif sys.argv[1] == "signed":
+            test_signed(tmp)
         else:
             print(__doc__)
             return 2

@@ -387,6 +387,16 @@ TEST(WireTest, LoadsAKeyFileAndNamesTheProblemWithABadOne) {
   }
   EXPECT_THROW(LoadKeyFile(short_key.string()), std::runtime_error);
   EXPECT_THROW(LoadKeyFile((dir / "missing.key").string()), std::runtime_error);
+  // A key file is read up to a size limit: 1 MB (a mistyped path to a log,
+  // say) is refused unread.
+  const auto huge = dir / "huge.key";
+  std::ofstream(huge) << std::string(1 << 20, 'a');
+  try {
+    LoadKeyFile(huge.string());
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("longer than 4096 bytes"), std::string::npos) << e.what();
+  }
   std::filesystem::remove_all(dir);
 }
 

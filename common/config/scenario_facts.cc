@@ -13,6 +13,9 @@ std::string ScenarioFactsYaml(const Scenario& sc) {
   out << YAML::Key << "seed" << YAML::Value << sc.seed;
   out << YAML::Key << "period_s" << YAML::Value << sc.rhc.period_s;
   out << YAML::Key << "signed" << YAML::Value << tb.key.has_value();
+  // Every process reads the key from the scenario, except clock_master,
+  // which takes no scenario: the launcher passes it this path.
+  out << YAML::Key << "key_file" << YAML::Value << tb.key_file;
   out << YAML::Key << "processes" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "clock_master" << YAML::Value << YAML::Flow << YAML::BeginMap
       << YAML::Key << "address" << YAML::Value << tb.clock_master_address << YAML::EndMap;

@@ -61,7 +61,8 @@ TestbedConfig LoadTestbedConfig(const ConfigNode& root) {
   c.file = root.file();
   if (root.Has("key_file")) {
     try {
-      c.key = wire::LoadKeyFile(root.String("key_file"));
+      c.key_file = root.String("key_file");
+      c.key = wire::LoadKeyFile(c.key_file);
     } catch (const std::runtime_error& e) {
       root.Fail("key_file", e.what());
     }

@@ -37,6 +37,7 @@ inline std::string SideOf(const VehicleConfig& v) { return Facts(v.model).sides[
 struct TestbedConfig {
   std::string file;
   std::optional<wire::Key> key;
+  std::string key_file;  // where key came from, as the scenario gives it (empty: none)
   std::string clock_master_address;
   struct Plant {
     std::string address, log;

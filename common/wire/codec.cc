@@ -278,12 +278,20 @@ std::uint32_t Crc32c(std::span<const std::uint8_t> data) {
 }
 
 Key LoadKeyFile(const std::string& path) {
-  std::ifstream f(path);
+  std::ifstream f(path, std::ios::binary);
   if (!f) throw std::runtime_error("key file " + path + ": cannot be read");
-  std::stringstream ss;
-  ss << f.rdbuf();
+  // 64 hex digits and some white space: anything much longer is not a key
+  // file (and is not read into memory whole).
+  constexpr std::size_t kMaxKeyFileBytes = 4096;
+  std::string text(kMaxKeyFileBytes + 1, '\0');
+  f.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(f.gcount()));
+  if (text.size() > kMaxKeyFileBytes) {
+    throw std::runtime_error("key file " + path + ": longer than " +
+                             std::to_string(kMaxKeyFileBytes) + " bytes, not a key file");
+  }
   std::string hex;
-  for (char c : ss.str()) {
+  for (char c : text) {
     if (std::isspace(static_cast<unsigned char>(c))) continue;
     if (!std::isxdigit(static_cast<unsigned char>(c))) {
       throw std::runtime_error("key file " + path + ": '" + std::string(1, c) +
