@@ -74,14 +74,9 @@ int main(int argc, char** argv) {
       csv << "t1_us,t2_us,t3_us,t4_us,offset_us,delay_us,error_us\n";
     }
     const std::int64_t start = net::MonotonicNowUs();
-    std::int64_t rejected_seen = 0;
     ep.Start([&](const wire::Message& m, const net::udp::endpoint& from, std::int64_t rx) {
-      const auto* rep = std::get_if<wire::TimeSyncReply>(&m.payload);
-      if (rep == nullptr || !clock.Handle(m, from, rx)) return;
-      if (clock.rejected_replies() != rejected_seen) {  // dropped: not a sample
-        rejected_seen = clock.rejected_replies();
-        return;
-      }
+      if (clock.Handle(m, from, rx) != net::SyncReply::kAccepted) return;
+      const auto& rep = std::get<wire::TimeSyncReply>(m.payload);
       double error = 0.0;
       const auto global = clock.ToGlobal(rx);
       if (same_host_offset && global) {
@@ -89,7 +84,7 @@ int main(int argc, char** argv) {
         if (rx - start > 1'000'000) errors.push_back(std::abs(error));  // after 1 s
       }
       if (csv) {
-        const SyncSample s{rep->t1_us, rep->t2_us, rep->t3_us, rx};
+        const SyncSample s{rep.t1_us, rep.t2_us, rep.t3_us, rx};
         csv << s.t1_us << ',' << s.t2_us << ',' << s.t3_us << ',' << s.t4_us << ',' << s.offset_us()
             << ',' << s.delay_us() << ',' << error << '\n';
       }

@@ -27,7 +27,7 @@ ProcessDriver::ProcessDriver(const TestbedConfig& cfg, const std::string& bind,
 void ProcessDriver::Receive(std::function<void(const Arrival&)> fn) {
   ep.Start([this, fn = std::move(fn)](const wire::Message& m, const net::udp::endpoint& from,
                                       std::int64_t rx) {
-    if (clock.Handle(m, from, rx)) return;
+    if (clock.Handle(m, from, rx) != net::SyncReply::kNotAReply) return;
     const auto now = clock.ToGlobal(rx);
     if (!now) return;
     fn(Arrival{m.payload, m.header.send_time_us, *now, *now - rx,

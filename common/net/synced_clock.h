@@ -14,6 +14,9 @@
 
 namespace drhc::net {
 
+// What Handle made of a datagram.
+enum class SyncReply { kNotAReply, kAccepted, kRejected };
+
 class SyncedClock {
  public:
   SyncedClock(EventLoop* loop, UdpEndpoint* ep, udp::endpoint master, double rate_hz = 10.0)
@@ -24,19 +27,20 @@ class SyncedClock {
       ep_->Send(wire::TimeSyncRequest{now}, GlobalNow().value_or(0), master_);
     });
   }
-  // Consumes TimeSyncReplies (from is the datagram's source); returns whether
-  // m was one. One from anyone but the master, or answering no outstanding
-  // request, is dropped and counted.
-  bool Handle(const wire::Message& m, const udp::endpoint& from, std::int64_t receive_local_us) {
+  // Consumes TimeSyncReplies (from is the datagram's source). One from
+  // anyone but the master, or answering no outstanding request, is dropped
+  // and counted.
+  SyncReply Handle(const wire::Message& m, const udp::endpoint& from,
+                   std::int64_t receive_local_us) {
     const auto* r = std::get_if<wire::TimeSyncReply>(&m.payload);
-    if (r == nullptr) return false;
+    if (r == nullptr) return SyncReply::kNotAReply;
     if (from != master_ || m.header.sender != wire::kClockMasterSender ||
         !requests_.Match(r->t1_us)) {
       ++rejected_replies_;
-      return true;
+      return SyncReply::kRejected;
     }
     estimator_.AddSample({r->t1_us, r->t2_us, r->t3_us, receive_local_us});
-    return true;
+    return SyncReply::kAccepted;
   }
   std::int64_t rejected_replies() const { return rejected_replies_; }
   // Global µs for a local µs; nullopt until synced (and when holdover ran out).
