@@ -6,6 +6,7 @@
 
 #include "common/config/scenario_yaml.h"
 #include "common/config/yaml_config.h"
+#include "common/link/envelope.h"
 #include "common/net/udp_endpoint.h"
 
 namespace drhc {
@@ -26,7 +27,7 @@ std::string Address(const ConfigNode& n, const std::string& key) {
 // 0xFF02, radio_bridge 0xFF03, clock_master 0xFFFF).
 int VehicleId(const ConfigNode& n) {
   const std::int64_t id = n.Integer("id", 0, 0, 65535);
-  if (id >= 0xFF00) {
+  if (id >= kFirstTestbedSender) {
     n.Fail("id", "vehicle ids go up to 65279: " + std::to_string(id) +
                      " is in 65280-65535 (0xFF00-0xFFFF), the testbed processes' sender ids");
   }
