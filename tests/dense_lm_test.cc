@@ -12,6 +12,7 @@
 #include "common/rhc/presets.h"
 #include "common/rhc/reference.h"
 #include "common/solver/dense_lm.h"
+#include "tests/harness/cases.h"
 #include "tests/test_nlps.h"
 
 namespace drhc {
@@ -133,30 +134,20 @@ TEST(DenseLmTest, MatchesIpoptOnTheWheeledLeader) {
 }
 
 TEST(DenseLmTest, MatchesIpoptOnFollowersWithOneTwoAndFourNeighbours) {
-  const Eigen::Vector2d c(1.6, 1.2);
-  const auto on_circle = [c](double radius, double lag_rad) {
-    return [c, radius, lag_rad](double t) {
-      return Eigen::Vector2d(c + radius * Eigen::Vector2d(std::cos(t - lag_rad),
-                                                          std::sin(t - lag_rad)));
-    };
-  };
-  const auto slot = on_circle(0.75, 0.2);
-  const std::vector<std::function<Eigen::Vector2d(double)>> all = {
-      on_circle(0.75, 0.0), on_circle(0.9, 0.25), on_circle(0.75, 0.4), on_circle(0.6, 0.15)};
   for (const int n : {1, 2, 4}) {
+    const FollowerGeometry g = FollowerOnCircle(n);
     StepContext ctx;
-    ctx.neighbours.assign(all.begin(), all.begin() + n);
-    std::vector<double> r_ij;
-    for (const auto& nb : ctx.neighbours) r_ij.push_back((slot(0.0) - nb(0.0)).norm());
+    ctx.neighbours = g.neighbours;
+    const Eigen::Vector2d slot = g.slot(0.0);
     WheeledModel::State x;
-    x << slot(0.0).x(), slot(0.0).y(), std::numbers::pi / 2 - 0.2, 13.0, 17.0;
+    x << slot.x(), slot.y(), std::numbers::pi / 2 - 0.2, 13.0, 17.0;
     ExpectSameOptima("follower/" + std::to_string(n), WheeledModel(),
-                     WheeledFollowerController(r_ij), x, ctx);
+                     WheeledFollowerController(g.r_ij), x, ctx);
     // Far from its place: 0.6 m off, at rest, facing away.
     WheeledModel::State far;
-    far << slot(0.0).x() + 0.6, slot(0.0).y() - 0.3, -std::numbers::pi / 2, 0.0, 0.0;
+    far << slot.x() + 0.6, slot.y() - 0.3, -std::numbers::pi / 2, 0.0, 0.0;
     ExpectSameOptima("far follower/" + std::to_string(n), WheeledModel(),
-                     WheeledFollowerController(r_ij), far, ctx);
+                     WheeledFollowerController(g.r_ij), far, ctx);
   }
 }
 

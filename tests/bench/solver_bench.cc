@@ -216,7 +216,8 @@ void BM_Follower(benchmark::State& state, const Backend& backend, int n) {
     const StepRecord& last = log.steps.back();
     double e = 0.0;
     for (int j = 0; j < n; ++j) {
-      e += std::abs((last.x.head<2>() - f.neighbours[j](last.t_s)).norm() - f.r_ij[j]);
+      e += std::abs((last.x.head<2>() - f.geometry.neighbours[j](last.t_s)).norm() -
+                    f.geometry.r_ij[j]);
     }
     state.counters["formation_error_m"] = e / n;
   }

@@ -144,31 +144,38 @@ void WriteCsv(const ClosedLoopLog& log, std::ostream& out) {
   }
 }
 
-FollowerCase RunFollowerOnCircle(const CaseOptions& opt, int neighbours, double slot_offset_m) {
-  const Eigen::Vector2d c(1.6, 1.2);
-  auto on_circle = [c](double radius, double lag_rad) {
+FollowerGeometry FollowerOnCircle(int neighbours) {
+  FollowerGeometry g;
+  g.center = Eigen::Vector2d(1.6, 1.2);
+  auto on_circle = [c = g.center](double radius, double lag_rad) {
     return [c, radius, lag_rad](double t) {
       return Eigen::Vector2d(c + radius *
                                      Eigen::Vector2d(std::cos(t - lag_rad), std::sin(t - lag_rad)));
     };
   };
-  const auto slot = on_circle(0.75, 0.2);
+  g.slot = on_circle(0.75, 0.2);
   const std::vector<std::function<Eigen::Vector2d(double)>> all = {
       on_circle(0.75, 0.0), on_circle(0.9, 0.25), on_circle(0.75, 0.4), on_circle(0.6, 0.15)};
+  g.neighbours.assign(all.begin(), all.begin() + neighbours);
+  for (const auto& nb : g.neighbours) g.r_ij.push_back((g.slot(0.0) - nb(0.0)).norm());
+  return g;
+}
+
+FollowerCase RunFollowerOnCircle(const CaseOptions& opt, int neighbours, double slot_offset_m) {
   FollowerCase out;
-  out.neighbours.assign(all.begin(), all.begin() + neighbours);
-  for (const auto& nb : out.neighbours) out.r_ij.push_back((slot(0.0) - nb(0.0)).norm());
-  ControllerConfig cfg = WheeledFollowerController(out.r_ij);
+  out.geometry = FollowerOnCircle(neighbours);
+  const FollowerGeometry& g = out.geometry;
+  ControllerConfig cfg = WheeledFollowerController(g.r_ij);
   cfg.solver.backend = opt.backend;
   cfg.solver.ipopt_linear_solver = opt.ipopt_linear_solver;
   cfg.solver.ipopt_mu_oracle = opt.ipopt_mu_oracle;
   ClosedLoop<WheeledModel> loop(LoopConfig(opt, 30.0),
-                                [tracks = out.neighbours](int, double, const std::vector<Plan>&) {
+                                [tracks = g.neighbours](int, double, const std::vector<Plan>&) {
                                   StepContext ctx;
                                   ctx.neighbours = tracks;
                                   return ctx;
                                 });
-  const Eigen::Vector2d p0 = slot(0.0) + slot_offset_m * (slot(0.0) - c).normalized();
+  const Eigen::Vector2d p0 = g.slot(0.0) + slot_offset_m * (g.slot(0.0) - g.center).normalized();
   WheeledModel::State x0;
   x0 << p0.x(), p0.y(), -0.2 + std::numbers::pi / 2, 13.0, 17.0;
   loop.AddVehicle(

@@ -44,15 +44,22 @@ struct CaseResult {
 CaseResult RunAngleRegulation(const CaseOptions& opt);
 CaseResult RunWheeledCircle(const CaseOptions& opt);
 CaseResult RunHovercraftObstacle(const CaseOptions& opt);
-// A wheeled follower (57) with 1, 2 or 4 neighbours that move rigidly with
-// the circle (76); its slot is 0.2 rad behind on the circle, the r_ij are the
-// slot's distances to them (reachable), and it starts slot_offset_m outward
-// of its slot. The log's formation_error_m is not computed here; the
-// neighbours' tracks come back for that.
-struct FollowerCase {
-  CaseResult result;
+// The follower case's geometry: 1, 2 or 4 neighbours moving rigidly with
+// the circle (76) round center, the follower's slot 0.2 rad behind on the
+// circle, and r_ij, the slot's distances to the neighbours (reachable).
+struct FollowerGeometry {
+  Eigen::Vector2d center;
+  std::function<Eigen::Vector2d(double)> slot;
   std::vector<std::function<Eigen::Vector2d(double)>> neighbours;
   std::vector<double> r_ij;
+};
+FollowerGeometry FollowerOnCircle(int neighbours);
+
+// A wheeled follower (57) in FollowerOnCircle's geometry, starting
+// slot_offset_m outward of its slot.
+struct FollowerCase {
+  CaseResult result;
+  FollowerGeometry geometry;
 };
 FollowerCase RunFollowerOnCircle(const CaseOptions& opt, int neighbours, double slot_offset_m);
 
