@@ -90,7 +90,8 @@ class Adapter : public Ipopt::TNLP {
   SolveStatus status = SolveStatus::kInvalidProblem;
   int iterations = 0;
   double cost = 0.0;
-  WarmStart solution;
+  WarmStart* solution = nullptr;  // the caller's, written by finalize_solution
+  bool finalized = false;
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
@@ -250,10 +251,11 @@ class Adapter : public Ipopt::TNLP {
                          Ipopt::IpoptCalculatedQuantities*) override {
     status = FromIpopt(s);
     cost = obj;
-    solution.p = Eigen::Map<const Eigen::VectorXd>(x, n);
-    solution.z_lower = Eigen::Map<const Eigen::VectorXd>(z_L, n);
-    solution.z_upper = Eigen::Map<const Eigen::VectorXd>(z_U, n);
-    solution.lambda = Eigen::Map<const Eigen::VectorXd>(lambda, m);
+    solution->p = Eigen::Map<const Eigen::VectorXd>(x, n);
+    solution->z_lower = Eigen::Map<const Eigen::VectorXd>(z_L, n);
+    solution->z_upper = Eigen::Map<const Eigen::VectorXd>(z_U, n);
+    solution->lambda = Eigen::Map<const Eigen::VectorXd>(lambda, m);
+    finalized = true;
   }
 
   void ResetCache() { cached_ = cached_jacobian_ = false; }
@@ -382,6 +384,8 @@ void Solver::Solve(const LeastSquaresNlp& nlp, const WarmStart& start, SolveResu
   a.damping = options_.gauss_newton_damping;
   a.status = SolveStatus::kNumericalError;
   a.iterations = 0;
+  a.solution = &result.solution;
+  a.finalized = false;
   a.ResetCache();
   // Multipliers given (a warm start): start near the central path.
   a.use_multipliers =
@@ -422,8 +426,7 @@ void Solver::Solve(const LeastSquaresNlp& nlp, const WarmStart& start, SolveResu
   }
   result.status = a.status;
   result.cost = a.cost;
-  result.solution = a.solution;
-  if (result.solution.p.size() != n) result.solution = start;
+  if (!a.finalized) result.solution = start;  // Ipopt ended before a solution
 }
 
 }  // namespace drhc
