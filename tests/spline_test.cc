@@ -2,6 +2,8 @@
 
 #include <random>
 
+#include "common/models/wheeled.h"
+#include "common/rhc/shooting.h"
 #include "common/spline/cubic_spline.h"
 
 namespace drhc {
@@ -128,6 +130,27 @@ TEST(SplineTest, RejectsBadArguments) {
   EXPECT_THROW(SplineBasis(4, 1.0).Row(0.5, 4), std::invalid_argument);
   EXPECT_THROW(SplineTrajectory(SplineBasis(4, 1.0), 0.0, Eigen::MatrixXd::Zero(2, 3)),
                std::invalid_argument);
+}
+
+// The warm-start shift as one matrix per channel (ShootingParameterization::
+// Shift) is the spline re-anchored δ later, as SplineTrajectory::ShiftedBy
+// computes it, for a period, two, one just off a period (the cached matrix),
+// and shifts past the horizon's end.
+TEST(SplineTest, TheWarmStartShiftIsTheSplineShiftedByDelta) {
+  const ShootingParameterization<WheeledModel> param(WheeledModel(), HorizonConfig{});
+  const int nc = HorizonConfig{}.control_points;
+  const Eigen::VectorXd p = RandomPoints(param.num_variables(), 7);
+  for (const double delta : {0.1, 0.2, 0.1 + 1e-12, 0.1, 0.95, 1.3}) {
+    Eigen::VectorXd shifted;
+    param.Shift(p, delta, &shifted);
+    const Eigen::MatrixXd expected = param.ToTrajectory(p, 5.0).ShiftedBy(delta).values();
+    ASSERT_EQ(shifted.size(), p.size());
+    for (int c = 0; c < WheeledModel::kNu; ++c) {
+      EXPECT_LT((shifted.segment(c * nc, nc) - expected.row(c).transpose()).cwiseAbs().maxCoeff(),
+                1e-9)
+          << "delta " << delta << " channel " << c;
+    }
+  }
 }
 
 }  // namespace

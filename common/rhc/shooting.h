@@ -136,14 +136,6 @@ class ShootingParameterization : public Parameterization {
       out->segment(c * nc, nc).noalias() = shift_ * p.segment(c * nc, nc);
     }
   }
-  // The inverse of ToTrajectory (for warm starts from a shifted plan).
-  Eigen::VectorXd FromTrajectory(const SplineTrajectory& traj) const {
-    Eigen::VectorXd p(num_variables());
-    const int nc = cfg_.control_points;
-    for (int c = 0; c < kNu; ++c) p.segment(c * nc, nc) = traj.values().row(c).transpose();
-    return p;
-  }
-
   const Model& model() const { return model_; }
   void set_model(const Model& m) { model_ = m; }
   const HorizonConfig& config() const { return cfg_; }
