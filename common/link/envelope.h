@@ -62,7 +62,7 @@ struct Arrival {
   std::int64_t clock_offset_us = 0;
   // Who sent it: the datagram's sender id in a process (authenticated when
   // the run is signed), the sending party in lockstep; none if unknown.
-  std::optional<Party> from;
+  std::optional<Party> from = std::nullopt;
 };
 
 }  // namespace drhc
