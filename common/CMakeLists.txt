@@ -4,6 +4,7 @@ add_library(common
   app/process_driver.cc
   app/summary.cc
   clock/clock_estimator.cc
+  clock/global_time.cc
   config/scenario.cc
   config/scenario_facts.cc
   config/scenario_yaml.cc

@@ -3,7 +3,7 @@
 // fails safe to neutral, and sends the applied voltages to plant_sim across
 // the seeded FM link; logs every frame (LOG) and every Command
 // (LOG_commands), and at its end writes radio_bridge.summary.json beside
-// its log.
+// its log. Exits 3 if it lost sync or never synced.
 //
 //   radio_bridge --config FILE [--duration S]
 #include <fstream>
@@ -19,14 +19,16 @@ int main(int argc, char** argv) {
   TestbedArgs args;
   if (const auto rc = ParseTestbedArgs(argc, argv, "radio_bridge", &args)) return *rc;
   const TestbedConfig& cfg = args.config;
+  int rc = 0;
   try {
-    ProcessDriver driver(cfg, cfg.radio.address, kRadioBridgeSender);
+    ProcessDriver driver(cfg, cfg.radio.address, kRadioBridgeSender, WhenUnsynced::kHoldover);
     std::ofstream frames(cfg.radio.log), commands(SiblingLog(cfg.radio.log, "_commands"));
     RadioCore core(cfg, &frames, &commands);
     driver.Receive([&](const Arrival& a) { core.OnMessage(a); });
-    // Before sync nothing is sent: the plant holds zero input.
-    driver.Every(std::chrono::microseconds(core.frame_period_us()),
-                 [&](std::int64_t now, Outbox* out) { core.Tick(now, out); });
+    // Before the first sync nothing is sent (the plant's receivers hold
+    // neutral); after a loss of sync every channel sends neutral.
+    driver.EveryWithTime(std::chrono::microseconds(core.frame_period_us()),
+                         [&](const CoreTime& now, Outbox* out) { core.Tick(now, out); });
     std::cout << "radio_bridge: " << core.channels() << " channels on " << cfg.radio.address
               << std::endl;
     driver.Run(args.duration_s);
@@ -34,10 +36,12 @@ int main(int argc, char** argv) {
     commands.flush();
     nlohmann::json summary = RadioSummaryJson(core);
     summary["datagrams"] = DatagramsJson(driver.ep.decode_stats());
+    summary["sync"] = SyncJson(driver.clock.health());
     WriteSummary(SummaryPath(cfg.radio.log, "radio_bridge"), summary);
+    rc = driver.ExitCode();
   } catch (const std::exception& e) {
     std::cerr << "radio_bridge: " << e.what() << "\n";
     return 1;
   }
-  return 0;
+  return rc;
 }

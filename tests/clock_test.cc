@@ -6,6 +6,7 @@
 #include <random>
 
 #include "common/clock/clock_estimator.h"
+#include "common/clock/global_time.h"
 #include "common/clock/sync_requests.h"
 
 namespace drhc {
@@ -111,6 +112,99 @@ TEST(ClockTest, GoesUnsyncedWhenHoldoverExceedsItsBound) {
   EXPECT_GT(est.ErrorBound(local(unsynced_at)), 2000.0);
   // The bound grows at the assumed 10 ppm: (2 ms − bound at loss) / 10 ppm.
   EXPECT_NEAR((unsynced_at - t) / 1e6, (2000.0 - bound_at_loss) / 10.0, 2.0);
+}
+
+// A restarted clock_master (its time starts again 11 s back): the process
+// loses global time for good within the estimator's three step samples,
+// while the holdover carries the old timeline on for the plant.
+TEST(ClockTest, AMasterThatRestartsEndsSyncForGoodWhileTheHoldoverRunsOn) {
+  VirtualLink link;  // a LAN: 0-2 ms round trips
+  link.loss = 0.0;
+  link.jitter_us = 1e3;
+  link.master_step_us = -11e6;
+  link.step_at_us = 20e6;
+  GlobalTime gt;
+  const auto local = [&](double t) { return std::llround(link.Local(t)); };
+  std::optional<double> lost_at;
+  std::int64_t last_held = INT64_MIN;
+  for (double t = 0; t < 30e6; t += 100e3) {
+    if (auto s = link.Exchange(t)) gt.AddSample(*s);
+    const auto synced = gt.Synced(local(t));
+    const auto held = gt.Holdover(local(t));
+    if (t < 5e6) continue;
+    if (t < link.step_at_us) {
+      ASSERT_TRUE(synced) << t;
+      EXPECT_NEAR(static_cast<double>(*synced) - link.Master(t), 0.0, 5e3) << t;
+    }
+    if (!synced && !lost_at) lost_at = t;
+    // The holdover never stops, never runs backwards, and stays on the old
+    // timeline (true time t) to the skew over 10 s (200 ppm: 2 ms).
+    ASSERT_TRUE(held) << t;
+    EXPECT_GE(*held, last_held);
+    last_held = *held;
+    EXPECT_NEAR(static_cast<double>(*held) - t, 0.0, 5e3) << t;
+  }
+  ASSERT_TRUE(lost_at);
+  EXPECT_GE(*lost_at, link.step_at_us);
+  EXPECT_LE(*lost_at, link.step_at_us + 0.5e6);  // three samples at 10 Hz
+  const SyncHealth& h = gt.health();
+  EXPECT_TRUE(h.ever_synced);
+  EXPECT_TRUE(h.master_stepped);
+  EXPECT_EQ(h.losses, 1);
+  EXPECT_NE(h.last_loss.find("stepped by -11"), std::string::npos) << h.last_loss;
+  EXPECT_FALSE(gt.Synced(local(29.9e6)));  // for good, though the new fit is good
+}
+
+// A correction under the limit (1.5 ms against 2 ms) is absorbed: global
+// time holds still until the estimate catches up, and sync is not lost.
+TEST(ClockTest, AMasterCorrectionUnderTheLimitIsAbsorbed) {
+  VirtualLink link;
+  link.loss = 0.0;
+  link.jitter_us = 100.0;
+  link.master_step_us = -1.5e3;
+  link.step_at_us = 20e6;
+  GlobalTime gt;
+  std::int64_t last = INT64_MIN;
+  for (double t = 0; t < 30e6; t += 100e3) {
+    if (auto s = link.Exchange(t)) gt.AddSample(*s);
+    const auto g = gt.Synced(std::llround(link.Local(t)));
+    if (t < 5e6) continue;
+    ASSERT_TRUE(g) << t;
+    EXPECT_GE(*g, last);
+    last = *g;
+  }
+  EXPECT_EQ(gt.estimator().steps_detected(), 1);  // it was seen
+  EXPECT_EQ(gt.health().losses, 0);
+  EXPECT_FALSE(gt.health().master_stepped);
+}
+
+// The master goes silent until holdover runs out (a loss, with its reason),
+// then comes back on the same timeline: synced again, the loss remembered.
+TEST(ClockTest, HoldoverRunningOutIsALossAndSyncCanReturn) {
+  VirtualLink link;  // a LAN: 0-2 ms round trips
+  link.loss = 0.0;
+  link.jitter_us = 1e3;
+  GlobalTime gt;
+  const auto local = [&](double t) { return std::llround(link.Local(t)); };
+  double t = 0;
+  for (; t < 10e6; t += 100e3) {
+    if (auto s = link.Exchange(t)) gt.AddSample(*s);
+  }
+  ASSERT_TRUE(gt.Synced(local(t)));
+  const double silent_until = t + 300e6;  // 2 ms at 10 ppm: ~200 s of holdover
+  for (; t < silent_until; t += 1e6) gt.Synced(local(t));
+  EXPECT_FALSE(gt.Synced(local(t)));
+  EXPECT_EQ(gt.health().losses, 1);
+  EXPECT_NE(gt.health().last_loss.find("holdover ran out"), std::string::npos)
+      << gt.health().last_loss;
+  ASSERT_TRUE(gt.Holdover(local(t)));
+  for (const double end = t + 5e6; t < end; t += 100e3) {
+    if (auto s = link.Exchange(t)) gt.AddSample(*s);
+  }
+  EXPECT_TRUE(gt.Synced(local(t)));
+  EXPECT_TRUE(gt.health().synced);
+  EXPECT_EQ(gt.health().losses, 1);
+  EXPECT_FALSE(gt.health().master_stepped);
 }
 
 TEST(ClockTest, IsUnsyncedBeforeAnySampleAndDropsImpossibleOnes) {

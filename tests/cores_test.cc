@@ -66,11 +66,11 @@ TEST(CoresTest, PlantTickCatchesUpAndCountsOverruns) {
   const Scenario sc = Load("testbed_wheeled");
   PlantCore plant(sc.testbed, nullptr);
   Outbox out;
-  plant.Tick(0, &out);  // anchors
-  plant.Tick(1'500, &out);
+  plant.Tick(CoreTime::Exact(0), &out);  // anchors
+  plant.Tick(CoreTime::Exact(1'500), &out);
   EXPECT_EQ(plant.steps(), 1);
   EXPECT_EQ(plant.overruns(), 0);
-  plant.Tick(10'000, &out);  // 9 steps at once: behind by more than two
+  plant.Tick(CoreTime::Exact(10'000), &out);  // 9 steps at once: behind by more than two
   EXPECT_EQ(plant.steps(), 10);
   EXPECT_EQ(plant.overruns(), 1);
 }
@@ -79,7 +79,7 @@ TEST(CoresTest, RadioFramesReachThePlantAfterTheLinkLatencyOrAreLost) {
   const Scenario none = Load("testbed_wheeled");
   RadioCore radio(none.testbed, nullptr, nullptr);
   Outbox out;
-  radio.Tick(100'000, &out);
+  radio.Tick(CoreTime::Exact(100'000), &out);
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].to, Party::Plant());
   EXPECT_EQ(out[0].send_us, 100'000 + std::llround(none.testbed.radio.latency_s * 1e6));
@@ -90,7 +90,7 @@ TEST(CoresTest, RadioFramesReachThePlantAfterTheLinkLatencyOrAreLost) {
   std::ostringstream frames;
   RadioCore lossy(all.testbed, &frames, nullptr);
   Outbox none_out;
-  for (int k = 0; k < 5; ++k) lossy.Tick(k * lossy.frame_period_us(), &none_out);
+  for (int k = 0; k < 5; ++k) lossy.Tick(CoreTime::Exact(k * lossy.frame_period_us()), &none_out);
   EXPECT_TRUE(none_out.empty());
   EXPECT_EQ(lossy.frames_lost(), 5);
   // neutral 1, armed 0, lost 1
@@ -118,6 +118,80 @@ TEST(CoresTest, RadioLogsEveryCommandAndCountsTheInvalidOnes) {
   EXPECT_NE(commands.str().find("2000,7,0,0\n"), std::string::npos) << commands.str();
 }
 
+// A radio whose process lost global time: every channel neutral at once, no
+// command counts (its age cannot be checked), and once sync returns it
+// re-arms only after K fresh commands.
+TEST(CoresTest, AnUnsyncedRadioSendsNeutralAndTakesNoCommands) {
+  const Scenario sc = Load("testbed_wheeled");
+  RadioCore radio(sc.testbed, nullptr, nullptr);
+  wire::Command c;
+  c.vehicle = 1;
+  c.dt_us = 20'000;
+  c.num_inputs = 2;
+  c.inputs.assign(100, 3.0f);
+  const auto volts = [](const Outbox& out) {
+    return std::get<wire::Actuation>(out.at(0).payload).voltages[0];
+  };
+  std::int64_t t = 0;
+  Outbox out;
+  for (int k = 0; k < 5; ++k, t += 20'000) {
+    c.start_us = t;
+    radio.OnMessage(Arrival{c, t, t, 0, Party::Node(1)});
+    out.clear();
+    radio.Tick(CoreTime::Exact(t), &out);
+  }
+  ASSERT_GT(volts(out), 1.0);  // armed and playing
+  // Sync lost: the next frame is neutral, and commands are refused.
+  for (int k = 0; k < 5; ++k, t += 20'000) {
+    c.start_us = t;
+    radio.OnMessage(Arrival{c, t, t, 0, Party::Node(1), false});
+    out.clear();
+    radio.Tick(CoreTime{t, t, false}, &out);
+    EXPECT_NEAR(volts(out), 0.0, 0.005) << k;
+  }
+  EXPECT_EQ(radio.commands_unsynced(), 5);
+  EXPECT_EQ(radio.commands_invalid(), 5);
+  // Synced again: neutral until K (3) fresh commands re-arm it.
+  for (int k = 0; k < 3; ++k, t += 20'000) {
+    out.clear();
+    radio.Tick(CoreTime::Exact(t), &out);
+    EXPECT_NEAR(volts(out), 0.0, 0.005) << k;
+    c.start_us = t;
+    radio.OnMessage(Arrival{c, t, t, 0, Party::Node(1)});
+  }
+  out.clear();
+  radio.Tick(CoreTime::Exact(t), &out);
+  EXPECT_GT(volts(out), 0.0);
+}
+
+// An FM receiver's failsafe: neutral at boot, the radio's frames while they
+// come, neutral again receiver_timeout_s after the last one, logged.
+TEST(CoresTest, APlantReceiverHoldsNeutralWhenRadioFramesStop) {
+  const Scenario sc =
+      Load("testbed_wheeled", {"plant_sim.receiver_timeout_s=0.1",
+                               "radio_bridge.channels[0].neutral_v=[0.5, -0.5]"});
+  std::ostringstream log;
+  PlantCore plant(sc.testbed, &log);
+  Outbox out;
+  const Eigen::Vector2d neutral(0.5, -0.5);
+  EXPECT_EQ(plant.plant().vehicle(0).u, neutral);  // boot: no frame yet
+  std::int64_t t = 0;
+  for (; t < 500'000; t += 1'000) {
+    if (t % 20'000 == 0) plant.OnMessage(Arrival{wire::Actuation{1, t, {2.0, 2.0}}, t, t, 0});
+    plant.Step(t, &out);
+  }
+  EXPECT_EQ(plant.plant().vehicle(0).u, Eigen::Vector2d(2.0, 2.0));
+  const std::int64_t last_frame = t - 20'000;
+  for (; t < 1'000'000; t += 1'000) {
+    plant.Step(t, &out);
+    const bool expect_neutral = t - last_frame > 100'000;
+    ASSERT_EQ(plant.plant().vehicle(0).u == neutral, expect_neutral) << t;
+  }
+  EXPECT_EQ(plant.receiver_failsafes(), 1);
+  EXPECT_NE(log.str().find(",0.5,-0.5,1,1\n"), std::string::npos);  // synced, failsafe
+  EXPECT_NE(log.str().find(",2,2,1,0\n"), std::string::npos);
+}
+
 TEST(CoresTest, RadioTakesAVehiclesCommandsOnlyFromThatVehiclesNode) {
   const Scenario sc = Load("testbed_wheeled");
   RadioCore radio(sc.testbed, nullptr, nullptr);
@@ -142,7 +216,7 @@ TEST(CoresTest, RadioTakesAVehiclesCommandsOnlyFromThatVehiclesNode) {
   // The channel stayed disarmed: its frames are the neutral 0 V (to the D/A's
   // 12-bit step over ±10 V, 4.9 mV).
   Outbox out;
-  radio.Tick(t, &out);
+  radio.Tick(CoreTime::Exact(t), &out);
   ASSERT_EQ(out.size(), 1u);
   for (const double v : std::get<wire::Actuation>(out[0].payload).voltages) {
     EXPECT_NEAR(v, 0.0, 0.005);
@@ -153,7 +227,7 @@ TEST(CoresTest, RadioTakesAVehiclesCommandsOnlyFromThatVehiclesNode) {
     radio.OnMessage(Arrival{c, t, t, 0, Party::Node(1)});
   }
   out.clear();
-  radio.Tick(t, &out);
+  radio.Tick(CoreTime::Exact(t), &out);
   ASSERT_EQ(out.size(), 1u);
   EXPECT_GT(std::get<wire::Actuation>(out[0].payload).voltages[0], 1.0);
 }
@@ -205,6 +279,66 @@ TEST(CoresTest, ANodesOutputGoesToTheRadioOrThePlantAndToTheNodesThatUseItsPlan)
   box = last.Route(out);
   ASSERT_EQ(box.size(), 1u);
   EXPECT_EQ(box[0].to, Party::Plant());
+}
+
+// The camera stops: once the measurement is older than the limit the node
+// plans nothing (no prediction, no solve), commands neutral, shares no plan,
+// says so once; when frames return it plans again.
+TEST(CoresTest, ANodeWithAStaleMeasurementCommandsNeutralAndResumesWithFrames) {
+  const Scenario sc = Load("wheeled_formation_3_mixed_a", {"fleet.rhc.max_measurement_age_s=0.3"});
+  std::ostringstream log;
+  NodeCore<WheeledModel> leader(NodeConfigOf(sc, 1), &log);  // under the camera
+  const auto frame = [&](std::int64_t t) {
+    leader.OnMessage(
+        Arrival{wire::Measurement{1, t, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}}, t, t + 30'000, 0});
+  };
+  const auto step = [&](std::int64_t t) {
+    return leader.Step(t, t, [&](const StepResult&) { return t + 5'000; });
+  };
+  std::vector<std::string> changes;
+  const auto watch = [&](std::int64_t t) {
+    for (const std::string& c : leader.Changes(t)) changes.push_back(c);
+  };
+  std::int64_t t = 0, next_frame = 0, last_capture = 0;
+  const auto frames_until = [&](std::int64_t until) {  // 25 Hz
+    for (; next_frame <= until; next_frame += 40'000) frame(last_capture = next_frame);
+  };
+  for (; t < 1'000'000; t += 100'000) {
+    frames_until(t);
+    watch(t);
+    const auto out = step(t);
+    ASSERT_TRUE(out);
+    EXPECT_TRUE(out->share_plan);
+    EXPECT_EQ(leader.Route(*out).size(), 3u);  // the radio and two followers
+  }
+  EXPECT_TRUE(changes.empty());
+  for (; t < 2'000'000; t += 100'000) {  // the camera is stopped
+    watch(t);
+    const auto out = step(t);
+    ASSERT_TRUE(out);  // a step always commands something
+    if (t - last_capture <= 300'000) {
+      EXPECT_TRUE(out->share_plan) << t;
+      continue;
+    }
+    EXPECT_FALSE(out->share_plan) << t;
+    const Outbox box = leader.Route(*out);
+    ASSERT_EQ(box.size(), 1u);
+    EXPECT_EQ(box[0].to, Party::Radio());
+    for (const float u : PayloadOf<wire::Command>(box[0])->inputs) EXPECT_EQ(u, 0.0f);
+    EXPECT_EQ(out->plan.iterations, 0);
+  }
+  ASSERT_EQ(changes.size(), 1u);
+  EXPECT_NE(changes[0].find("older than the limit"), std::string::npos) << changes[0];
+  EXPECT_GT(leader.summary().stale_measurement_steps, 5);
+  EXPECT_NE(log.str().find(",not_solved,"), std::string::npos);
+  next_frame = t - 40'000;  // frames are back
+  frames_until(t);
+  watch(t);
+  const auto out = step(t);
+  ASSERT_TRUE(out);
+  EXPECT_TRUE(out->share_plan);
+  ASSERT_EQ(changes.size(), 2u);
+  EXPECT_NE(changes[1].find("fresh again"), std::string::npos) << changes[1];
 }
 
 TEST(CoresTest, ANodeLogsEveryPlanItReceivesWithItsDelay) {

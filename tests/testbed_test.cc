@@ -219,7 +219,9 @@ TEST(RadioTest, ACommandStartingLaterWaitsForItsStart) {
 
 // Arms the channel, then feeds commands every 10 ms until a random instant,
 // after which 'cause' stops any valid command reaching it; returns how long
-// after the last valid command the output was neutral.
+// after the last valid command the output was neutral. Cause 4: global time
+// holds still from then on (a backward clock correction, a restarted master)
+// while local time runs, and the nodes, whose time stands too, send nothing.
 double TimeToNeutral(std::mt19937_64& rng, int cause) {
   RadioConfig cfg = TestRadio();
   RadioChannel r(cfg);
@@ -228,8 +230,9 @@ double TimeToNeutral(std::mt19937_64& rng, int cause) {
   std::int64_t last_valid = -1;
   std::int64_t next_frame = 0;
   for (std::int64_t t = 0; t < last + 400'000; t += 1'000) {
+    const std::int64_t global = cause == 4 && t > last ? last : t;
     if (t % 10'000 == 0 || t == last) {
-      wire::Command c = Cmd(t, 3.0f, -3.0f);
+      wire::Command c = Cmd(global, 3.0f, -3.0f);
       bool deliver = true;
       if (t > last) {
         switch (cause) {
@@ -245,12 +248,15 @@ double TimeToNeutral(std::mt19937_64& rng, int cause) {
           case 3:
             c.inputs[0] = std::numeric_limits<float>::quiet_NaN();
             break;  // garbage
+          case 4:
+            deliver = false;
+            break;  // global time stands still
         }
       }
-      if (deliver && r.OnCommand(c, t)) last_valid = t;
+      if (deliver && r.OnCommand(c, global, t)) last_valid = t;
     }
     if (t == next_frame) {
-      r.Frame(t);
+      r.Frame(global, t);
       next_frame += 20'000;
       if (t > last && r.neutral()) return (t - last_valid) * 1e-6;
     }
@@ -260,7 +266,7 @@ double TimeToNeutral(std::mt19937_64& rng, int cause) {
 
 TEST(RadioTest, GoesNeutralWithinTCmdPlusAFrameWhateverTheCause) {
   std::mt19937_64 rng(21);
-  for (int cause = 0; cause < 4; ++cause) {
+  for (int cause = 0; cause < 5; ++cause) {
     double worst = 0;
     for (int trial = 0; trial < 200; ++trial) worst = std::max(worst, TimeToNeutral(rng, cause));
     EXPECT_LE(worst, 0.1 + 0.02 + 1e-9) << "cause " << cause;

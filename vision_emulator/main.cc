@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   TestbedArgs args;
   if (const auto rc = ParseTestbedArgs(argc, argv, "vision_emulator", &args)) return *rc;
   const TestbedConfig& cfg = args.config;
+  int rc = 0;
   try {
     ProcessDriver driver(cfg, cfg.vision.address, kVisionEmulatorSender);
     std::ofstream log(cfg.vision.log);
@@ -31,10 +32,12 @@ int main(int argc, char** argv) {
     log.flush();
     nlohmann::json summary = VisionSummaryJson(core);
     summary["datagrams"] = DatagramsJson(driver.ep.decode_stats());
+    summary["sync"] = SyncJson(driver.clock.health());
     WriteSummary(SummaryPath(cfg.vision.log, "vision_emulator"), summary);
+    rc = driver.ExitCode();
   } catch (const std::exception& e) {
     std::cerr << "vision_emulator: " << e.what() << "\n";
     return 1;
   }
-  return 0;
+  return rc;
 }

@@ -23,6 +23,7 @@ nlohmann::json NodeSummaryJson(const NodeSummary& s, const wire::DecodeStats& da
           {"missed_deadlines", s.missed},
           {"fallbacks", s.fallbacks},
           {"neutral_steps", s.neutral_steps},
+          {"stale_measurement_steps", s.stale_measurement_steps},
           {"neighbour_lost_events", s.lost_events},
           {"iterations", {{"total", s.iterations_total}, {"max", s.iterations_max}}},
           {"solve_ms", Spread(s.solve_ms)},
@@ -47,7 +48,21 @@ std::string NodeSummaryLines(const NodeSummary& s, const wire::DecodeStats& d) {
 nlohmann::json PlantSummaryJson(const PlantCore& plant) {
   return {{"vehicles", plant.plant().num_vehicles()},
           {"steps", plant.steps()},
-          {"overruns", plant.overruns()}};
+          {"overruns", plant.overruns()},
+          {"holdover_steps", plant.holdover_steps()},
+          {"receiver_failsafes", plant.receiver_failsafes()}};
+}
+
+nlohmann::json SyncJson(const SyncHealth& h) {
+  nlohmann::json j = {{"ever_synced", h.ever_synced},
+                      {"synced_at_end", h.synced},
+                      {"losses", h.losses},
+                      {"master_stepped", h.master_stepped}};
+  if (h.last_loss_local_us) {
+    j["last_loss"] = h.last_loss;
+    j["last_loss_local_s"] = *h.last_loss_local_us * 1e-6;
+  }
+  return j;
 }
 
 nlohmann::json VisionSummaryJson(const VisionCore& vision) {
@@ -62,7 +77,8 @@ nlohmann::json RadioSummaryJson(const RadioCore& radio) {
           {"frames_lost", radio.frames_lost()},
           {"commands", radio.commands_received()},
           {"commands_invalid", radio.commands_invalid()},
-          {"commands_wrong_sender", radio.commands_wrong_sender()}};
+          {"commands_wrong_sender", radio.commands_wrong_sender()},
+          {"commands_unsynced", radio.commands_unsynced()}};
 }
 
 }  // namespace drhc

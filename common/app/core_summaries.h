@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include "common/clock/global_time.h"
+
 #include "common/app/summary.h"
 #include "common/node/node_core.h"
 #include "common/testbed/plant_core.h"
@@ -22,6 +24,8 @@ nlohmann::json NodeSummaryJson(const NodeSummary& s, const wire::DecodeStats& da
 std::string NodeSummaryLines(const NodeSummary& s, const wire::DecodeStats& datagrams);
 
 nlohmann::json PlantSummaryJson(const PlantCore& plant);
+// A process's sync history (ever synced, losses, the last reason).
+nlohmann::json SyncJson(const SyncHealth& h);
 nlohmann::json VisionSummaryJson(const VisionCore& vision);
 nlohmann::json RadioSummaryJson(const RadioCore& radio);
 

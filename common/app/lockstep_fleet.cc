@@ -135,7 +135,7 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
     while (const auto d = net.Due(t)) deliver(*d);
     if (t % frame_us == 0) {
       Outbox box;
-      radio.Tick(t, &box);
+      radio.Tick(CoreTime::Exact(t), &box);
       send(Party::Radio(), std::move(box));
     }
     for (auto& [id, n] : nodes) {
@@ -160,7 +160,7 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
       for (auto& [id, n] : nodes) {
         std::visit(
             [&](auto& core) {
-              for (const std::string& line : core->NeighbourChanges(t)) *n.out << line << '\n';
+              for (const std::string& line : core->Changes(t)) *n.out << line << '\n';
             },
             n.core);
       }

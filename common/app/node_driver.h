@@ -8,7 +8,9 @@
 // simulated vehicle) as soon as the solve ends, the StatePlan to every node
 // that has this vehicle as a neighbour. Besides the per-step log, LOG_rx.csv
 // records every StatePlan received (NodeCore), and node_ID.summary.json the
-// run's numbers (common/app/summary.h).
+// run's numbers (common/app/summary.h). A node that loses sync stops
+// stepping until it returns (its radio channel times out to neutral) and
+// exits 3, as it does if it never synced.
 #pragma once
 
 #include <fstream>
@@ -48,7 +50,7 @@ int RunNode(const TestbedConfig& testbed, NodeConfig cfg, const NodeOptions& opt
   // Neighbour watchdog: state changes are printed as they happen (10 ms
   // resolution), not only at step times.
   driver.Every(std::chrono::microseconds(kNeighbourWatchdogUs), [&](std::int64_t now, Outbox*) {
-    for (const std::string& line : core.NeighbourChanges(now)) std::cout << line << std::endl;
+    for (const std::string& line : core.Changes(now)) std::cout << line << std::endl;
   });
   std::optional<std::int64_t> next_step;
   driver.Every(std::chrono::milliseconds(1), [&](std::int64_t now, Outbox* out) {
@@ -73,9 +75,10 @@ int RunNode(const TestbedConfig& testbed, NodeConfig cfg, const NodeOptions& opt
   rx_log.flush();
   const NodeSummary s = core.summary();
   std::cout << NodeSummaryLines(s, driver.ep.decode_stats()) << std::flush;
-  WriteSummary(SummaryPath(opt.log_path, "node_" + std::to_string(id)),
-               NodeSummaryJson(s, driver.ep.decode_stats()));
-  return 0;
+  nlohmann::json summary = NodeSummaryJson(s, driver.ep.decode_stats());
+  summary["sync"] = SyncJson(driver.clock.health());
+  WriteSummary(SummaryPath(opt.log_path, "node_" + std::to_string(id)), summary);
+  return driver.ExitCode();
 }
 
 }  // namespace drhc

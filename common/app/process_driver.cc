@@ -1,5 +1,7 @@
 #include "common/app/process_driver.h"
 
+#include <iostream>
+
 namespace drhc {
 namespace {
 
@@ -15,9 +17,13 @@ net::EndpointConfig EndpointFor(const TestbedConfig& cfg, const std::string& bin
 }  // namespace
 
 ProcessDriver::ProcessDriver(const TestbedConfig& cfg, const std::string& bind,
-                             std::uint16_t sender_id)
+                             std::uint16_t sender_id, WhenUnsynced when_unsynced)
     : ep(loop.io(), EndpointFor(cfg, bind, sender_id)),
-      clock(&loop, &ep, net::ParseEndpoint(cfg.clock_master_address)) {
+      clock(&loop, &ep, net::ParseEndpoint(cfg.clock_master_address)),
+      name_(PartyOfSender(sender_id) ? ToString(*PartyOfSender(sender_id))
+                                     : "sender " + std::to_string(sender_id)),
+      master_address_(cfg.clock_master_address),
+      when_unsynced_(when_unsynced) {
   address_[Party::Plant()] = net::ParseEndpoint(cfg.plant.address);
   address_[Party::Vision()] = net::ParseEndpoint(cfg.vision.address);
   address_[Party::Radio()] = net::ParseEndpoint(cfg.radio.address);
@@ -28,35 +34,85 @@ void ProcessDriver::Receive(std::function<void(const Arrival&)> fn) {
   ep.Start([this, fn = std::move(fn)](const wire::Message& m, const net::udp::endpoint& from,
                                       std::int64_t rx) {
     if (clock.Handle(m, from, rx) != net::SyncReply::kNotAReply) return;
-    const auto now = clock.ToGlobal(rx);
+    const auto now = TimeAt(rx);
     if (!now) return;
-    fn(Arrival{m.payload, m.header.send_time_us, *now, *now - rx,
-               PartyOfSender(m.header.sender)});
+    fn(Arrival{m.payload, m.header.send_time_us, now->global_us, now->global_us - rx,
+               PartyOfSender(m.header.sender), now->synced});
   });
 }
 
+std::optional<CoreTime> ProcessDriver::TimeAt(std::int64_t local_us) {
+  std::optional<CoreTime> t;
+  if (const auto g = clock.ToGlobal(local_us)) {
+    t = CoreTime{*g, local_us, true};
+  } else if (when_unsynced_ == WhenUnsynced::kHoldover) {
+    if (const auto h = clock.HoldoverToGlobal(local_us)) t = CoreTime{*h, local_us, false};
+  }
+  WatchSync(local_us);
+  return t;
+}
+
+void ProcessDriver::WatchSync(std::int64_t local_us) {
+  const SyncHealth& h = clock.health();
+  if (h.synced && !printed_synced_) {
+    std::cout << name_ << ": synced to clock_master (local t " << local_us * 1e-6 << " s)"
+              << std::endl;
+  }
+  printed_synced_ = h.synced;
+  if (h.losses == printed_losses_) return;
+  printed_losses_ = h.losses;
+  std::cerr << name_ << ": lost sync at local t " << local_us * 1e-6 << " s: " << h.last_loss
+            << (when_unsynced_ == WhenUnsynced::kHoldover
+                    ? "; running on with the last known offset"
+                    : "; waiting")
+            << std::endl;
+}
+
+int ProcessDriver::ExitCode() const {
+  const SyncHealth& h = clock.health();
+  if (!h.ever_synced) {
+    std::cerr << name_ << ": never synced to clock_master at " << master_address_ << std::endl;
+    return 3;
+  }
+  if (h.losses > 0 || h.master_stepped) {
+    std::cerr << name_ << ": lost sync " << h.losses << " time(s), last: " << h.last_loss
+              << std::endl;
+    return 3;
+  }
+  return 0;
+}
+
 void ProcessDriver::Send(Outbox box) {
-  const auto now = clock.GlobalNow();
+  const auto now = TimeAt(net::MonotonicNowUs());
   if (!now) return;
   for (Envelope& e : box) {
     const auto to = address_.find(e.to);
     if (to == address_.end()) continue;
-    if (e.send_us <= *now) {
-      ep.Send(e.payload, *now, to->second);
+    if (e.send_us <= now->global_us) {
+      ep.Send(e.payload, now->global_us, to->second);
       continue;
     }
     // Later (the radio link's latency): stamped when it leaves.
-    loop.After(std::chrono::microseconds(e.send_us - *now),
+    loop.After(std::chrono::microseconds(e.send_us - now->global_us),
                [this, endpoint = to->second, payload = std::move(e.payload)] {
-                 if (const auto sent = clock.GlobalNow()) ep.Send(payload, *sent, endpoint);
+                 if (const auto sent = TimeAt(net::MonotonicNowUs())) {
+                   ep.Send(payload, sent->global_us, endpoint);
+                 }
                });
   }
 }
 
 void ProcessDriver::Every(std::chrono::microseconds period,
                           std::function<void(std::int64_t, Outbox*)> fn) {
+  EveryWithTime(period, [fn = std::move(fn)](const CoreTime& t, Outbox* out) {
+    fn(t.global_us, out);
+  });
+}
+
+void ProcessDriver::EveryWithTime(std::chrono::microseconds period,
+                                  std::function<void(const CoreTime&, Outbox*)> fn) {
   loop.Every(period, [this, fn = std::move(fn)] {
-    const auto now = clock.GlobalNow();
+    const auto now = TimeAt(net::MonotonicNowUs());
     if (!now) return;
     Outbox box;
     fn(*now, &box);

@@ -5,12 +5,21 @@
 // Arrival in global time, every envelope of a core's outbox goes to its
 // party's address from the scenario at its send time. Nothing runs before
 // the clock is synced (the world waits at rest; no global time, no stamps).
+//
+// After a loss of sync (common/clock/global_time.h) a kWait core gets
+// nothing until sync returns (a node stops; the radio's timeout then puts
+// its vehicle to neutral), while a kHoldover core runs on at global time
+// carried from its last trusted offset, told it is unsynced (CoreTime): the
+// plant's physics never stop because a time server died. Every change of
+// sync is printed as it happens; ExitCode() is non-zero if the process ever
+// lost sync or never had it.
 #pragma once
 
 #include <chrono>
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "common/link/envelope.h"
@@ -19,9 +28,13 @@
 
 namespace drhc {
 
+// What a core's time does once its process has lost sync.
+enum class WhenUnsynced { kWait, kHoldover };
+
 class ProcessDriver {
  public:
-  ProcessDriver(const TestbedConfig& cfg, const std::string& bind, std::uint16_t sender_id);
+  ProcessDriver(const TestbedConfig& cfg, const std::string& bind, std::uint16_t sender_id,
+                WhenUnsynced when_unsynced = WhenUnsynced::kWait);
   ProcessDriver(const ProcessDriver&) = delete;
   ProcessDriver& operator=(const ProcessDriver&) = delete;
 
@@ -32,6 +45,14 @@ class ProcessDriver {
   void Send(Outbox box);
   // fn(global now, outbox) every period once synced; the outbox is sent.
   void Every(std::chrono::microseconds period, std::function<void(std::int64_t, Outbox*)> fn);
+  // The same with the core's whole time (synced or holdover, and local).
+  void EveryWithTime(std::chrono::microseconds period,
+                     std::function<void(const CoreTime&, Outbox*)> fn);
+  // The core's time at local µs: nullopt when it has none (before the first
+  // sync; unsynced, for a kWait core).
+  std::optional<CoreTime> TimeAt(std::int64_t local_us);
+  // 0, or 3 (printed with the reason) if sync was ever lost or never came.
+  int ExitCode() const;
   // Runs until a signal, Stop() or duration_s of wall time (0: no limit).
   void Run(double duration_s) { loop.Run(duration_s); }
 
@@ -40,7 +61,13 @@ class ProcessDriver {
   net::SyncedClock clock;
 
  private:
+  void WatchSync(std::int64_t local_us);
+
   std::map<Party, net::udp::endpoint> address_;
+  std::string name_, master_address_;
+  WhenUnsynced when_unsynced_;
+  bool printed_synced_ = false;
+  int printed_losses_ = 0;
 };
 
 }  // namespace drhc

@@ -57,6 +57,8 @@ class ClockEstimator {
   double drift_ppm() const { return drift_ * 1e6; }
   int steps_detected() const { return steps_; }
   int samples() const { return static_cast<int>(window_.size()); }
+  // Local mid-time of the last sample taken into the fit (µs).
+  std::int64_t last_sample_local_us() const { return static_cast<std::int64_t>(last_sample_us_); }
 
  private:
   void Refit();

@@ -1,5 +1,6 @@
 #include "common/config/scenario.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -182,6 +183,60 @@ void ApplyOverrides(const ConfigNode& v, ModelKind model, ControllerConfig* c) {
 
 }  // namespace
 
+std::string ToString(FaultEvent::Action a) {
+  switch (a) {
+    case FaultEvent::Action::kKill:
+      return "kill";
+    case FaultEvent::Action::kStart:
+      return "start";
+    case FaultEvent::Action::kRestart:
+      return "restart";
+    case FaultEvent::Action::kStop:
+      return "stop";
+  }
+  return "?";
+}
+
+namespace {
+
+// `faults:` — a list of {at_s, <action>: <process>[, for_s]}, one action
+// per event, each naming a process of this scenario.
+std::vector<FaultEvent> LoadFaults(const ConfigNode& fs, const Scenario& s) {
+  std::set<std::string> processes = {"clock_master", "plant_sim", "vision_emulator",
+                                     "radio_bridge"};
+  for (const FleetVehicle& v : s.vehicles) processes.insert("node_" + std::to_string(v.id));
+  std::string known;
+  for (const std::string& p : processes) known += (known.empty() ? "" : ", ") + p;
+  std::vector<FaultEvent> out;
+  for (std::size_t i = 0; i < fs.size(); ++i) {
+    const ConfigNode f = fs[i];
+    FaultEvent e;
+    e.at_s = f.Number("at_s", 0.0, -2.0, s.duration_s);
+    int actions = 0;
+    for (const FaultEvent::Action a : {FaultEvent::Action::kKill, FaultEvent::Action::kStart,
+                                       FaultEvent::Action::kRestart, FaultEvent::Action::kStop}) {
+      if (!f.Has(ToString(a))) continue;
+      ++actions;
+      e.action = a;
+      e.process = f.String(ToString(a));
+      if (!processes.count(e.process)) {
+        f.Fail(ToString(a), "no process '" + e.process + "' in this scenario (" + known + ")");
+      }
+    }
+    if (actions != 1) {
+      f.Fail("at_s", "a fault needs exactly one of kill, start, restart, stop (it has " +
+                         std::to_string(actions) + ")");
+    }
+    if (e.action == FaultEvent::Action::kStop) e.for_s = f.Number("for_s", 1.0, 0.001, 86400.0);
+    out.push_back(e);
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const FaultEvent& a, const FaultEvent& b) { return a.at_s < b.at_s; });
+  return out;
+}
+
+}  // namespace
+
 const FleetVehicle* Scenario::Find(int id) const {
   for (const FleetVehicle& v : vehicles) {
     if (v.id == id) return &v;
@@ -330,6 +385,8 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
                              {"sigma_shift", NeighbourPrediction::kSigmaShift}});
     rhc.sigma_s = r.Number("sigma_s", rhc.sigma_s, 0.0, rhc.horizon.horizon_s);
     rhc.delay_compensation = r.Bool("delay_compensation", true);
+    rhc.max_measurement_age_s =
+        r.Number("max_measurement_age_s", rhc.max_measurement_age_s, 0.01, 60.0);
   }
   // Each node sends one Command per period, when its solve ends: a T_cmd
   // under two periods puts vehicles to neutral on ordinary solve-time jitter.
@@ -433,6 +490,7 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
       }
     }
   }
+  if (root.Has("faults")) s.faults = LoadFaults(root["faults"], s);
   return s;
 }
 

@@ -73,6 +73,23 @@ struct LockstepSettings {
   double start_s = -0.5;  // the testbed runs from here; steps from t = 0
 };
 
+// One event of the fault schedule (`faults:`), carried out on the processes
+// of a run by the launcher (scripts/experiment) at experiment time at_s:
+//   kill     SIGKILL the process
+//   start    start it again, with the arguments it was first started with
+//   restart  kill, then start (a restarted clock_master counts time from its
+//            own start again: every process on the old timeline loses sync)
+//   stop     SIGSTOP it, SIGCONT for_s later (a frozen camera)
+// A lockstep run has no processes: it ignores the schedule.
+struct FaultEvent {
+  enum class Action { kKill, kStart, kRestart, kStop };
+  double at_s = 0.0;
+  Action action = Action::kKill;
+  std::string process;  // clock_master, plant_sim, vision_emulator, radio_bridge, node_<id>
+  double for_s = 0.0;   // stop only
+};
+std::string ToString(FaultEvent::Action a);
+
 struct Scenario {
   TestbedConfig testbed;
   LockstepSettings lockstep;
@@ -81,6 +98,7 @@ struct Scenario {
   RhcSettings rhc;
   std::vector<ObstacleConfig> obstacles;  // the world's (clearance is measured to these)
   std::vector<FleetVehicle> vehicles;
+  std::vector<FaultEvent> faults;  // in time order
 
   const FleetVehicle* Find(int id) const;
 };

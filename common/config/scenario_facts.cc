@@ -37,6 +37,15 @@ std::string ScenarioFactsYaml(const Scenario& sc) {
         << "radius" << YAML::Value << o.radius_m << YAML::EndMap;
   }
   out << YAML::EndSeq;
+  // The fault schedule, for the launcher (in time order).
+  out << YAML::Key << "faults" << YAML::Value << YAML::BeginSeq;
+  for (const FaultEvent& f : sc.faults) {
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "at_s" << YAML::Value << f.at_s
+        << YAML::Key << "action" << YAML::Value << ToString(f.action) << YAML::Key << "process"
+        << YAML::Value << f.process << YAML::Key << "for_s" << YAML::Value << f.for_s
+        << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
   // Every plant vehicle; the fleet's with their node.
   out << YAML::Key << "vehicles" << YAML::Value << YAML::BeginSeq;
   for (const VehicleConfig& pv : tb.plant.vehicles) {

@@ -15,9 +15,10 @@ const std::set<std::string> kPlantKeys = {"model", "initial_state", "parameter_s
                                           "side"};
 
 // The top-level keys of the compact form.
-const std::set<std::string> kCompactKeys = {"duration_s", "seed",  "key_file", "obstacles",
-                                            "lockstep",   "host",  "base_port", "rhc",
-                                            "plant",      "camera", "radio",    "vehicles"};
+const std::set<std::string> kCompactKeys = {"duration_s", "seed",   "key_file",  "obstacles",
+                                            "lockstep",   "host",   "base_port", "rhc",
+                                            "plant",      "camera", "radio",     "vehicles",
+                                            "faults"};
 
 std::string At(const std::string& host, int port) { return host + ":" + std::to_string(port); }
 
@@ -43,7 +44,7 @@ YAML::Node Expand(const std::string& file, const YAML::Node& in) {
                                 " ports in 1024-65535, got " + std::to_string(base));
   }
   // Top-level keys that keep their place.
-  for (const char* k : {"duration_s", "seed", "key_file", "obstacles", "lockstep"}) {
+  for (const char* k : {"duration_s", "seed", "key_file", "obstacles", "lockstep", "faults"}) {
     if (in[k]) out[k] = in[k];
   }
   // Sections copied from their compact names (or left to their defaults).

@@ -78,6 +78,7 @@ TestbedConfig LoadTestbedConfig(const ConfigNode& root) {
   c.plant.log = p.String("log", "plant.csv");
   c.plant.step_s = p.Number("step_s", 0.001, 1e-5, 1e-3);  // ≥ 1 kHz
   c.plant.truth_hz = p.Number("truth_hz", 100.0, 100.0, 1000.0);
+  c.plant.receiver_timeout_s = p.Number("receiver_timeout_s", 0.2, 0.01, 10.0);
   const ConfigNode vs = p["vehicles"];
   if (vs.size() == 0) p.Fail("vehicles", "needs at least one vehicle");
   for (std::size_t i = 0; i < vs.size(); ++i) {

@@ -55,6 +55,8 @@ using Outbox = std::vector<Envelope>;
 // One message as it reaches a core: its payload, the sender's stamp and the
 // arrival (both global µs), and the receiver's clock offset (global − local,
 // µs; 0 in lockstep, where there is one exact clock) at the arrival.
+// synced is false when now_us is a holdover (a core on its own clock, see
+// CoreTime, after its process lost sync).
 struct Arrival {
   const wire::Payload& payload;
   std::int64_t sent_us = 0;
@@ -63,6 +65,19 @@ struct Arrival {
   // Who sent it: the datagram's sender id in a process (authenticated when
   // the run is signed), the sending party in lockstep; none if unknown.
   std::optional<Party> from = std::nullopt;
+  bool synced = true;
+  std::int64_t local_us() const { return now_us - clock_offset_us; }
+};
+
+// The time a core on its own clock (the plant, the radio) is driven at:
+// global µs and the local monotonic µs it was read at. After its process
+// lost sync, global_us carries on from local time with the last trusted
+// offset and synced is false. In lockstep: one exact clock, always synced.
+struct CoreTime {
+  std::int64_t global_us = 0;
+  std::int64_t local_us = 0;
+  bool synced = true;
+  static CoreTime Exact(std::int64_t t_us) { return {t_us, t_us, true}; }
 };
 
 }  // namespace drhc

@@ -1,13 +1,14 @@
 // Global time inside a process: sends sync requests to clock_master at a
-// fixed rate on the process's endpoint, feeds the replies to a ClockEstimator,
-// and hands out global time that never runs backwards once synced. A reply
-// counts only if it comes from the master's address with the master's sender
-// id and answers an outstanding request (sync_requests.h).
+// fixed rate on the process's endpoint, feeds the replies to GlobalTime
+// (common/clock/global_time.h: never backwards, lost for good when the
+// master's time steps, a holdover for the plant). A reply counts only if it
+// comes from the master's address with the master's sender id and answers an
+// outstanding request (sync_requests.h).
 #pragma once
 
 #include <optional>
 
-#include "common/clock/clock_estimator.h"
+#include "common/clock/global_time.h"
 #include "common/clock/sync_requests.h"
 #include "common/net/event_loop.h"
 #include "common/net/udp_endpoint.h"
@@ -39,23 +40,24 @@ class SyncedClock {
       ++rejected_replies_;
       return SyncReply::kRejected;
     }
-    estimator_.AddSample({r->t1_us, r->t2_us, r->t3_us, receive_local_us});
+    time_.AddSample({r->t1_us, r->t2_us, r->t3_us, receive_local_us});
     return SyncReply::kAccepted;
   }
   std::int64_t rejected_replies() const { return rejected_replies_; }
-  // Global µs for a local µs; nullopt until synced (and when holdover ran out).
-  std::optional<std::int64_t> ToGlobal(std::int64_t local_us) {
-    if (estimator_.Status(local_us) != SyncStatus::kSynced) return std::nullopt;
-    return monotonic_.Now(*estimator_.ToGlobal(local_us));
-  }
+  // Global µs for a local µs; nullopt unless synced (GlobalTime::Synced).
+  std::optional<std::int64_t> ToGlobal(std::int64_t local_us) { return time_.Synced(local_us); }
   std::optional<std::int64_t> GlobalNow() { return ToGlobal(MonotonicNowUs()); }
-  const ClockEstimator& estimator() const { return estimator_; }
+  // Synced time, or the last known offset after a loss (GlobalTime::Holdover).
+  std::optional<std::int64_t> HoldoverToGlobal(std::int64_t local_us) {
+    return time_.Holdover(local_us);
+  }
+  const ClockEstimator& estimator() const { return time_.estimator(); }
+  const SyncHealth& health() const { return time_.health(); }
 
  private:
   UdpEndpoint* ep_;
   udp::endpoint master_;
-  ClockEstimator estimator_;
-  MonotonicGlobalClock monotonic_;
+  GlobalTime time_;
   OutstandingSyncRequests requests_;
   std::int64_t rejected_replies_ = 0;
 };

@@ -70,6 +70,11 @@ struct RhcSettings {
   // camera's 60 ms delay bound (41).
   double sigma_s = 0.066;
   bool delay_compensation = true;
+  // A closed-loop node whose latest measurement is older than this at a step
+  // plans nothing: it commands neutral and shares no plan until frames
+  // return (the camera's 40 ms frames with their ≤ 60 ms delay are ~0.1 s
+  // old at most; 0.5 s rides out a few lost frames).
+  double max_measurement_age_s = 0.5;
 };
 
 struct NodeConfig {

@@ -13,7 +13,11 @@
 //      sent when the solve ends;
 //   4. one CSV row.
 // A step that starts more than δ late, or whose solve ends after the next
-// step time, is a missed deadline.
+// step time, is a missed deadline. A closed-loop step whose measurement is
+// older than max_measurement_age_s solves nothing and predicts nothing (its
+// cost stays bounded whatever the outage): it commands neutral, shares no
+// plan (its neighbours see it go LOST) and logs status not_solved, until
+// frames return.
 #pragma once
 
 #include <cstdint>
@@ -40,6 +44,7 @@ struct NodeOutput {
   wire::Command command;
   wire::StatePlan plan;
   std::int64_t sent_us = 0;
+  bool share_plan = true;  // false: a neutral step without a state to share
 };
 
 // The per-step CSV columns (x, y, θ, the reference and the state are at the
@@ -57,6 +62,7 @@ inline constexpr const char* kNodeRxLogHeader = "t_us,from,delay_us,clock_offset
 struct NodeSummary {
   int vehicle = 0;
   std::int64_t steps = 0, missed = 0, fallbacks = 0, neutral_steps = 0;
+  std::int64_t stale_measurement_steps = 0;  // neutral for a too-old measurement
   int lost_events = 0;                     // neighbour FRESH/STALE → LOST
   std::int64_t iterations_total = 0;       // solver iterations, all steps
   int iterations_max = 0;
@@ -78,7 +84,7 @@ Model NominalModel(const FleetVehicle& v) {
   }
 }
 
-// How often a node checks its neighbours (NeighbourChanges) between steps,
+// How often a node checks its neighbours and measurement (Changes) between steps,
 // µs: a silent neighbour is LOST within 500 ms plus this.
 inline constexpr std::int64_t kNeighbourWatchdogUs = 10'000;
 
@@ -97,6 +103,7 @@ class NodeCore {
       : cfg_(std::move(cfg)),
         me_(cfg_.me),
         sigma_us_(std::llround(cfg_.rhc.sigma_s * 1e6)),
+        max_age_us_(std::llround(cfg_.rhc.max_measurement_age_s * 1e6)),
         period_us_(std::llround(me_.controller.period_s * 1e6)),
         table_(me_.controller.period_s),
         controller_(NominalModel<Model>(me_), me_.controller),
@@ -185,13 +192,26 @@ class NodeCore {
   Outbox Route(const NodeOutput& out) const {
     Outbox box;
     box.push_back({me_.simulated ? Party::Plant() : Party::Radio(), out.sent_us, out.command});
+    if (!out.share_plan) return box;
     for (const int to : cfg_.plan_recipients) box.push_back({Party::Node(to), out.sent_us, out.plan});
     return box;
   }
 
-  // Neighbour state changes since the last call, as printable lines.
-  std::vector<std::string> NeighbourChanges(std::int64_t now_us) {
+  // Neighbour state changes, and the measurement going too old or coming
+  // back, since the last call, as printable lines.
+  std::vector<std::string> Changes(std::int64_t now_us) {
     std::vector<std::string> out;
+    if (const bool stale = MeasurementTooOld(now_us); stale != reported_stale_) {
+      reported_stale_ = stale;
+      std::ostringstream line;
+      line << "node " << me_.id << ": measurement "
+           << (stale ? "older than the limit: neutral until frames return"
+                     : "fresh again: planning")
+           << " at t " << now_us * 1e-6 << " s (age "
+           << estimator_.measurement_age_us(now_us).value_or(0) * 1e-3 << " ms, limit "
+           << max_age_us_ * 1e-3 << " ms)";
+      out.push_back(line.str());
+    }
     for (std::size_t i = 0; i < me_.neighbours.size(); ++i) {
       const int id = me_.neighbours[i].neighbour;
       const NeighbourState st = table_.State(id, now_us);
@@ -213,7 +233,8 @@ class NodeCore {
     if (started_us - t_s > period_us_) ++missed_;  // started more than a period late
     const bool retarded = cfg_.rhc.actuation == Actuation::kRetarded;
     const std::int64_t t_plan = retarded ? t_s + period_us_ : t_s;
-    std::optional<State> x = estimator_.At(t_plan);
+    const bool too_old = MeasurementTooOld(t_s);
+    std::optional<State> x = too_old ? estimator_.Measured() : estimator_.At(t_plan);
     // An open-loop vehicle plays its schedule whether the camera sees it or
     // not (a fan on its bench is never seen): its state is only logged.
     if (!x && me_.schedule) x = State::Zero();
@@ -232,15 +253,19 @@ class NodeCore {
       ages << sep << table_.age_us(id, t_s) * 1e-3;
       states << sep << ToString(st);
     }
-    if (!any_neighbour) return std::nullopt;
+    if (!any_neighbour && !too_old) return std::nullopt;
     if (me_.schedule) {
       step_ = ScheduleStep(t_plan);
+    } else if (too_old) {
+      controller_.Neutral(t_plan * 1e-6, *x, &step_);
+      ++summary_.stale_measurement_steps;
     } else {
       controller_.Step(t_plan * 1e-6, *x, ctx_, &step_);  // reuses step_'s buffers
     }
     const StepResult& r = step_;
     NodeOutput out;
     out.sent_us = send_time(r);
+    out.share_plan = !too_old;
     if (out.sent_us > t_s + period_us_) ++missed_;  // the solve overran the period
     wire::Command& cmd = out.command;
     cmd.vehicle = static_cast<std::uint16_t>(me_.id);
@@ -284,6 +309,14 @@ class NodeCore {
   }
 
  private:
+  // A closed-loop vehicle's measurement is older than the limit (an
+  // open-loop one plays its schedule regardless).
+  bool MeasurementTooOld(std::int64_t now_us) const {
+    if (me_.schedule) return false;
+    const auto age = estimator_.measurement_age_us(now_us);
+    return age && *age > max_age_us_;
+  }
+
   // An open-loop vehicle's step: the schedule over the next horizon, sampled
   // as a plan would be (no solve; status success, 0 iterations).
   StepResult ScheduleStep(std::int64_t t_plan) const {
@@ -331,7 +364,7 @@ class NodeCore {
 
   const NodeConfig cfg_;
   const FleetVehicle& me_;
-  std::int64_t sigma_us_, period_us_;
+  std::int64_t sigma_us_, max_age_us_, period_us_;
   NeighbourTable table_;
   RhcController<Model> controller_;
   StepResult step_;  // the last step's result; its plan and solution buffers are reused
@@ -342,6 +375,7 @@ class NodeCore {
   NodeSummary summary_;
   std::int64_t steps_ = 0, missed_ = 0;
   bool solve_time_is_compute_ = false;
+  bool reported_stale_ = false;  // Changes: the measurement was too old
 };
 
 }  // namespace drhc

@@ -201,6 +201,11 @@ class StateEstimator {
     if (!compensate_) return latest_->x;
     return Predict(*latest_, t_us, nullptr);
   }
+  // The latest measured (or filtered) state, not predicted.
+  std::optional<State> Measured() const {
+    if (!latest_) return std::nullopt;
+    return latest_->x;
+  }
   std::optional<std::int64_t> measurement_age_us(std::int64_t now_us) const {
     if (!latest_) return std::nullopt;
     return now_us - latest_->time_us;

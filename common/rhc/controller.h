@@ -157,6 +157,23 @@ class RhcController {
     }
   }
 
+  // No state fit to plan from (the measurement is too old): neutral inputs
+  // from t_s, the state x held, no solve. The controller forgets its plan,
+  // so the next solve starts cold and a failure before a usable solve is
+  // neutral, not an old plan.
+  void Neutral(double t_s, const State& x, StepResult* out) {
+    out->plan = NeutralPlan(t_s, x);
+    out->neutral = true;
+    out->fallback = false;
+    out->solve.status = SolveStatus::kNotSolved;
+    out->solve.iterations = 0;
+    out->solve.solve_time_s = 0.0;
+    out->solve.cost = 0.0;
+    last_ws_ = {};
+    last_plan_ = {};
+    consecutive_failures_ = 0;
+  }
+
   const RhcProblem& problem() const { return problem_; }
   // The warm start the last Step's solve began from.
   const WarmStart& last_start() const { return start_; }

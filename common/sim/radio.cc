@@ -42,7 +42,8 @@ double RadioChannel::Lsb() const {
   return (cfg_.range_max_v - cfg_.range_min_v) / (std::ldexp(1.0, cfg_.dac_bits) - 1.0);
 }
 
-bool RadioChannel::OnCommand(const wire::Command& cmd, std::int64_t now_us) {
+bool RadioChannel::OnCommand(const wire::Command& cmd, std::int64_t now_us,
+                             std::int64_t local_us) {
   if (cmd.num_inputs != nu_ || cmd.inputs.empty() || cmd.dt_us == 0 ||
       cmd.inputs.size() % nu_ != 0) {
     return false;
@@ -63,7 +64,7 @@ bool RadioChannel::OnCommand(const wire::Command& cmd, std::int64_t now_us) {
   } else {
     command_ = cmd;
   }
-  last_valid_us_ = now_us;
+  last_valid_local_us_ = local_us;
   if (++valid_count_ >= cfg_.valid_commands_to_arm) armed_ = true;
   return true;
 }
@@ -75,10 +76,20 @@ void RadioChannel::Promote(std::int64_t now_us) {
   }
 }
 
-Eigen::VectorXd RadioChannel::Frame(std::int64_t now_us) {
+void RadioChannel::Disarm() {
+  command_.reset();
+  pending_.reset();
+  armed_ = false;
+  valid_count_ = 0;
+  last_valid_local_us_ = INT64_MIN;
+  neutral_ = true;
+  output_ = cfg_.neutral_v;
+}
+
+Eigen::VectorXd RadioChannel::Frame(std::int64_t now_us, std::int64_t local_us) {
   Promote(now_us);
-  const bool fresh =
-      last_valid_us_ != INT64_MIN && (now_us - last_valid_us_) * 1e-6 <= cfg_.command_timeout_s;
+  const bool fresh = last_valid_local_us_ != INT64_MIN &&
+                     (local_us - last_valid_local_us_) * 1e-6 <= cfg_.command_timeout_s;
   if (!armed_ || !fresh || !command_) {
     // Fail safe: straight to neutral, and re-arm only after K fresh commands
     // (armed but with only a pending command: neutral until it starts).

@@ -10,6 +10,11 @@
 // simply does not count). A valid command that starts in the future waits
 // for its start while the current one keeps playing. Neutral bypasses the rate limit. NaN/Inf never
 // leave: a command with any non-finite sample is invalid.
+//
+// Two clocks: a command's start and age are in global time (the node's
+// stamps), the timeout T_cmd runs on the local monotonic clock, so a global
+// time that holds still (corrected backwards, or lost) cannot keep a
+// command fresh.
 #pragma once
 
 #include <Eigen/Core>
@@ -45,12 +50,21 @@ class RadioChannel {
  public:
   explicit RadioChannel(RadioConfig cfg);
 
-  // A decoded command received at now_us (global time). Returns whether it
-  // was valid (right size, finite, in time); invalid ones change nothing.
-  bool OnCommand(const wire::Command& cmd, std::int64_t now_us);
-  // The output for the radio frame at now_us (global time), in V. Call once
-  // per frame.
-  Eigen::VectorXd Frame(std::int64_t now_us);
+  // A decoded command received at now_us (global time), local_us (local
+  // monotonic). Returns whether it was valid (right size, finite, in time);
+  // invalid ones change nothing.
+  bool OnCommand(const wire::Command& cmd, std::int64_t now_us, std::int64_t local_us);
+  // The output for the radio frame at now_us (global), local_us (local), in
+  // V. Call once per frame.
+  Eigen::VectorXd Frame(std::int64_t now_us, std::int64_t local_us);
+  // One exact clock (lockstep, tests): local time is global time.
+  bool OnCommand(const wire::Command& cmd, std::int64_t now_us) {
+    return OnCommand(cmd, now_us, now_us);
+  }
+  Eigen::VectorXd Frame(std::int64_t now_us) { return Frame(now_us, now_us); }
+  // Back to neutral at once, forgetting every command: re-arms only after K
+  // fresh ones (the radio's process lost global time).
+  void Disarm();
 
   bool armed() const { return armed_; }
   bool neutral() const { return neutral_; }
@@ -65,7 +79,7 @@ class RadioChannel {
   int nu_;
   std::optional<wire::Command> command_;
   std::optional<wire::Command> pending_;  // valid, starts in the future
-  std::int64_t last_valid_us_ = INT64_MIN;
+  std::int64_t last_valid_local_us_ = INT64_MIN;  // local monotonic µs
   int valid_count_ = 0;
   bool armed_ = false;
   bool neutral_ = true;

@@ -33,6 +33,8 @@ std::string_view ToString(SolveStatus status) {
       return "numerical_error";
     case SolveStatus::kInvalidProblem:
       return "invalid_problem";
+    case SolveStatus::kNotSolved:
+      return "not_solved";
   }
   return "unknown";
 }

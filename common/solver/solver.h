@@ -86,6 +86,7 @@ enum class SolveStatus {
   kInfeasible,          // the constraints cannot be met
   kNumericalError,      // NaN/Inf, restoration failure, too few degrees of freedom
   kInvalidProblem,      // sizes or bounds inconsistent
+  kNotSolved,           // no solve was run (the node held neutral without a state)
 };
 
 std::string_view ToString(SolveStatus status);

@@ -11,6 +11,7 @@ PlantCore::PlantCore(const TestbedConfig& cfg, std::ostream* log)
       step_s_(cfg.plant.step_s),
       step_us_(std::llround(cfg.plant.step_s * 1e6)),
       truth_every_(std::max<std::int64_t>(1, std::llround(1e6 / cfg.plant.truth_hz) / step_us_)),
+      receiver_timeout_us_(std::llround(cfg.plant.receiver_timeout_s * 1e6)),
       log_(log) {
   for (const VehicleConfig& v : cfg.plant.vehicles) {
     index_[v.id] = plant_.AddVehicle(
@@ -22,6 +23,15 @@ PlantCore::PlantCore(const TestbedConfig& cfg, std::ostream* log)
     } else if (cfg.vision.nodes.count(v.id)) {  // the camera sees only vehicles with a node
       truth_to_.emplace(v.id, Party::Vision());
     }
+  }
+  for (const auto& [id, neutral] : cfg.radio.channels) {
+    const auto it = index_.find(id);
+    if (it == index_.end() || direct_.count(id)) continue;
+    Receiver r;
+    r.neutral = Eigen::Map<const Eigen::VectorXd>(neutral.data(),
+                                                  static_cast<Eigen::Index>(neutral.size()));
+    plant_.SetInput(it->second, r.neutral);  // no frames yet
+    receivers_.emplace(it->second, std::move(r));
   }
   if (log_) {
     *log_ << kPlantLogHeader << '\n';
@@ -47,16 +57,31 @@ void PlantCore::OnMessage(const Arrival& a) {
 
 void PlantCore::Step(std::int64_t t_us, Outbox* out) {
   while (!arrived_.empty() && arrived_.front().at_us <= t_us) {
-    plant_.SetInput(arrived_.front().index, arrived_.front().u);
+    const Arrived& a = arrived_.front();
+    plant_.SetInput(a.index, a.u);
+    if (const auto r = receivers_.find(a.index); r != receivers_.end()) {
+      r->second.last_frame_us = a.at_us;
+      r->second.failsafe = false;
+    }
     arrived_.pop_front();
   }
+  for (auto& [index, r] : receivers_) {
+    if (r.failsafe || t_us - *r.last_frame_us <= receiver_timeout_us_) continue;
+    r.failsafe = true;  // frames stopped: the receiver's failsafe
+    ++receiver_failsafes_;
+    plant_.SetInput(index, r.neutral);
+  }
+  if (!synced_) ++holdover_steps_;
   for (auto& [id, ch] : direct_) plant_.SetInput(index_.at(id), ch.Frame(t_us));
   plant_.Advance(step_s_);
   if (++steps_ % truth_every_ != 0) return;
   const std::int64_t t = t_us + step_us_;
   for (const auto& [id, i] : index_) {
     const PlantVehicle& v = plant_.vehicle(i);
-    if (log_) WritePlantRow(*log_, t, id, v.x, v.u);
+    if (log_) {
+      const auto r = receivers_.find(i);
+      WritePlantRow(*log_, t, id, v.x, v.u, synced_, r != receivers_.end() && r->second.failsafe);
+    }
     const auto to = truth_to_.find(id);
     if (to == truth_to_.end()) continue;
     out->push_back({to->second, t,
@@ -66,7 +91,9 @@ void PlantCore::Step(std::int64_t t_us, Outbox* out) {
   }
 }
 
-void PlantCore::Tick(std::int64_t now_us, Outbox* out) {
+void PlantCore::Tick(const CoreTime& t, Outbox* out) {
+  const std::int64_t now_us = t.global_us;
+  synced_ = t.synced;
   if (!next_us_) next_us_ = now_us;
   if (now_us - *next_us_ > 2 * step_us_) ++overruns_;
   while (*next_us_ + step_us_ <= now_us) {

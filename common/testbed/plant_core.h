@@ -8,6 +8,12 @@
 // timeout. Out: every 1/truth_hz, each vehicle's Truth to the camera or, for
 // a simulated vehicle, straight to its node; a plant.csv row per vehicle.
 // Times are global µs.
+//
+// Each radio-driven vehicle has an FM receiver: when no Actuation has
+// arrived for receiver_timeout_s (and at boot, before the first), it holds
+// its channel's neutral, as a real receiver's failsafe does. The plant's
+// process runs on its own clock after a loss of sync (CoreTime), so the
+// world never freezes because a time server died; its rows say so.
 #pragma once
 
 #include <cstdint>
@@ -32,14 +38,18 @@ class PlantCore {
   // direct channels' frames at t_us, RK4; Truth stamped t_us + step on every
   // truth period.
   void Step(std::int64_t t_us, Outbox* out);
-  // Real time: every step that has started by now_us (the first call
-  // anchors the plant's time); a call that finds the plant more than two
-  // steps behind counts an overrun.
-  void Tick(std::int64_t now_us, Outbox* out);
+  // Real time: every step that has started by t (the first call anchors the
+  // plant's time); a call that finds the plant more than two steps behind
+  // counts an overrun.
+  void Tick(const CoreTime& t, Outbox* out);
 
   std::int64_t step_us() const { return step_us_; }
   std::int64_t steps() const { return steps_; }
   std::int64_t overruns() const { return overruns_; }
+  // Receiver failsafe events (a vehicle's frames stopped after it had some).
+  std::int64_t receiver_failsafes() const { return receiver_failsafes_; }
+  // Plant steps run while the process had no global time.
+  std::int64_t holdover_steps() const { return holdover_steps_; }
   const Plant& plant() const { return plant_; }
 
  private:
@@ -55,9 +65,18 @@ class PlantCore {
   std::map<int, RadioChannel> direct_;  // simulated vehicles' channels
   std::map<int, Party> truth_to_;       // where each seen vehicle's Truth goes
   std::deque<Arrived> arrived_;
+  // An FM receiver: the neutral it holds and when its last frame arrived.
+  struct Receiver {
+    Eigen::VectorXd neutral;
+    std::optional<std::int64_t> last_frame_us;
+    bool failsafe = true;  // no frame yet
+  };
+  std::map<int, Receiver> receivers_;  // by plant index
+  std::int64_t receiver_timeout_us_;
+  bool synced_ = true;  // the clock of the current Tick
   std::ostream* log_;
   std::optional<std::int64_t> next_us_;  // Tick: the next step's start
-  std::int64_t steps_ = 0, overruns_ = 0;
+  std::int64_t steps_ = 0, overruns_ = 0, receiver_failsafes_ = 0, holdover_steps_ = 0;
 };
 
 }  // namespace drhc

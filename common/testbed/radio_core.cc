@@ -33,17 +33,22 @@ void RadioCore::OnMessage(const Arrival& a) {
   // Only vehicle v's node may command vehicle v.
   const bool own = a.from && *a.from == Party::Node(c->vehicle);
   if (!own) ++wrong_sender_;
+  // Without global time a command's start and age cannot be checked.
+  if (!a.synced) ++unsynced_;
   const auto ch = channels_.find(c->vehicle);
-  const bool valid = own && ch != channels_.end() && ch->second.OnCommand(*c, a.now_us);
+  const bool valid = own && a.synced && ch != channels_.end() &&
+                     ch->second.OnCommand(*c, a.now_us, a.local_us());
   if (!valid) ++invalid_;
   if (commands_log_) {
     *commands_log_ << a.now_us << ',' << c->vehicle << ',' << c->start_us << ',' << valid << '\n';
   }
 }
 
-void RadioCore::Tick(std::int64_t now_us, Outbox* out) {
+void RadioCore::Tick(const CoreTime& t, Outbox* out) {
+  const std::int64_t now_us = t.global_us;
   for (auto& [id, ch] : channels_) {
-    const Eigen::VectorXd v = ch.Frame(now_us);
+    if (!t.synced) ch.Disarm();  // lost global time: neutral until re-armed
+    const Eigen::VectorXd v = ch.Frame(now_us, t.local_us);
     const bool lost = uniform_(rng_) < loss_probability_;
     ++frames_;
     if (frames_log_) WriteRadioRow(*frames_log_, now_us, id, ch.neutral(), ch.armed(), lost, v);

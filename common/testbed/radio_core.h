@@ -9,7 +9,9 @@
 // arrival's sender; any other sender's is dropped and counted). Out: on every Tick (one radio frame), each channel's applied
 // voltages as an Actuation to plant_sim, leaving at now + latency; a
 // radio.csv row per frame and channel and a radio_commands.csv row per
-// Command. Times are global µs.
+// Command. Times are global µs; the command timeout runs on local time.
+// Once its process has lost sync (CoreTime::synced false) every channel is
+// neutral and no Command counts until sync returns and K fresh ones re-arm.
 #pragma once
 
 #include <cstdint>
@@ -30,8 +32,8 @@ class RadioCore {
   RadioCore(const TestbedConfig& cfg, std::ostream* frames, std::ostream* commands);
 
   void OnMessage(const Arrival& a);
-  // One radio frame at now_us; call every frame_period_us().
-  void Tick(std::int64_t now_us, Outbox* out);
+  // One radio frame at t; call every frame_period_us().
+  void Tick(const CoreTime& t, Outbox* out);
 
   std::int64_t frame_period_us() const { return frame_us_; }
   std::size_t channels() const { return channels_.size(); }
@@ -42,6 +44,8 @@ class RadioCore {
   // Commands whose sender is not the node of the vehicle they command
   // (dropped before any channel sees them; counted in commands_invalid too).
   std::int64_t commands_wrong_sender() const { return wrong_sender_; }
+  // Commands that arrived while the process had no global time (invalid too).
+  std::int64_t commands_unsynced() const { return unsynced_; }
 
  private:
   std::map<int, RadioChannel> channels_;
@@ -50,7 +54,8 @@ class RadioCore {
   std::mt19937_64 rng_;
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   std::ostream *frames_log_, *commands_log_;
-  std::int64_t frames_ = 0, lost_ = 0, commands_ = 0, invalid_ = 0, wrong_sender_ = 0;
+  std::int64_t frames_ = 0, lost_ = 0, commands_ = 0, invalid_ = 0, wrong_sender_ = 0,
+               unsynced_ = 0;
 };
 
 }  // namespace drhc

@@ -42,6 +42,9 @@ struct TestbedConfig {
   struct Plant {
     std::string address, log;
     double step_s = 0.001, truth_hz = 100.0;
+    // A radio-driven vehicle's receiver holds neutral after this long
+    // without a frame (10 frames at 50 Hz).
+    double receiver_timeout_s = 0.2;
     std::vector<VehicleConfig> vehicles;
   } plant;
   struct Vision {

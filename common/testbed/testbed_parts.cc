@@ -34,14 +34,17 @@ bool PoseOfState(ModelKind kind, const double* s, std::size_t size, Pose* pose) 
 }
 
 void WritePlantRow(std::ostream& log, std::int64_t t_us, int vehicle, const Eigen::VectorXd& x,
-                   const Eigen::VectorXd& u) {
+                   const Eigen::VectorXd& u, bool synced, bool failsafe) {
   log << t_us << ',' << vehicle;
   for (Eigen::Index k = 0; k < 6; ++k) {
     log << ',';
     if (k < x.size()) log << x[k];
   }
-  for (Eigen::Index k = 0; k < u.size(); ++k) log << ',' << u[k];
-  log << '\n';
+  for (Eigen::Index k = 0; k < 2; ++k) {
+    log << ',';
+    if (k < u.size()) log << u[k];
+  }
+  log << ',' << synced << ',' << failsafe << '\n';
 }
 
 void WriteVisionRow(std::ostream& log, int vehicle, const VisionFrame& f) {

@@ -24,10 +24,13 @@ VehicleModel TrueModel(const VehicleConfig& v);
 bool PoseOfState(ModelKind kind, const double* state, std::size_t size, Pose* pose);
 
 // plant.csv: one row per vehicle per Truth, the state padded to 6 columns,
-// then the applied input.
-inline constexpr const char* kPlantLogHeader = "t_us,vehicle,s0,s1,s2,s3,s4,s5,u0,u1";
+// the applied input padded to 2; synced 0 when the plant ran on its last
+// known clock offset (its process had lost sync), failsafe 1 while the
+// vehicle's receiver holds neutral because radio frames stopped.
+inline constexpr const char* kPlantLogHeader =
+    "t_us,vehicle,s0,s1,s2,s3,s4,s5,u0,u1,synced,failsafe";
 void WritePlantRow(std::ostream& log, std::int64_t t_us, int vehicle, const Eigen::VectorXd& x,
-                   const Eigen::VectorXd& u);
+                   const Eigen::VectorXd& u, bool synced, bool failsafe);
 
 // vision.csv: one row per frame released.
 inline constexpr const char* kVisionLogHeader =
