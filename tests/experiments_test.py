@@ -25,7 +25,6 @@ everything it started.
 import json
 import os
 import pathlib
-import re
 import shutil
 import subprocess
 import sys
@@ -269,15 +268,9 @@ def test_backends(tmp):
 
 
 def test_processes(tmp):
-    # This test's own loopback ports: 9100-9103 and 9110-9112 moved by pid.
-    base = 20000 + (os.getpid() % 1200) * 10  # below the ephemeral range (32768+)
-    text = (SCENARIOS / "hovercraft_obstacle_line.yaml").read_text()
-    text = re.sub(r"127\.0\.0\.1:91(0[0-3]|1[0-5])",
-                  lambda mt: f"127.0.0.1:{base + (int(mt.group(1)) if int(mt.group(1)) < 10 else int(mt.group(1)) - 6)}",
-                  text)
-    scenario = tmp / "hovercraft_obstacle_line.yaml"
-    scenario.write_text(text)
-    rc, m = run([str(scenario), "--duration", "6"], tmp / "run", timeout=120)
+    # On loopback ports of its own (the launcher finds free ones).
+    scenario = SCENARIOS / "hovercraft_obstacle_line.yaml"
+    rc, m = run([str(scenario), "--duration", "6", "--port-base", "auto"], tmp / "run", timeout=120)
     if rc != 0 or m is None:
         fail(f"process run exited {rc}")
     missing = [k for k in REQUIRED if not lookup(m, k)]
@@ -310,17 +303,13 @@ def test_signed(tmp):
     # A signed scenario through the launcher: every process, clock_master
     # included, gets the key, so the node syncs and steps (before, the master
     # ran unsigned and the nodes never synced).
-    base = 20000 + (os.getpid() % 1200) * 10  # this test's own ports, as test_processes
     text = (SCENARIOS / "wheeled_circle.yaml").read_text()
-    text = re.sub(r"127\.0\.0\.1:91(0[0-3]|1[0-5])",
-                  lambda mt: f"127.0.0.1:{base + (int(mt.group(1)) if int(mt.group(1)) < 10 else int(mt.group(1)) - 6)}",
-                  text)
     key = tmp / "run.key"
     key.write_text(os.urandom(32).hex() + "\n")
     key.chmod(0o600)
     scenario = tmp / "wheeled_circle_signed.yaml"
     scenario.write_text(f"key_file: {key}\n" + text)
-    rc, m = run([str(scenario), "--duration", "4"], tmp / "run", timeout=120)
+    rc, m = run([str(scenario), "--duration", "4", "--port-base", "auto"], tmp / "run", timeout=120)
     if rc != 0 or m is None:
         fail(f"signed process run exited {rc}")
     if any(m["exit_codes"].values()):
@@ -329,6 +318,111 @@ def test_signed(tmp):
         fail(f"the signed node stepped {m['steps']} times in 4 s")
     master = json.loads((tmp / "run" / "clock_master.summary.json").read_text())
     print(f"signed: {m['steps']} node steps, clock_master summary {master}")
+
+
+def csv_rows(path):
+    import csv
+    return list(csv.DictReader(open(path)))
+
+
+def test_faults(tmp):
+    # The failsafes with the faults made for real by the launcher's schedule,
+    # on thesis experiment 1 (one wheeled vehicle under the camera, driven
+    # through the radio), on ports of its own.
+    scenario = SCENARIOS / "wheeled_circle_exp1.yaml"
+    # 1. The camera frozen 3-6 s, clock_master killed at 7 s, radio_bridge at 9 s.
+    faults = ("faults=[{at_s: 3, stop: vision_emulator, for_s: 3}, {at_s: 7, kill: clock_master},"
+              " {at_s: 9, kill: radio_bridge}]")
+    run_dir = tmp / "outages"
+    rc, m = run([str(scenario), "--duration", "11", "--port-base", "auto", "--set", faults],
+                run_dir, timeout=120)
+    if m is None:
+        fail(f"outage run exited {rc} without metrics")
+    codes = m["exit_codes"]
+    if rc != 0 or codes["node_1"] != 0 or codes["plant_sim"] != 0 or codes["vision_emulator"] != 0:
+        fail(f"outage run: launcher {rc}, exit codes {codes} (a scheduled kill is no failure, and "
+             "a killed clock_master leaves every process on its holdover)")
+    done = csv_rows(run_dir / "faults.csv")
+    if [(f["action"], f["process"], f["result"]) for f in done] != [
+            ("stop", "vision_emulator", "done"), ("continue", "vision_emulator", "done"),
+            ("kill", "clock_master", "done"), ("kill", "radio_bridge", "done")]:
+        fail(f"faults.csv: {done}")
+    t_stop, t_cont = float(done[0]["t_s"]), float(done[1]["t_s"])
+    t_master, t_radio = float(done[2]["t_s"]), float(done[3]["t_s"])
+    node = csv_rows(run_dir / "node_1.csv")
+    held = [r for r in node if r["status"] == "not_solved"]
+    if not held:
+        fail("the node never held neutral while the camera was frozen")
+    first_held = float(held[0]["t_s"])
+    last_capture = first_held - float(held[0]["measurement_age_ms"]) * 1e-3
+    before = [r for r in node if float(r["t_s"]) < first_held][-1]
+    # Neutral at the first step past the 0.5 s age limit, which comes within
+    # a step of the last capture's age limit (that capture at most a frame
+    # and the camera's 60 ms delay before the stop).
+    if not (float(before["measurement_age_ms"]) <= 500 < float(held[0]["measurement_age_ms"])
+            and first_held <= t_stop + 0.5 + 0.1 + 0.1):
+        fail(f"camera stopped at {t_stop:.3f} s, last capture {last_capture:.3f} s, first neutral "
+             f"step at {first_held:.3f} s (age {held[0]['measurement_age_ms']} ms, the step "
+             f"before {before['measurement_age_ms']} ms; limit 500 ms)")
+    if any(r["u0"] != "0" or r["u1"] != "0" or r["neutral"] != "1" for r in held):
+        fail("a held step commanded something other than neutral")
+    after = [float(r["t_s"]) for r in node if r["status"] != "not_solved" and float(r["t_s"]) > first_held]
+    if not after or after[0] > t_cont + 0.3:
+        fail(f"the node did not plan again after the camera came back at {t_cont:.2f} s")
+    # A held step solves nothing (and predicts nothing); the solves around it
+    # are reported.
+    if any(r["iterations"] != "0" for r in held):
+        fail("a held step ran the solver")
+    worst_ms = max(float(r["solve_ms"]) for r in node if first_held - 0.6 <= float(r["t_s"]) <= after[0])
+    # The master is dead: the node plans on (holdover) and the plant keeps
+    # stepping to the end on its own clock.
+    late_steps = [r for r in node if float(r["t_s"]) > t_master + 1.0 and r["status"] != "not_solved"]
+    if len(late_steps) < 10:
+        fail(f"{len(late_steps)} planned steps after clock_master died")
+    plant = [r for r in csv_rows(run_dir / "plant.csv") if r["vehicle"] == "1"]
+    if float(plant[-1]["t_us"]) * 1e-6 < 10.5:
+        fail(f"the plant stopped at {float(plant[-1]['t_us']) * 1e-6:.2f} s")
+    # The radio is dead: the receiver holds neutral 0.2 s after its last frame.
+    on = [float(r["t_us"]) * 1e-6 for r in plant if r["failsafe"] == "1" and float(r["t_us"]) * 1e-6 > t_radio]
+    if not on or on[0] > t_radio + 0.2 + 0.03:
+        fail(f"radio killed at {t_radio:.3f} s, receiver failsafe at {on[:1]}")
+    if any(r["u0"] != "0" or r["u1"] != "0" for r in plant if float(r["t_us"]) * 1e-6 >= on[0]):
+        fail("the receiver failsafe is not neutral")
+    print(f"faults 1: camera frozen at {t_stop:.2f} s: neutral at {first_held:.2f} s (last capture "
+          f"{last_capture:.3f} s), planning again at {after[0]:.2f} s, worst step {worst_ms:.2f} ms; "
+          f"{len(late_steps)} steps after clock_master's kill; receiver neutral "
+          f"{(on[0] - t_radio) * 1e3:.0f} ms after radio_bridge's")
+
+    # 2. clock_master restarted at 3 s (its time starts over): every process
+    # loses sync for good; the radio goes neutral within T_cmd + 20 ms of its
+    # last valid command, the plant runs on flagged, and they exit 3.
+    run_dir = tmp / "restart"
+    rc, m = run([str(scenario), "--duration", "6", "--port-base", "auto", "--set",
+                 "faults=[{at_s: 3, restart: clock_master}]"], run_dir, timeout=120)
+    if m is None:
+        fail(f"restart run exited {rc} without metrics")
+    codes = m["exit_codes"]
+    if rc == 0 or any(codes[n] != 3 for n in ("node_1", "plant_sim", "vision_emulator", "radio_bridge")):
+        fail(f"restart run: launcher {rc}, exit codes {codes} (each process that lost sync exits 3)")
+    t_restart = float(csv_rows(run_dir / "faults.csv")[0]["t_s"])
+    commands = csv_rows(run_dir / "radio_commands.csv")
+    last_valid = max(int(r["t_us"]) for r in commands if r["valid"] == "1") * 1e-6
+    frames = [r for r in csv_rows(run_dir / "radio.csv") if int(r["t_us"]) * 1e-6 > last_valid]
+    neutral_at = next(int(r["t_us"]) * 1e-6 for r in frames if r["neutral"] == "1")
+    if neutral_at - last_valid > 0.25 + 0.02:
+        fail(f"radio neutral {neutral_at - last_valid:.3f} s after its last valid command")
+    if any(r["neutral"] != "1" for r in frames if int(r["t_us"]) * 1e-6 >= neutral_at):
+        fail("the radio left neutral after the master's restart")
+    plant = csv_rows(run_dir / "plant.csv")
+    flagged = [int(r["t_us"]) * 1e-6 for r in plant if r["synced"] == "0"]
+    if not flagged or flagged[0] > t_restart + 1.0 or float(plant[-1]["t_us"]) * 1e-6 < 5.5:
+        fail(f"plant: first holdover row at {flagged[:1]}, last row at {plant[-1]['t_us']} µs")
+    summary = json.loads((run_dir / "node_1.summary.json").read_text())
+    if not summary["sync"]["master_stepped"]:
+        fail(f"node_1's summary: {summary['sync']}")
+    print(f"faults 2: clock_master restarted at {t_restart:.2f} s: last valid command "
+          f"{last_valid:.3f} s, radio neutral {1e3 * (neutral_at - last_valid):.0f} ms later, plant "
+          f"on holdover from {flagged[0]:.2f} s; {summary['sync']['last_loss']}")
 
 
 def test_scale(tmp):
@@ -370,6 +464,8 @@ def main():
             test_processes(tmp)
         elif sys.argv[1] == "scale":
             test_scale(tmp)
+        elif sys.argv[1] == "faults":
+            test_faults(tmp)
         elif sys.argv[1] == "signed":
             test_signed(tmp)
         else:
