@@ -26,9 +26,11 @@ import json
 import os
 import pathlib
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
+import time
 
 import yaml
 
@@ -425,6 +427,43 @@ def test_faults(tmp):
           f"on holdover from {flagged[0]:.2f} s; {summary['sync']['last_loss']}")
 
 
+def test_orphans(tmp):
+    # SIGKILL to the launcher mid-run: its children get their parent-death
+    # signal and none outlives it.
+    out = tmp / "run"
+    launcher = subprocess.Popen([str(EXPERIMENT), "wheeled_circle", "--duration", "30", "--port-base",
+                                 "auto", "--out", str(out)], stdout=subprocess.DEVNULL,
+                                stderr=subprocess.DEVNULL)
+    pids_file = out / "pids.yaml"
+    deadline = time.time() + 20
+    while not pids_file.exists() and time.time() < deadline:
+        time.sleep(0.1)
+    if not pids_file.exists():
+        launcher.kill()
+        fail("the launcher wrote no pids.yaml in 20 s")
+    time.sleep(1.0)
+    pids = yaml.safe_load(pids_file.read_text())
+    launcher.kill()
+    launcher.wait()
+
+    def alive(pid):
+        try:
+            with open(f"/proc/{pid}/stat") as f:
+                return f.read().split(") ")[-1].split()[0] != "Z"  # a zombie has exited
+        except FileNotFoundError:
+            return False
+
+    deadline = time.time() + 5
+    while any(alive(p) for p in pids.values()) and time.time() < deadline:
+        time.sleep(0.1)
+    left = {n: p for n, p in pids.items() if alive(p)}
+    for p in left.values():
+        os.kill(p, signal.SIGKILL)
+    if left:
+        fail(f"processes outlived the killed launcher: {left}")
+    print(f"orphans: all {len(pids)} processes ended after the launcher's SIGKILL")
+
+
 def test_scale(tmp):
     gen = ROOT / "scripts" / "scale_scenario.py"
     for bad in ("0", "x", "81"):
@@ -464,6 +503,8 @@ def main():
             test_processes(tmp)
         elif sys.argv[1] == "scale":
             test_scale(tmp)
+        elif sys.argv[1] == "orphans":
+            test_orphans(tmp)
         elif sys.argv[1] == "faults":
             test_faults(tmp)
         elif sys.argv[1] == "signed":
