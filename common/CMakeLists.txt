@@ -12,6 +12,7 @@ add_library(common
   config/yaml_config.cc
   cost/terms.cc
   link/envelope.cc
+  link/link_faults.cc
   models/angle.cc
   models/fan_map.cc
   models/hovercraft.cc

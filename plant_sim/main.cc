@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
   const TestbedConfig& cfg = args.config;
   int rc = 0;
   try {
-    ProcessDriver driver(cfg, cfg.plant.address, kPlantSimSender, WhenUnsynced::kHoldover);
+    ProcessDriver driver(cfg, cfg.plant.address, kPlantSimSender, WhenUnsynced::kHoldover,
+                         SiblingLog(cfg.plant.log, "_link"));
     std::ofstream log(cfg.plant.log);
     PlantCore core(cfg, &log);
     driver.Receive([&](const Arrival& a) { core.OnMessage(a); });
@@ -32,8 +33,7 @@ int main(int argc, char** argv) {
     driver.Run(args.duration_s);
     log.flush();
     nlohmann::json summary = PlantSummaryJson(core);
-    summary["datagrams"] = DatagramsJson(driver.ep.decode_stats());
-    summary["sync"] = SyncJson(driver.clock.health());
+    summary.update(DriverJson(driver));
     WriteSummary(SummaryPath(cfg.plant.log, "plant_sim"), summary);
     rc = driver.ExitCode();
     std::cout << "plant_sim: steps " << core.steps() << " overruns " << core.overruns() << std::endl;

@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
   const TestbedConfig& cfg = args.config;
   int rc = 0;
   try {
-    ProcessDriver driver(cfg, cfg.radio.address, kRadioBridgeSender, WhenUnsynced::kHoldover);
+    ProcessDriver driver(cfg, cfg.radio.address, kRadioBridgeSender, WhenUnsynced::kHoldover,
+                         SiblingLog(cfg.radio.log, "_link"));
     std::ofstream frames(cfg.radio.log), commands(SiblingLog(cfg.radio.log, "_commands"));
     RadioCore core(cfg, &frames, &commands);
     driver.Receive([&](const Arrival& a) { core.OnMessage(a); });
@@ -35,8 +36,7 @@ int main(int argc, char** argv) {
     frames.flush();
     commands.flush();
     nlohmann::json summary = RadioSummaryJson(core);
-    summary["datagrams"] = DatagramsJson(driver.ep.decode_stats());
-    summary["sync"] = SyncJson(driver.clock.health());
+    summary.update(DriverJson(driver));
     WriteSummary(SummaryPath(cfg.radio.log, "radio_bridge"), summary);
     rc = driver.ExitCode();
   } catch (const std::exception& e) {

@@ -107,6 +107,10 @@ add_test(NAME experiments.fault_schedule
          COMMAND /usr/bin/python3 ${drhc_experiments_test} faults)
 set_tests_properties(experiments.fault_schedule PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE
                      ENVIRONMENT "DRHC_BIN=${CMAKE_BINARY_DIR}/bin")
+add_test(NAME experiments.link_faults
+         COMMAND /usr/bin/python3 ${drhc_experiments_test} link_faults)
+set_tests_properties(experiments.link_faults PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE
+                     ENVIRONMENT "DRHC_BIN=${CMAKE_BINARY_DIR}/bin")
 add_test(NAME experiments.no_orphans
          COMMAND /usr/bin/python3 ${drhc_experiments_test} orphans)
 set_tests_properties(experiments.no_orphans PROPERTIES TIMEOUT 60 RUN_SERIAL TRUE

@@ -6,7 +6,9 @@
 #include <sstream>
 
 #include "common/config/scenario.h"
+#include "common/link/link_faults.h"
 #include "common/link/seeded_network.h"
+#include "common/wire/codec.h"
 #include "common/node/node_core.h"
 #include "common/testbed/plant_core.h"
 #include "common/testbed/radio_core.h"
@@ -370,6 +372,93 @@ TEST(CoresTest, TheLinkModelDelaysWithinItsBoundsAndKeepsEachPairInOrder) {
   }
   EXPECT_EQ(n, 200);
   EXPECT_FALSE(net.Due(1'000'000));
+}
+
+// The fault layer's fates at their configured rates, over 200 000 datagrams:
+// independent loss, Gilbert–Elliott bursts of mean length 1/burst_exit,
+// delays within [delay, delay + jitter (+ reorder_s)], duplicates,
+// corruption; nothing in a blackout; the same seed gives the same fates.
+TEST(CoresTest, TheFaultLayerDrawsEachFateAtItsRate) {
+  LinkFaultSettings s;
+  LinkFaultConfig& c = s.links[static_cast<int>(LinkKind::kPlans)];
+  c.loss = 0.2;
+  c.burst_enter = 0.01;
+  c.burst_exit = 0.25;  // bursts of 4 on average
+  c.delay_s = 0.001;
+  c.jitter_s = 0.03;
+  c.reorder = 0.05;
+  c.duplicate = 0.01;
+  c.corrupt = 0.001;
+  c.blackouts_s = {{1.0, 2.0}};
+  std::ostringstream log;
+  LinkFaultLayer layer(s, 7, "node_7", &log), twin(s, 7, "node_7", nullptr);
+  const int n = 200'000;
+  int runs = 0, in_run = 0, run_total = 0, copies = 0;
+  bool in_blackout_sent = false, same = true, commands_touched = false;
+  for (int k = 0; k < n; ++k) {
+    const std::int64_t t = 2'000'000 + k;  // after the blackout
+    const FaultOutcome f = layer.Decide(LinkKind::kPlans, t, "node_1");
+    const FaultOutcome g = twin.Decide(LinkKind::kPlans, t, "node_1");
+    same = same && f.fate == g.fate && f.copies == g.copies && f.extra_delay_us == g.extra_delay_us;
+    if (f.fate == FaultOutcome::Fate::kBurstLost) {
+      ++in_run;
+    } else if (in_run) {
+      ++runs;
+      run_total += in_run;
+      in_run = 0;
+    }
+    if (f.fate != FaultOutcome::Fate::kSent) continue;
+    copies += f.copies;
+    for (int i = 0; i < f.copies; ++i) {
+      ASSERT_GE(f.extra_delay_us[i], 1'000);
+      ASSERT_LE(f.extra_delay_us[i], 1'000 + 30'000 + 20'000);
+    }
+    const FaultOutcome other = layer.Decide(LinkKind::kCommands, t, "radio_bridge");
+    commands_touched = commands_touched || other.fate != FaultOutcome::Fate::kSent ||
+                       other.copies != 1 || other.extra_delay_us[0] != 0;
+  }
+  for (std::int64_t t = 1'000'000; t < 2'000'000; t += 1'000) {
+    in_blackout_sent = in_blackout_sent ||
+                       layer.Decide(LinkKind::kPlans, t, "node_1").fate == FaultOutcome::Fate::kSent;
+  }
+  EXPECT_TRUE(same);
+  EXPECT_FALSE(commands_touched);  // another link, without faults
+  EXPECT_FALSE(in_blackout_sent);
+  const LinkFaultCounts& k = layer.counts();
+  const double burst_share = 0.01 / (0.01 + 0.25);  // the chain's bad share: 3.8 %
+  EXPECT_NEAR(k.burst_lost / double(n), burst_share, 0.004);
+  EXPECT_NEAR(k.lost / double(n), 0.2 * (1 - burst_share), 0.005);
+  EXPECT_NEAR(run_total / double(runs), 4.0, 0.3);
+  EXPECT_NEAR(k.duplicated / double(n), 0.01 * 0.77, 0.0015);
+  EXPECT_NEAR(k.reordered / double(copies), 0.05, 0.004);
+  EXPECT_NEAR(k.corrupted / double(copies), 0.001, 0.0003);
+  EXPECT_EQ(k.blackout, 1000);
+  EXPECT_NE(log.str().find(",node_7,plans,node_1,burst_lost,0\n"), std::string::npos);
+  // Without faults no draw is made: a lockstep run without them is unchanged.
+  LinkFaultLayer none(LinkFaultSettings{}, 7, "node_7", nullptr);
+  EXPECT_FALSE(none.active());
+  EXPECT_EQ(none.Decide(LinkKind::kPlans, 0, "x").fate, FaultOutcome::Fate::kSent);
+}
+
+// A corrupted copy really has one bit flipped, and the decoder rejects it.
+TEST(CoresTest, ACorruptedDatagramIsRejectedByTheDecoder) {
+  LinkFaultSettings s;
+  s.links[static_cast<int>(LinkKind::kOther)].corrupt = 1.0;
+  LinkFaultLayer layer(s, 1, "node_1", nullptr);
+  wire::Encoder enc(1, 1, std::nullopt);
+  wire::Decoder dec(wire::DecoderConfig{});
+  int rejected = 0;
+  for (int k = 0; k < 1000; ++k) {
+    std::vector<std::uint8_t> bytes = enc.Encode(wire::Heartbeat{}, k);
+    const std::vector<std::uint8_t> clean = bytes;
+    ASSERT_TRUE(layer.Decide(LinkKind::kOther, k, "x").corrupt[0]);
+    layer.Corrupt(&bytes);
+    int flipped = 0;
+    for (std::size_t i = 0; i < bytes.size(); ++i) flipped += __builtin_popcount(bytes[i] ^ clean[i]);
+    ASSERT_EQ(flipped, 1);
+    rejected += dec.Decode(std::span(bytes.data(), bytes.size()), false, 0) ? 0 : 1;
+  }
+  EXPECT_EQ(rejected, 1000);
 }
 
 }  // namespace

@@ -464,6 +464,65 @@ def test_orphans(tmp):
     print(f"orphans: all {len(pids)} processes ended after the launcher's SIGKILL")
 
 
+LINK_FAULTS = "link_faults={all: {loss: 0.2, jitter_s: 0.03, duplicate: 0.01, corrupt: 0.001}}"
+
+
+def test_link_faults(tmp):
+    # The link faults on every link: 20 % loss, 0-30 ms jitter, 1 %
+    # duplicates, 0.1 % corrupted, on wheeled_formation_3 (three simulated
+    # wheeled vehicles): in lockstep at seeds 1-3 against the clean runs, and
+    # once as processes. Nothing crashes, every step runs, the layer's counts
+    # match its rates, and the formation holds (median of seeds ≤ 3 cm; the
+    # ratio to the clean runs is reported).
+    clean, faulty = [], []
+    for seed in (1, 2, 3):
+        for runs, extra, name in ((clean, [], "clean"), (faulty, ["--set", LINK_FAULTS], "faults")):
+            rc, m = run(["wheeled_formation_3", "--lockstep", "--seed", str(seed)] + extra,
+                        tmp / f"{name}_{seed}")
+            if rc != 0 or m is None or m["exit_codes"] != {"lockstep": 0}:
+                fail(f"{name} lockstep run at seed {seed} exited {rc}")
+            runs.append(m["formation_error_final_m"])
+        counts = json.loads((tmp / f"faults_{seed}" / "link_faults.summary.json").read_text())
+        share = counts["lost"] / counts["datagrams"]
+        if not 0.18 < share < 0.22 or counts["duplicated"] == 0 or counts["corrupted"] == 0:
+            fail(f"seed {seed}: link fault counts {counts}")
+        if not (tmp / f"faults_{seed}" / "link.csv").exists():
+            fail("lockstep wrote no link.csv")
+    median = lambda v: sorted(v)[1]  # noqa: E731
+    print(f"link faults, lockstep: formation error clean {[round(100 * e, 2) for e in clean]} cm, "
+          f"with faults {[round(100 * e, 2) for e in faulty]} cm; medians {100 * median(clean):.2f} "
+          f"and {100 * median(faulty):.2f} cm, ratio {median(faulty) / median(clean):.1f}")
+    if median(faulty) > 0.03:
+        fail(f"the formation did not hold under link faults: median {100 * median(faulty):.2f} cm")
+    # As processes: the fault layer on every process's sends; receivers reject
+    # the corrupted (CRC or tag) and duplicated (replay) copies. The clock
+    # link keeps its loss, duplicates and corruption but not the jitter: with
+    # 0-30 ms on the sync requests the estimate's error bound hovers at its
+    # 2 ms limit for seconds and processes (rightly) wait unsynced
+    # (docs/faults.md).
+    rc, m = run(["wheeled_formation_3", "--duration", "12", "--port-base", "auto", "--set",
+                 LINK_FAULTS[:-1] + ", clock: {jitter_s: 0}}"], tmp / "processes", timeout=120)
+    if rc != 0 or m is None or any(m["exit_codes"].values()):
+        fail(f"process run with link faults: launcher {rc}, exit codes {m and m['exit_codes']}")
+    sent = {"datagrams": 0, "lost": 0, "duplicated": 0, "corrupted": 0}
+    rejected = {}
+    for f in (tmp / "processes").glob("*.summary.json"):
+        s = json.loads(f.read_text())
+        for k in sent:
+            sent[k] += s.get("link_faults", {}).get(k, 0)
+        for reason, n in s.get("datagrams", {}).get("rejected_by", {}).items():
+            rejected[reason] = rejected.get(reason, 0) + n
+    share = sent["lost"] / max(1, sent["datagrams"])
+    if not 0.17 < share < 0.23 or sent["duplicated"] == 0:
+        fail(f"process run: fault layer counts {sent}")
+    if rejected.get("replay", 0) == 0 or (sent["corrupted"] and not (rejected.get("bad_crc", 0) + rejected.get("bad_tag", 0))):
+        fail(f"process run: receivers rejected {rejected} for {sent}")
+    if m["steps"] < 3 * 10 * 9:
+        fail(f"process run: {m['steps']} node steps in 12 s")
+    print(f"link faults, processes: {sent}, receivers rejected {rejected}, formation error "
+          f"{100 * m['formation_error_final_m']:.2f} cm")
+
+
 def test_scale(tmp):
     gen = ROOT / "scripts" / "scale_scenario.py"
     for bad in ("0", "x", "81"):
@@ -503,6 +562,8 @@ def main():
             test_processes(tmp)
         elif sys.argv[1] == "scale":
             test_scale(tmp)
+        elif sys.argv[1] == "link_faults":
+            test_link_faults(tmp)
         elif sys.argv[1] == "orphans":
             test_orphans(tmp)
         elif sys.argv[1] == "faults":

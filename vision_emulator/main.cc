@@ -20,7 +20,8 @@ int main(int argc, char** argv) {
   const TestbedConfig& cfg = args.config;
   int rc = 0;
   try {
-    ProcessDriver driver(cfg, cfg.vision.address, kVisionEmulatorSender);
+    ProcessDriver driver(cfg, cfg.vision.address, kVisionEmulatorSender, WhenUnsynced::kWait,
+                         SiblingLog(cfg.vision.log, "_link"));
     std::ofstream log(cfg.vision.log);
     VisionCore core(cfg, &log);
     driver.Receive([&](const Arrival& a) { core.OnMessage(a); });
@@ -31,8 +32,7 @@ int main(int argc, char** argv) {
     driver.Run(args.duration_s);
     log.flush();
     nlohmann::json summary = VisionSummaryJson(core);
-    summary["datagrams"] = DatagramsJson(driver.ep.decode_stats());
-    summary["sync"] = SyncJson(driver.clock.health());
+    summary.update(DriverJson(driver));
     WriteSummary(SummaryPath(cfg.vision.log, "vision_emulator"), summary);
     rc = driver.ExitCode();
   } catch (const std::exception& e) {

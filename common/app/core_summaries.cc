@@ -53,6 +53,19 @@ nlohmann::json PlantSummaryJson(const PlantCore& plant) {
           {"receiver_failsafes", plant.receiver_failsafes()}};
 }
 
+nlohmann::json LinkFaultsJson(const LinkFaultCounts& c) {
+  return {{"datagrams", c.datagrams}, {"lost", c.lost},           {"burst_lost", c.burst_lost},
+          {"blackout", c.blackout},   {"delayed", c.delayed},     {"reordered", c.reordered},
+          {"duplicated", c.duplicated}, {"corrupted", c.corrupted}};
+}
+
+nlohmann::json DriverJson(const ProcessDriver& d) {
+  nlohmann::json j = {{"datagrams", DatagramsJson(d.ep.decode_stats())},
+                      {"sync", SyncJson(d.clock.health())}};
+  if (d.faults().active()) j["link_faults"] = LinkFaultsJson(d.faults().counts());
+  return j;
+}
+
 nlohmann::json SyncJson(const SyncHealth& h) {
   nlohmann::json j = {{"ever_synced", h.ever_synced},
                       {"synced_at_end", h.synced},

@@ -7,6 +7,7 @@
 
 #include "common/clock/global_time.h"
 
+#include "common/app/process_driver.h"
 #include "common/app/summary.h"
 #include "common/node/node_core.h"
 #include "common/testbed/plant_core.h"
@@ -26,6 +27,11 @@ std::string NodeSummaryLines(const NodeSummary& s, const wire::DecodeStats& data
 nlohmann::json PlantSummaryJson(const PlantCore& plant);
 // A process's sync history (ever synced, losses, the last reason).
 nlohmann::json SyncJson(const SyncHealth& h);
+// What the seeded fault layer did to a sender's datagrams.
+nlohmann::json LinkFaultsJson(const LinkFaultCounts& c);
+// A process's driver numbers for its summary: datagrams, sync, and the
+// link faults when the scenario has any.
+nlohmann::json DriverJson(const ProcessDriver& d);
 nlohmann::json VisionSummaryJson(const VisionCore& vision);
 nlohmann::json RadioSummaryJson(const RadioCore& radio);
 

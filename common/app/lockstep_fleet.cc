@@ -62,9 +62,17 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
   std::ofstream radio_log = Open(radio_path);
   std::ofstream commands_log = Open(SiblingLog(radio_path.string(), "_commands"));
 
+  // What the link faults did, when the scenario has any.
+  std::ofstream link_log;
+  if (cfg.link_faults.active()) {
+    link_log = Open(dir / "link.csv");
+    link_log << kLinkLogHeader << '\n';
+  }
+
   LockstepResult result;
   SeededNetwork net(ls.network_delay_min_s, ls.network_delay_max_s,
-                    sc.seed * 0x9E3779B97F4A7C15ULL + 17);
+                    sc.seed * 0x9E3779B97F4A7C15ULL + 17, cfg.link_faults,
+                    cfg.link_faults.active() ? &link_log : nullptr);
   PlantCore plant(cfg, &plant_log);
   VisionCore vision(cfg, &vision_log);
   RadioCore radio(cfg, &radio_log, &commands_log);
@@ -191,9 +199,13 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
   WriteSummary(dir / "plant_sim.summary.json", PlantSummaryJson(plant));
   WriteSummary(dir / "vision_emulator.summary.json", VisionSummaryJson(vision));
   WriteSummary(dir / "radio_bridge.summary.json", RadioSummaryJson(radio));
+  if (net.faults_active()) {
+    WriteSummary(dir / "link_faults.summary.json", LinkFaultsJson(net.fault_counts()));
+  }
   result.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   std::vector<std::ofstream*> logs = {&plant_log, &vision_log, &radio_log, &commands_log};
+  if (net.faults_active()) logs.push_back(&link_log);
   for (auto& [id, n] : nodes) {
     logs.insert(logs.end(), {n.log.get(), n.rx_log.get(), n.out.get()});
   }

@@ -41,7 +41,8 @@ template <class Model>
 int RunNode(const TestbedConfig& testbed, NodeConfig cfg, const NodeOptions& opt) {
   const int id = cfg.me.id;
   const std::string& bind = testbed.vision.nodes.at(id);  // LoadScenario checked it exists
-  ProcessDriver driver(testbed, bind, static_cast<std::uint16_t>(id));
+  ProcessDriver driver(testbed, bind, static_cast<std::uint16_t>(id), WhenUnsynced::kWait,
+                       SiblingLog(opt.log_path, "_link"));
   std::ofstream log(opt.log_path);
   if (!log) throw std::runtime_error("cannot write the log " + opt.log_path);
   std::ofstream rx_log(SiblingLog(opt.log_path, "_rx"));
@@ -76,7 +77,7 @@ int RunNode(const TestbedConfig& testbed, NodeConfig cfg, const NodeOptions& opt
   const NodeSummary s = core.summary();
   std::cout << NodeSummaryLines(s, driver.ep.decode_stats()) << std::flush;
   nlohmann::json summary = NodeSummaryJson(s, driver.ep.decode_stats());
-  summary["sync"] = SyncJson(driver.clock.health());
+  summary.update(DriverJson(driver));
   WriteSummary(SummaryPath(opt.log_path, "node_" + std::to_string(id)), summary);
   return driver.ExitCode();
 }

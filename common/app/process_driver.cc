@@ -1,6 +1,7 @@
 #include "common/app/process_driver.h"
 
 #include <iostream>
+#include <stdexcept>
 
 namespace drhc {
 namespace {
@@ -17,13 +18,22 @@ net::EndpointConfig EndpointFor(const TestbedConfig& cfg, const std::string& bin
 }  // namespace
 
 ProcessDriver::ProcessDriver(const TestbedConfig& cfg, const std::string& bind,
-                             std::uint16_t sender_id, WhenUnsynced when_unsynced)
+                             std::uint16_t sender_id, WhenUnsynced when_unsynced,
+                             const std::string& link_log)
     : ep(loop.io(), EndpointFor(cfg, bind, sender_id)),
       clock(&loop, &ep, net::ParseEndpoint(cfg.clock_master_address)),
       name_(PartyOfSender(sender_id) ? ToString(*PartyOfSender(sender_id))
                                      : "sender " + std::to_string(sender_id)),
       master_address_(cfg.clock_master_address),
-      when_unsynced_(when_unsynced) {
+      when_unsynced_(when_unsynced),
+      faults_(cfg.link_faults, sender_id, name_,
+              cfg.link_faults.active() && !link_log.empty() ? &link_log_ : nullptr) {
+  if (cfg.link_faults.active() && !link_log.empty()) {
+    link_log_.open(link_log);
+    if (!link_log_) throw std::runtime_error("cannot write the link log " + link_log);
+    link_log_ << kLinkLogHeader << '\n';
+  }
+  ep.SetFaults(&faults_);
   address_[Party::Plant()] = net::ParseEndpoint(cfg.plant.address);
   address_[Party::Vision()] = net::ParseEndpoint(cfg.vision.address);
   address_[Party::Radio()] = net::ParseEndpoint(cfg.radio.address);

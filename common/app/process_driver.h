@@ -13,10 +13,14 @@
 // plant's physics never stop because a time server died. Every change of
 // sync is printed as it happens; ExitCode() is non-zero if the process ever
 // lost sync or never had it.
+//
+// Every datagram the endpoint sends passes through the scenario's seeded
+// fault layer (common/link/link_faults.h), logged to link_log when given.
 #pragma once
 
 #include <chrono>
 #include <cstdint>
+#include <fstream>
 #include <functional>
 #include <map>
 #include <optional>
@@ -33,8 +37,11 @@ enum class WhenUnsynced { kWait, kHoldover };
 
 class ProcessDriver {
  public:
+  // link_log: where the fault layer logs what it did to datagrams (written
+  // only when the scenario has link faults); empty: nowhere.
   ProcessDriver(const TestbedConfig& cfg, const std::string& bind, std::uint16_t sender_id,
-                WhenUnsynced when_unsynced = WhenUnsynced::kWait);
+                WhenUnsynced when_unsynced = WhenUnsynced::kWait,
+                const std::string& link_log = "");
   ProcessDriver(const ProcessDriver&) = delete;
   ProcessDriver& operator=(const ProcessDriver&) = delete;
 
@@ -53,6 +60,7 @@ class ProcessDriver {
   std::optional<CoreTime> TimeAt(std::int64_t local_us);
   // 0, or 3 (printed with the reason) if sync was ever lost or never came.
   int ExitCode() const;
+  const LinkFaultLayer& faults() const { return faults_; }
   // Runs until a signal, Stop() or duration_s of wall time (0: no limit).
   void Run(double duration_s) { loop.Run(duration_s); }
 
@@ -66,6 +74,8 @@ class ProcessDriver {
   std::map<Party, net::udp::endpoint> address_;
   std::string name_, master_address_;
   WhenUnsynced when_unsynced_;
+  std::ofstream link_log_;  // before faults_, which writes to it
+  LinkFaultLayer faults_;
   bool printed_synced_ = false;
   int printed_losses_ = 0;
 };

@@ -33,7 +33,12 @@ void GlobalTime::AddSample(const SyncSample& s) {
 
 std::optional<std::int64_t> GlobalTime::Synced(std::int64_t local_us) {
   if (health_.master_stepped) return std::nullopt;
-  if (estimator_.Status(local_us) != SyncStatus::kSynced) {
+  // Hysteresis: sync is taken once the error bound is under half its limit
+  // and kept while it stays under the limit, so a bound hovering at the
+  // limit (few samples over a jittery link) does not flap in and out.
+  const bool in_bound = estimator_.Status(local_us) == SyncStatus::kSynced &&
+                        (health_.synced || estimator_.ErrorBound(local_us) <= 0.5 * max_error_us_);
+  if (!in_bound) {
     if (health_.synced) {
       std::ostringstream why;
       why << "holdover ran out: error bound " << estimator_.ErrorBound(local_us) << " µs over the "

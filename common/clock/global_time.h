@@ -2,8 +2,10 @@
 // the sync exchanges, read through a clock that never runs backwards, with
 // the failsafe rules of a process that loses its time source.
 //
-//   Synced(local)   global µs while the estimate is trusted; nullopt before
-//                   the first fit, while the error bound exceeds its limit
+//   Synced(local)   global µs while the estimate is trusted (taken when the
+//                   error bound is under half its limit, kept while under the
+//                   limit); nullopt before the first fit, while the error
+//                   bound exceeds its limit
 //                   (holdover ran out), and for good once the master's time
 //                   stepped by more than max_step_us (a restarted or stepped
 //                   clock_master: every stamp of the old timeline would be

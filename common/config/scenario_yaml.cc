@@ -18,7 +18,7 @@ const std::set<std::string> kPlantKeys = {"model", "initial_state", "parameter_s
 const std::set<std::string> kCompactKeys = {"duration_s", "seed",   "key_file",  "obstacles",
                                             "lockstep",   "host",   "base_port", "rhc",
                                             "plant",      "camera", "radio",     "vehicles",
-                                            "faults"};
+                                            "faults",     "link_faults"};
 
 std::string At(const std::string& host, int port) { return host + ":" + std::to_string(port); }
 
@@ -44,7 +44,8 @@ YAML::Node Expand(const std::string& file, const YAML::Node& in) {
                                 " ports in 1024-65535, got " + std::to_string(base));
   }
   // Top-level keys that keep their place.
-  for (const char* k : {"duration_s", "seed", "key_file", "obstacles", "lockstep", "faults"}) {
+  for (const char* k :
+       {"duration_s", "seed", "key_file", "obstacles", "lockstep", "faults", "link_faults"}) {
     if (in[k]) out[k] = in[k];
   }
   // Sections copied from their compact names (or left to their defaults).

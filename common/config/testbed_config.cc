@@ -57,6 +57,38 @@ TestbedConfig LoadTestbedConfig(const std::string& path) {
   return LoadTestbedConfig(ConfigNode::Of(path, ResolveScenarioYaml(path, {})));
 }
 
+namespace {
+
+// One link's faults (`link_faults.all` or a kind), over base.
+LinkFaultConfig LoadLinkFault(const ConfigNode& n, LinkFaultConfig base) {
+  base.loss = n.Number("loss", base.loss, 0.0, 1.0);
+  base.burst_enter = n.Number("burst_enter", base.burst_enter, 0.0, 1.0);
+  base.burst_exit = n.Number("burst_exit", base.burst_exit, 1e-6, 1.0);
+  base.burst_loss = n.Number("burst_loss", base.burst_loss, 0.0, 1.0);
+  base.delay_s = n.Number("delay_s", base.delay_s, 0.0, 10.0);
+  base.jitter_s = n.Number("jitter_s", base.jitter_s, 0.0, 10.0);
+  base.reorder = n.Number("reorder", base.reorder, 0.0, 1.0);
+  base.reorder_s = n.Number("reorder_s", base.reorder_s, 0.0, 10.0);
+  base.duplicate = n.Number("duplicate", base.duplicate, 0.0, 1.0);
+  base.corrupt = n.Number("corrupt", base.corrupt, 0.0, 1.0);
+  if (n.Has("blackouts")) {
+    base.blackouts_s.clear();
+    const ConfigNode bs = n["blackouts"];
+    for (std::size_t i = 0; i < bs.size(); ++i) {
+      const double from = bs[i].Number("from_s", 0.0, -1e6, 1e6);
+      const double to = bs[i].Number("to_s", 0.0, -1e6, 1e6);
+      if (!(to > from)) {
+        bs[i].Fail("to_s", "a blackout ends after it starts (from_s " + std::to_string(from) +
+                               ", to_s " + std::to_string(to) + ")");
+      }
+      base.blackouts_s.emplace_back(from, to);
+    }
+  }
+  return base;
+}
+
+}  // namespace
+
 TestbedConfig LoadTestbedConfig(const ConfigNode& root) {
   TestbedConfig c;
   c.file = root.file();
@@ -66,6 +98,15 @@ TestbedConfig LoadTestbedConfig(const ConfigNode& root) {
       c.key = wire::LoadKeyFile(c.key_file);
     } catch (const std::runtime_error& e) {
       root.Fail("key_file", e.what());
+    }
+  }
+  if (root.Has("link_faults")) {
+    const ConfigNode lf = root["link_faults"];
+    c.link_faults.seed = static_cast<std::uint64_t>(lf.Integer("seed", 1, 0, 1LL << 52));
+    const LinkFaultConfig all = lf.Has("all") ? LoadLinkFault(lf["all"], {}) : LinkFaultConfig{};
+    for (int k = 0; k < kLinkKinds; ++k) {
+      const std::string name = ToString(static_cast<LinkKind>(k));
+      c.link_faults.links[k] = lf.Has(name) ? LoadLinkFault(lf[name], all) : all;
     }
   }
   c.clock_master_address = Address(root["clock_master"], "address");

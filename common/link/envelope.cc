@@ -16,6 +16,20 @@ std::string ToString(const Party& p) {
   return "node_" + std::to_string(p.node);
 }
 
+std::uint16_t SenderOf(const Party& p) {
+  switch (p.kind) {
+    case Party::Kind::kPlant:
+      return kPlantSimSender;
+    case Party::Kind::kVision:
+      return kVisionEmulatorSender;
+    case Party::Kind::kRadio:
+      return kRadioBridgeSender;
+    case Party::Kind::kNode:
+      break;
+  }
+  return static_cast<std::uint16_t>(p.node);
+}
+
 std::optional<Party> PartyOfSender(std::uint16_t sender) {
   switch (sender) {
     case kPlantSimSender:

@@ -42,6 +42,8 @@ inline constexpr std::uint16_t kFirstTestbedSender = 0xFF00;
 // The party that sends with this id: none for clock_master (0xFFFF) and the
 // other reserved ids.
 std::optional<Party> PartyOfSender(std::uint16_t sender);
+// The sender id a party sends with.
+std::uint16_t SenderOf(const Party& p);
 
 // One message to send. send_us is when it leaves, in global µs: now for most,
 // later for a frame that crosses the radio link's latency first.

@@ -1,5 +1,6 @@
 #include "common/net/udp_endpoint.h"
 
+#include <memory>
 #include <stdexcept>
 
 namespace drhc::net {
@@ -21,14 +22,38 @@ UdpEndpoint::UdpEndpoint(boost::asio::io_context& io, EndpointConfig cfg)
 
 void UdpEndpoint::Send(const wire::Payload& payload, std::int64_t send_time_us,
                        const udp::endpoint& to, std::uint16_t peer_id) {
-  if (Transmit(encoder_.Encode(payload, send_time_us), to)) stats_.OnSent(peer_id);
+  if (Emit(payload, encoder_.Encode(payload, send_time_us), send_time_us, to)) {
+    stats_.OnSent(peer_id);
+  }
+}
+
+bool UdpEndpoint::Emit(const wire::Payload& payload, std::vector<std::uint8_t> bytes,
+                       std::int64_t send_time_us, const udp::endpoint& to) {
+  if (faults_ == nullptr || !faults_->active()) return Transmit(bytes, to);
+  const FaultOutcome f = faults_->Decide(KindOf(payload), send_time_us,
+                                         to.address().to_string() + ":" + std::to_string(to.port()));
+  if (f.fate != FaultOutcome::Fate::kSent) return true;  // lost on the link, not here
+  for (int k = 0; k < f.copies; ++k) {
+    std::vector<std::uint8_t> copy = k + 1 < f.copies ? bytes : std::move(bytes);
+    if (f.corrupt[k]) faults_->Corrupt(&copy);
+    if (f.extra_delay_us[k] <= 0) {
+      Transmit(copy, to);
+      continue;
+    }
+    auto timer = std::make_shared<boost::asio::steady_timer>(socket_.get_executor());
+    timer->expires_after(std::chrono::microseconds(f.extra_delay_us[k]));
+    timer->async_wait([this, timer, copy = std::move(copy), to](const boost::system::error_code& ec) {
+      if (!ec) Transmit(copy, to);
+    });
+  }
+  return true;
 }
 
 void UdpEndpoint::SendToAll(const wire::Payload& payload, std::int64_t send_time_us,
                             const std::vector<udp::endpoint>& to) {
   // One encoding (one sequence number) for every destination.
   const std::vector<std::uint8_t> bytes = encoder_.Encode(payload, send_time_us);
-  for (const udp::endpoint& e : to) Transmit(bytes, e);
+  for (const udp::endpoint& e : to) Emit(payload, bytes, send_time_us, e);
 }
 
 bool UdpEndpoint::Transmit(const std::vector<std::uint8_t>& bytes, const udp::endpoint& to) {

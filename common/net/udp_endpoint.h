@@ -13,6 +13,7 @@
 
 #include <boost/asio.hpp>
 
+#include "common/link/link_faults.h"
 #include "common/net/peer_stats.h"
 #include "common/wire/codec.h"
 
@@ -52,6 +53,10 @@ class UdpEndpoint {
   // Starts the receive loop; handler runs on the io_context for every
   // accepted message.
   void Start(Handler handler);
+  // Every datagram sent from now on passes through the seeded fault layer
+  // (common/link/link_faults.h): lost, delayed (a timer), duplicated or
+  // corrupted as it decides. Not owned; null: none.
+  void SetFaults(LinkFaultLayer* faults) { faults_ = faults; }
 
   const PeerStatsTable& stats() const { return stats_; }
   const wire::DecodeStats& decode_stats() const { return decoder_.stats(); }
@@ -59,6 +64,9 @@ class UdpEndpoint {
  private:
   void Receive();
   bool Transmit(const std::vector<std::uint8_t>& bytes, const udp::endpoint& to);
+  // Through the fault layer, if any, then Transmit.
+  bool Emit(const wire::Payload& payload, std::vector<std::uint8_t> bytes,
+            std::int64_t send_time_us, const udp::endpoint& to);
 
   udp::socket socket_;
   wire::Encoder encoder_;
@@ -67,6 +75,7 @@ class UdpEndpoint {
   Handler handler_;
   std::vector<std::uint8_t> buffer_;
   udp::endpoint from_;
+  LinkFaultLayer* faults_ = nullptr;
 };
 
 // Resolves "host:port" (numeric IPv4). Throws std::invalid_argument naming it.

@@ -56,6 +56,10 @@ bool RadioChannel::OnCommand(const wire::Command& cmd, std::int64_t now_us,
       cmd.start_us + static_cast<std::int64_t>(cmd.inputs.size() / nu_) * cmd.dt_us;
   if (age_s > cfg_.max_command_age_s || end_us <= now_us || age_s < -1.0)
     return false;  // stale or from the future
+  // A command older than the one playing or waiting (overtaken on the link)
+  // would replay the past: it does not count.
+  const std::int64_t newest = pending_ ? pending_->start_us : command_ ? command_->start_us : INT64_MIN;
+  if (cmd.start_us <= newest) return false;
   // A command that starts later (retarded actuation (17)) waits for its start;
   // the current one plays until then.
   Promote(now_us);

@@ -8,7 +8,8 @@
 // later than T_cmd plus one frame, whatever the cause (silence, stale
 // timestamps, bad signatures, garbage: anything that is not a valid command
 // simply does not count). A valid command that starts in the future waits
-// for its start while the current one keeps playing. Neutral bypasses the rate limit. NaN/Inf never
+// for its start while the current one keeps playing; one that starts no
+// later than the newest so far (overtaken on the link) is not valid. Neutral bypasses the rate limit. NaN/Inf never
 // leave: a command with any non-finite sample is invalid.
 //
 // Two clocks: a command's start and age are in global time (the node's

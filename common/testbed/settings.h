@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "common/link/link_faults.h"
 #include "common/models/kind.h"
 #include "common/sim/radio.h"
 #include "common/sim/vision.h"
@@ -38,6 +39,7 @@ struct TestbedConfig {
   std::string file;
   std::optional<wire::Key> key;
   std::string key_file;  // where key came from, as the scenario gives it (empty: none)
+  LinkFaultSettings link_faults;  // `link_faults:`: none unless set
   std::string clock_master_address;
   struct Plant {
     std::string address, log;
