@@ -107,6 +107,13 @@ add_test(NAME experiments.fault_schedule
          COMMAND /usr/bin/python3 ${drhc_experiments_test} faults)
 set_tests_properties(experiments.fault_schedule PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE
                      ENVIRONMENT "DRHC_BIN=${CMAKE_BINARY_DIR}/bin")
+# Hostile datagrams against a running fleet (experiments_test.py flood).
+add_executable(wire_flood wire_flood.cc)
+target_link_libraries(wire_flood PRIVATE common)
+add_test(NAME experiments.flood
+         COMMAND /usr/bin/python3 ${drhc_experiments_test} flood)
+set_tests_properties(experiments.flood PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE
+                     ENVIRONMENT "DRHC_BIN=${CMAKE_BINARY_DIR}/bin")
 add_test(NAME experiments.link_faults
          COMMAND /usr/bin/python3 ${drhc_experiments_test} link_faults)
 set_tests_properties(experiments.link_faults PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE

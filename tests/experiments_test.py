@@ -36,6 +36,8 @@ import yaml
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 EXPERIMENT = ROOT / "scripts" / "experiment"
+# The executables: build/bin, or DRHC_BIN (CTest points it at its build).
+BIN = pathlib.Path(os.environ.get("DRHC_BIN", ROOT / "build" / "bin"))
 SCENARIOS = ROOT / "scripts" / "scenarios"
 
 # Per scenario: (metric path, "<=" or ">", bound). "formation_edges.*.final_m"
@@ -523,6 +525,76 @@ def test_link_faults(tmp):
           f"{100 * m['formation_error_final_m']:.2f} cm")
 
 
+def udp_rcvbuf_errors():
+    lines = [l.split() for l in open("/proc/net/snmp") if l.startswith("Udp:")]
+    return int(lines[1][lines[0].index("RcvbufErrors")])
+
+
+def test_flood(tmp):
+    # 100 000 hostile datagrams (garbage, truncated, corrupted, unsigned,
+    # forged, replayed, wrong-sender) at 10 kHz against a running signed
+    # fleet (thesis experiment 1: camera, radio, one node): no process
+    # crashes, every datagram is rejected and counted by its reason (the one
+    # genuine Heartbeat per target aside), the radio drops every wrong-sender
+    # Command, and the vehicle keeps being driven.
+    out = tmp / "run"
+    launcher = subprocess.Popen([str(EXPERIMENT), "wheeled_circle_exp1", "--duration", "16", "--port-base",
+                                 "auto", "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                text=True)
+    deadline = time.time() + 20
+    while not (out / "pids.yaml").exists() and time.time() < deadline:
+        time.sleep(0.1)
+    if not (out / "pids.yaml").exists():
+        launcher.kill()
+        fail("the fleet did not start")
+    time.sleep(3.0)  # synced and stepping
+    facts = yaml.safe_load((out / "facts.yaml").read_text())
+    procs = {n: p["address"] for n, p in facts["processes"].items()}
+    for v in facts["vehicles"]:
+        if "role" in v:
+            procs[f"node_{v['id']}"] = v["node_address"]
+    rcv0 = udp_rcvbuf_errors()
+    flood = subprocess.run([str(BIN / "wire_flood"), "--to", ",".join(procs.values()), "--radio",
+                            procs["radio_bridge"], "--key", str(out / "run.key"), "--count", "100000",
+                            "--rate", "10000"], capture_output=True, text=True, timeout=60)
+    drops = udp_rcvbuf_errors() - rcv0
+    stdout, _ = launcher.communicate(timeout=60)
+    if flood.returncode != 0:
+        fail(f"wire_flood exited {flood.returncode}: {flood.stderr}")
+    sent = {l.split()[1]: int(l.split()[2]) for l in flood.stdout.splitlines() if l.startswith("wire_flood:")}
+    codes = yaml.safe_load((out / "exit_codes.yaml").read_text())
+    if launcher.returncode != 0 or any(codes.values()):
+        fail(f"under the flood: launcher {launcher.returncode}, exit codes {codes}\n{stdout[-2000:]}")
+    if sent["total"] < 100000:
+        fail(f"wire_flood sent {sent}")
+    # Per target: everything but the wrong-sender Commands (the radio's) and
+    # the one genuine Heartbeat goes to the targets round-robin.
+    per_target = (sent["total"] - sent["wrong_sender"]) / len(procs)
+    reasons_seen = {}
+    for name in procs:
+        if name == "clock_master":
+            continue  # it keeps no decode counts in a summary
+        s = json.loads((out / f"{name}.summary.json").read_text())
+        rejected = s["datagrams"]["rejected"]
+        for r, n in s["datagrams"]["rejected_by"].items():
+            reasons_seen[r] = reasons_seen.get(r, 0) + n
+        if rejected < per_target - 1 - drops - 10:
+            fail(f"{name} rejected {rejected} of about {per_target:.0f} hostile datagrams "
+                 f"({s['datagrams']}, kernel drops {drops})")
+    radio = json.loads((out / "radio_bridge.summary.json").read_text())
+    if radio["commands_wrong_sender"] < sent["wrong_sender"] - drops:
+        fail(f"radio: {radio['commands_wrong_sender']} wrong-sender commands dropped of {sent['wrong_sender']}")
+    for r in ("bad_crc", "missing_tag", "bad_tag", "replay"):
+        if not reasons_seen.get(r):
+            fail(f"no datagram rejected as {r}: {reasons_seen}")
+    node = csv_rows(out / "node_1.csv")
+    if len(node) < 130:
+        fail(f"the node stepped {len(node)} times in 16 s under the flood")
+    print(f"flood: {sent['total']} hostile datagrams ({sent}); rejected by reason {reasons_seen}; "
+          f"radio dropped {radio['commands_wrong_sender']} wrong-sender commands; kernel drops {drops}; "
+          f"every exit code 0; node steps {len(node)}")
+
+
 def test_scale(tmp):
     gen = ROOT / "scripts" / "scale_scenario.py"
     for bad in ("0", "x", "81"):
@@ -562,6 +634,8 @@ def main():
             test_processes(tmp)
         elif sys.argv[1] == "scale":
             test_scale(tmp)
+        elif sys.argv[1] == "flood":
+            test_flood(tmp)
         elif sys.argv[1] == "link_faults":
             test_link_faults(tmp)
         elif sys.argv[1] == "orphans":

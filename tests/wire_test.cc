@@ -82,6 +82,48 @@ TEST(WireTest, SendTimesBeforeTheExperimentsZeroAreAccepted) {
   EXPECT_EQ(dec.last_reject(), Reject::kBadField);
 }
 
+// Every payload time is range-checked against its datagram's stamp (60 s):
+// a Truth that jumps 1e12 µs, a capture, plan or command start from another
+// era, a reply whose master times run backwards are bad fields, and change
+// no state; the same payloads within the bound pass.
+TEST(WireTest, PayloadTimesFarFromTheirStampAreRejected) {
+  Encoder enc(7, 1000);
+  Decoder dec({std::nullopt, {}});
+  const std::int64_t now = 5'000'000;
+  const std::int64_t far = now + 1'000'000'000'000;  // 1e12 µs on
+  StatePlan plan;
+  plan.vehicle = 3;
+  plan.state_time_us = now;
+  plan.plan_start_us = far;
+  Command cmd;
+  cmd.vehicle = 3;
+  cmd.start_us = now - kMaxStampSkewUs - 1;
+  cmd.dt_us = 20'000;
+  cmd.num_inputs = 1;
+  cmd.inputs = {0.5f};
+  const std::vector<Payload> bad = {Truth{2, far, {1, 2, 3}, {0.5}},
+                                    Measurement{2, -far, {1, 2, 3}, {0, 0, 0}},
+                                    plan,
+                                    cmd,
+                                    Actuation{2, far, {1.0}},
+                                    TimeSyncReply{1, 300, 200},
+                                    TimeSyncReply{1, 0, kMaxStampSkewUs + 1}};
+  for (const Payload& p : bad) {
+    EXPECT_FALSE(dec.Decode(enc.Encode(p, now))) << "type " << int(TypeOf(p));
+    EXPECT_EQ(dec.last_reject(), Reject::kBadField) << "type " << int(TypeOf(p));
+  }
+  EXPECT_EQ(dec.stats().accepted, 0u);
+  plan.plan_start_us = now + kMaxStampSkewUs;
+  cmd.start_us = now - kMaxStampSkewUs;
+  const std::vector<Payload> good = {Truth{2, now - 1000, {1, 2, 3}, {0.5}}, plan, cmd,
+                                     TimeSyncReply{now + 123'456'789, 200, 300},
+                                     TimeSyncRequest{-far}};  // t1: the client's local time
+  for (const Payload& p : good) {
+    EXPECT_TRUE(dec.Decode(enc.Encode(p, now))) << "type " << int(TypeOf(p)) << ": "
+                                                << ToString(dec.last_reject());
+  }
+}
+
 TEST(WireTest, Crc32cMatchesTheStandardCheckValue) {
   const std::string s = "123456789";
   EXPECT_EQ(Crc32c({reinterpret_cast<const std::uint8_t*>(s.data()), s.size()}), 0xE3069283u);

@@ -310,6 +310,24 @@ Key LoadKeyFile(const std::string& path) {
   return key;
 }
 
+bool TimesPlausible(const Payload& payload, std::int64_t send_time_us) {
+  const auto near = [&](std::int64_t t) {
+    return t >= send_time_us - kMaxStampSkewUs && t <= send_time_us + kMaxStampSkewUs;
+  };
+  if (const auto* m = std::get_if<Truth>(&payload)) return near(m->time_us);
+  if (const auto* m = std::get_if<Measurement>(&payload)) return near(m->capture_time_us);
+  if (const auto* m = std::get_if<StatePlan>(&payload)) {
+    return near(m->state_time_us) && near(m->plan_start_us);
+  }
+  if (const auto* m = std::get_if<Command>(&payload)) return near(m->start_us);
+  if (const auto* m = std::get_if<Actuation>(&payload)) return near(m->time_us);
+  if (const auto* m = std::get_if<TimeSyncReply>(&payload)) {
+    // The master's receive and send times: in order, the turnaround short.
+    return m->t3_us >= m->t2_us && m->t3_us - m->t2_us <= kMaxStampSkewUs;
+  }
+  return true;  // t1 of a request is the client's local time; beacons, pings
+}
+
 std::string_view ToString(Reject r) {
   switch (r) {
     case Reject::kTruncated:
@@ -438,7 +456,8 @@ std::optional<Message> Decoder::Decode(std::span<const std::uint8_t> d, bool tru
   std::optional<Payload> payload = GetPayload(h.type, d.subspan(kHeaderSize, h.payload_size));
   // Send times are global µs and negative before the experiment's zero
   // (clock_master --zero-in); beyond ±kMaxSendTimeUs they are garbage.
-  if (!payload || h.send_time_us < -kMaxSendTimeUs || h.send_time_us > kMaxSendTimeUs) {
+  if (!payload || h.send_time_us < -kMaxSendTimeUs || h.send_time_us > kMaxSendTimeUs ||
+      !TimesPlausible(*payload, h.send_time_us)) {
     return Fail(Reject::kBadField);
   }
   Commit(h, key);

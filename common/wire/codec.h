@@ -49,6 +49,14 @@ inline constexpr int kReplayWindow = 64;  // sequence numbers
 inline constexpr double kMaxMagnitude = 1e6;
 // A header's send time (global µs) must lie within ±100 years.
 inline constexpr std::int64_t kMaxSendTimeUs = 100LL * 365 * 24 * 3600 * 1'000'000;
+// A payload's own global times (a Truth's, a capture, a plan's start, a
+// Command's start, an Actuation's) lie within this of the datagram's send
+// stamp; a TimeSyncReply's turnaround t3 − t2 is in [0, this]. Anything else
+// is rejected as a bad field: one Truth that jumps 1e12 µs must not make the
+// camera queue a frame for every 40 ms of the jump.
+inline constexpr std::int64_t kMaxStampSkewUs = 60'000'000;
+// Whether payload's times are plausible for a datagram stamped send_time_us.
+bool TimesPlausible(const Payload& payload, std::int64_t send_time_us);
 
 using Key = std::array<std::uint8_t, 32>;
 // The sender field of a datagram's header as it stands, unchecked (what a
