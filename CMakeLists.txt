@@ -14,6 +14,14 @@ add_compile_options(-Wall -Wextra)
 if(DRHC_WERROR)
   add_compile_options(-Werror)
 endif()
+# Sanitizers for every target (scripts/sanitize): e.g. address,undefined.
+# Undefined behaviour aborts instead of printing and going on.
+set(DRHC_SANITIZE "" CACHE STRING "Sanitizers to build with (-fsanitize=...), empty: none")
+if(DRHC_SANITIZE)
+  add_compile_options(-fsanitize=${DRHC_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${DRHC_SANITIZE})
+endif()
 
 # Every executable lands in build/bin/.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

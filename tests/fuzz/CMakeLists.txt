@@ -16,6 +16,8 @@ if(DRHC_FUZZ)
     target_compile_options(wire_decode_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
     target_link_options(wire_decode_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
     target_link_libraries(wire_decode_fuzzer PRIVATE common)
+    target_compile_definitions(wire_decode_fuzzer PRIVATE
+      DRHC_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scripts/scenarios")
   else()
     message(WARNING "DRHC_FUZZ=ON but the compiler has no libFuzzer; the fuzzer is not built")
   endif()

@@ -1,20 +1,77 @@
 // libFuzzer target: Decode must never crash, hang or read out of bounds on any
-// bytes, with signing off and on. Build with -DDRHC_FUZZ=ON and clang, then
+// bytes, with signing off and on, and neither must what consumes an accepted
+// message: the plant, camera, radio and node cores. Most mutations would die
+// at the CRC, so the CRC is recomputed over the mutated header and payload
+// first (when the datagram's own size field says where it goes): the
+// mutations then reach the payload parser, the field checks and the cores.
+// Build with clang and -DDRHC_FUZZ=ON (scripts/sanitize does), then
 //   build-fuzz/bin/wire_decode_fuzzer tests/fuzz/corpus
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
+#include <memory>
+#include <vector>
 
+#include "common/config/scenario.h"
+#include "common/node/node_core.h"
+#include "common/testbed/plant_core.h"
+#include "common/testbed/radio_core.h"
+#include "common/testbed/vision_core.h"
 #include "common/wire/codec.h"
+
+namespace {
+
+using namespace drhc;
+
+// The cores of a mixed-reality fleet (camera and radio for vehicle 1, two
+// simulated followers), built once: a consumer's state lives as long as its
+// process does, so it is fuzzed as it would be.
+struct Consumers {
+  Scenario sc = LoadScenario(DRHC_SCENARIO_DIR "/wheeled_formation_3_mixed_a.yaml");
+  PlantCore plant{sc.testbed, nullptr};
+  VisionCore vision{sc.testbed, nullptr};
+  RadioCore radio{sc.testbed, nullptr, nullptr};
+  NodeCore<WheeledModel> leader{NodeConfigOf(sc, 1), nullptr};
+  NodeCore<WheeledModel> follower{NodeConfigOf(sc, 2), nullptr};
+  std::int64_t now_us = 0;
+
+  void Consume(const wire::Message& m) {
+    now_us += 1'000;
+    const Arrival a{m.payload, m.header.send_time_us, now_us, 0, PartyOfSender(m.header.sender)};
+    plant.OnMessage(a);
+    vision.OnMessage(a);
+    radio.OnMessage(a);
+    leader.OnMessage(a);
+    follower.OnMessage(a);
+    Outbox out;
+    plant.Step(now_us, &out);
+    vision.Tick(now_us, &out);
+    radio.Tick(CoreTime::Exact(now_us), &out);
+  }
+};
+
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace drhc::wire;
+  static Consumers consumers;
   // Fresh decoders per input: a static one would remember the corpus's
   // sequence numbers and reject most mutations as replays before the payload
   // parser runs, and a crash would depend on the inputs before it.
   Decoder plain;
   Decoder keyed(DecoderConfig{Key{}, {}});
-  const std::span<const std::uint8_t> d(data, size);
-  plain.Decode(d);
-  keyed.Decode(d);
+  std::vector<std::uint8_t> d(data, data + size);
+  if (d.size() >= kHeaderSize + kCrcSize) {
+    std::uint16_t payload_size;
+    std::memcpy(&payload_size, d.data() + 32, sizeof payload_size);  // little-endian hosts
+    const std::size_t body_end = kHeaderSize + payload_size;
+    if (body_end + kCrcSize <= d.size()) {
+      const std::uint32_t crc = Crc32c(std::span(d.data(), body_end));
+      std::memcpy(d.data() + body_end, &crc, sizeof crc);
+    }
+  }
+  const std::span<const std::uint8_t> bytes(d.data(), d.size());
+  if (const auto m = plain.Decode(bytes)) consumers.Consume(*m);
+  if (const auto m = keyed.Decode(bytes)) consumers.Consume(*m);
   return 0;
 }
