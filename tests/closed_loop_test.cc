@@ -103,6 +103,7 @@ TEST(ClosedLoopTest, FlatParameterizationTracksTheCircleWithTheNominalPlant) {
 TEST(ClosedLoopTest, ControllerFallsBackThenGoesNeutralWhenSolvesFail) {
   CaseOptions opt;
   ControllerConfig c = WheeledCircleController(opt);
+  c.solver.time_budget_s = 0.0;  // the good solves must not depend on the machine's speed
   RhcController<WheeledModel> ok(WheeledModel(), c);
   StepContext ctx;
   ctx.reference = PositionStateReference(ThesisCircle76(), WheeledModel::kNx);

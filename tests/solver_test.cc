@@ -65,9 +65,13 @@ class OnACircle : public TwoVariablesOneConstraint {
 // (ipopt_dense_linear_solver.h) and MUMPS.
 class SolverTest : public ::testing::TestWithParam<IpoptLinearSolver> {
  protected:
+  // What a solve converges to, not how fast: no wall-clock budget (the
+  // budget has its own test), so a slow machine or an instrumented build
+  // (scripts/sanitize) gets the same answers.
   SolverOptions Options() const {
     SolverOptions o;
     o.ipopt_linear_solver = GetParam();
+    o.time_budget_s = 0.0;
     return o;
   }
 };

@@ -28,7 +28,11 @@ void DenseLmSolver::Resize(int n, int m) {
   J_trial_.resize(m, n);
   H_.resize(n, n);
   A_.resize(n, n);
-  llt_ = Eigen::LLT<Eigen::MatrixXd>(n);
+  // Sizes the factor's storage once (later computes reuse it). Factoring the
+  // identity, not assigning LLT(n): Eigen's sized constructor leaves the
+  // factor's status uninitialised, which UBSan reports when it is copied.
+  A_.setIdentity();
+  llt_.compute(A_);
 }
 
 void DenseLmSolver::Solve(const LeastSquaresNlp& nlp, const WarmStart& start,
