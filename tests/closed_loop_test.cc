@@ -13,10 +13,14 @@ namespace {
 
 // The closed-loop assertions use a fixed t_c of 10 ms (about five times the
 // measured median step) so that a loaded test machine cannot change them.
+// A fixed modeled compute delay, and, as in lockstep, no wall-clock budget:
+// the run then does not depend on the machine's speed (or on an
+// instrumented build's, scripts/sanitize).
 CaseOptions Fixed() {
   CaseOptions opt;
   opt.measured_compute_delay = false;
   opt.fixed_compute_delay_s = 0.01;
+  opt.time_budget_s = 0.0;
   return opt;
 }
 

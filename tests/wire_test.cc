@@ -107,7 +107,9 @@ TEST(WireTest, PayloadTimesFarFromTheirStampAreRejected) {
                                     cmd,
                                     Actuation{2, far, {1.0}},
                                     TimeSyncReply{1, 300, 200},
-                                    TimeSyncReply{1, 0, kMaxStampSkewUs + 1}};
+                                    TimeSyncReply{1, 0, kMaxStampSkewUs + 1},
+                                    // found by the fuzzer: t3 − t2 overflowed int64
+                                    TimeSyncReply{1, -6765814015194038270, 7205759405409697823}};
   for (const Payload& p : bad) {
     EXPECT_FALSE(dec.Decode(enc.Encode(p, now))) << "type " << int(TypeOf(p));
     EXPECT_EQ(dec.last_reject(), Reject::kBadField) << "type " << int(TypeOf(p));

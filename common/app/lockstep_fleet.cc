@@ -146,7 +146,9 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
       radio.Tick(CoreTime::Exact(t), &box);
       send(Party::Radio(), std::move(box));
     }
-    for (auto& [id, n] : nodes) {
+    for (auto& entry : nodes) {  // not a structured binding: lambdas capture these
+      const int id = entry.first;
+      LockstepNode& n = entry.second;
       if (t >= 0 && t % period_us == 0) n.due = t;
       if (!n.due || t < n.busy_until) continue;
       const std::int64_t t_s = *n.due;
@@ -165,7 +167,8 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
           n.core);
     }
     if (t >= 0 && t % kNeighbourWatchdogUs == 0) {  // the neighbour watchdog, as the node's
-      for (auto& [id, n] : nodes) {
+      for (auto& entry : nodes) {  // not a structured binding: the lambda captures it
+        LockstepNode& n = entry.second;
         std::visit(
             [&](auto& core) {
               for (const std::string& line : core->Changes(t)) *n.out << line << '\n';
@@ -182,7 +185,9 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
     send(Party::Vision(), std::move(frames));
   }
   result.radio_lost = radio.frames_lost();
-  for (auto& [id, n] : nodes) {
+  for (auto& entry : nodes) {  // not a structured binding: lambdas capture these
+    const int id = entry.first;
+    LockstepNode& n = entry.second;
     std::visit(
         [&](auto& core) {
           const NodeSummary s = core->summary();

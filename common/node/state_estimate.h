@@ -168,7 +168,10 @@ class StateEstimator {
   void OnMeasurement(const wire::Measurement& m) {
     if (latest_ && m.capture_time_us <= latest_->time_us) return;
     const State z = StateFromCamera(model_, m);
-    if (!filter_.enabled || !latest_) {
+    // After a gap longer than kMaxGapUs (the camera was stopped) the filter
+    // starts over from this measurement: predicting across the gap costs a
+    // step per millisecond of it and is worth nothing.
+    if (!filter_.enabled || !latest_ || m.capture_time_us - latest_->time_us > kMaxGapUs) {
       if (filter_.enabled) StartFilter();
       SetLatest(m.capture_time_us, z);
       return;
@@ -182,7 +185,7 @@ class StateEstimator {
   // prediction from the last one missed it.
   void OnExactState(const State& x, std::int64_t time_us) {
     if (latest_ && time_us <= latest_->time_us) return;
-    if (disturbance_ && latest_) {
+    if (disturbance_ && latest_ && time_us - latest_->time_us <= kMaxGapUs) {
       CorrectExact(x, Predict(*latest_, time_us, &P_));
     } else if (disturbance_) {
       StartFilter();
@@ -349,6 +352,8 @@ class StateEstimator {
   }
 
   static constexpr std::int64_t kStepUs = 1000;  // prediction step
+  // Longest gap between two measurements the filter predicts across, µs.
+  static constexpr std::int64_t kMaxGapUs = 1'000'000;
 
   Model model_;
   bool compensate_;

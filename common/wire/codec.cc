@@ -323,7 +323,10 @@ bool TimesPlausible(const Payload& payload, std::int64_t send_time_us) {
   if (const auto* m = std::get_if<Actuation>(&payload)) return near(m->time_us);
   if (const auto* m = std::get_if<TimeSyncReply>(&payload)) {
     // The master's receive and send times: in order, the turnaround short.
-    return m->t3_us >= m->t2_us && m->t3_us - m->t2_us <= kMaxStampSkewUs;
+    // (Unsigned: t3 − t2 of any two int64 values must not overflow.)
+    return m->t3_us >= m->t2_us &&
+           static_cast<std::uint64_t>(m->t3_us) - static_cast<std::uint64_t>(m->t2_us) <=
+               static_cast<std::uint64_t>(kMaxStampSkewUs);
   }
   return true;  // t1 of a request is the client's local time; beacons, pings
 }

@@ -24,8 +24,10 @@ namespace {
 using namespace drhc;
 
 // The cores of a mixed-reality fleet (camera and radio for vehicle 1, two
-// simulated followers), built once: a consumer's state lives as long as its
-// process does, so it is fuzzed as it would be.
+// simulated followers). A consumer's state lives as long as its process
+// does, so it is kept across inputs, for 10 000 of them at a time: a run's
+// summaries (every plan's delay, every step) grow with it, and libFuzzer
+// would otherwise stop at its memory limit.
 struct Consumers {
   Scenario sc = LoadScenario(DRHC_SCENARIO_DIR "/wheeled_formation_3_mixed_a.yaml");
   PlantCore plant{sc.testbed, nullptr};
@@ -54,7 +56,9 @@ struct Consumers {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace drhc::wire;
-  static Consumers consumers;
+  static std::unique_ptr<Consumers> consumers;
+  static int inputs = 0;
+  if (!consumers || ++inputs % 10'000 == 0) consumers = std::make_unique<Consumers>();
   // Fresh decoders per input: a static one would remember the corpus's
   // sequence numbers and reject most mutations as replays before the payload
   // parser runs, and a crash would depend on the inputs before it.
@@ -71,7 +75,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   }
   const std::span<const std::uint8_t> bytes(d.data(), d.size());
-  if (const auto m = plain.Decode(bytes)) consumers.Consume(*m);
-  if (const auto m = keyed.Decode(bytes)) consumers.Consume(*m);
+  if (const auto m = plain.Decode(bytes)) consumers->Consume(*m);
+  if (const auto m = keyed.Decode(bytes)) consumers->Consume(*m);
   return 0;
 }

@@ -9,6 +9,14 @@
 namespace drhc {
 namespace {
 
+// The case's choices of backend and Ipopt path, and its budget if it sets one.
+void ApplySolverOptions(const CaseOptions& opt, SolverOptions* s) {
+  s->backend = opt.backend;
+  s->ipopt_linear_solver = opt.ipopt_linear_solver;
+  s->ipopt_mu_oracle = opt.ipopt_mu_oracle;
+  if (opt.time_budget_s) s->time_budget_s = *opt.time_budget_s;
+}
+
 ClosedLoopConfig LoopConfig(const CaseOptions& opt, double default_duration_s) {
   ClosedLoopConfig c;
   c.duration_s = opt.duration_s > 0.0 ? opt.duration_s : default_duration_s;
@@ -110,9 +118,7 @@ CaseResult RunHovercraftObstacle(const CaseOptions& opt) {
   const HovercraftParams nominal;
   ClosedLoop<HovercraftModel> loop(LoopConfig(opt, 19.0), context);
   ControllerConfig c = HovercraftObstacleController(opt);
-  c.solver.backend = opt.backend;
-  c.solver.ipopt_linear_solver = opt.ipopt_linear_solver;
-  c.solver.ipopt_mu_oracle = opt.ipopt_mu_oracle;
+  ApplySolverOptions(opt, &c.solver);
   loop.AddVehicle(HovercraftModel(PerturbWithinBounds(nominal, opt.seed)), HovercraftModel(nominal),
                   c,
                   (HovercraftModel::State() << 0, 0, 0, start.x(), start.y(), heading).finished());
@@ -166,9 +172,7 @@ FollowerCase RunFollowerOnCircle(const CaseOptions& opt, int neighbours, double 
   out.geometry = FollowerOnCircle(neighbours);
   const FollowerGeometry& g = out.geometry;
   ControllerConfig cfg = WheeledFollowerController(g.r_ij);
-  cfg.solver.backend = opt.backend;
-  cfg.solver.ipopt_linear_solver = opt.ipopt_linear_solver;
-  cfg.solver.ipopt_mu_oracle = opt.ipopt_mu_oracle;
+  ApplySolverOptions(opt, &cfg.solver);
   ClosedLoop<WheeledModel> loop(LoopConfig(opt, 30.0),
                                 [tracks = g.neighbours](int, double, const std::vector<Plan>&) {
                                   StepContext ctx;

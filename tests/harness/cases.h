@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <ostream>
 #include <string>
 
@@ -31,6 +32,9 @@ struct CaseOptions : PresetOptions {
   SolverBackend backend = SolverBackend::kIpopt;
   IpoptLinearSolver ipopt_linear_solver = IpoptLinearSolver::kDense;
   IpoptMuOracle ipopt_mu_oracle = IpoptMuOracle::kProbing;
+  // The solver's wall-clock budget, where the case sets it (the hovercraft
+  // obstacle and follower cases); none: the preset's.
+  std::optional<double> time_budget_s;
   std::function<std::int64_t()> allocations;  // ClosedLoopConfig::allocations
   decltype(ClosedLoopConfig::on_step) on_step;  // ClosedLoopConfig::on_step
 };
