@@ -120,17 +120,23 @@ TEST(CoresTest, RadioLogsEveryCommandAndCountsTheInvalidOnes) {
   EXPECT_NE(commands.str().find("2000,7,0,0\n"), std::string::npos) << commands.str();
 }
 
+// Vehicle 1's Command: 3 V on both inputs for 2 s (start_us set by the caller).
+wire::Command ThreeVoltsForVehicleOne() {
+  wire::Command c;
+  c.vehicle = 1;
+  c.dt_us = 20'000;
+  c.num_inputs = 2;
+  c.inputs.assign(100, 3.0f);
+  return c;
+}
+
 // A radio whose process lost global time: every channel neutral at once, no
 // command counts (its age cannot be checked), and once sync returns it
 // re-arms only after K fresh commands.
 TEST(CoresTest, AnUnsyncedRadioSendsNeutralAndTakesNoCommands) {
   const Scenario sc = Load("testbed_wheeled");
   RadioCore radio(sc.testbed, nullptr, nullptr);
-  wire::Command c;
-  c.vehicle = 1;
-  c.dt_us = 20'000;
-  c.num_inputs = 2;
-  c.inputs.assign(100, 3.0f);
+  wire::Command c = ThreeVoltsForVehicleOne();
   const auto volts = [](const Outbox& out) {
     return std::get<wire::Actuation>(out.at(0).payload).voltages[0];
   };
@@ -197,11 +203,7 @@ TEST(CoresTest, APlantReceiverHoldsNeutralWhenRadioFramesStop) {
 TEST(CoresTest, RadioTakesAVehiclesCommandsOnlyFromThatVehiclesNode) {
   const Scenario sc = Load("testbed_wheeled");
   RadioCore radio(sc.testbed, nullptr, nullptr);
-  wire::Command c;
-  c.vehicle = 1;
-  c.dt_us = 20'000;
-  c.num_inputs = 2;
-  c.inputs.assign(100, 3.0f);
+  wire::Command c = ThreeVoltsForVehicleOne();
   // Forged: vehicle 1's commands from node 2, from the plant's sender id and
   // from an unknown sender, each often enough to arm a channel.
   const std::optional<Party> forgers[] = {Party::Node(2), Party::Plant(), std::nullopt};
