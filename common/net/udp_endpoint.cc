@@ -27,14 +27,14 @@ void UdpEndpoint::Send(const wire::Payload& payload, std::int64_t send_time_us,
   }
 }
 
-bool UdpEndpoint::Emit(const wire::Payload& payload, std::vector<std::uint8_t> bytes,
+bool UdpEndpoint::Emit(const wire::Payload& payload, const std::vector<std::uint8_t>& bytes,
                        std::int64_t send_time_us, const udp::endpoint& to) {
   if (faults_ == nullptr || !faults_->active()) return Transmit(bytes, to);
   const FaultOutcome f = faults_->Decide(KindOf(payload), send_time_us,
                                          to.address().to_string() + ":" + std::to_string(to.port()));
   if (f.fate != FaultOutcome::Fate::kSent) return true;  // lost on the link, not here
   for (int k = 0; k < f.copies; ++k) {
-    std::vector<std::uint8_t> copy = k + 1 < f.copies ? bytes : std::move(bytes);
+    std::vector<std::uint8_t> copy = bytes;  // only a faulted datagram is copied
     if (f.corrupt[k]) faults_->Corrupt(&copy);
     if (f.extra_delay_us[k] <= 0) {
       Transmit(copy, to);

@@ -65,7 +65,7 @@ class UdpEndpoint {
   void Receive();
   bool Transmit(const std::vector<std::uint8_t>& bytes, const udp::endpoint& to);
   // Through the fault layer, if any, then Transmit.
-  bool Emit(const wire::Payload& payload, std::vector<std::uint8_t> bytes,
+  bool Emit(const wire::Payload& payload, const std::vector<std::uint8_t>& bytes,
             std::int64_t send_time_us, const udp::endpoint& to);
 
   udp::socket socket_;
