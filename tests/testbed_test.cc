@@ -149,6 +149,37 @@ TEST(VisionTest, FiniteDifferencesOfAKnownMotionAreCorrect) {
   }
 }
 
+TEST(VisionTest, ATruthGapMakesNoFramesInsideIt) {
+  // A second of truth, then none for 10 s (the plant stopped, or a Truth's
+  // time jumped), then a second more: the camera makes no frame inside the
+  // gap, and the first frames after it are not differenced across it.
+  VisionConfig cfg;
+  cfg.sigma_position_m = 0.0;
+  cfg.sigma_angle_rad = 0.0;
+  VisionEmulator cam(cfg);
+  std::vector<VisionFrame> frames;
+  auto feed = [&](std::int64_t from_us, std::int64_t to_us) {
+    for (std::int64_t t = from_us; t <= to_us; t += 10'000) {
+      const double s = t * 1e-6;
+      cam.AddTruth(t, {0.2 * s, 0.0, 0.0});
+      for (const VisionFrame& f : cam.Poll(t)) frames.push_back(f);
+    }
+  };
+  feed(0, 1'000'000);
+  const std::size_t before = frames.size();
+  feed(11'000'000, 12'000'000);
+  EXPECT_EQ(cam.truth_gaps(), 1u);
+  ASSERT_GT(frames.size(), before + 15);
+  for (const VisionFrame& f : frames) {
+    EXPECT_TRUE(f.capture_us <= 1'000'000 || f.capture_us > 11'000'000) << f.capture_us;
+    EXPECT_NEAR(f.velocity.x, 0.2, 1e-9);  // never (x after − x before) / dt
+  }
+  // Nor is a huge jump a flood: one truth 1e12 µs later makes no frames at all
+  // until the next brackets a frame instant.
+  cam.AddTruth(1'000'000'000'000, {});
+  EXPECT_LT(cam.frames_captured(), 100u);
+}
+
 RadioConfig TestRadio() {
   RadioConfig c;
   c.neutral_v = Eigen::Vector2d(0.5, -0.5);  // neutral need not be 0 V

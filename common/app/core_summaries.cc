@@ -81,7 +81,8 @@ nlohmann::json SyncJson(const SyncHealth& h) {
 nlohmann::json VisionSummaryJson(const VisionCore& vision) {
   return {{"cameras", vision.cameras()},
           {"frames_captured", vision.frames_captured()},
-          {"frames_dropped", vision.frames_dropped()}};
+          {"frames_dropped", vision.frames_dropped()},
+          {"truth_gaps", vision.truth_gaps()}};
 }
 
 nlohmann::json RadioSummaryJson(const RadioCore& radio) {

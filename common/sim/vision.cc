@@ -30,6 +30,16 @@ VisionEmulator::VisionEmulator(VisionConfig cfg)
 
 void VisionEmulator::AddTruth(std::int64_t time_us, const Pose& pose) {
   if (!truth_.empty() && time_us <= truth_.back().first) return;  // out of order: ignore
+  if (!truth_.empty() && time_us - truth_.back().first > kMaxTruthGapUs) {
+    // The scene was not seen in between (the plant or the link stopped, or the
+    // truth's time jumped): no frames are made up across the gap, and the
+    // velocity differences start over. Filling it would also cost a frame per
+    // 40 ms of however long the gap claims to be.
+    ++truth_gaps_;
+    truth_.clear();
+    noisy_.clear();
+    next_capture_us_.reset();
+  }
   truth_.emplace_back(time_us, pose);
   if (!next_capture_us_) next_capture_us_ = (time_us / period_us_ + 1) * period_us_;
   CaptureDue();

@@ -44,12 +44,16 @@ class VisionEmulator {
  public:
   explicit VisionEmulator(VisionConfig cfg);
 
-  // Truth samples of one vehicle in time order (any rate above 25 Hz).
+  // Truth samples of one vehicle in time order (any rate above 25 Hz). Two
+  // samples more than kMaxTruthGapUs apart are not interpolated between: the
+  // frames restart after the later one (counted in truth_gaps()).
+  static constexpr std::int64_t kMaxTruthGapUs = 500'000;
   void AddTruth(std::int64_t time_us, const Pose& pose);
   // Frames released up to now_us, in capture order, each exactly once.
   std::vector<VisionFrame> Poll(std::int64_t now_us);
   std::uint64_t frames_dropped() const { return dropped_; }
   std::uint64_t frames_captured() const { return captured_; }
+  std::uint64_t truth_gaps() const { return truth_gaps_; }
 
  private:
   void CaptureDue();
@@ -63,7 +67,7 @@ class VisionEmulator {
   std::vector<std::pair<std::int64_t, Pose>> noisy_;  // last two noisy captures
   std::deque<VisionFrame> pending_;
   std::int64_t last_release_us_ = INT64_MIN;
-  std::uint64_t dropped_ = 0, captured_ = 0;
+  std::uint64_t dropped_ = 0, captured_ = 0, truth_gaps_ = 0;
 };
 
 }  // namespace drhc

@@ -794,8 +794,7 @@ struct ValidationLayout {
 };
 template <>
 struct ValidationLayout<MotorModel> {
-  static constexpr bool kHasPosition = false;
-  static constexpr PositionIndex kPos{MotorModel::kPhi, MotorModel::kPhi};
+  static constexpr bool kHasPosition = false;  // so no kPos: it is never read
   static constexpr int kTheta = MotorModel::kPhi;
 };
 

@@ -55,4 +55,10 @@ std::uint64_t VisionCore::frames_dropped() const {
   return n;
 }
 
+std::uint64_t VisionCore::truth_gaps() const {
+  std::uint64_t n = 0;
+  for (const auto& [id, cam] : cameras_) n += cam.emulator.truth_gaps();
+  return n;
+}
+
 }  // namespace drhc

@@ -29,6 +29,7 @@ class VisionCore {
   std::size_t cameras() const { return cameras_.size(); }
   std::uint64_t frames_captured() const;
   std::uint64_t frames_dropped() const;
+  std::uint64_t truth_gaps() const;  // see VisionEmulator::AddTruth
 
  private:
   struct Camera {
