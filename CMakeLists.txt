@@ -40,6 +40,7 @@ include_directories(${CMAKE_SOURCE_DIR})
 
 add_subdirectory(common)
 add_subdirectory(lockstep)
+add_subdirectory(closed_loop_cost)
 add_subdirectory(node)
 add_subdirectory(clock_master)
 add_subdirectory(comm_probe)

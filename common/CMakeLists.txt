@@ -1,4 +1,5 @@
 add_library(common
+  app/closed_loop_cost.cc
   app/core_summaries.cc
   app/lockstep_fleet.cc
   app/process_driver.cc
@@ -28,6 +29,7 @@ add_library(common
   rhc/flat_wheeled.cc
   rhc/plan.cc
   rhc/presets.cc
+  rhc/joint_problem.cc
   rhc/problem.cc
   rhc/reference.cc
   sim/plant.cc

@@ -70,7 +70,10 @@ int main(int argc, char** argv) {
               << "lockstep: node steps " << r.steps << ", missed deadlines " << r.missed
               << ", datagrams " << r.datagrams << ", radio frames lost " << r.radio_lost << "\n"
               << "lockstep: solver wall time per step on this machine: p50 " << pct(0.5)
-              << " ms, p99 " << pct(0.99) << " ms (the run itself used the modeled t_c)\n";
+              << " ms, p99 " << pct(0.99) << " ms"
+              << (sc.mode == FleetMode::kCentralized
+                      ? " (the centralized step's compute time is this measured one)\n"
+                      : " (the run itself used the modeled t_c)\n");
     std::ofstream w(std::filesystem::path(out_dir) / "wall_clock.yaml");
     w << "# The solver's wall time per step during the lockstep run (not reproducible;\n"
          "# the run used the modeled compute time, logged as solve_ms)\n"

@@ -18,12 +18,16 @@ does not apply. Ground truth is the plant log; t ≥ 0 is the experiment.
 import csv
 import json
 import math
+import os
 import pathlib
+import subprocess
 
 import numpy as np
 import yaml
 
 FINAL_WINDOW_S = 5.0  # formation_error_final_m: mean over the last 5 s
+# The executables: build/bin, or DRHC_BIN (as scripts/experiment).
+BIN = pathlib.Path(os.environ.get("DRHC_BIN", pathlib.Path(__file__).resolve().parent.parent / "build" / "bin"))
 
 
 def _pct(values, q):
@@ -120,6 +124,25 @@ def _tracking(run, from_s):
     return math.sqrt(float(np.mean(sq))) if sq else None
 
 
+def _closed_loop_cost(run):
+    """Every vehicle's cost functional on the ground truth over the experiment
+    (build/bin/closed_loop_cost, the solver's own cost terms; see
+    common/app/closed_loop_cost.h): {total, beyond_thesis, by_vehicle,
+    by_term}; None without the run's scenario.yaml or plant log."""
+    scenario, plant = run.dir / "scenario.yaml", run.dir / run.plant_log
+    if not scenario.exists() or not plant.exists():
+        return None
+    exe = BIN / "closed_loop_cost"
+    if not exe.exists():
+        raise FileNotFoundError(f"{exe}: missing: build first (scripts/bootstrap)")
+    out = subprocess.run([str(exe), "--scenario", str(scenario), "--plant", str(plant),
+                          "--from", "0", "--to", str(run.duration)],
+                         capture_output=True, text=True)
+    if out.returncode != 0:
+        raise RuntimeError(f"closed_loop_cost failed on {run.dir}: {out.stderr.strip()}")
+    return json.loads(out.stdout)
+
+
 def _master_offset(run):
     """clock_master's global − monotonic offset (µs), from its summary."""
     return run.summaries.get("clock_master", {}).get("global_minus_monotonic_us")
@@ -159,9 +182,12 @@ def compute_metrics(run):
         errs = [abs(float(r["clock_offset_us"]) - truth_offset) for rs in run.rx.values() for r in rs]
         if errs:
             sync = {"p50": _pct(errs, 0.5), "p99": _pct(errs, 0.99)}
-    sent = sum(len(run.nodes[v]) * sum(1 for w in run.fleet.values()
-                                       for n in w["neighbours"] if int(n["id"]) == v)
-               for v in run.fleet)
+    fleet_mode = run.facts.get("mode", "decentralized")
+    # A centralized run sends no StatePlans: its one controller has them all.
+    sent = 0 if fleet_mode == "centralized" else sum(
+        len(run.nodes[v]) * sum(1 for w in run.fleet.values()
+                                for n in w["neighbours"] if int(n["id"]) == v)
+        for v in run.fleet)
     rejected = sum(run.summaries.get(f"node_{v}", {}).get("datagrams", {}).get("rejected", 0)
                    for v in run.fleet)
     accepted = len(delays)
@@ -180,6 +206,7 @@ def compute_metrics(run):
     return {
         "scenario": run.info.get("scenario", run.dir.name),
         "mode": mode,
+        "fleet_mode": fleet_mode,
         "duration_s": run.duration,
         "vehicles": len(run.fleet),
         "steps": len(rows),
@@ -192,6 +219,7 @@ def compute_metrics(run):
         "min_obstacle_clearance_m": clearance,
         "angle_error_max_after_5s_rad": angle_error,
         "min_separation_m": separation,
+        "closed_loop_cost": _closed_loop_cost(run),
         "solve_ms": {"p50": _pct(solve, 0.5), "p99": _pct(solve, 0.99),
                      "max": max(solve) if solve else None},
         "deadline_misses": sum(int(rs[-1]["missed"]) for rs in run.nodes.values() if rs),
@@ -368,7 +396,8 @@ def write_report(run_dir):
     (run.dir / "metrics.json").write_text(json.dumps(metrics, indent=2, sort_keys=False) + "\n")
     plots = _plots(run, metrics)
     m = metrics
-    lines = [f"# {m['scenario']} ({m['mode']})", "",
+    clc = m["closed_loop_cost"]
+    lines = [f"# {m['scenario']} ({m['mode']}, {m['fleet_mode']})", "",
              f"Re-run: `{run.info.get('command', 'scripts/experiment ' + m['scenario'])}`", "",
              "| metric | value |", "|---|---|",
              f"| duration | {m['duration_s']} s, {m['vehicles']} vehicles, {m['steps']} node steps |",
@@ -380,6 +409,8 @@ def write_report(run_dir):
              f"| min obstacle clearance | {_fmt(m['min_obstacle_clearance_m'], 1, ' m')} |",
              f"| max angle error after 5 s (angle-only runs) | {_fmt(m['angle_error_max_after_5s_rad'], 1, ' rad')} |",
              f"| min separation between vehicles | {_fmt(m['min_separation_m'], 1, ' m')} |",
+             f"| closed-loop cost (the thesis's terms on the ground truth) | "
+             f"{_fmt(clc['total'] if clc else None, 1, '', 4)} |",
              f"| solve time p50 / p99 / max | {_fmt(m['solve_ms']['p50'], 1, ' ms')} / "
              f"{_fmt(m['solve_ms']['p99'], 1, ' ms')} / {_fmt(m['solve_ms']['max'], 1, ' ms')} |",
              f"| deadline misses / solver failures | {m['deadline_misses']} / {m['solver_failures']} |",
@@ -397,7 +428,12 @@ def write_report(run_dir):
         for k, e in m["formation_edges"].items():
             lines.append(f"| {k} | {e['r_ij_m']} m | {_fmt(e['rms_m'], 100, ' cm')} | {_fmt(e['final_m'], 100, ' cm')} |")
         lines.append("")
-    if m["mode"] == "lockstep":
+    if m["mode"] == "lockstep" and m["fleet_mode"] == "centralized":
+        lines += ["In lockstep the centralized controller's step time is its joint solve's "
+                  "wall time on this machine (there is no fitted compute model for a joint "
+                  "problem), so this run is not reproducible to the step. The clock is exact, "
+                  "so there is no sync error.", ""]
+    elif m["mode"] == "lockstep":
         lines += ["In lockstep the solve time is the modeled compute time the run charged "
                   "(`lockstep` in the scenario); Ipopt's wall time on this machine is in "
                   "`wall_clock.yaml`. The clock is exact, so there is no sync error.", ""]

@@ -9,6 +9,7 @@
 
 #include "common/app/core_summaries.h"
 #include "common/link/seeded_network.h"
+#include "common/node/central_core.h"
 #include "common/node/node_core.h"
 #include "common/testbed/plant_core.h"
 #include "common/testbed/radio_core.h"
@@ -20,6 +21,19 @@ namespace {
 template <class M>
 using NodePtr = std::unique_ptr<NodeCore<M>>;
 using AnyNode = std::variant<NodePtr<WheeledModel>, NodePtr<HovercraftModel>, NodePtr<AngleModel>>;
+template <class M>
+using CentralPtr = std::unique_ptr<CentralCore<M>>;
+using AnyCentral = std::variant<std::monostate, CentralPtr<WheeledModel>, CentralPtr<HovercraftModel>>;
+
+// The centralized controller of a fleet.mode: centralized run, scheduled as
+// a node is (due, busy_until), with its compute time measured: a joint solve
+// has no fitted compute model, and its growth with the fleet is the point.
+struct LockstepCentral {
+  AnyCentral core;
+  std::optional<std::int64_t> due;
+  std::int64_t busy_until = INT64_MIN;
+  int first_id = 0;  // the party its Commands leave from
+};
 
 struct LockstepNode {
   std::unique_ptr<std::ofstream> log, rx_log, out;
@@ -78,6 +92,8 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
   RadioCore radio(cfg, &radio_log, &commands_log);
 
   std::map<int, LockstepNode> nodes;
+  LockstepCentral central;
+  const bool centralized = sc.mode == FleetMode::kCentralized;
   for (const FleetVehicle& v : sc.vehicles) {
     LockstepNode& n = nodes[v.id];
     const std::string name = "node_" + std::to_string(v.id);
@@ -87,6 +103,10 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
     const bool dense = v.controller.solver.backend == SolverBackend::kDenseLm;
     n.compute_base_s = dense ? ls.dense_compute_base_s : ls.compute_base_s;
     n.compute_per_iteration_s = dense ? ls.dense_compute_per_iteration_s : ls.compute_per_iteration_s;
+    if (centralized) {
+      *n.rx_log << kNodeRxLogHeader << '\n';  // no StatePlans: the header only
+      continue;
+    }
     VisitNodeModel(v.model, [&]<class M>(std::type_identity<M>) {
       auto core = std::make_unique<NodeCore<M>>(NodeConfigOf(sc, v.id), n.log.get(), n.rx_log.get());
       // The wall time of a virtual-time run says nothing about the run and is
@@ -95,6 +115,37 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
       n.core = std::move(core);
     });
   }
+
+  if (centralized) {
+    std::vector<NodeConfig> configs;
+    std::vector<std::ostream*> logs;
+    for (const FleetVehicle& v : sc.vehicles) {
+      configs.push_back(NodeConfigOf(sc, v.id));
+      logs.push_back(nodes.at(v.id).log.get());
+    }
+    central.first_id = sc.vehicles.front().id;
+    if (sc.vehicles.front().model == ModelKind::kWheeled) {
+      central.core = std::make_unique<CentralCore<WheeledModel>>(configs, logs);
+    } else {
+      central.core = std::make_unique<CentralCore<HovercraftModel>>(configs, logs);
+    }
+  }
+  // Every vehicle's node core: its own, or its place in the central core.
+  const auto each_node = [&](const auto& fn) {
+    if (centralized) {
+      std::visit(
+          [&](auto& c) {
+            if constexpr (!std::is_same_v<std::decay_t<decltype(c)>, std::monostate>) {
+              for (int m = 0; m < c->size(); ++m) fn(sc.vehicles[m].id, c->node(m));
+            }
+          },
+          central.core);
+      return;
+    }
+    for (auto& entry : nodes) {
+      std::visit([&](auto& core) { fn(entry.first, *core); }, entry.second.core);
+    }
+  };
 
   // The link: envelopes from one party, in the order it emitted them.
   const auto send = [&](const Party& from, Outbox&& box) {
@@ -118,6 +169,14 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
     }
     LockstepNode& n = nodes.at(d.to.node);
     ++n.accepted;
+    if (centralized) {
+      std::visit(
+          [&](auto& c) {
+            if constexpr (!std::is_same_v<std::decay_t<decltype(c)>, std::monostate>) c->OnMessage(a);
+          },
+          central.core);
+      return;
+    }
     std::visit([&](auto& core) { core->OnMessage(a); }, n.core);
   };
 
@@ -146,7 +205,28 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
       radio.Tick(CoreTime::Exact(t), &box);
       send(Party::Radio(), std::move(box));
     }
+    if (centralized) {
+      if (t >= 0 && t % period_us == 0) central.due = t;
+      if (central.due && t >= central.busy_until) {
+        const std::int64_t t_s = *central.due;
+        central.due.reset();
+        std::visit(
+            [&](auto& c) {
+              if constexpr (!std::is_same_v<std::decay_t<decltype(c)>, std::monostate>) {
+                Outbox box = c->Step(t_s, t, [&](const StepResult& r) {
+                  result.wall_solve_ms.push_back(r.solve.solve_time_s * 1e3);
+                  central.busy_until = t + std::max<std::int64_t>(
+                                               1, std::llround(r.solve.solve_time_s * 1e6));
+                  return central.busy_until;
+                });
+                send(Party::Node(central.first_id), std::move(box));
+              }
+            },
+            central.core);
+      }
+    }
     for (auto& entry : nodes) {  // not a structured binding: lambdas capture these
+      if (centralized) break;
       const int id = entry.first;
       LockstepNode& n = entry.second;
       if (t >= 0 && t % period_us == 0) n.due = t;
@@ -167,14 +247,9 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
           n.core);
     }
     if (t >= 0 && t % kNeighbourWatchdogUs == 0) {  // the neighbour watchdog, as the node's
-      for (auto& entry : nodes) {  // not a structured binding: the lambda captures it
-        LockstepNode& n = entry.second;
-        std::visit(
-            [&](auto& core) {
-              for (const std::string& line : core->Changes(t)) *n.out << line << '\n';
-            },
-            n.core);
-      }
+      each_node([&](int id, auto& core) {
+        for (const std::string& line : core.Changes(t)) *nodes.at(id).out << line << '\n';
+      });
     }
     Outbox truth;
     plant.Step(t, &truth);
@@ -185,22 +260,16 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
     send(Party::Vision(), std::move(frames));
   }
   result.radio_lost = radio.frames_lost();
-  for (auto& entry : nodes) {  // not a structured binding: lambdas capture these
-    const int id = entry.first;
-    LockstepNode& n = entry.second;
-    std::visit(
-        [&](auto& core) {
-          const NodeSummary s = core->summary();
-          wire::DecodeStats counts;
-          counts.accepted = n.accepted;
-          *n.out << NodeSummaryLines(s, counts);
-          WriteSummary(dir / ("node_" + std::to_string(id) + ".summary.json"),
-                       NodeSummaryJson(s, counts));
-          result.steps += s.steps;
-          result.missed += s.missed;
-        },
-        n.core);
-  }
+  each_node([&](int id, auto& core) {
+    LockstepNode& n = nodes.at(id);
+    const NodeSummary s = core.summary();
+    wire::DecodeStats counts;
+    counts.accepted = n.accepted;
+    *n.out << NodeSummaryLines(s, counts);
+    WriteSummary(dir / ("node_" + std::to_string(id) + ".summary.json"), NodeSummaryJson(s, counts));
+    result.steps += s.steps;
+    result.missed += s.missed;
+  });
   WriteSummary(dir / "plant_sim.summary.json", PlantSummaryJson(plant));
   WriteSummary(dir / "vision_emulator.summary.json", VisionSummaryJson(vision));
   WriteSummary(dir / "radio_bridge.summary.json", RadioSummaryJson(radio));

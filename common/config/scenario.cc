@@ -183,6 +183,10 @@ void ApplyOverrides(const ConfigNode& v, ModelKind model, ControllerConfig* c) {
 
 }  // namespace
 
+std::string ToString(FleetMode m) {
+  return m == FleetMode::kCentralized ? "centralized" : "decentralized";
+}
+
 std::string ToString(FaultEvent::Action a) {
   switch (a) {
     case FaultEvent::Action::kKill:
@@ -487,6 +491,23 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
       if (!s.Find(n)) {
         vs[i]["neighbours"][j].Fail(
             "id", "unknown vehicle " + std::to_string(n) + " (not in fleet.vehicles)");
+      }
+    }
+  }
+  s.mode = Choice(fleet, "mode", FleetMode::kDecentralized,
+                  {{"decentralized", FleetMode::kDecentralized},
+                   {"centralized", FleetMode::kCentralized}});
+  if (s.mode == FleetMode::kCentralized) {
+    for (const FleetVehicle& v : s.vehicles) {
+      if (v.role == Role::kOpenLoop) {
+        fleet.Fail("mode", "centralized, but vehicle " + std::to_string(v.id) +
+                               " is open_loop (it has no place in a joint solve)");
+      }
+      if (v.model != s.vehicles.front().model ||
+          (v.model != ModelKind::kWheeled && v.model != ModelKind::kHovercraft)) {
+        fleet.Fail("mode", "centralized needs one model for the whole fleet, wheeled or "
+                           "hovercraft; vehicle " + std::to_string(v.id) + " is " +
+                               std::string(ToString(v.model)));
       }
     }
   }

@@ -12,6 +12,7 @@ std::string ScenarioFactsYaml(const Scenario& sc) {
   out << YAML::Key << "duration_s" << YAML::Value << sc.duration_s;
   out << YAML::Key << "seed" << YAML::Value << sc.seed;
   out << YAML::Key << "period_s" << YAML::Value << sc.rhc.period_s;
+  out << YAML::Key << "mode" << YAML::Value << ToString(sc.mode);
   out << YAML::Key << "signed" << YAML::Value << tb.key.has_value();
   // Every process reads the key from the scenario, except clock_master,
   // which takes no scenario: the launcher passes it this path.

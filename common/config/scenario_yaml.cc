@@ -18,7 +18,7 @@ const std::set<std::string> kPlantKeys = {"model", "initial_state", "parameter_s
 const std::set<std::string> kCompactKeys = {"duration_s", "seed",   "key_file",  "obstacles",
                                             "lockstep",   "host",   "base_port", "rhc",
                                             "plant",      "camera", "radio",     "vehicles",
-                                            "faults",     "link_faults"};
+                                            "faults",     "link_faults", "mode"};
 
 std::string At(const std::string& host, int port) { return host + ":" + std::to_string(port); }
 
@@ -59,6 +59,7 @@ YAML::Node Expand(const std::string& file, const YAML::Node& in) {
   radio["address"] = At(host, base + 3);
   YAML::Node fleet;
   if (in["rhc"]) fleet["rhc"] = in["rhc"];
+  if (in["mode"]) fleet["mode"] = in["mode"];
   plant["vehicles"] = YAML::Node(YAML::NodeType::Sequence);
   camera["nodes"] = YAML::Node(YAML::NodeType::Sequence);
   radio["channels"] = YAML::Node(YAML::NodeType::Sequence);

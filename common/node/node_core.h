@@ -225,16 +225,33 @@ class NodeCore {
     return out;
   }
 
+  // Where the step of t_s plans from: its start time (t_s, or t_s + δ
+  // retarded) and the state there, as Step uses them; nullopt without a
+  // measurement yet.
+  std::int64_t PlanStart(std::int64_t t_s) const {
+    return cfg_.rhc.actuation == Actuation::kRetarded ? t_s + period_us_ : t_s;
+  }
+  std::optional<State> PlanStartState(std::int64_t t_s) const {
+    return MeasurementTooOld(t_s) ? estimator_.Measured() : estimator_.At(PlanStart(t_s));
+  }
+
   // The step of t_s, started at started_us. nullopt when there is nothing to
   // send: no measurement yet (closed loop), or a follower without any live
   // neighbour.
   std::optional<NodeOutput> Step(std::int64_t t_s, std::int64_t started_us,
                                  const SendTime& send_time) {
+    return Step(t_s, started_us, send_time, nullptr);
+  }
+  // The same with the plan solved elsewhere (the centralized controller's
+  // joint solve): solved(t_plan_s, x, out) writes the step's result in
+  // place of the node's own controller.
+  using Solved = std::function<void(double t_plan_s, const State& x, StepResult* out)>;
+  std::optional<NodeOutput> Step(std::int64_t t_s, std::int64_t started_us,
+                                 const SendTime& send_time, const Solved& solved) {
     if (started_us - t_s > period_us_) ++missed_;  // started more than a period late
-    const bool retarded = cfg_.rhc.actuation == Actuation::kRetarded;
-    const std::int64_t t_plan = retarded ? t_s + period_us_ : t_s;
+    const std::int64_t t_plan = PlanStart(t_s);
     const bool too_old = MeasurementTooOld(t_s);
-    std::optional<State> x = too_old ? estimator_.Measured() : estimator_.At(t_plan);
+    std::optional<State> x = PlanStartState(t_s);
     // An open-loop vehicle plays its schedule whether the camera sees it or
     // not (a fan on its bench is never seen): its state is only logged.
     if (!x && me_.schedule) x = State::Zero();
@@ -259,6 +276,8 @@ class NodeCore {
     } else if (too_old) {
       controller_.Neutral(t_plan * 1e-6, *x, &step_);
       ++summary_.stale_measurement_steps;
+    } else if (solved) {
+      solved(t_plan * 1e-6, *x, &step_);
     } else {
       controller_.Step(t_plan * 1e-6, *x, ctx_, &step_);  // reuses step_'s buffers
     }

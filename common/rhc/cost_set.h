@@ -78,6 +78,11 @@ class CostTermSet {
   // Refreshes every term for a horizon of N samples starting at t0.
   void Update(double t0_s, double dt_s, int num_stages, const StepContext& ctx);
   const std::vector<const CostTerm*>& terms() const { return views_; }
+  // The formation terms off until the next Update (zero rows): the
+  // centralized problem evaluates the edges itself, as pair terms.
+  void SwitchOffFormation() {
+    for (auto& f : formation_) f->set_active(false);
+  }
 
  private:
   std::unique_ptr<TrackingTerm> tracking_;

@@ -32,6 +32,10 @@ class RhcProblem : public LeastSquaresNlp {
                    Eigen::MatrixXd* dg_dp) const override {
     param_->Constraints(p, g, dg_dp);
   }
+  // The trajectory (and, if the Jacobian was asked for, its sensitivities)
+  // of the last Residuals call: the joint problem reads its members' here.
+  const TrajectorySamples& samples() const { return samples_; }
+  const Parameterization& parameterization() const { return *param_; }
 
  private:
   const Parameterization* param_;

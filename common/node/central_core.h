@@ -1,0 +1,111 @@
+// The centralized controller application, socket-free: one core for the
+// whole fleet in place of one NodeCore per vehicle (scenario fleet.mode:
+// centralized). It hears every vehicle's camera frames (or plant truth) and
+// sends every vehicle's Command, from one joint solve per δ
+// (common/rhc/centralized.h). Each vehicle keeps its NodeCore for what is the
+// vehicle's own: its state estimate from its delayed frames, the Command it
+// is sent, its node_ID.csv row and summary; only the solve is shared, so the
+// logs and metrics of a centralized run read as a decentralized one's. No
+// StatePlans are sent: nobody needs them. Every vehicle's row carries the
+// joint solve's time, iterations and status.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "common/node/node_core.h"
+#include "common/rhc/centralized.h"
+
+namespace drhc {
+
+template <class Model>
+class CentralCore {
+ public:
+  using State = typename Model::State;
+  using SendTime = typename NodeCore<Model>::SendTime;
+
+  // One NodeConfig per vehicle (NodeConfigOf), and each vehicle's log (or
+  // null). Throws std::invalid_argument if a vehicle cannot be in the joint
+  // problem (an open-loop vehicle, the flat form, a neighbour outside it).
+  CentralCore(const std::vector<NodeConfig>& vehicles, const std::vector<std::ostream*>& logs) {
+    std::vector<CentralizedMember<Model>> members;
+    for (std::size_t m = 0; m < vehicles.size(); ++m) {
+      const FleetVehicle& v = vehicles[m].me;
+      if (v.schedule) {
+        throw std::invalid_argument("centralized fleet: vehicle " + std::to_string(v.id) +
+                                    " is open-loop (role open_loop has no place in a joint solve)");
+      }
+      CentralizedMember<Model> member{NominalModel<Model>(v), v.controller, {}, {}};
+      if (v.reference) {
+        member.reference = PositionStateReference(MakeReference(*v.reference), Model::kNx,
+                                                  ModelLayout<Model>::kPos.x,
+                                                  ModelLayout<Model>::kPos.y);
+      }
+      for (const FormationEdge& e : v.neighbours) {
+        int j = -1;
+        for (std::size_t n = 0; n < vehicles.size(); ++n) {
+          if (vehicles[n].me.id == e.neighbour) j = static_cast<int>(n);
+        }
+        if (j < 0) {
+          throw std::invalid_argument("centralized fleet: vehicle " + std::to_string(v.id) +
+                                      "'s neighbour " + std::to_string(e.neighbour) +
+                                      " is not in the fleet");
+        }
+        member.neighbours.push_back(j);
+      }
+      members.push_back(std::move(member));
+      // The vehicle's own node, without neighbours (the joint problem has
+      // its edges) and without plan recipients (no StatePlans).
+      NodeConfig own = vehicles[m];
+      own.me.neighbours.clear();
+      own.me.controller.cost.formation.clear();
+      own.plan_recipients.clear();
+      nodes_.push_back(std::make_unique<NodeCore<Model>>(own, logs[m]));
+      nodes_.back()->LogComputeTimeAsSolveTime();  // the joint step's time, as the fleet saw it
+    }
+    controller_ = std::make_unique<CentralizedController<Model>>(std::move(members));
+    states_.resize(nodes_.size());
+    results_.resize(nodes_.size());
+  }
+
+  int size() const { return static_cast<int>(nodes_.size()); }
+  const NodeCore<Model>& node(int m) const { return *nodes_[m]; }
+  NodeCore<Model>& node(int m) { return *nodes_[m]; }
+  std::int64_t period_us() const { return nodes_.front()->period_us(); }
+
+  // Any message: each vehicle's node takes its own frames and truth.
+  void OnMessage(const Arrival& a) {
+    for (auto& n : nodes_) n->OnMessage(a);
+  }
+
+  // The joint step of t_s, started at started_us: every vehicle's Command,
+  // sent when the joint solve ends (send_time of the joint result). Empty
+  // until every vehicle has a state: the joint problem needs them all.
+  Outbox Step(std::int64_t t_s, std::int64_t started_us, const SendTime& send_time) {
+    for (int m = 0; m < size(); ++m) {
+      const auto x = nodes_[m]->PlanStartState(t_s);
+      if (!x) return {};
+      states_[m] = *x;
+    }
+    controller_->Step(nodes_.front()->PlanStart(t_s) * 1e-6, states_, &results_);
+    const std::int64_t sent_us = send_time(results_.front());
+    const auto at_sent = [sent_us](const StepResult&) { return sent_us; };
+    Outbox box;
+    for (int m = 0; m < size(); ++m) {
+      const auto out = nodes_[m]->Step(
+          t_s, started_us, at_sent,
+          [this, m](double, const State&, StepResult* r) { *r = results_[m]; });
+      if (!out) continue;
+      for (Envelope& e : nodes_[m]->Route(*out)) box.push_back(std::move(e));
+    }
+    return box;
+  }
+
+ private:
+  std::vector<std::unique_ptr<NodeCore<Model>>> nodes_;
+  std::unique_ptr<CentralizedController<Model>> controller_;
+  std::vector<State> states_;
+  std::vector<StepResult> results_;
+};
+
+}  // namespace drhc

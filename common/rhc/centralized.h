@@ -1,0 +1,219 @@
+// The centralized receding-horizon controller of a fleet (the baseline of
+// every DRHC comparison): one solve of the joint problem (joint_problem.h)
+// over every vehicle's inputs each δ, with the same terms, weights and
+// horizon each vehicle's own controller has. Step(t_s, states) -> one plan
+// per vehicle. Like RhcController it never reads a clock or a socket.
+//
+// A formation edge is a pair term on both vehicles' predicted trajectories,
+// so nothing is exchanged and nothing is predicted for a neighbour. The two
+// terms that read a neighbour's motion as data rather than as a variable
+// (the heading alignment's velocity, the hovercraft's facing term) read it
+// from the fleet's previous joint plan, as a decentralized node reads its
+// neighbour's shared plan. Warm start: the previous joint solution shifted by
+// δ, member by member. An unusable solve keeps every vehicle's previous plan;
+// failures_before_neutral of them in a row (member 0's setting) put every
+// vehicle to neutral.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "common/rhc/controller.h"
+#include "common/rhc/joint_problem.h"
+
+namespace drhc {
+
+template <class Model>
+struct CentralizedMember {
+  Model nominal;
+  ControllerConfig controller;  // its horizon and cost; the joint solve takes member 0's solver
+  std::function<ReferenceState(double)> reference;  // empty for none (a follower)
+  std::vector<int> neighbours;  // member index of each formation edge, in cost.formation's order
+};
+
+template <class Model>
+class CentralizedController {
+ public:
+  using State = typename Model::State;
+  using Param = ShootingParameterization<Model>;
+  static constexpr PositionIndex kPos = ModelLayout<Model>::kPos;
+
+  explicit CentralizedController(std::vector<CentralizedMember<Model>> members) {
+    if (members.empty()) throw std::invalid_argument("centralized controller: no vehicles");
+    std::vector<const RhcProblem*> problems;
+    std::vector<JointEdge> edges;
+    for (std::size_t m = 0; m < members.size(); ++m) {
+      slots_.push_back(std::make_unique<Slot>(std::move(members[m])));
+      problems.push_back(&slots_.back()->problem);
+    }
+    for (std::size_t m = 0; m < slots_.size(); ++m) {
+      Slot& s = *slots_[m];
+      const CostConfig& cost = s.member.controller.cost;
+      if (s.member.neighbours.size() != cost.formation.size()) {
+        throw std::invalid_argument("centralized controller: vehicle " + std::to_string(m) +
+                                    " has " + std::to_string(cost.formation.size()) +
+                                    " formation edges and " +
+                                    std::to_string(s.member.neighbours.size()) + " neighbours");
+      }
+      for (std::size_t e = 0; e < cost.formation.size(); ++e) {
+        const int j = s.member.neighbours[e];
+        if (j < 0 || j >= static_cast<int>(slots_.size()) || j == static_cast<int>(m)) {
+          throw std::invalid_argument("centralized controller: vehicle " + std::to_string(m) +
+                                      "'s neighbour " + std::to_string(j) + " is not in the fleet");
+        }
+        const FormationEdgeConfig& f = cost.formation[e];
+        edges.push_back({static_cast<int>(m), j, f.r_ij_m, f.stage_weight, f.terminal_weight,
+                         1 + cost.shift_stages, cost.formation_terminal_at_end});
+        // The data-only terms' view of the neighbour: its last joint plan,
+        // or where it is now before the first plan.
+        const Slot* n = slots_[j].get();
+        s.ctx.neighbours.push_back([n](double t) -> Eigen::Vector2d {
+          if (n->last_plan.empty()) return Eigen::Vector2d(n->x[kPos.x], n->x[kPos.y]);
+          const Eigen::VectorXd x = n->last_plan.StateAt(t);
+          return Eigen::Vector2d(x[kPos.x], x[kPos.y]);
+        });
+      }
+      s.ctx.reference = s.member.reference;
+    }
+    problem_ = std::make_unique<JointRhcProblem>(std::move(problems), std::move(edges), kPos);
+    const ControllerConfig& c0 = slots_.front()->member.controller;
+    solver_ = std::make_unique<Solver>(c0.solver);
+    failures_before_neutral_ = c0.failures_before_neutral;
+  }
+  // The problem and the contexts point into this object.
+  CentralizedController(const CentralizedController&) = delete;
+  CentralizedController& operator=(const CentralizedController&) = delete;
+
+  int size() const { return static_cast<int>(slots_.size()); }
+  const JointRhcProblem& problem() const { return *problem_; }
+
+  // One joint step from the vehicles' states at t_s (in member order) into
+  // out (one StepResult per vehicle; each carries the joint solve's status,
+  // iterations, wall time and cost).
+  void Step(double t_s, const std::vector<State>& x, std::vector<StepResult>* out) {
+    if (static_cast<int>(x.size()) != size()) {
+      throw std::invalid_argument("centralized controller: " + std::to_string(x.size()) +
+                                  " states for " + std::to_string(size()) + " vehicles");
+    }
+    out->resize(slots_.size());
+    for (std::size_t m = 0; m < slots_.size(); ++m) {
+      slots_[m]->x = x[m];
+      slots_[m]->param.set_initial_state(x[m], t_s);
+    }
+    for (auto& s : slots_) {
+      const HorizonConfig& h = s->member.controller.horizon;
+      s->costs.Update(t_s, h.horizon_s / h.interpolation_points, h.interpolation_points, s->ctx);
+      s->costs.SwitchOffFormation();
+    }
+    WarmStart& start = start_;
+    start.p.resize(problem_->num_variables());
+    if (last_ws_.p.size() == start.p.size()) {
+      for (int m = 0; m < size(); ++m) {
+        Slot& s = *slots_[m];
+        s.param.Shift(last_ws_.p.segment(problem_->offset(m), problem_->size(m)),
+                      t_s - last_start_s_, &s.shifted);
+        s.param.ClampToBounds(&s.shifted);
+        start.p.segment(problem_->offset(m), problem_->size(m)) = s.shifted;
+      }
+      start.z_lower = last_ws_.z_lower;
+      start.z_upper = last_ws_.z_upper;
+      start.lambda = last_ws_.lambda;
+    } else {
+      Eigen::VectorXd lo, hi;
+      problem_->VariableBounds(&lo, &hi);
+      start.p = Eigen::VectorXd::Zero(start.p.size()).cwiseMax(lo).cwiseMin(hi);
+      start.z_lower.resize(0);
+      start.z_upper.resize(0);
+      start.lambda.resize(0);
+    }
+    solver_->Solve(*problem_, start, &solve_);
+    const bool usable = IsUsable(solve_.status);
+    if (usable) {
+      consecutive_failures_ = 0;
+      last_ws_ = solve_.solution;
+      last_start_s_ = t_s;
+    } else {
+      ++consecutive_failures_;
+    }
+    const bool neutral =
+        !usable && (consecutive_failures_ >= failures_before_neutral_ || slots_[0]->last_plan.empty());
+    if (neutral) last_ws_ = {};  // re-start cold once it recovers
+    for (int m = 0; m < size(); ++m) {
+      Slot& s = *slots_[m];
+      StepResult& r = (*out)[m];
+      r.solve.status = solve_.status;
+      r.solve.iterations = solve_.iterations;
+      r.solve.solve_time_s = solve_.solve_time_s;
+      r.solve.cost = solve_.cost;
+      r.fallback = !usable && !neutral;
+      r.neutral = neutral;
+      if (usable) {
+        MakePlan(s, solve_.solution.p.segment(problem_->offset(m), problem_->size(m)), &r.plan);
+        s.last_plan = r.plan;
+      } else if (neutral) {
+        r.plan = NeutralPlan(s, t_s);
+        s.last_plan = {};
+      } else {
+        r.plan = s.last_plan;
+      }
+    }
+  }
+
+ private:
+  struct Slot {
+    explicit Slot(CentralizedMember<Model> m)
+        : member(std::move(m)),
+          param(member.nominal, member.controller.horizon),
+          costs(member.controller.cost, Model::kNx, Model::kNu, kPos, ModelLayout<Model>::kTheta),
+          problem(&param, costs.terms()),
+          x(State::Zero()) {}
+    CentralizedMember<Model> member;
+    Param param;
+    CostTermSet costs;
+    RhcProblem problem;  // the vehicle's own terms; its edges are the joint problem's
+    StepContext ctx;
+    State x;  // at the current step's start
+    Plan last_plan;
+    Eigen::VectorXd shifted;  // warm-start buffer
+    TrajectorySamples samples;
+  };
+
+  static void MakePlan(Slot& s, const Eigen::VectorXd& p, Plan* out) {
+    s.param.Evaluate(p, false, &s.samples);
+    const Model& model = s.param.model();
+    out->start_time_s = s.samples.start_time_s;
+    out->dt_s = s.samples.dt_s;
+    const int N = s.samples.num_stages();
+    out->inputs.resize(N, Model::kNu);
+    out->states.resize(N + 1, Model::kNx);
+    for (int k = 0; k < N; ++k) {
+      out->inputs.row(k) =
+          s.samples.u[k].cwiseMax(model.InputLower()).cwiseMin(model.InputUpper()).transpose();
+    }
+    for (int k = 0; k <= N; ++k) out->states.row(k) = s.samples.x[k].transpose();
+  }
+
+  static Plan NeutralPlan(const Slot& s, double t_s) {
+    const HorizonConfig& h = s.member.controller.horizon;
+    const Model& model = s.param.model();
+    Plan plan;
+    plan.start_time_s = t_s;
+    plan.dt_s = h.horizon_s / h.interpolation_points;
+    const typename Model::Input neutral =
+        Model::Input::Zero().cwiseMax(model.InputLower()).cwiseMin(model.InputUpper());
+    plan.inputs = neutral.transpose().replicate(h.interpolation_points, 1);
+    plan.states = s.x.transpose().replicate(h.interpolation_points + 1, 1);
+    return plan;
+  }
+
+  std::vector<std::unique_ptr<Slot>> slots_;
+  std::unique_ptr<JointRhcProblem> problem_;
+  std::unique_ptr<Solver> solver_;
+  WarmStart last_ws_, start_;
+  SolveResult solve_;
+  double last_start_s_ = 0.0;
+  int consecutive_failures_ = 0, failures_before_neutral_ = 3;
+};
+
+}  // namespace drhc

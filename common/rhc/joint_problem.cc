@@ -1,0 +1,100 @@
+#include "common/rhc/joint_problem.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace drhc {
+namespace {
+
+// Rows an edge writes: one per stage of its window, and one terminal.
+int EdgeRows(const JointEdge& e, int num_stages) {
+  return (e.stage_weight > 0 ? num_stages - e.first_stage + 1 : 0) + (e.terminal_weight > 0 ? 1 : 0);
+}
+
+}  // namespace
+
+JointRhcProblem::JointRhcProblem(std::vector<const RhcProblem*> members,
+                                 std::vector<JointEdge> edges, PositionIndex pos,
+                                 double smoothing_m)
+    : members_(std::move(members)), edges_(std::move(edges)), pos_(pos), eps_(smoothing_m) {
+  if (members_.empty()) throw std::invalid_argument("joint problem: no members");
+  num_stages_ = members_.front()->parameterization().num_stages();
+  for (const RhcProblem* m : members_) {
+    if (m->num_constraints() != 0) {
+      throw std::invalid_argument(
+          "joint problem: a member has general constraints (the flat wheeled form); "
+          "the centralized controller needs the input-spline form");
+    }
+    if (m->parameterization().num_stages() != num_stages_) {
+      throw std::invalid_argument("joint problem: members' horizons differ");
+    }
+    offsets_.push_back(num_variables_);
+    num_variables_ += m->num_variables();
+    num_residuals_ += m->num_residuals();
+  }
+  for (const JointEdge& e : edges_) {
+    if (e.i < 0 || e.j < 0 || e.i >= num_members() || e.j >= num_members() || e.i == e.j ||
+        e.first_stage < 1 || e.first_stage > num_stages_) {
+      throw std::invalid_argument("joint problem: edge " + std::to_string(e.i) + "-" +
+                                  std::to_string(e.j) + " is not between two members");
+    }
+    num_residuals_ += EdgeRows(e, num_stages_);
+  }
+}
+
+void JointRhcProblem::VariableBounds(Eigen::VectorXd* lo, Eigen::VectorXd* hi) const {
+  lo->resize(num_variables_);
+  hi->resize(num_variables_);
+  Eigen::VectorXd l, h;
+  for (int m = 0; m < num_members(); ++m) {
+    members_[m]->VariableBounds(&l, &h);
+    lo->segment(offsets_[m], size(m)) = l;
+    hi->segment(offsets_[m], size(m)) = h;
+  }
+}
+
+void JointRhcProblem::Residuals(const Eigen::VectorXd& p, Eigen::VectorXd* r,
+                                Eigen::MatrixXd* dr_dp) const {
+  const bool jac = dr_dp != nullptr;
+  r->resize(num_residuals_);
+  if (jac) dr_dp->setZero(num_residuals_, num_variables_);
+  int row = 0;
+  // Each member's own terms: its rows, its block of columns. Evaluating them
+  // also leaves each member's trajectory in its samples() for the edges.
+  for (int m = 0; m < num_members(); ++m) {
+    const RhcProblem& mp = *members_[m];
+    mp.Residuals(p.segment(offsets_[m], size(m)), &r_member_, jac ? &j_member_ : nullptr);
+    const int n = mp.num_residuals();
+    r->segment(row, n) = r_member_;
+    if (jac) dr_dp->block(row, offsets_[m], n, size(m)) = j_member_;
+    row += n;
+  }
+  const int N = num_stages_;
+  for (const JointEdge& e : edges_) {
+    const TrajectorySamples& si = members_[e.i]->samples();
+    const TrajectorySamples& sj = members_[e.j]->samples();
+    const auto pair_row = [&](int ki, int kj, double scale) {
+      const Eigen::VectorXd& xi = si.x[ki];
+      const Eigen::VectorXd& xj = sj.x[kj];
+      const Eigen::Vector2d d(xi[pos_.x] - xj[pos_.x], xi[pos_.y] - xj[pos_.y]);
+      const double n = std::sqrt(d.squaredNorm() + eps_ * eps_);
+      (*r)[row] = scale * (n - e.r_ij_m);
+      if (jac) {
+        const double gx = scale * d.x() / n, gy = scale * d.y() / n;
+        dr_dp->block(row, offsets_[e.i], 1, size(e.i)) +=
+            gx * si.dx_dp[ki].row(pos_.x) + gy * si.dx_dp[ki].row(pos_.y);
+        dr_dp->block(row, offsets_[e.j], 1, size(e.j)) -=
+            gx * sj.dx_dp[kj].row(pos_.x) + gy * sj.dx_dp[kj].row(pos_.y);
+      }
+      ++row;
+    };
+    if (e.stage_weight > 0) {
+      const double scale = std::sqrt(e.stage_weight * si.dt_s);
+      for (int k = e.first_stage; k <= N; ++k) pair_row(k, k, scale);
+    }
+    if (e.terminal_weight > 0) pair_row(N, e.terminal_at_end ? N : 0, std::sqrt(e.terminal_weight));
+  }
+}
+
+}  // namespace drhc

@@ -1,0 +1,55 @@
+// The centralized RHC problem of a fleet: every vehicle's inputs as
+// variables, the cost the sum of every vehicle's own cost. A vehicle's terms
+// that involve only itself (tracking, desired angle, effort, rate, obstacles)
+// are its RhcProblem's; each formation edge (57) couples two trajectories, so
+// it is a pair term here with its Jacobian towards both vehicles' variables:
+//   ∫ P (‖p_i − p_j‖_ε − r_ij)² dτ + K (‖p_i(t+T) − p_j(t or t+T)‖_ε − r_ij)²
+// with the stage window of (88) (first_stage) and ‖·‖_ε = √(‖·‖² + ε²), as
+// FormationTerm. Variables: p = [p_1; …; p_V], each member's block in order.
+#pragma once
+
+#include <vector>
+
+#include "common/rhc/problem.h"
+
+namespace drhc {
+
+struct JointEdge {
+  int i = 0, j = 0;  // member indices: the vehicle whose cost has the edge, its neighbour
+  double r_ij_m = 0.1;
+  double stage_weight = 1.0, terminal_weight = 1.0;  // P and K of (57)
+  int first_stage = 1;                               // (88)'s shifted window
+  bool terminal_at_end = false;  // compare p_i(t+T) with p_j(t+T), not p_j(t)
+};
+
+class JointRhcProblem : public LeastSquaresNlp {
+ public:
+  // Members (shooting problems without constraints) and the edges must
+  // outlive the problem; every member has the same horizon.
+  JointRhcProblem(std::vector<const RhcProblem*> members, std::vector<JointEdge> edges,
+                  PositionIndex pos, double smoothing_m = 1e-3);
+
+  int num_members() const { return static_cast<int>(members_.size()); }
+  // Where member m's variables start in p, and how many it has.
+  int offset(int m) const { return offsets_[m]; }
+  int size(int m) const { return members_[m]->num_variables(); }
+
+  int num_variables() const override { return num_variables_; }
+  int num_residuals() const override { return num_residuals_; }
+  void VariableBounds(Eigen::VectorXd* lo, Eigen::VectorXd* hi) const override;
+  void Residuals(const Eigen::VectorXd& p, Eigen::VectorXd* r,
+                 Eigen::MatrixXd* dr_dp) const override;
+
+ private:
+  std::vector<const RhcProblem*> members_;
+  std::vector<JointEdge> edges_;
+  PositionIndex pos_;
+  double eps_;
+  std::vector<int> offsets_;
+  int num_variables_ = 0, num_residuals_ = 0, num_stages_ = 0;
+  // Scratch reused by every evaluation.
+  mutable Eigen::VectorXd r_member_;
+  mutable Eigen::MatrixXd j_member_;
+};
+
+}  // namespace drhc

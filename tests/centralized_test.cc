@@ -1,0 +1,168 @@
+// The centralized problem: its Jacobian is exact, its cost is the sum of the
+// vehicles' own costs (the decentralized terms and weights, each follower's
+// formation term against its neighbour's trajectory), and its controller
+// holds a formation.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "common/rhc/centralized.h"
+#include "common/rhc/presets.h"
+#include "common/rhc/reference.h"
+#include "tests/test_util.h"
+
+namespace drhc {
+namespace {
+
+using testing::NumericJacobian;
+using testing::RelativeError;
+
+constexpr PositionIndex kPos = ModelLayout<WheeledModel>::kPos;
+
+// A leader on (76) and two followers (2 keeps r to 1; 3 to 1 and 2).
+std::vector<CentralizedMember<WheeledModel>> Triangle() {
+  std::vector<CentralizedMember<WheeledModel>> m(3);
+  m[0].controller = WheeledCircleController();
+  m[0].reference = PositionStateReference(ThesisCircle76(), WheeledModel::kNx, kPos.x, kPos.y);
+  m[1].controller = WheeledFollowerController({0.1});
+  m[1].neighbours = {0};
+  m[2].controller = WheeledFollowerController({0.1, 0.1});
+  m[2].neighbours = {0, 1};
+  return m;
+}
+
+std::vector<WheeledModel::State> TriangleStates() {
+  std::vector<WheeledModel::State> x(3);
+  x[0] << 2.37, 0.88, 1.5, 0.0, 0.0;
+  x[1] << 2.30, 0.80, 1.4, 1.0, 1.0;
+  x[2] << 2.40, 0.78, 1.6, 0.0, 2.0;
+  return x;
+}
+
+TEST(CentralizedTest, JointJacobianMatchesFiniteDifferences) {
+  std::vector<std::unique_ptr<ShootingParameterization<WheeledModel>>> params;
+  std::vector<std::unique_ptr<CostTermSet>> costs;
+  std::vector<std::unique_ptr<RhcProblem>> problems;
+  std::vector<const RhcProblem*> members;
+  const auto m = Triangle();
+  const auto x = TriangleStates();
+  for (int v = 0; v < 3; ++v) {
+    params.push_back(std::make_unique<ShootingParameterization<WheeledModel>>(
+        WheeledModel(), m[v].controller.horizon));
+    params.back()->set_initial_state(x[v], 1.0);
+    costs.push_back(std::make_unique<CostTermSet>(m[v].controller.cost, WheeledModel::kNx,
+                                                  WheeledModel::kNu, kPos, WheeledModel::kTheta));
+    problems.push_back(std::make_unique<RhcProblem>(params.back().get(), costs.back()->terms()));
+    members.push_back(problems.back().get());
+  }
+  // The edges of Triangle(), with both terminal forms.
+  const std::vector<JointEdge> edges = {{1, 0, 0.1, 10, 10, 1, false},
+                                        {2, 0, 0.1, 10, 10, 3, true},
+                                        {2, 1, 0.12, 5, 0, 1, true}};
+  for (int v = 0; v < 3; ++v) {
+    StepContext ctx;
+    ctx.reference = m[0].reference;
+    for (std::size_t e = 0; e < m[v].neighbours.size(); ++e) {
+      ctx.neighbours.push_back([](double) { return Eigen::Vector2d(2.0, 1.0); });
+    }
+    costs[v]->Update(1.0, 0.02, 50, ctx);
+    costs[v]->SwitchOffFormation();
+  }
+  const JointRhcProblem joint(members, edges, kPos);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(-4.0, 4.0);
+  Eigen::VectorXd p(joint.num_variables());
+  for (int i = 0; i < p.size(); ++i) p[i] = U(rng);
+  Eigen::VectorXd r;
+  Eigen::MatrixXd J;
+  joint.Residuals(p, &r, &J);
+  ASSERT_EQ(r.size(), joint.num_residuals());
+  const Eigen::MatrixXd numeric = NumericJacobian(
+      [&](const Eigen::VectorXd& q) {
+        Eigen::VectorXd out;
+        joint.Residuals(q, &out, nullptr);
+        return out;
+      },
+      p);
+  EXPECT_LT(RelativeError(J, numeric), 1e-5);
+}
+
+TEST(CentralizedTest, JointCostIsTheSumOfTheVehiclesCosts) {
+  // At any joint decision vector, the joint cost equals the sum of every
+  // vehicle's decentralized cost with each neighbour predicted exactly as
+  // the joint trajectory has it: the same terms and weights, coupled. The
+  // heading alignment is off here: it reads a neighbour's motion as data
+  // (from the previous joint plan), not from p.
+  auto m = Triangle();
+  for (auto& v : m) v.controller.cost.heading_weight = 0.0;
+  const auto x = TriangleStates();
+  CentralizedController<WheeledModel> central(m);
+  std::vector<StepResult> out;
+  central.Step(1.0, x, &out);  // sets the states and terms of this step
+  ASSERT_TRUE(IsUsable(out[0].solve.status)) << ToString(out[0].solve.status);
+  const JointRhcProblem& joint = central.problem();
+  Eigen::VectorXd p(joint.num_variables());
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> U(-3.0, 3.0);
+  for (int i = 0; i < p.size(); ++i) p[i] = U(rng);
+
+  // Each vehicle's predicted trajectory at p.
+  std::vector<Plan> plans(3);
+  for (int v = 0; v < 3; ++v) {
+    ShootingParameterization<WheeledModel> param(WheeledModel(), m[v].controller.horizon);
+    param.set_initial_state(x[v], 1.0);
+    TrajectorySamples s;
+    param.Evaluate(p.segment(joint.offset(v), joint.size(v)), false, &s);
+    plans[v].start_time_s = s.start_time_s;
+    plans[v].dt_s = s.dt_s;
+    plans[v].states.resize(s.num_stages() + 1, WheeledModel::kNx);
+    for (int k = 0; k <= s.num_stages(); ++k) plans[v].states.row(k) = s.x[k].transpose();
+  }
+  double sum = 0.0;
+  for (int v = 0; v < 3; ++v) {
+    ShootingParameterization<WheeledModel> param(WheeledModel(), m[v].controller.horizon);
+    param.set_initial_state(x[v], 1.0);
+    CostTermSet costs(m[v].controller.cost, WheeledModel::kNx, WheeledModel::kNu, kPos,
+                      WheeledModel::kTheta);
+    StepContext ctx;
+    ctx.reference = m[v].reference;
+    for (const int j : m[v].neighbours) {
+      ctx.neighbours.push_back([&plans, j](double t) {
+        const Eigen::VectorXd s = plans[j].StateAt(t);
+        return Eigen::Vector2d(s[kPos.x], s[kPos.y]);
+      });
+    }
+    const HorizonConfig& h = m[v].controller.horizon;
+    costs.Update(1.0, h.horizon_s / h.interpolation_points, h.interpolation_points, ctx);
+    const RhcProblem own(&param, costs.terms());
+    sum += own.Cost(p.segment(joint.offset(v), joint.size(v)));
+  }
+  EXPECT_NEAR(joint.Cost(p), sum, 1e-9 * std::max(1.0, sum));
+}
+
+TEST(CentralizedTest, HoldsATriangleOnTheCircle) {
+  // The joint controller against its own model, 10 s from a spread start:
+  // every edge within 1 cm of its r_ij at the end.
+  CentralizedController<WheeledModel> central(Triangle());
+  auto x = TriangleStates();
+  const WheeledModel plant;
+  std::vector<StepResult> out;
+  for (int k = 0; k < 100; ++k) {
+    const double t = k * 0.1;
+    central.Step(t, x, &out);
+    for (int v = 0; v < 3; ++v) {
+      ASSERT_FALSE(out[v].neutral) << "step " << k;
+      for (int i = 0; i < 100; ++i) {  // 0.1 s of 1 ms RK4 steps on the plan's inputs
+        const double ti = t + i * 1e-3;
+        x[v] = Rk4Step(plant, x[v], out[v].plan.InputAt(ti), 1e-3);
+      }
+    }
+  }
+  const auto d = [&](int a, int b) { return (x[a].head<2>() - x[b].head<2>()).norm(); };
+  EXPECT_NEAR(d(1, 0), 0.1, 0.01);
+  EXPECT_NEAR(d(2, 0), 0.1, 0.01);
+  EXPECT_NEAR(d(2, 1), 0.1, 0.01);
+}
+
+}  // namespace
+}  // namespace drhc
