@@ -4,11 +4,15 @@
 //
 //   node --scenario FILE --vehicle ID [--duration S] [--end T] [--log FILE]
 //        [--no-delay-compensation] [--set KEY=VALUE ...]
+//   node --scenario FILE --central [--duration S] [--end T] [--log DIR/central.csv]
+//        the centralized controller of the whole fleet (fleet.mode: centralized;
+//        common/app/central_driver.h)
 //   node --scenario FILE --check            validate the scenario and exit
 //   node --scenario FILE --print-resolved   the scenario in long form (YAML)
 //   node --scenario FILE --print-facts      its facts for the launcher (YAML)
 #include <iostream>
 
+#include "common/app/central_driver.h"
 #include "common/app/node_driver.h"
 #include "common/config/scenario.h"
 #include "common/config/scenario_facts.h"
@@ -18,7 +22,9 @@ namespace {
 constexpr const char* kUsage =
     "usage: node --scenario FILE --vehicle ID [--duration S] [--end T] [--log FILE]\n"
     "            [--no-delay-compensation] [--set KEY=VALUE ...]\n"
+    "       node --scenario FILE --central [--duration S] [--end T] [--log DIR/central.csv]\n"
     "  --duration S: stop after S s of wall time; --end T: stop at global time T s\n"
+    "  --central: the whole fleet's centralized controller (fleet.mode: centralized)\n"
     "       node --scenario FILE [--set KEY=VALUE ...] --check | --print-resolved |\n"
     "            --print-facts\n";
 }
@@ -27,7 +33,7 @@ int main(int argc, char** argv) {
   using namespace drhc;
   std::string scenario_path;
   int vehicle = -1;
-  bool check = false, print = false, facts = false, no_compensation = false;
+  bool check = false, print = false, facts = false, no_compensation = false, central = false;
   std::vector<std::string> overrides;
   NodeOptions opt;
   try {
@@ -51,6 +57,8 @@ int main(int argc, char** argv) {
         overrides.push_back(a.Value());
       } else if (f == "--no-delay-compensation") {
         no_compensation = true;
+      } else if (f == "--central") {
+        central = true;
       } else if (f == "--check") {
         check = true;
       } else if (f == "--print-resolved") {
@@ -62,7 +70,10 @@ int main(int argc, char** argv) {
       }
     }
     if (scenario_path.empty()) throw std::invalid_argument("--scenario is required");
-    if (vehicle < 0 && !check && !print && !facts) throw std::invalid_argument("--vehicle is required");
+    if (central && vehicle >= 0) throw std::invalid_argument("--central runs every vehicle: no --vehicle");
+    if (vehicle < 0 && !check && !print && !facts && !central) {
+      throw std::invalid_argument("--vehicle (or --central) is required");
+    }
   } catch (const std::exception& e) {
     std::cerr << "node: " << e.what() << "\n" << kUsage;
     return 2;
@@ -84,12 +95,24 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (no_compensation) sc.rhc.delay_compensation = false;
-    cfg = NodeConfigOf(sc, vehicle);
+    if (central && sc.mode != FleetMode::kCentralized) {
+      throw std::invalid_argument(scenario_path +
+                                  ": --central needs fleet.mode: centralized (it is decentralized)");
+    }
+    if (!central && sc.mode == FleetMode::kCentralized) {
+      throw std::invalid_argument(scenario_path + ": fleet.mode is centralized: run node --central, "
+                                  "not one node per vehicle");
+    }
+    if (!central) cfg = NodeConfigOf(sc, vehicle);
   } catch (const std::exception& e) {
     std::cerr << "node: " << e.what() << "\n";
     return 2;
   }
   try {
+    if (central) {
+      if (sc.vehicles.front().model == ModelKind::kWheeled) return RunCentral<WheeledModel>(sc, opt);
+      return RunCentral<HovercraftModel>(sc, opt);
+    }
     return VisitNodeModel(cfg.me.model, [&]<class M>(std::type_identity<M>) {
       return RunNode<M>(sc.testbed, std::move(cfg), opt);
     });

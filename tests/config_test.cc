@@ -371,6 +371,28 @@ TEST(ScenarioTest, OverridesSetKeysAndNameTheOptionWhenWrong) {
   EXPECT_EQ(LoadScenario(resolved).testbed.vision.nodes.at(3), "127.0.0.1:9112");
 }
 
+TEST(ScenarioTest, CentralizedModeNeedsOneModelAndNoOpenLoopVehicle) {
+  const std::string f = DRHC_SCENARIO_DIR "/wheeled_formation_3.yaml";
+  EXPECT_EQ(LoadScenario(f).mode, FleetMode::kDecentralized);
+  EXPECT_EQ(LoadScenario(f, {"mode=centralized"}).mode, FleetMode::kCentralized);
+  const auto expect = [&](const std::string& file, std::vector<std::string> set,
+                          std::vector<std::string> words) {
+    const std::string e = ErrorOf([&] { LoadScenario(file, set); });
+    ASSERT_FALSE(e.empty()) << "accepted";
+    for (const std::string& w : words) EXPECT_NE(e.find(w), std::string::npos) << e;
+  };
+  expect(f, {"mode=central"}, {"fleet.mode", "central"});
+  // A step test's open-loop vehicle has no place in a joint solve.
+  expect(DRHC_SCENARIO_DIR "/sysid_wheeled.yaml", {"fleet.mode=centralized"},
+         {"fleet.mode", "open_loop"});
+  // The fault schedule names the one controller process.
+  expect(f, {"mode=centralized", "faults=[{at_s: 1, kill: node_2}]"}, {"node_2", "central"});
+  EXPECT_EQ(LoadScenario(f, {"mode=centralized", "faults=[{at_s: 1, kill: central}]"})
+                .faults.front()
+                .process,
+            "central");
+}
+
 TEST(ModelKindTest, OneTableNamesEveryKindWithItsSizesAndSides) {
   for (const ModelKind k : {ModelKind::kWheeled, ModelKind::kHovercraft, ModelKind::kAngle,
                             ModelKind::kMotor, ModelKind::kFan}) {

@@ -14,6 +14,11 @@
   experiments_test.py processes       a shortened real-process run of
                                       hovercraft_obstacle_line writes every
                                       plot and a complete metrics.json
+  experiments_test.py centralized     wheeled_formation_3 centralized and
+                                      decentralized in lockstep both meet its
+                                      bounds, with a closed-loop cost each; a
+                                      short centralized process run steps
+                                      every vehicle from one process
   experiments_test.py signed          a signed real-process run (key_file)
                                       syncs and steps: the launcher gives
                                       clock_master the key
@@ -616,6 +621,38 @@ def test_scale(tmp):
     print(f"scale: a chain of 5 runs, {m['steps']} steps")
 
 
+def test_centralized(tmp):
+    costs = {}
+    for mode in ("decentralized", "centralized"):
+        rc, m = run(["wheeled_formation_3", "--lockstep", "--set", f"mode={mode}"], tmp / mode)
+        if rc != 0 or m is None:
+            fail(f"wheeled_formation_3 {mode}: launcher exited {rc}")
+        if m["fleet_mode"] != mode:
+            fail(f"wheeled_formation_3 {mode}: metrics say {m['fleet_mode']}")
+        check_bounds(f"wheeled_formation_3 {mode}", [m], BOUNDS["wheeled_formation_3"])
+        cost = m["closed_loop_cost"]
+        if not cost or not cost["total"] > 0 or set(cost["by_vehicle"]) != {"1", "2", "3"}:
+            fail(f"wheeled_formation_3 {mode}: closed_loop_cost {cost}")
+        costs[mode] = cost["total"]
+    # The centralized run shares no plans: it has no StatePlans to count.
+    if m["packets"]["sent"] != 0:
+        fail(f"centralized run sent {m['packets']['sent']} StatePlans")
+    print(f"closed-loop cost DRHC {costs['decentralized']:.4f}, centralized {costs['centralized']:.4f}, "
+          f"ratio {costs['decentralized'] / costs['centralized']:.3f}")
+    # Real processes: one central process for the fleet, every vehicle steps.
+    rc, m = run(["wheeled_formation_3", "--set", "mode=centralized", "--duration", "6",
+                 "--port-base", "auto"], tmp / "processes", timeout=120)
+    if rc != 0 or m is None:
+        fail(f"centralized processes: launcher exited {rc}")
+    if set(m["exit_codes"]) != {"clock_master", "plant_sim", "vision_emulator", "radio_bridge", "central"} \
+            or any(m["exit_codes"].values()):
+        fail(f"centralized processes: exit codes {m['exit_codes']}")
+    for v in ("1", "2", "3"):
+        if m["nodes"][f"node_{v}"]["steps"] < 50:
+            fail(f"centralized processes: vehicle {v} made {m['nodes'][f'node_{v}']['steps']} steps in 6 s")
+    check_on_time("centralized processes", m)
+
+
 def main():
     if len(sys.argv) < 2:
         print(__doc__)
@@ -644,6 +681,8 @@ def main():
             test_faults(tmp)
         elif sys.argv[1] == "signed":
             test_signed(tmp)
+        elif sys.argv[1] == "centralized":
+            test_centralized(tmp)
         else:
             print(__doc__)
             return 2

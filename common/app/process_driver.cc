@@ -25,6 +25,7 @@ ProcessDriver::ProcessDriver(const TestbedConfig& cfg, const std::string& bind,
       name_(PartyOfSender(sender_id) ? ToString(*PartyOfSender(sender_id))
                                      : "sender " + std::to_string(sender_id)),
       master_address_(cfg.clock_master_address),
+      cfg_(cfg),
       when_unsynced_(when_unsynced),
       faults_(cfg.link_faults, sender_id, name_,
               cfg.link_faults.active() && !link_log.empty() ? &link_log_ : nullptr) {
@@ -40,15 +41,30 @@ ProcessDriver::ProcessDriver(const TestbedConfig& cfg, const std::string& bind,
   for (const auto& [id, a] : cfg.vision.nodes) address_[Party::Node(id)] = net::ParseEndpoint(a);
 }
 
+void ProcessDriver::AlsoSpeakAs(const std::string& bind, std::uint16_t sender_id) {
+  auto e = std::make_unique<net::UdpEndpoint>(loop.io(), EndpointFor(cfg_, bind, sender_id));
+  e->SetFaults(&faults_);
+  also_[sender_id] = std::move(e);
+}
+
 void ProcessDriver::Receive(std::function<void(const Arrival&)> fn) {
-  ep.Start([this, fn = std::move(fn)](const wire::Message& m, const net::udp::endpoint& from,
-                                      std::int64_t rx) {
+  const auto handler = [this, fn = std::move(fn)](const wire::Message& m,
+                                                  const net::udp::endpoint& from, std::int64_t rx) {
     if (clock.Handle(m, from, rx) != net::SyncReply::kNotAReply) return;
     const auto now = TimeAt(rx);
     if (!now) return;
     fn(Arrival{m.payload, m.header.send_time_us, now->global_us, now->global_us - rx,
                PartyOfSender(m.header.sender), now->synced});
-  });
+  };
+  ep.Start(handler);
+  for (auto& [id, e] : also_) e->Start(handler);
+}
+
+net::UdpEndpoint& ProcessDriver::From(const wire::Payload& payload) {
+  if (const auto* c = std::get_if<wire::Command>(&payload)) {
+    if (const auto e = also_.find(c->vehicle); e != also_.end()) return *e->second;
+  }
+  return ep;
 }
 
 std::optional<CoreTime> ProcessDriver::TimeAt(std::int64_t local_us) {
@@ -98,15 +114,16 @@ void ProcessDriver::Send(Outbox box) {
   for (Envelope& e : box) {
     const auto to = address_.find(e.to);
     if (to == address_.end()) continue;
+    net::UdpEndpoint& from = From(e.payload);
     if (e.send_us <= now->global_us) {
-      ep.Send(e.payload, now->global_us, to->second);
+      from.Send(e.payload, now->global_us, to->second);
       continue;
     }
     // Later (the radio link's latency): stamped when it leaves.
     loop.After(std::chrono::microseconds(e.send_us - now->global_us),
-               [this, endpoint = to->second, payload = std::move(e.payload)] {
+               [this, &from, endpoint = to->second, payload = std::move(e.payload)] {
                  if (const auto sent = TimeAt(net::MonotonicNowUs())) {
-                   ep.Send(payload, sent->global_us, endpoint);
+                   from.Send(payload, sent->global_us, endpoint);
                  }
                });
   }

@@ -23,6 +23,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -45,7 +46,14 @@ class ProcessDriver {
   ProcessDriver(const ProcessDriver&) = delete;
   ProcessDriver& operator=(const ProcessDriver&) = delete;
 
-  // fn for every message that is not a clock reply, once synced.
+  // A second address this process also speaks from, as sender_id: the
+  // centralized controller is every vehicle's node at once, so each
+  // vehicle's frames reach it at that vehicle's node address and each
+  // vehicle's Command leaves from there (the radio takes vehicle v's
+  // Commands only from node v). Call before Receive.
+  void AlsoSpeakAs(const std::string& bind, std::uint16_t sender_id);
+  // fn for every message that is not a clock reply, once synced (on the
+  // main endpoint and every AlsoSpeakAs one).
   void Receive(std::function<void(const Arrival&)> fn);
   // Every envelope to its party (one due later by a timer); envelopes to a
   // party without an address in the scenario are dropped.
@@ -70,9 +78,14 @@ class ProcessDriver {
 
  private:
   void WatchSync(std::int64_t local_us);
+  // The endpoint a payload leaves from: a Command for vehicle v from node
+  // v's (AlsoSpeakAs), everything else from ep.
+  net::UdpEndpoint& From(const wire::Payload& payload);
 
   std::map<Party, net::udp::endpoint> address_;
   std::string name_, master_address_;
+  TestbedConfig cfg_;  // for AlsoSpeakAs's endpoints (the key)
+  std::map<std::uint16_t, std::unique_ptr<net::UdpEndpoint>> also_;  // by sender id
   WhenUnsynced when_unsynced_;
   std::ofstream link_log_;  // before faults_, which writes to it
   LinkFaultLayer faults_;

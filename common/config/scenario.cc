@@ -208,7 +208,11 @@ namespace {
 std::vector<FaultEvent> LoadFaults(const ConfigNode& fs, const Scenario& s) {
   std::set<std::string> processes = {"clock_master", "plant_sim", "vision_emulator",
                                      "radio_bridge"};
-  for (const FleetVehicle& v : s.vehicles) processes.insert("node_" + std::to_string(v.id));
+  if (s.mode == FleetMode::kCentralized) {
+    processes.insert("central");  // the one controller process (node --central)
+  } else {
+    for (const FleetVehicle& v : s.vehicles) processes.insert("node_" + std::to_string(v.id));
+  }
   std::string known;
   for (const std::string& p : processes) known += (known.empty() ? "" : ", ") + p;
   std::vector<FaultEvent> out;

@@ -1,0 +1,86 @@
+// The centralized controller's Asio driver (node --central): the process
+// wiring (ProcessDriver) around CentralCore (common/node/central_core.h).
+//
+// It is every vehicle's node at once: it binds every vehicle's node address
+// (the first vehicle's is its main endpoint, which syncs the clock; the
+// others speak as their vehicle, AlsoSpeakAs), so the camera, the plant and
+// the radio see the addresses and sender ids they would see from the nodes.
+// Every δ from global t = 0 it runs one joint step and sends every vehicle's
+// Command as soon as the joint solve ends. Beside LOG (the folder of --log),
+// node_ID.csv and node_ID.summary.json for each vehicle as a node writes
+// them (every row carries the joint step's time), node_ID_rx.csv with its
+// header only (no StatePlans), and central.summary.json (the driver's
+// datagrams on the main endpoint, sync and link faults). Exits 3 if it lost sync or never had it.
+#pragma once
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <vector>
+
+#include "common/app/node_driver.h"
+#include "common/config/scenario.h"
+#include "common/node/central_core.h"
+
+namespace drhc {
+
+template <class Model>
+int RunCentral(const Scenario& sc, const NodeOptions& opt) {
+  const std::filesystem::path dir = std::filesystem::path(opt.log_path).parent_path();
+  const FleetVehicle& first = sc.vehicles.front();
+  ProcessDriver driver(sc.testbed, sc.testbed.vision.nodes.at(first.id),
+                       static_cast<std::uint16_t>(first.id), WhenUnsynced::kWait,
+                       SiblingLog(opt.log_path, "_link"));
+  std::vector<std::unique_ptr<std::ofstream>> logs;
+  std::vector<std::ostream*> log_ptrs;
+  std::vector<NodeConfig> configs;
+  for (const FleetVehicle& v : sc.vehicles) {
+    if (v.id != first.id) {
+      driver.AlsoSpeakAs(sc.testbed.vision.nodes.at(v.id), static_cast<std::uint16_t>(v.id));
+    }
+    const std::filesystem::path log = dir / ("node_" + std::to_string(v.id) + ".csv");
+    logs.push_back(std::make_unique<std::ofstream>(log));
+    if (!*logs.back()) throw std::runtime_error("cannot write the log " + log.string());
+    log_ptrs.push_back(logs.back().get());
+    std::ofstream(dir / ("node_" + std::to_string(v.id) + "_rx.csv")) << kNodeRxLogHeader << '\n';
+    configs.push_back(NodeConfigOf(sc, v.id));
+  }
+  CentralCore<Model> core(configs, log_ptrs);
+  driver.Receive([&](const Arrival& a) { core.OnMessage(a); });
+  driver.Every(std::chrono::microseconds(kNeighbourWatchdogUs), [&](std::int64_t now, Outbox*) {
+    for (int m = 0; m < core.size(); ++m) {
+      for (const std::string& line : core.node(m).Changes(now)) std::cout << line << std::endl;
+    }
+  });
+  std::optional<std::int64_t> next_step;
+  driver.Every(std::chrono::milliseconds(1), [&](std::int64_t now, Outbox* out) {
+    if (!next_step) next_step = NextStepAfter(now, core.period_us());
+    if (now < *next_step) return;
+    const std::int64_t t_s = *next_step;
+    next_step = NextStepAfter(now, core.period_us());
+    if (opt.end_s && t_s >= std::llround(*opt.end_s * 1e6)) return driver.loop.Stop();
+    if (t_s < 0) return;  // the experiment starts at global t = 0
+    *out = core.Step(t_s, now, [&](const StepResult&) {
+      return driver.clock.GlobalNow().value_or(now);
+    });
+    for (auto& log : logs) log->flush();  // a killed controller keeps every step it made
+  });
+  std::cout << "central: " << core.size() << ' ' << ToString(first.model)
+            << " vehicles on one joint problem, on " << sc.testbed.vision.nodes.at(first.id)
+            << " and every vehicle's node address" << std::endl;
+  driver.Run(opt.duration_s);
+  wire::DecodeStats none;
+  for (int m = 0; m < core.size(); ++m) {
+    logs[m]->flush();
+    const NodeSummary s = core.node(m).summary();
+    WriteSummary(dir / ("node_" + std::to_string(s.vehicle) + ".summary.json"),
+                 NodeSummaryJson(s, none));
+  }
+  nlohmann::json summary = DriverJson(driver);
+  summary["vehicles"] = core.size();
+  WriteSummary(SummaryPath(opt.log_path, "central"), summary);
+  return driver.ExitCode();
+}
+
+}  // namespace drhc
