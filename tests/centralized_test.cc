@@ -85,6 +85,11 @@ TEST(CentralizedTest, JointJacobianMatchesFiniteDifferences) {
       },
       p);
   EXPECT_LT(RelativeError(J, numeric), 1e-5);
+  // The block normal matrix is the dense JᵀJ.
+  Eigen::MatrixXd blocks;
+  joint.NormalMatrix(J, &blocks);
+  const Eigen::MatrixXd dense = J.transpose() * J;
+  EXPECT_LT(RelativeError(blocks, dense), 1e-12);
 }
 
 TEST(CentralizedTest, JointCostIsTheSumOfTheVehiclesCosts) {

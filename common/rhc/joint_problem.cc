@@ -39,7 +39,30 @@ JointRhcProblem::JointRhcProblem(std::vector<const RhcProblem*> members,
       throw std::invalid_argument("joint problem: edge " + std::to_string(e.i) + "-" +
                                   std::to_string(e.j) + " is not between two members");
     }
-    num_residuals_ += EdgeRows(e, num_stages_);
+    edge_rows_.push_back(EdgeRows(e, num_stages_));
+    num_residuals_ += edge_rows_.back();
+  }
+}
+
+void JointRhcProblem::NormalMatrix(const Eigen::MatrixXd& J, Eigen::MatrixXd* JtJ) const {
+  JtJ->setZero(num_variables_, num_variables_);
+  int row = 0;
+  for (int m = 0; m < num_members(); ++m) {
+    const int n = members_[m]->num_residuals();
+    const auto Jm = J.block(row, offsets_[m], n, size(m));
+    JtJ->block(offsets_[m], offsets_[m], size(m), size(m)).noalias() += Jm.transpose() * Jm;
+    row += n;
+  }
+  for (std::size_t k = 0; k < edges_.size(); ++k) {
+    const JointEdge& e = edges_[k];
+    const int n = edge_rows_[k];
+    const auto Ji = J.block(row, offsets_[e.i], n, size(e.i));
+    const auto Jj = J.block(row, offsets_[e.j], n, size(e.j));
+    JtJ->block(offsets_[e.i], offsets_[e.i], size(e.i), size(e.i)).noalias() += Ji.transpose() * Ji;
+    JtJ->block(offsets_[e.j], offsets_[e.j], size(e.j), size(e.j)).noalias() += Jj.transpose() * Jj;
+    JtJ->block(offsets_[e.i], offsets_[e.j], size(e.i), size(e.j)).noalias() += Ji.transpose() * Jj;
+    JtJ->block(offsets_[e.j], offsets_[e.i], size(e.j), size(e.i)).noalias() += Jj.transpose() * Ji;
+    row += n;
   }
 }
 

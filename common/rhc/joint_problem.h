@@ -39,6 +39,10 @@ class JointRhcProblem : public LeastSquaresNlp {
   void VariableBounds(Eigen::VectorXd* lo, Eigen::VectorXd* hi) const override;
   void Residuals(const Eigen::VectorXd& p, Eigen::VectorXd* r,
                  Eigen::MatrixXd* dr_dp) const override;
+  // JᵀJ by blocks: a member's rows touch only its own columns, an edge's
+  // only its two vehicles'. The dense product costs rows·n² (20 ms an
+  // iteration for twelve vehicles); this one rows·(8-16)².
+  void NormalMatrix(const Eigen::MatrixXd& J, Eigen::MatrixXd* JtJ) const override;
 
  private:
   std::vector<const RhcProblem*> members_;
@@ -46,6 +50,7 @@ class JointRhcProblem : public LeastSquaresNlp {
   PositionIndex pos_;
   double eps_;
   std::vector<int> offsets_;
+  std::vector<int> edge_rows_;  // rows of each edge, in order after every member's
   int num_variables_ = 0, num_residuals_ = 0, num_stages_ = 0;
   // Scratch reused by every evaluation.
   mutable Eigen::VectorXd r_member_;

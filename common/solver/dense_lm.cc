@@ -75,7 +75,7 @@ void DenseLmSolver::Solve(const LeastSquaresNlp& nlp, const WarmStart& start,
   for (int it = 1; it <= options_.lm_max_iterations; ++it) {
     if (fresh) {
       g_.noalias() = J_.transpose() * r_;
-      H_.noalias() = J_.transpose() * J_;
+      nlp.NormalMatrix(J_, &H_);
       fresh = false;
     }
     // Projected gradient: how far a unit gradient step moves inside the box.

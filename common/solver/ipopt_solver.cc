@@ -230,7 +230,8 @@ class Adapter : public Ipopt::TNLP {
       // single neighbour), which would otherwise make Ipopt refactorize for
       // inertia correction.
       H.resize(n, n);
-      H.noalias() = (2.0 * obj_factor) * (J_.transpose() * J_);
+      nlp->NormalMatrix(J_, &H);
+      H *= 2.0 * obj_factor;
       H.diagonal().array() += obj_factor * damping;
     }
     Index k = 0;

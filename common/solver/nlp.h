@@ -29,6 +29,14 @@ class LeastSquaresNlp {
   virtual void Constraints(const Eigen::VectorXd& /*p*/, Eigen::VectorXd* /*g*/,
                            Eigen::MatrixXd* /*dg_dp*/) const {}
 
+  // JᵀJ of a Jacobian this problem returned, into *JtJ (n × n; the
+  // solvers' Gauss-Newton Hessian). A problem whose J is block-sparse (the
+  // centralized one: each vehicle's rows touch its own variables) overrides
+  // it with the block products.
+  virtual void NormalMatrix(const Eigen::MatrixXd& J, Eigen::MatrixXd* JtJ) const {
+    JtJ->noalias() = J.transpose() * J;
+  }
+
   double Cost(const Eigen::VectorXd& p) const {
     Eigen::VectorXd r;
     Residuals(p, &r, nullptr);
