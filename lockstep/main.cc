@@ -76,7 +76,9 @@ int main(int argc, char** argv) {
                       : " (the run itself used the modeled t_c)\n");
     std::ofstream w(std::filesystem::path(out_dir) / "wall_clock.yaml");
     w << "# The solver's wall time per step during the lockstep run (not reproducible;\n"
-         "# the run used the modeled compute time, logged as solve_ms)\n"
+      << (sc.mode == FleetMode::kCentralized
+              ? "# the centralized run used it as the joint step's compute time)\n"
+              : "# the run used the modeled compute time, logged as solve_ms)\n")
       << "run_s: " << r.wall_s << "\nsolve_ms: {p50: " << pct(0.5) << ", p99: " << pct(0.99)
       << ", max: " << pct(1.0) << "}\n";
     return 0;

@@ -44,6 +44,27 @@ JointRhcProblem::JointRhcProblem(std::vector<const RhcProblem*> members,
   }
 }
 
+void JointRhcProblem::TransposeTimes(const Eigen::MatrixXd& J, const Eigen::VectorXd& r,
+                                     Eigen::VectorXd* out) const {
+  out->setZero(num_variables_);
+  int row = 0;
+  for (int m = 0; m < num_members(); ++m) {
+    const int n = members_[m]->num_residuals();
+    out->segment(offsets_[m], size(m)).noalias() +=
+        J.block(row, offsets_[m], n, size(m)).transpose() * r.segment(row, n);
+    row += n;
+  }
+  for (std::size_t k = 0; k < edges_.size(); ++k) {
+    const JointEdge& e = edges_[k];
+    const int n = edge_rows_[k];
+    for (const int v : {e.i, e.j}) {
+      out->segment(offsets_[v], size(v)).noalias() +=
+          J.block(row, offsets_[v], n, size(v)).transpose() * r.segment(row, n);
+    }
+    row += n;
+  }
+}
+
 void JointRhcProblem::NormalMatrix(const Eigen::MatrixXd& J, Eigen::MatrixXd* JtJ) const {
   JtJ->setZero(num_variables_, num_variables_);
   int row = 0;
@@ -81,7 +102,12 @@ void JointRhcProblem::Residuals(const Eigen::VectorXd& p, Eigen::VectorXd* r,
                                 Eigen::MatrixXd* dr_dp) const {
   const bool jac = dr_dp != nullptr;
   r->resize(num_residuals_);
-  if (jac) dr_dp->setZero(num_residuals_, num_variables_);
+  // Only the blocks are written, every call; J's other entries are zero once
+  // and stay so (see the header). Zeroing all of J every call was a quarter
+  // of a 24-vehicle joint solve.
+  if (jac && (dr_dp->rows() != num_residuals_ || dr_dp->cols() != num_variables_)) {
+    dr_dp->setZero(num_residuals_, num_variables_);
+  }
   int row = 0;
   // Each member's own terms: its rows, its block of columns. Evaluating them
   // also leaves each member's trajectory in its samples() for the edges.
@@ -103,12 +129,12 @@ void JointRhcProblem::Residuals(const Eigen::VectorXd& p, Eigen::VectorXd* r,
       const Eigen::Vector2d d(xi[pos_.x] - xj[pos_.x], xi[pos_.y] - xj[pos_.y]);
       const double n = std::sqrt(d.squaredNorm() + eps_ * eps_);
       (*r)[row] = scale * (n - e.r_ij_m);
-      if (jac) {
+      if (jac) {  // each row's two blocks, written once each
         const double gx = scale * d.x() / n, gy = scale * d.y() / n;
-        dr_dp->block(row, offsets_[e.i], 1, size(e.i)) +=
+        dr_dp->block(row, offsets_[e.i], 1, size(e.i)) =
             gx * si.dx_dp[ki].row(pos_.x) + gy * si.dx_dp[ki].row(pos_.y);
-        dr_dp->block(row, offsets_[e.j], 1, size(e.j)) -=
-            gx * sj.dx_dp[kj].row(pos_.x) + gy * sj.dx_dp[kj].row(pos_.y);
+        dr_dp->block(row, offsets_[e.j], 1, size(e.j)) =
+            -(gx * sj.dx_dp[kj].row(pos_.x) + gy * sj.dx_dp[kj].row(pos_.y));
       }
       ++row;
     };

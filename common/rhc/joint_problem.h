@@ -37,12 +37,19 @@ class JointRhcProblem : public LeastSquaresNlp {
   int num_variables() const override { return num_variables_; }
   int num_residuals() const override { return num_residuals_; }
   void VariableBounds(Eigen::VectorXd* lo, Eigen::VectorXd* hi) const override;
+  // J is block-sparse and dense-stored: a member's rows are nonzero only in
+  // its own columns, an edge's in its two vehicles'. Only those blocks are
+  // written; the rest of a J of another size is zeroed, and a J of the right
+  // size is taken to hold those zeros already (one this problem filled, or
+  // one its owner zeroed: the solvers' buffers are).
   void Residuals(const Eigen::VectorXd& p, Eigen::VectorXd* r,
                  Eigen::MatrixXd* dr_dp) const override;
   // JᵀJ by blocks: a member's rows touch only its own columns, an edge's
   // only its two vehicles'. The dense product costs rows·n² (20 ms an
   // iteration for twelve vehicles); this one rows·(8-16)².
   void NormalMatrix(const Eigen::MatrixXd& J, Eigen::MatrixXd* JtJ) const override;
+  void TransposeTimes(const Eigen::MatrixXd& J, const Eigen::VectorXd& r,
+                      Eigen::VectorXd* out) const override;
 
  private:
   std::vector<const RhcProblem*> members_;

@@ -24,8 +24,10 @@ void DenseLmSolver::Resize(int n, int m) {
   rhs_.resize(n);
   r_.resize(m);
   r_trial_.resize(m);
-  J_.resize(m, n);
-  J_trial_.resize(m, n);
+  // Zeroed once: a block-sparse problem (the centralized one) writes only its
+  // blocks and relies on the rest staying zero.
+  J_.setZero(m, n);
+  J_trial_.setZero(m, n);
   H_.resize(n, n);
   A_.resize(n, n);
   // Sizes the factor's storage once (later computes reuse it). Factoring the
@@ -74,7 +76,7 @@ void DenseLmSolver::Solve(const LeastSquaresNlp& nlp, const WarmStart& start,
   bool fresh = true;  // H_ and g_ belong to p_
   for (int it = 1; it <= options_.lm_max_iterations; ++it) {
     if (fresh) {
-      g_.noalias() = J_.transpose() * r_;
+      nlp.TransposeTimes(J_, r_, &g_);
       nlp.NormalMatrix(J_, &H_);
       fresh = false;
     }

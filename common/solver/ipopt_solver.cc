@@ -148,8 +148,10 @@ class Adapter : public Ipopt::TNLP {
 
   bool eval_grad_f(Index n, const Number* x, bool /*new_x*/, Number* grad) override {
     if (!Update(n, x, /*jacobian=*/true)) return false;
-    Eigen::Map<Eigen::VectorXd>(grad, n).noalias() = 2.0 * J_.transpose() * r_;
-    return true;
+    nlp->TransposeTimes(J_, r_, &g_);
+    Eigen::Map<Eigen::VectorXd>(grad, n) = 2.0 * g_;
+    // A non-finite entry of J reaches Jᵀr (NaN·0 is NaN), so this is J's check too.
+    return g_.allFinite();
   }
 
   bool eval_g(Index n, const Number* x, bool /*new_x*/, Index m, Number* g) override {
@@ -206,7 +208,8 @@ class Adapter : public Ipopt::TNLP {
       Eigen::MatrixXd J, G;
       auto lagrangian_gradient = [&](const Eigen::VectorXd& p, Eigen::VectorXd* grad) {
         nlp->Residuals(p, &r, &J);
-        grad->noalias() = 2.0 * obj_factor * (J.transpose() * r);
+        nlp->TransposeTimes(J, r, grad);
+        *grad *= 2.0 * obj_factor;
         if (m > 0) {
           nlp->Constraints(p, &g, &G);
           grad->noalias() += G.transpose() * lam;
@@ -277,14 +280,16 @@ class Adapter : public Ipopt::TNLP {
     }
     if (cached_ && (cached_jacobian_ || !jacobian)) return true;
     nlp->Residuals(x_, &r_, jacobian ? &J_ : nullptr);
-    cached_ = r_.allFinite() && (!jacobian || J_.allFinite());
+    // J's finiteness is checked where it is used: the gradient and the
+    // Hessian (a pass over a joint problem's J costs more than its use).
+    cached_ = r_.allFinite();
     cached_jacobian_ = cached_ && jacobian;
     return cached_;
   }
 
   bool cached_ = false, cached_jacobian_ = false;
   // Buffers sized by the first solve of a structure, then reused.
-  Eigen::VectorXd x_, r_, lo_, hi_;
+  Eigen::VectorXd x_, r_, g_, lo_, hi_;
   Eigen::MatrixXd J_, H_;
 };
 

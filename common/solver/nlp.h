@@ -37,6 +37,12 @@ class LeastSquaresNlp {
     JtJ->noalias() = J.transpose() * J;
   }
 
+  // Jᵀr (half the cost's gradient) into *out, for the same reason.
+  virtual void TransposeTimes(const Eigen::MatrixXd& J, const Eigen::VectorXd& r,
+                              Eigen::VectorXd* out) const {
+    out->noalias() = J.transpose() * r;
+  }
+
   double Cost(const Eigen::VectorXd& p) const {
     Eigen::VectorXd r;
     Residuals(p, &r, nullptr);
