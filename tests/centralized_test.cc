@@ -90,6 +90,9 @@ TEST(CentralizedTest, JointJacobianMatchesFiniteDifferences) {
   joint.NormalMatrix(J, &blocks);
   const Eigen::MatrixXd dense = J.transpose() * J;
   EXPECT_LT(RelativeError(blocks, dense), 1e-12);
+  Eigen::VectorXd jtr;
+  joint.TransposeTimes(J, r, &jtr);
+  EXPECT_LT(RelativeError(jtr, J.transpose() * r), 1e-12);
 }
 
 TEST(CentralizedTest, JointCostIsTheSumOfTheVehiclesCosts) {

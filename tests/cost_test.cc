@@ -73,6 +73,13 @@ std::vector<std::unique_ptr<CostTerm>> AllTerms(int nx, int nu, PositionIndex po
       std::make_unique<FacingTerm>("facing", pos, theta, 30.0, std::vector<double>{0.1, 0.2});
   facing->SetNeighbours({Eigen::Vector2d(0.4, -0.3), Eigen::Vector2d(-0.2, 0.5)}, {true, true});
   terms.push_back(std::move(facing));
+  // Slots: one vehicle near enough to be active over most of the random
+  // states, one empty, one too far to matter.
+  auto separation = std::make_unique<SeparationTerm>("separation", pos, 3, 0.6, 1e4);
+  separation->SetOthers({std::vector<Eigen::Vector2d>(51, Eigen::Vector2d(0.2, -0.1)),
+                         {},
+                         std::vector<Eigen::Vector2d>(51, Eigen::Vector2d(9.0, 9.0))});
+  terms.push_back(std::move(separation));
   return terms;
 }
 

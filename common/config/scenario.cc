@@ -280,9 +280,10 @@ NodeConfig NodeConfigOf(const Scenario& sc, int id) {
               tb.vision.camera.sigma_position_m, tb.vision.camera.sigma_angle_rad,
               me->state_filter == StateFilter::kOffsetFree};
   for (const FleetVehicle& v : sc.vehicles) {
-    for (const FormationEdge& e : v.neighbours) {
-      if (e.neighbour == id) c.plan_recipients.push_back(v.id);
-    }
+    // With separation on every vehicle keeps apart from every other: all-to-all.
+    bool uses = sc.rhc.separation_m > 0 && v.id != id && v.role != Role::kOpenLoop;
+    for (const FormationEdge& e : v.neighbours) uses = uses || e.neighbour == id;
+    if (uses) c.plan_recipients.push_back(v.id);
   }
   return c;
 }
@@ -395,6 +396,12 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
     rhc.delay_compensation = r.Bool("delay_compensation", true);
     rhc.max_measurement_age_s =
         r.Number("max_measurement_age_s", rhc.max_measurement_age_s, 0.01, 60.0);
+    rhc.separation_m = r.Number("separation_m", rhc.separation_m, 0.0, 10.0);
+    rhc.separation_radius_m =
+        r.Number("separation_radius_m", rhc.separation_radius_m, 0.0, 100.0);
+    rhc.separation_weight = r.Number("separation_weight", rhc.separation_weight, 0.0, 1e9);
+    rhc.separation_slots =
+        static_cast<int>(r.Integer("separation_slots", rhc.separation_slots, 1, 64));
   }
   // Each node sends one Command per period, when its solve ends: a T_cmd
   // under two periods puts vehicles to neutral on ordinary solve-time jitter.
@@ -486,6 +493,11 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
     }
     std::erase_if(fv.controller.cost.obstacles,
                   [](const ObstacleConfig& o) { return o.weight <= 0; });
+    if (fv.role != Role::kOpenLoop) {
+      fv.controller.cost.separation_m = s.rhc.separation_m;
+      fv.controller.cost.separation_weight = s.rhc.separation_weight;
+      fv.controller.cost.separation_slots = s.rhc.separation_slots;
+    }
     s.vehicles.push_back(fv);
   }
   // The graph may only name fleet vehicles.

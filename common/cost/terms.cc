@@ -1,5 +1,6 @@
 #include "common/cost/terms.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -246,6 +247,47 @@ void FacingTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
   const double scale = std::sqrt(weight_) * mag;
   r[0] = scale * std::sin(0.5 * delta);
   dr_dx(0, theta_) = scale * 0.5 * std::cos(0.5 * delta);
+}
+
+SeparationTerm::SeparationTerm(std::string name, PositionIndex pos, int slots, double safety_m,
+                               double weight, double activation, double smoothing_m)
+    : CostTerm(std::move(name)),
+      pos_(pos),
+      activation_m_(activation * safety_m),
+      weight_(weight),
+      eps_(smoothing_m),
+      others_(static_cast<std::size_t>(std::max(0, slots))) {
+  if (!(safety_m > 0) || !(weight >= 0) || !(activation >= 1) || slots < 1) {
+    throw std::invalid_argument("separation term: need safety > 0, weight >= 0, activation >= 1, "
+                                "slots >= 1");
+  }
+}
+
+void SeparationTerm::SetOthers(const std::vector<std::vector<Eigen::Vector2d>>& others) {
+  if (others.size() != others_.size()) {
+    throw std::invalid_argument("separation term: " + std::to_string(others.size()) +
+                                " vehicles for " + std::to_string(others_.size()) + " slots");
+  }
+  for (std::size_t k = 0; k < others.size(); ++k) others_[k].assign(others[k].begin(), others[k].end());
+}
+
+void SeparationTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
+                              Eigen::Ref<Eigen::MatrixXd> dr_dx,
+                              Eigen::Ref<Eigen::MatrixXd> /*dr_du*/,
+                              Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const {
+  if (s.terminal) return;
+  const double scale = Scale(s, weight_);
+  for (std::size_t k = 0; k < others_.size(); ++k) {
+    const std::vector<Eigen::Vector2d>& q = others_[k];
+    if (q.size() <= static_cast<std::size_t>(s.k)) continue;  // an empty slot
+    const Eigen::Vector2d e((*s.x)[pos_.x] - q[s.k].x(), (*s.x)[pos_.y] - q[s.k].y());
+    const double d = std::sqrt(e.squaredNorm() + eps_ * eps_);
+    if (d >= activation_m_) continue;
+    const auto row = static_cast<Eigen::Index>(k);
+    r[row] = scale * (activation_m_ - d);
+    dr_dx(row, pos_.x) = -scale * e.x() / d;
+    dr_dx(row, pos_.y) = -scale * e.y() / d;
+  }
 }
 
 ObstacleTerm::ObstacleTerm(std::string name, PositionIndex pos, Eigen::Vector2d center,

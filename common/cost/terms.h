@@ -252,6 +252,36 @@ class FacingTerm : public CostTerm {
   std::vector<bool> active_;
 };
 
+// Beyond the thesis: separation from other vehicles, whoever they are (not
+// only graph neighbours): for each of a fixed number of slots, each holding
+// another vehicle's predicted positions or nothing,
+//   ∫ w max(0, d_act − ‖p − q‖_ε)² dτ,   d_act = activation × safety,
+// a squared hinge that is zero while the two stay d_act apart, so a
+// formation at r_ij > d_act never feels it; with w large (1e4 m⁻² s⁻¹ by
+// default) a plan through the safety distance costs more than any formation
+// or tracking error it could save. Rows per stage: one per slot (fixed; an
+// empty slot writes zeros).
+class SeparationTerm : public CostTerm {
+ public:
+  SeparationTerm(std::string name, PositionIndex pos, int slots, double safety_m, double weight,
+                 double activation = 1.5, double smoothing_m = 1e-3);
+  // Slot k: another vehicle's positions at the stage times 0..N, or an
+  // empty vector for none.
+  void SetOthers(const std::vector<std::vector<Eigen::Vector2d>>& others);
+  int slots() const { return static_cast<int>(others_.size()); }
+
+  int stage_rows() const override { return slots(); }
+  int terminal_rows() const override { return 0; }
+  void Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::MatrixXd> dr_dx,
+                Eigen::Ref<Eigen::MatrixXd> dr_du,
+                Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const override;
+
+ private:
+  PositionIndex pos_;
+  double activation_m_, weight_, eps_;
+  std::vector<std::vector<Eigen::Vector2d>> others_;
+};
+
 // Obstacle potential (85): ∫ P (‖p − z_o‖ − R_o)⁻² dτ, as the residual
 // √(P dt)·φ(d − R_o) with φ(s) = 1/s. (85) is symmetric about the boundary, so
 // a path that tunnels through the obstacle would see a finite, even falling

@@ -35,7 +35,8 @@ class CentralCore {
         throw std::invalid_argument("centralized fleet: vehicle " + std::to_string(v.id) +
                                     " is open-loop (role open_loop has no place in a joint solve)");
       }
-      CentralizedMember<Model> member{NominalModel<Model>(v), v.controller, {}, {}};
+      CentralizedMember<Model> member{NominalModel<Model>(v), v.controller, {}, {},
+                                      vehicles[m].rhc.separation_radius_m};
       if (v.reference) {
         member.reference = PositionStateReference(MakeReference(*v.reference), Model::kNx,
                                                   ModelLayout<Model>::kPos.x,

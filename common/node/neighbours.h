@@ -100,6 +100,11 @@ class NeighbourTable {
     return it == table_.end() ? -1 : now_us - it->second.received_us;
   }
   int lost_events() const { return lost_events_; }
+  // Every vehicle a plan was heard from, neighbour or not.
+  template <class F>
+  void ForEachKnown(F&& f) const {
+    for (const auto& entry : table_) f(entry.first);
+  }
 
  private:
   struct Entry {

@@ -75,6 +75,15 @@ struct RhcSettings {
   // return (the camera's 40 ms frames with their ≤ 60 ms delay are ~0.1 s
   // old at most; 0.5 s rides out a few lost frames).
   double max_measurement_age_s = 0.5;
+  // Beyond the thesis: keep separation_m (centre to centre; 0: off) from
+  // every other vehicle, not only graph neighbours (SeparationTerm). A node
+  // then shares its plan with every vehicle (all-to-all) and keeps apart
+  // from the separation_slots nearest of those whose latest plan comes
+  // within separation_radius_m of it over the horizon.
+  double separation_m = 0.0;
+  double separation_radius_m = 1.0;
+  double separation_weight = 1e4;
+  int separation_slots = 4;
 };
 
 struct NodeConfig {

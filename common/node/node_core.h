@@ -20,8 +20,10 @@
 // frames return.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <ostream>
 #include <sstream>
@@ -271,6 +273,7 @@ class NodeCore {
       states << sep << ToString(st);
     }
     if (!any_neighbour && !too_old) return std::nullopt;
+    if (cfg_.rhc.separation_m > 0) ChooseOthers(t_s, t_plan, *x);
     if (me_.schedule) {
       step_ = ScheduleStep(t_plan);
     } else if (too_old) {
@@ -328,6 +331,37 @@ class NodeCore {
   }
 
  private:
+  // The separation term's vehicles this step: every other vehicle whose
+  // plan is FRESH or STALE and comes within separation_radius_m of this
+  // one's position over the horizon, nearest first, at most
+  // separation_slots of them.
+  void ChooseOthers(std::int64_t t_s, std::int64_t t_plan, const State& x) {
+    const Eigen::Vector2d me(x[kPos.x], x[kPos.y]);
+    const std::int64_t horizon_us = std::llround(me_.controller.horizon.horizon_s * 1e6);
+    candidates_.clear();
+    table_.ForEachKnown([&](int id) {
+      if (id == me_.id) return;
+      const NeighbourState st = table_.State(id, t_s);
+      if (st != NeighbourState::kFresh && st != NeighbourState::kStale) return;
+      double closest = std::numeric_limits<double>::infinity();
+      for (int k = 0; k <= 10; ++k) {  // the plan every tenth of the horizon
+        const auto q = table_.PositionAt(id, t_plan + k * horizon_us / 10, cfg_.rhc.prediction,
+                                         sigma_us_);
+        if (q) closest = std::min(closest, (*q - me).norm());
+      }
+      if (closest <= cfg_.rhc.separation_radius_m) candidates_.push_back({closest, id});
+    });
+    std::sort(candidates_.begin(), candidates_.end());
+    ctx_.others.clear();
+    for (std::size_t k = 0;
+         k < candidates_.size() && static_cast<int>(k) < cfg_.rhc.separation_slots; ++k) {
+      ctx_.others.push_back([this, id = candidates_[k].second](double t) {
+        return table_.PositionAt(id, std::llround(t * 1e6), cfg_.rhc.prediction, sigma_us_)
+            .value_or(Eigen::Vector2d(1e9, 1e9));
+      });
+    }
+  }
+
   // A closed-loop vehicle's measurement is older than the limit (an
   // open-loop one plays its schedule regardless).
   bool MeasurementTooOld(std::int64_t now_us) const {
@@ -390,6 +424,7 @@ class NodeCore {
   StateEstimator<Model> estimator_;
   StepContext ctx_;
   std::vector<NeighbourState> seen_;
+  std::vector<std::pair<double, int>> candidates_;  // ChooseOthers' (distance, id)
   std::ostream *log_, *rx_log_;
   NodeSummary summary_;
   std::int64_t steps_ = 0, missed_ = 0;

@@ -15,8 +15,11 @@
 // vehicle to neutral.
 #pragma once
 
+#include <algorithm>
 #include <functional>
+#include <limits>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "common/rhc/controller.h"
@@ -30,6 +33,10 @@ struct CentralizedMember {
   ControllerConfig controller;  // its horizon and cost; the joint solve takes member 0's solver
   std::function<ReferenceState(double)> reference;  // empty for none (a follower)
   std::vector<int> neighbours;  // member index of each formation edge, in cost.formation's order
+  // With cost.separation_m > 0: the others whose last joint plan comes this
+  // close over the horizon are kept apart from (the nearest
+  // cost.separation_slots of them).
+  double separation_radius_m = 1.0;
 };
 
 template <class Model>
@@ -100,6 +107,9 @@ class CentralizedController {
     for (std::size_t m = 0; m < slots_.size(); ++m) {
       slots_[m]->x = x[m];
       slots_[m]->param.set_initial_state(x[m], t_s);
+    }
+    for (int m = 0; m < size(); ++m) {
+      if (slots_[m]->member.controller.cost.separation_m > 0) ChooseOthers(m, t_s);
     }
     for (auto& s : slots_) {
       const HorizonConfig& h = s->member.controller.horizon;
@@ -178,6 +188,38 @@ class CentralizedController {
     Eigen::VectorXd shifted;  // warm-start buffer
     TrajectorySamples samples;
   };
+
+  // Where member n is at t: its last joint plan, or where it is now.
+  static Eigen::Vector2d PositionOf(const Slot& n, double t) {
+    if (n.last_plan.empty()) return Eigen::Vector2d(n.x[kPos.x], n.x[kPos.y]);
+    const Eigen::VectorXd x = n.last_plan.StateAt(t);
+    return Eigen::Vector2d(x[kPos.x], x[kPos.y]);
+  }
+
+  // Member m's separation slots this step, as a node chooses them, from the
+  // fleet's last joint plan: data, not variables (a pair term per pair
+  // within reach would change the problem's structure every step).
+  void ChooseOthers(int m, double t_s) {
+    Slot& s = *slots_[m];
+    const Eigen::Vector2d me(s.x[kPos.x], s.x[kPos.y]);
+    const double horizon = s.member.controller.horizon.horizon_s;
+    std::vector<std::pair<double, int>> near;
+    for (int j = 0; j < size(); ++j) {
+      if (j == m) continue;
+      double closest = std::numeric_limits<double>::infinity();
+      for (int k = 0; k <= 10; ++k) {
+        closest = std::min(closest, (PositionOf(*slots_[j], t_s + k * horizon / 10) - me).norm());
+      }
+      if (closest <= s.member.separation_radius_m) near.push_back({closest, j});
+    }
+    std::sort(near.begin(), near.end());
+    s.ctx.others.clear();
+    for (std::size_t k = 0;
+         k < near.size() && static_cast<int>(k) < s.member.controller.cost.separation_slots; ++k) {
+      const Slot* n = slots_[near[k].second].get();
+      s.ctx.others.push_back([n](double t) { return PositionOf(*n, t); });
+    }
+  }
 
   static void MakePlan(Slot& s, const Eigen::VectorXd& p, Plan* out) {
     s.param.Evaluate(p, false, &s.samples);

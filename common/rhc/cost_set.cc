@@ -48,6 +48,12 @@ CostTermSet::CostTermSet(const CostConfig& cfg, int nx, int nu, PositionIndex po
       views_.push_back(heading_.back().get());
     }
   }
+  if (cfg.separation_m > 0.0) {
+    separation_ = std::make_unique<SeparationTerm>("separation", pos, cfg.separation_slots,
+                                                   cfg.separation_m, cfg.separation_weight);
+    views_.push_back(separation_.get());
+    others_.resize(static_cast<std::size_t>(cfg.separation_slots));
+  }
   if (cfg.facing_weight > 0.0 && !cfg.formation.empty()) {
     std::vector<double> r_ij;
     for (const FormationEdgeConfig& e : cfg.formation) r_ij.push_back(e.r_ij_m);
@@ -105,6 +111,17 @@ void CostTermSet::Update(double t0, double dt, int N, const StepContext& ctx) {
     formation_[i]->SetNeighbour(positions_, terminal);
   }
   if (facing_) facing_->SetNeighbours(at_end_, active_edges_);
+  if (separation_) {
+    for (std::size_t k = 0; k < others_.size(); ++k) {
+      if (k >= ctx.others.size()) {
+        others_[k].clear();
+        continue;
+      }
+      others_[k].resize(N + 1);
+      for (int j = 0; j <= N; ++j) others_[k][j] = ctx.others[k](t0 + j * dt);
+    }
+    separation_->SetOthers(others_);
+  }
 }
 
 }  // namespace drhc

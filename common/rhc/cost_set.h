@@ -55,6 +55,11 @@ struct CostConfig {
   double heading_weight = 0.0;
   // (88): the follower's window starts (i−1)σ into the horizon, in samples.
   int shift_stages = 0;
+  // Beyond the thesis: separation from any other vehicle (SeparationTerm)
+  // within separation_slots of the nearest; safety distance 0: off.
+  double separation_m = 0.0;
+  double separation_weight = 1e4;
+  int separation_slots = 4;
 };
 
 // What a controller needs to know at one step besides its own state.
@@ -68,6 +73,10 @@ struct StepContext {
   std::vector<std::function<Eigen::Vector2d(double)>> neighbours;
   // Per edge: false drops that edge's term (a LOST neighbour). Empty: all on.
   std::vector<bool> neighbour_active;
+  // Other vehicles to keep apart from (the separation term's slots, nearest
+  // first; fewer than its slots leaves the rest empty), predicted in
+  // absolute time.
+  std::vector<std::function<Eigen::Vector2d(double)>> others;
 };
 
 class CostTermSet {
@@ -93,6 +102,8 @@ class CostTermSet {
   std::vector<std::unique_ptr<FormationTerm>> formation_;
   std::vector<std::unique_ptr<HeadingAlignmentTerm>> heading_;  // one per edge, or none
   std::unique_ptr<FacingTerm> facing_;
+  std::unique_ptr<SeparationTerm> separation_;
+  std::vector<std::vector<Eigen::Vector2d>> others_;  // its slots' samples
   std::vector<const CostTerm*> views_;
   PositionIndex pos_;
   bool formation_terminal_at_end_;
