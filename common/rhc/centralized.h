@@ -9,7 +9,8 @@
 // terms that read a neighbour's motion as data rather than as a variable
 // (the heading alignment's velocity, the hovercraft's facing term) read it
 // from the fleet's previous joint plan, as a decentralized node reads its
-// neighbour's shared plan. Warm start: the previous joint solution shifted by
+// neighbour's shared plan; so does the separation term (cost.separation_m),
+// against the nearest others of that plan. Warm start: the previous joint solution shifted by
 // δ, member by member. An unusable solve keeps every vehicle's previous plan;
 // failures_before_neutral of them in a row (member 0's setting) put every
 // vehicle to neutral.
