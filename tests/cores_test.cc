@@ -345,6 +345,50 @@ TEST(CoresTest, ANodeWithAStaleMeasurementCommandsNeutralAndResumesWithFrames) {
   EXPECT_NE(changes[1].find("fresh again"), std::string::npos) << changes[1];
 }
 
+// The leader's reference governor: a follower whose edge to the leader is
+// 0.2 m off slows the leader's reference to 1 / (1 + 0.2 / g) of real time;
+// once the follower is in its place the reference runs at full speed again.
+// The followers share their plans with a governed leader.
+TEST(CoresTest, AGovernedLeaderWaitsForItsFormation) {
+  const double g = 0.05;
+  const Scenario sc = Load("wheeled_formation_3", {"rhc.leader_governor_m=0.05"});
+  const NodeConfig cfg = NodeConfigOf(sc, 1);
+  ASSERT_EQ(cfg.followers.size(), 2u);  // vehicles 2 and 3 keep an edge to it
+  EXPECT_EQ(NodeConfigOf(sc, 2).plan_recipients, std::vector<int>({1, 3}));
+  EXPECT_EQ(NodeConfigOf(Load("wheeled_formation_3"), 2).plan_recipients, std::vector<int>({3}));
+  NodeCore<WheeledModel> leader(cfg, nullptr);
+  const Eigen::Vector2d at(2.37, 0.88);
+  const auto truth = [&](std::int64_t t) {
+    leader.OnMessage(Arrival{wire::Truth{1, t, {at.x(), at.y(), 0.0, 0.0, 0.0}, {0.0, 0.0}}, t, t, 0});
+  };
+  // Followers 2 and 3 at distance d of the leader (r_ij 0.1 m), at rest.
+  const auto follower_plans = [&](std::int64_t t, double d) {
+    for (const std::uint16_t id : {2, 3}) {
+      wire::StatePlan p;
+      p.vehicle = id;
+      p.state_time_us = t;
+      p.plan_start_us = t;
+      p.plan_dt_us = 20'000;
+      p.positions.assign(51, {static_cast<float>(at.x() - d), static_cast<float>(at.y())});
+      leader.OnMessage(Arrival{p, t, t, 0});
+    }
+  };
+  std::int64_t t = 0;
+  const auto run = [&](int steps, double d) {
+    for (int k = 0; k < steps; ++k, t += 100'000) {
+      truth(t);
+      follower_plans(t, d);
+      ASSERT_TRUE(leader.Step(t, t, [&](const StepResult&) { return t + 2'000; }));
+    }
+  };
+  run(11, 0.3);  // 0.2 m off: τ runs at 1 / (1 + 0.2 / g) = 0.2
+  const double slow_lag = leader.summary().reference_lag_s;
+  EXPECT_NEAR(slow_lag, 1.0 * (1.0 - 1.0 / (1.0 + 0.2 / g)), 1e-3);
+  run(10, 0.1);  // in place (the first of these steps still runs at the old rate)
+  EXPECT_NEAR(leader.summary().reference_lag_s, slow_lag + 0.1 * (1.0 - 1.0 / (1.0 + 0.2 / g)),
+              1e-3);
+}
+
 TEST(CoresTest, ANodeLogsEveryPlanItReceivesWithItsDelay) {
   const Scenario sc = Load("wheeled_formation_3");
   std::ostringstream rx;

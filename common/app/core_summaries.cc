@@ -24,6 +24,7 @@ nlohmann::json NodeSummaryJson(const NodeSummary& s, const wire::DecodeStats& da
           {"fallbacks", s.fallbacks},
           {"neutral_steps", s.neutral_steps},
           {"stale_measurement_steps", s.stale_measurement_steps},
+          {"reference_lag_s", s.reference_lag_s},
           {"neighbour_lost_events", s.lost_events},
           {"iterations", {{"total", s.iterations_total}, {"max", s.iterations_max}}},
           {"solve_ms", Spread(s.solve_ms)},

@@ -282,7 +282,15 @@ NodeConfig NodeConfigOf(const Scenario& sc, int id) {
   for (const FleetVehicle& v : sc.vehicles) {
     // With separation on every vehicle keeps apart from every other: all-to-all.
     bool uses = sc.rhc.separation_m > 0 && v.id != id && v.role != Role::kOpenLoop;
-    for (const FormationEdge& e : v.neighbours) uses = uses || e.neighbour == id;
+    for (const FormationEdge& e : v.neighbours) {
+      if (e.neighbour != id) continue;
+      uses = true;
+      c.followers.push_back({v.id, e.r_ij_m, e.weight});
+    }
+    // A governed leader hears the followers that keep an edge to it.
+    if (sc.rhc.leader_governor_m > 0 && v.role == Role::kLeader) {
+      for (const FormationEdge& e : me->neighbours) uses = uses || e.neighbour == v.id;
+    }
     if (uses) c.plan_recipients.push_back(v.id);
   }
   return c;
@@ -402,6 +410,7 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
     rhc.separation_weight = r.Number("separation_weight", rhc.separation_weight, 0.0, 1e9);
     rhc.separation_slots =
         static_cast<int>(r.Integer("separation_slots", rhc.separation_slots, 1, 64));
+    rhc.leader_governor_m = r.Number("leader_governor_m", rhc.leader_governor_m, 0.0, 10.0);
   }
   // Each node sends one Command per period, when its solve ends: a T_cmd
   // under two periods puts vehicles to neutral on ordinary solve-time jitter.

@@ -84,6 +84,14 @@ struct RhcSettings {
   double separation_radius_m = 1.0;
   double separation_weight = 1e4;
   int separation_slots = 4;
+  // Beyond the thesis: a reference governor on every leader (0: off, the
+  // thesis's leader, which keeps no formation term). The leader's reference
+  // runs at the rate 1 / (1 + E / leader_governor_m) of real time, E the mean
+  // error |‖p_leader − p_j‖ − r_ij| of the edges its followers have to it
+  // (from their shared states), so it waits for a formation that falls
+  // behind and runs at full speed once it holds; its followers then share
+  // their plans with it.
+  double leader_governor_m = 0.0;
 };
 
 struct NodeConfig {
@@ -94,6 +102,9 @@ struct NodeConfig {
   ActuatorLink actuator;
   CameraFilter filter;
   std::vector<int> plan_recipients;  // the vehicles whose cost uses this node's StatePlan
+  // The edges other vehicles have to this one (their id and r_ij): what a
+  // leader's governor measures.
+  std::vector<FormationEdge> followers;
 };
 
 // Calls f(std::type_identity<M>{}) with the model M the node of a kind runs:

@@ -71,6 +71,7 @@ struct NodeSummary {
   std::vector<double> solve_ms;            // as logged (measured, or modeled in lockstep)
   std::vector<double> comm_delay_us;       // StatePlans received
   std::vector<double> measurement_age_ms;  // at each step
+  double reference_lag_s = 0.0;            // a governed leader's, at the end
 };
 
 // The model a vehicle's controller and estimator use: nominal, with the
@@ -116,8 +117,13 @@ class NodeCore {
     const FleetVehicle& me = me_;
     summary_.vehicle = me.id;
     if (me.reference) {
-      ctx_.reference =
-          PositionStateReference(MakeReference(*me.reference), Model::kNx, kPos.x, kPos.y);
+      // The reference at its own time τ: τ = t without the governor; with
+      // it τ runs at rate_ from tau_ at the plan start gov_t_s_, over the
+      // horizon too, so a slowed leader plans (and shares) a slow path.
+      ctx_.reference = [this, ref = PositionStateReference(MakeReference(*me.reference),
+                                                           Model::kNx, kPos.x, kPos.y)](double t) {
+        return ref(governed_ ? tau_s_ + rate_ * (t - gov_t_s_) : t);
+      };
     }
     if constexpr (std::is_same_v<Model, AngleModel>) {
       // (33): an angle follower tracks its neighbour's predicted angle minus
@@ -274,6 +280,7 @@ class NodeCore {
     }
     if (!any_neighbour && !too_old) return std::nullopt;
     if (cfg_.rhc.separation_m > 0) ChooseOthers(t_s, t_plan, *x);
+    if (cfg_.rhc.leader_governor_m > 0 && me_.reference && !too_old) Govern(t_s, t_plan, *x);
     if (me_.schedule) {
       step_ = ScheduleStep(t_plan);
     } else if (too_old) {
@@ -362,6 +369,34 @@ class NodeCore {
     }
   }
 
+  // The leader's reference governor (RhcSettings::leader_governor_m): the
+  // mean error of its followers' edges to it, from their latest shared
+  // states, slows its reference for the next period.
+  void Govern(std::int64_t t_s, std::int64_t t_plan, const State& x) {
+    const Eigen::Vector2d me(x[kPos.x], x[kPos.y]);
+    double sum = 0.0;
+    int n = 0;
+    for (const FormationEdge& f : cfg_.followers) {
+      const NeighbourState st = table_.State(f.neighbour, t_s);
+      if (st != NeighbourState::kFresh && st != NeighbourState::kStale) continue;
+      const auto q = table_.PositionAt(f.neighbour, t_plan, cfg_.rhc.prediction, sigma_us_);
+      if (!q) continue;
+      sum += std::abs((*q - me).norm() - f.r_ij_m);
+      ++n;
+    }
+    const double error = n ? sum / n : 0.0;
+    const double t = t_plan * 1e-6;
+    if (!governed_) {
+      tau_s_ = t;
+      governed_ = true;
+    } else {
+      tau_s_ += rate_ * (t - gov_t_s_);  // τ at this plan start, at the last rate
+    }
+    gov_t_s_ = t;
+    rate_ = 1.0 / (1.0 + error / cfg_.rhc.leader_governor_m);
+    summary_.reference_lag_s = t - tau_s_;
+  }
+
   // A closed-loop vehicle's measurement is older than the limit (an
   // open-loop one plays its schedule regardless).
   bool MeasurementTooOld(std::int64_t now_us) const {
@@ -425,6 +460,10 @@ class NodeCore {
   StepContext ctx_;
   std::vector<NeighbourState> seen_;
   std::vector<std::pair<double, int>> candidates_;  // ChooseOthers' (distance, id)
+  // The governed reference's clock (Govern): τ at the last plan start, the
+  // plan start, and τ's rate since.
+  bool governed_ = false;
+  double tau_s_ = 0.0, gov_t_s_ = 0.0, rate_ = 1.0;
   std::ostream *log_, *rx_log_;
   NodeSummary summary_;
   std::int64_t steps_ = 0, missed_ = 0;
