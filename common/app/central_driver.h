@@ -53,14 +53,7 @@ int RunCentral(const Scenario& sc, const NodeOptions& opt) {
       for (const std::string& line : core.node(m).Changes(now)) std::cout << line << std::endl;
     }
   });
-  std::optional<std::int64_t> next_step;
-  driver.Every(std::chrono::milliseconds(1), [&](std::int64_t now, Outbox* out) {
-    if (!next_step) next_step = NextStepAfter(now, core.period_us());
-    if (now < *next_step) return;
-    const std::int64_t t_s = *next_step;
-    next_step = NextStepAfter(now, core.period_us());
-    if (opt.end_s && t_s >= std::llround(*opt.end_s * 1e6)) return driver.loop.Stop();
-    if (t_s < 0) return;  // the experiment starts at global t = 0
+  EveryStep(driver, core.period_us(), opt, [&](std::int64_t t_s, std::int64_t now, Outbox* out) {
     *out = core.Step(t_s, now, [&](const StepResult&) {
       return driver.clock.GlobalNow().value_or(now);
     });

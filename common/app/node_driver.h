@@ -14,6 +14,7 @@
 #pragma once
 
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <optional>
 
@@ -37,6 +38,25 @@ inline std::int64_t NextStepAfter(std::int64_t t, std::int64_t period_us) {
   return (t >= 0 ? t / period_us : -((-t + period_us - 1) / period_us)) * period_us + period_us;
 }
 
+// step(t_s, now, outbox) at every step time t_s = k·δ ≥ 0, on a 1 ms timer
+// the first time it finds t_s passed (a late step is replaced by the latest
+// one due); stops the loop at opt.end_s. The node's and the centralized
+// controller's schedule.
+inline void EveryStep(ProcessDriver& driver, std::int64_t period_us, const NodeOptions& opt,
+                      std::function<void(std::int64_t, std::int64_t, Outbox*)> step) {
+  driver.Every(std::chrono::milliseconds(1),
+               [&driver, period_us, end_s = opt.end_s, step = std::move(step),
+                next_step = std::optional<std::int64_t>()](std::int64_t now, Outbox* out) mutable {
+                 if (!next_step) next_step = NextStepAfter(now, period_us);
+                 if (now < *next_step) return;
+                 const std::int64_t t_s = *next_step;
+                 next_step = NextStepAfter(now, period_us);
+                 if (end_s && t_s >= std::llround(*end_s * 1e6)) return driver.loop.Stop();
+                 if (t_s < 0) return;  // the experiment starts at global t = 0
+                 step(t_s, now, out);
+               });
+}
+
 template <class Model>
 int RunNode(const TestbedConfig& testbed, NodeConfig cfg, const NodeOptions& opt) {
   const int id = cfg.me.id;
@@ -53,14 +73,7 @@ int RunNode(const TestbedConfig& testbed, NodeConfig cfg, const NodeOptions& opt
   driver.Every(std::chrono::microseconds(kNeighbourWatchdogUs), [&](std::int64_t now, Outbox*) {
     for (const std::string& line : core.Changes(now)) std::cout << line << std::endl;
   });
-  std::optional<std::int64_t> next_step;
-  driver.Every(std::chrono::milliseconds(1), [&](std::int64_t now, Outbox* out) {
-    if (!next_step) next_step = NextStepAfter(now, core.period_us());
-    if (now < *next_step) return;
-    const std::int64_t t_s = *next_step;
-    next_step = NextStepAfter(now, core.period_us());
-    if (opt.end_s && t_s >= std::llround(*opt.end_s * 1e6)) return driver.loop.Stop();
-    if (t_s < 0) return;  // the experiment starts at global t = 0
+  EveryStep(driver, core.period_us(), opt, [&](std::int64_t t_s, std::int64_t now, Outbox* out) {
     const auto step = core.Step(t_s, now, [&](const StepResult&) {
       return driver.clock.GlobalNow().value_or(now);
     });
