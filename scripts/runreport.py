@@ -340,7 +340,8 @@ def _plots_common(run, metrics, plt, save, made):
         a2.hist(all_solve, bins=40)
     a2.set_xlabel("solve time (ms)")
     a2.set_ylabel("steps")
-    kind = "modeled compute time" if metrics["mode"] == "lockstep" else "Ipopt wall time"
+    kind = ("joint step's measured time" if metrics["fleet_mode"] == "centralized"
+            else "modeled compute time" if metrics["mode"] == "lockstep" else "Ipopt wall time")
     fig.suptitle(f"solve time ({kind}), Fig.102")
     save(fig, "solve_time.png", "Solve time vs time and histogram")
 
@@ -369,7 +370,10 @@ def _plots_common(run, metrics, plt, save, made):
 
     fig, ax = plt.subplots(figsize=(7, 3.5))
     offset = _master_offset(run)
-    if metrics["mode"] == "processes" and offset is not None and not run.info.get("hosts"):
+    if not any(run.rx.values()):
+        ax.text(0.5, 0.5, "no StatePlans received (a centralized run)", transform=ax.transAxes,
+                ha="center")
+    elif metrics["mode"] == "processes" and offset is not None and not run.info.get("hosts"):
         for v, rs in run.rx.items():
             if rs:
                 ax.plot([int(r["t_us"]) * 1e-6 for r in rs],
