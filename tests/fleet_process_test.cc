@@ -196,7 +196,10 @@ TEST(FleetProcessTest, KilledFollowerIsLostAndItsVehicleGoesNeutral) {
   const double age_ms = std::atof(out3.c_str() + ago + 11);
   std::printf("node 3 marked node 2 LOST %.1f ms after its last plan\n", age_ms);
   EXPECT_GT(age_ms, 500.0);
-  EXPECT_LE(age_ms, 515.0);  // 500 ms + the 10 ms check + scheduling
+  // 500 ms + the 10 ms check + a solve in progress: the check runs on the
+  // node's one loop, between solves, and a solve may take its 50 ms budget
+  // (a CI run saw 523 ms, the check 13 ms behind a solve).
+  EXPECT_LE(age_ms, 560.0);
   // node 3's log shows 2 lost from then on, with lost_events counted.
   const auto rows3 = ReadCsv((run / "node_3.csv").string());
   EXPECT_NE(rows3.back().at("neighbour_states").find("lost"), std::string::npos);
