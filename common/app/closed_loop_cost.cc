@@ -42,7 +42,7 @@ Eigen::Vector2d PositionAt(const std::vector<TruthRow>& rows, PositionIndex pos,
 template <class Model>
 void AddVehicle(const FleetVehicle& v,
                 const std::map<int, std::vector<TruthRow>>& truth, ClosedLoopCost* out) {
-  constexpr PositionIndex kPos = ModelLayout<Model>::kPos;
+  static constexpr PositionIndex kPos = ModelLayout<Model>::kPos;  // static: lambdas read it (clang)
   const auto mine = truth.find(v.id);
   if (mine == truth.end() || mine->second.size() < 2) return;
   CostConfig cost = v.controller.cost;
