@@ -28,6 +28,8 @@ std::vector<CentralizedMember<WheeledModel>> Triangle() {
   m[1].neighbours = {0};
   m[2].controller = WheeledFollowerController({0.1, 0.1});
   m[2].neighbours = {0, 1};
+  // No wall-clock budget: a slow (or instrumented) build must reach the same answers.
+  for (auto& v : m) v.controller.solver.time_budget_s = 0.0;
   return m;
 }
 
