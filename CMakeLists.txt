@@ -48,6 +48,7 @@ add_subdirectory(plant_sim)
 add_subdirectory(vision_emulator)
 add_subdirectory(radio_bridge)
 add_subdirectory(sysid)
+add_subdirectory(viewer)
 
 enable_testing()
 add_subdirectory(tests)

@@ -44,6 +44,10 @@ add_library(common
   testbed/radio_core.cc
   testbed/testbed_parts.cc
   testbed/vision_core.cc
+  view/fleet_view.cc
+  view/run_log.cc
+  view/scene.cc
+  view/viewer_app.cc
   wire/codec.cc
 )
 find_package(Threads REQUIRED)

@@ -33,7 +33,7 @@ int RunCentral(const Scenario& sc, const NodeOptions& opt) {
                        static_cast<std::uint16_t>(first.id), WhenUnsynced::kWait,
                        SiblingLog(opt.log_path, "_link"));
   std::vector<std::unique_ptr<std::ofstream>> logs;
-  std::vector<std::ostream*> log_ptrs;
+  std::vector<std::ostream*> log_ptrs, plan_ptrs;
   std::vector<NodeConfig> configs;
   for (const FleetVehicle& v : sc.vehicles) {
     if (v.id != first.id) {
@@ -43,10 +43,12 @@ int RunCentral(const Scenario& sc, const NodeOptions& opt) {
     logs.push_back(std::make_unique<std::ofstream>(log));
     if (!*logs.back()) throw std::runtime_error("cannot write the log " + log.string());
     log_ptrs.push_back(logs.back().get());
+    logs.push_back(std::make_unique<std::ofstream>(SiblingLog(log.string(), "_plan")));
+    plan_ptrs.push_back(logs.back().get());
     std::ofstream(dir / ("node_" + std::to_string(v.id) + "_rx.csv")) << kNodeRxLogHeader << '\n';
     configs.push_back(NodeConfigOf(sc, v.id));
   }
-  CentralCore<Model> core(configs, log_ptrs);
+  CentralCore<Model> core(configs, log_ptrs, plan_ptrs);
   driver.Receive([&](const Arrival& a) { core.OnMessage(a); });
   driver.Every(std::chrono::microseconds(kNeighbourWatchdogUs), [&](std::int64_t now, Outbox*) {
     for (int m = 0; m < core.size(); ++m) {
@@ -57,6 +59,9 @@ int RunCentral(const Scenario& sc, const NodeOptions& opt) {
     *out = core.Step(t_s, now, [&](const StepResult&) {
       return driver.clock.GlobalNow().value_or(now);
     });
+    for (Envelope& e : *out) {
+      if (auto* st = std::get_if<wire::NodeStatus>(&e.payload)) st->sync_error_us = SyncErrorUs(driver);
+    }
     for (auto& log : logs) log->flush();  // a killed controller keeps every step it made
   });
   std::cout << "central: " << core.size() << ' ' << ToString(first.model)
@@ -64,8 +69,8 @@ int RunCentral(const Scenario& sc, const NodeOptions& opt) {
             << " and every vehicle's node address" << std::endl;
   driver.Run(opt.duration_s);
   wire::DecodeStats none;
+  for (auto& log : logs) log->flush();
   for (int m = 0; m < core.size(); ++m) {
-    logs[m]->flush();
     const NodeSummary s = core.node(m).summary();
     WriteSummary(dir / ("node_" + std::to_string(s.vehicle) + ".summary.json"),
                  NodeSummaryJson(s, none));

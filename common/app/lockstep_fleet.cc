@@ -36,7 +36,7 @@ struct LockstepCentral {
 };
 
 struct LockstepNode {
-  std::unique_ptr<std::ofstream> log, rx_log, out;
+  std::unique_ptr<std::ofstream> log, rx_log, plan_log, out;
   AnyNode core;
   std::int64_t accepted = 0;  // datagrams delivered to it
   // As a process's loop: a step falls due at each k·δ, but runs only once
@@ -99,6 +99,7 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
     const std::string name = "node_" + std::to_string(v.id);
     n.log = std::make_unique<std::ofstream>(Open(dir / (name + ".csv")));
     n.rx_log = std::make_unique<std::ofstream>(Open(dir / (name + "_rx.csv")));
+    n.plan_log = std::make_unique<std::ofstream>(Open(dir / (name + "_plan.csv")));
     n.out = std::make_unique<std::ofstream>(Open(dir / (name + ".out")));
     const bool dense = v.controller.solver.backend == SolverBackend::kDenseLm;
     n.compute_base_s = dense ? ls.dense_compute_base_s : ls.compute_base_s;
@@ -108,7 +109,8 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
       continue;
     }
     VisitNodeModel(v.model, [&]<class M>(std::type_identity<M>) {
-      auto core = std::make_unique<NodeCore<M>>(NodeConfigOf(sc, v.id), n.log.get(), n.rx_log.get());
+      auto core = std::make_unique<NodeCore<M>>(NodeConfigOf(sc, v.id), n.log.get(),
+                                                n.rx_log.get(), n.plan_log.get());
       // The wall time of a virtual-time run says nothing about the run and is
       // not reproducible: the node logs the modeled compute time.
       core->LogComputeTimeAsSolveTime();
@@ -118,16 +120,17 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
 
   if (centralized) {
     std::vector<NodeConfig> configs;
-    std::vector<std::ostream*> logs;
+    std::vector<std::ostream*> logs, plan_logs;
     for (const FleetVehicle& v : sc.vehicles) {
       configs.push_back(NodeConfigOf(sc, v.id));
       logs.push_back(nodes.at(v.id).log.get());
+      plan_logs.push_back(nodes.at(v.id).plan_log.get());
     }
     central.first_id = sc.vehicles.front().id;
     if (sc.vehicles.front().model == ModelKind::kWheeled) {
-      central.core = std::make_unique<CentralCore<WheeledModel>>(configs, logs);
+      central.core = std::make_unique<CentralCore<WheeledModel>>(configs, logs, plan_logs);
     } else {
-      central.core = std::make_unique<CentralCore<HovercraftModel>>(configs, logs);
+      central.core = std::make_unique<CentralCore<HovercraftModel>>(configs, logs, plan_logs);
     }
   }
   // Every vehicle's node core: its own, or its place in the central core.
@@ -151,6 +154,7 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
   const auto send = [&](const Party& from, Outbox&& box) {
     for (Envelope& e : box) {
       if (e.to.kind == Party::Kind::kNode && !nodes.count(e.to.node)) continue;
+      if (e.to.kind == Party::Kind::kViewer) continue;  // no viewer in virtual time
       net.Send(from, std::move(e));
     }
   };
@@ -164,6 +168,8 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
         return vision.OnMessage(a);
       case Party::Kind::kRadio:
         return radio.OnMessage(a);
+      case Party::Kind::kViewer:
+        return;
       case Party::Kind::kNode:
         break;
     }
@@ -281,7 +287,7 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
   std::vector<std::ofstream*> logs = {&plant_log, &vision_log, &radio_log, &commands_log};
   if (net.faults_active()) logs.push_back(&link_log);
   for (auto& [id, n] : nodes) {
-    logs.insert(logs.end(), {n.log.get(), n.rx_log.get(), n.out.get()});
+    logs.insert(logs.end(), {n.log.get(), n.rx_log.get(), n.plan_log.get(), n.out.get()});
   }
   for (std::ofstream* f : logs) {
     f->flush();

@@ -57,6 +57,12 @@ inline void EveryStep(ProcessDriver& driver, std::int64_t period_us, const NodeO
                });
 }
 
+// The process clock's error bound now (µs, capped at 1e6 for the wire).
+inline float SyncErrorUs(ProcessDriver& driver) {
+  const double e = driver.clock.estimator().ErrorBound(net::MonotonicNowUs());
+  return static_cast<float>(std::min(e, 1e6));
+}
+
 template <class Model>
 int RunNode(const TestbedConfig& testbed, NodeConfig cfg, const NodeOptions& opt) {
   const int id = cfg.me.id;
@@ -66,7 +72,8 @@ int RunNode(const TestbedConfig& testbed, NodeConfig cfg, const NodeOptions& opt
   std::ofstream log(opt.log_path);
   if (!log) throw std::runtime_error("cannot write the log " + opt.log_path);
   std::ofstream rx_log(SiblingLog(opt.log_path, "_rx"));
-  NodeCore<Model> core(std::move(cfg), &log, &rx_log);
+  std::ofstream plan_log(SiblingLog(opt.log_path, "_plan"));
+  NodeCore<Model> core(std::move(cfg), &log, &rx_log, &plan_log);
   driver.Receive([&](const Arrival& a) { core.OnMessage(a); });
   // Neighbour watchdog: state changes are printed as they happen (10 ms
   // resolution), not only at step times.
@@ -74,10 +81,11 @@ int RunNode(const TestbedConfig& testbed, NodeConfig cfg, const NodeOptions& opt
     for (const std::string& line : core.Changes(now)) std::cout << line << std::endl;
   });
   EveryStep(driver, core.period_us(), opt, [&](std::int64_t t_s, std::int64_t now, Outbox* out) {
-    const auto step = core.Step(t_s, now, [&](const StepResult&) {
+    auto step = core.Step(t_s, now, [&](const StepResult&) {
       return driver.clock.GlobalNow().value_or(now);
     });
     if (!step) return;
+    step->status.sync_error_us = SyncErrorUs(driver);
     *out = core.Route(*step);
     log.flush();  // a killed node keeps every step it made
   });
@@ -87,6 +95,7 @@ int RunNode(const TestbedConfig& testbed, NodeConfig cfg, const NodeOptions& opt
   driver.Run(opt.duration_s);
   log.flush();
   rx_log.flush();
+  plan_log.flush();
   const NodeSummary s = core.summary();
   std::cout << NodeSummaryLines(s, driver.ep.decode_stats()) << std::flush;
   nlohmann::json summary = NodeSummaryJson(s, driver.ep.decode_stats());

@@ -39,6 +39,7 @@ ProcessDriver::ProcessDriver(const TestbedConfig& cfg, const std::string& bind,
   address_[Party::Vision()] = net::ParseEndpoint(cfg.vision.address);
   address_[Party::Radio()] = net::ParseEndpoint(cfg.radio.address);
   for (const auto& [id, a] : cfg.vision.nodes) address_[Party::Node(id)] = net::ParseEndpoint(a);
+  if (cfg.viewer.on()) address_[Party::Viewer()] = net::ParseEndpoint(cfg.viewer.address);
 }
 
 void ProcessDriver::AlsoSpeakAs(const std::string& bind, std::uint16_t sender_id) {

@@ -293,6 +293,7 @@ NodeConfig NodeConfigOf(const Scenario& sc, int id) {
     }
     if (uses) c.plan_recipients.push_back(v.id);
   }
+  c.to_viewer = tb.viewer.on();
   return c;
 }
 

@@ -230,6 +230,14 @@ TestbedConfig LoadTestbedConfig(const ConfigNode& root) {
     }
     c.radio.channels.emplace_back(id, neutral);
   }
+
+  // The viewer, when the scenario (or the launcher's --view) gives it an
+  // address: the plant, the camera and the nodes then send it what it shows.
+  if (root.Has("viewer")) {
+    const ConfigNode w = root["viewer"];
+    c.viewer.address = Address(w, "address");
+    addresses.Add(w, "address", c.viewer.address, "viewer");
+  }
   return c;
 }
 

@@ -25,6 +25,7 @@
 //     rate_limit_v_per_s: 200, valid_commands_to_arm: 3, command_timeout_s: 0.25,
 //     latency_s: 0.005, loss_probability: 0, seed: 1, log: radio.csv
 //     channels: [{id: 1, neutral_v: [0, 0]}]
+//   viewer: {address: 127.0.0.1:9104}   # optional: the browser view's process
 #pragma once
 
 #include <string>

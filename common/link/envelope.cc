@@ -10,6 +10,8 @@ std::string ToString(const Party& p) {
       return "vision_emulator";
     case Party::Kind::kRadio:
       return "radio_bridge";
+    case Party::Kind::kViewer:
+      return "viewer";
     case Party::Kind::kNode:
       break;
   }
@@ -24,6 +26,8 @@ std::uint16_t SenderOf(const Party& p) {
       return kVisionEmulatorSender;
     case Party::Kind::kRadio:
       return kRadioBridgeSender;
+    case Party::Kind::kViewer:
+      return kViewerSender;
     case Party::Kind::kNode:
       break;
   }
@@ -38,6 +42,8 @@ std::optional<Party> PartyOfSender(std::uint16_t sender) {
       return Party::Vision();
     case kRadioBridgeSender:
       return Party::Radio();
+    case kViewerSender:
+      return Party::Viewer();
     default:
       break;
   }

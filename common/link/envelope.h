@@ -19,9 +19,11 @@
 
 namespace drhc {
 
-// A party on the wire: one of the testbed processes, or a vehicle's node.
+// A party on the wire: one of the testbed processes, a vehicle's node, or
+// the viewer (which only listens: Truth, Measurements, StatePlans and
+// NodeStatus reach it when the scenario gives it an address).
 struct Party {
-  enum class Kind : std::uint8_t { kPlant, kVision, kRadio, kNode };
+  enum class Kind : std::uint8_t { kPlant, kVision, kRadio, kNode, kViewer };
   Kind kind = Kind::kNode;
   int node = 0;  // the vehicle id, for kNode (0 otherwise)
 
@@ -29,15 +31,17 @@ struct Party {
   static constexpr Party Vision() { return {Kind::kVision, 0}; }
   static constexpr Party Radio() { return {Kind::kRadio, 0}; }
   static constexpr Party Node(int id) { return {Kind::kNode, id}; }
+  static constexpr Party Viewer() { return {Kind::kViewer, 0}; }
   auto operator<=>(const Party&) const = default;
 };
-std::string ToString(const Party& p);  // "plant_sim", "node_3", ...
+std::string ToString(const Party& p);  // "plant_sim", "node_3", "viewer", ...
 
 // Sender ids on the wire: the testbed processes' own, and for a node its
 // vehicle id (below 0xFF00; the loader rejects larger vehicle ids).
 inline constexpr std::uint16_t kPlantSimSender = 0xFF01;
 inline constexpr std::uint16_t kVisionEmulatorSender = 0xFF02;
 inline constexpr std::uint16_t kRadioBridgeSender = 0xFF03;
+inline constexpr std::uint16_t kViewerSender = 0xFF04;
 inline constexpr std::uint16_t kFirstTestbedSender = 0xFF00;
 // The party that sends with this id: none for clock_master (0xFFFF) and the
 // other reserved ids.

@@ -24,10 +24,12 @@ class CentralCore {
   using State = typename Model::State;
   using SendTime = typename NodeCore<Model>::SendTime;
 
-  // One NodeConfig per vehicle (NodeConfigOf), and each vehicle's log (or
-  // null). Throws std::invalid_argument if a vehicle cannot be in the joint
-  // problem (an open-loop vehicle, the flat form, a neighbour outside it).
-  CentralCore(const std::vector<NodeConfig>& vehicles, const std::vector<std::ostream*>& logs) {
+  // One NodeConfig per vehicle (NodeConfigOf), and each vehicle's log and
+  // plan log (LOG_plan.csv; either may be null, plan_logs empty). Throws
+  // std::invalid_argument if a vehicle cannot be in the joint problem (an
+  // open-loop vehicle, the flat form, a neighbour outside it).
+  CentralCore(const std::vector<NodeConfig>& vehicles, const std::vector<std::ostream*>& logs,
+              const std::vector<std::ostream*>& plan_logs = {}) {
     std::vector<CentralizedMember<Model>> members;
     for (std::size_t m = 0; m < vehicles.size(); ++m) {
       const FleetVehicle& v = vehicles[m].me;
@@ -61,7 +63,8 @@ class CentralCore {
       own.me.neighbours.clear();
       own.me.controller.cost.formation.clear();
       own.plan_recipients.clear();
-      nodes_.push_back(std::make_unique<NodeCore<Model>>(own, logs[m]));
+      nodes_.push_back(std::make_unique<NodeCore<Model>>(
+          own, logs[m], nullptr, m < plan_logs.size() ? plan_logs[m] : nullptr));
       nodes_.back()->LogComputeTimeAsSolveTime();  // the joint step's time, as the fleet saw it
     }
     controller_ = std::make_unique<CentralizedController<Model>>(std::move(members));

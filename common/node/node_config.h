@@ -105,6 +105,8 @@ struct NodeConfig {
   // The edges other vehicles have to this one (their id and r_ij): what a
   // leader's governor measures.
   std::vector<FormationEdge> followers;
+  // The scenario has a viewer: each step's StatePlan and NodeStatus go to it.
+  bool to_viewer = false;
 };
 
 // Calls f(std::type_identity<M>{}) with the model M the node of a kind runs:

@@ -41,10 +41,13 @@
 namespace drhc {
 
 // What one step sends: the Command to the actuator, the StatePlan to the
-// nodes that have this vehicle as a neighbour, at sent_us.
+// nodes that have this vehicle as a neighbour, at sent_us; and, when the
+// scenario has a viewer, the plan and the step's NodeStatus to it (the
+// process driver fills in its clock's sync error).
 struct NodeOutput {
   wire::Command command;
   wire::StatePlan plan;
+  wire::NodeStatus status;
   std::int64_t sent_us = 0;
   bool share_plan = true;  // false: a neutral step without a state to share
 };
@@ -59,6 +62,11 @@ inline constexpr const char* kNodeLogHeader =
 // LOG_rx.csv: every StatePlan received, with its one-way delay (send stamp
 // to arrival, both global) and the node's clock offset (global − local).
 inline constexpr const char* kNodeRxLogHeader = "t_us,from,delay_us,clock_offset_us";
+
+// LOG_plan.csv: every StatePlan the node made, as shared: its start (s), its
+// sample spacing (s) and its planned positions "x y x y ..." (m), for the
+// viewer's replay.
+inline constexpr const char* kNodePlanLogHeader = "t_s,plan_start_s,plan_dt_s,xy";
 
 // What a node did over a run, for its summary (every number with its unit).
 struct NodeSummary {
@@ -100,9 +108,10 @@ class NodeCore {
   // after the solve in a process, a modeled compute time in lockstep.
   using SendTime = std::function<std::int64_t(const StepResult&)>;
 
-  // log: the per-step CSV, rx_log: LOG_rx.csv (headers written here); either
-  // may be null.
-  NodeCore(NodeConfig cfg, std::ostream* log, std::ostream* rx_log = nullptr)
+  // log: the per-step CSV, rx_log: LOG_rx.csv, plan_log: LOG_plan.csv
+  // (headers written here); any may be null.
+  NodeCore(NodeConfig cfg, std::ostream* log, std::ostream* rx_log = nullptr,
+           std::ostream* plan_log = nullptr)
       : cfg_(std::move(cfg)),
         me_(cfg_.me),
         sigma_us_(std::llround(cfg_.rhc.sigma_s * 1e6)),
@@ -113,7 +122,8 @@ class NodeCore {
         estimator_(NominalModel<Model>(me_), cfg_.rhc.delay_compensation, cfg_.actuator,
                    cfg_.filter),
         log_(log),
-        rx_log_(rx_log) {
+        rx_log_(rx_log),
+        plan_log_(plan_log) {
     const FleetVehicle& me = me_;
     summary_.vehicle = me.id;
     if (me.reference) {
@@ -150,6 +160,10 @@ class NodeCore {
       log_->precision(9);
     }
     if (rx_log_) *rx_log_ << kNodeRxLogHeader << '\n';
+    if (plan_log_) {
+      *plan_log_ << kNodePlanLogHeader << '\n';
+      plan_log_->precision(6);
+    }
   }
 
   // The step context's closures point into this object.
@@ -189,6 +203,7 @@ class NodeCore {
       table_.OnStatePlan(*p, a.now_us);
       const std::int64_t delay_us = a.now_us - a.sent_us;
       summary_.comm_delay_us.push_back(static_cast<double>(delay_us));
+      max_delay_since_step_us_ = std::max(max_delay_since_step_us_, delay_us);
       if (rx_log_) {
         *rx_log_ << a.now_us << ',' << p->vehicle << ',' << delay_us << ',' << a.clock_offset_us
                  << '\n';
@@ -200,8 +215,10 @@ class NodeCore {
   Outbox Route(const NodeOutput& out) const {
     Outbox box;
     box.push_back({me_.simulated ? Party::Plant() : Party::Radio(), out.sent_us, out.command});
+    if (cfg_.to_viewer) box.push_back({Party::Viewer(), out.sent_us, out.status});
     if (!out.share_plan) return box;
     for (const int to : cfg_.plan_recipients) box.push_back({Party::Node(to), out.sent_us, out.plan});
+    if (cfg_.to_viewer) box.push_back({Party::Viewer(), out.sent_us, out.plan});
     return box;
   }
 
@@ -334,6 +351,9 @@ class NodeCore {
       summary_.measurement_age_ms.push_back(*age * 1e-3);
     }
     if (log_) WriteRow(t_s, t_plan, *x, r, compute_us, ids.str(), ages.str(), states.str());
+    if (plan_log_ && out.share_plan) WritePlanRow(t_s, sp);
+    if (cfg_.to_viewer) out.status = Status(t_s, r, compute_us);
+    max_delay_since_step_us_ = -1;
     return out;
   }
 
@@ -395,6 +415,46 @@ class NodeCore {
     gov_t_s_ = t;
     rate_ = 1.0 / (1.0 + error / cfg_.rhc.leader_governor_m);
     summary_.reference_lag_s = t - tau_s_;
+  }
+
+  // The step's NodeStatus for the viewer (sync error 0: the driver's).
+  wire::NodeStatus Status(std::int64_t t_s, const StepResult& r, std::int64_t compute_us) {
+    wire::NodeStatus s;
+    s.vehicle = static_cast<std::uint16_t>(me_.id);
+    s.step_us = t_s;
+    s.solve_ms = static_cast<float>(solve_time_is_compute_ ? compute_us * 1e-3
+                                                           : r.solve.solve_time_s * 1e3);
+    s.iterations = static_cast<std::uint16_t>(std::clamp(r.solve.iterations, 0, 65535));
+    s.status = static_cast<std::uint8_t>(r.solve.status);
+    s.flags = static_cast<std::uint8_t>((r.fallback ? wire::NodeStatus::kFallback : 0) |
+                                        (r.neutral ? wire::NodeStatus::kNeutral : 0));
+    s.missed = static_cast<std::uint32_t>(missed_);
+    s.fallbacks = static_cast<std::uint32_t>(summary_.fallbacks);
+    if (const auto age = estimator_.measurement_age_us(t_s)) {
+      s.measurement_age_ms = std::min(static_cast<float>(*age * 1e-3), wire::kMaxStatusAgeMs);
+    }
+    if (max_delay_since_step_us_ >= 0) {
+      s.comm_delay_ms =
+          std::min(static_cast<float>(max_delay_since_step_us_ * 1e-3), wire::kMaxStatusAgeMs);
+    }
+    for (const FormationEdge& e : me_.neighbours) {
+      if (s.neighbours.size() >= static_cast<std::size_t>(wire::kMaxStatusNeighbours)) break;
+      const double age_ms = static_cast<double>(table_.age_us(e.neighbour, t_s)) * 1e-3;
+      s.neighbours.push_back(
+          {static_cast<std::uint16_t>(e.neighbour),
+           static_cast<std::uint8_t>(table_.State(e.neighbour, t_s)),
+           static_cast<float>(std::clamp(age_ms, 0.0, double{wire::kMaxStatusAgeMs}))});
+    }
+    return s;
+  }
+
+  void WritePlanRow(std::int64_t t_s, const wire::StatePlan& sp) {
+    std::ostream& log = *plan_log_;
+    log << t_s * 1e-6 << ',' << sp.plan_start_us * 1e-6 << ',' << sp.plan_dt_us * 1e-6 << ',';
+    for (std::size_t k = 0; k < sp.positions.size(); ++k) {
+      log << (k ? " " : "") << sp.positions[k][0] << ' ' << sp.positions[k][1];
+    }
+    log << '\n';
   }
 
   // A closed-loop vehicle's measurement is older than the limit (an
@@ -464,8 +524,9 @@ class NodeCore {
   // plan start, and τ's rate since.
   bool governed_ = false;
   double tau_s_ = 0.0, gov_t_s_ = 0.0, rate_ = 1.0;
-  std::ostream *log_, *rx_log_;
+  std::ostream *log_, *rx_log_, *plan_log_;
   NodeSummary summary_;
+  std::int64_t max_delay_since_step_us_ = -1;  // of the StatePlans since the last step
   std::int64_t steps_ = 0, missed_ = 0;
   bool solve_time_is_compute_ = false;
   bool reported_stale_ = false;  // Changes: the measurement was too old

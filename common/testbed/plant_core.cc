@@ -13,6 +13,10 @@ PlantCore::PlantCore(const TestbedConfig& cfg, std::ostream* log)
       truth_every_(std::max<std::int64_t>(1, std::llround(1e6 / cfg.plant.truth_hz) / step_us_)),
       receiver_timeout_us_(std::llround(cfg.plant.receiver_timeout_s * 1e6)),
       log_(log) {
+  if (cfg.viewer.on()) {
+    viewer_every_ = std::max<std::int64_t>(
+        1, std::llround(1e6 / kViewerTruthHz) / (truth_every_ * step_us_));
+  }
   for (const VehicleConfig& v : cfg.plant.vehicles) {
     index_[v.id] = plant_.AddVehicle(
         TrueModel(v), Eigen::Map<const Eigen::VectorXd>(
@@ -76,6 +80,7 @@ void PlantCore::Step(std::int64_t t_us, Outbox* out) {
   plant_.Advance(step_s_);
   if (++steps_ % truth_every_ != 0) return;
   const std::int64_t t = t_us + step_us_;
+  const bool to_viewer = viewer_every_ > 0 && truths_++ % viewer_every_ == 0;
   for (const auto& [id, i] : index_) {
     const PlantVehicle& v = plant_.vehicle(i);
     if (log_) {
@@ -83,11 +88,12 @@ void PlantCore::Step(std::int64_t t_us, Outbox* out) {
       WritePlantRow(*log_, t, id, v.x, v.u, synced_, r != receivers_.end() && r->second.failsafe);
     }
     const auto to = truth_to_.find(id);
-    if (to == truth_to_.end()) continue;
-    out->push_back({to->second, t,
-                    wire::Truth{static_cast<std::uint16_t>(id), t,
-                                std::vector<double>(v.x.data(), v.x.data() + v.x.size()),
-                                std::vector<double>(v.u.data(), v.u.data() + v.u.size())}});
+    if (to == truth_to_.end() && !to_viewer) continue;
+    wire::Truth truth{static_cast<std::uint16_t>(id), t,
+                      std::vector<double>(v.x.data(), v.x.data() + v.x.size()),
+                      std::vector<double>(v.u.data(), v.u.data() + v.u.size())};
+    if (to_viewer) out->push_back({Party::Viewer(), t, truth});
+    if (to != truth_to_.end()) out->push_back({to->second, t, std::move(truth)});
   }
 }
 

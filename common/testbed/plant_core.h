@@ -6,7 +6,8 @@
 // vehicle (mixed reality), its node's Command, played out here exactly by a
 // direct channel (no D/A, no rate limit, no link) with the radio's fail-safe
 // timeout. Out: every 1/truth_hz, each vehicle's Truth to the camera or, for
-// a simulated vehicle, straight to its node; a plant.csv row per vehicle.
+// a simulated vehicle, straight to its node; about kViewerTruthHz of them to
+// the viewer when the scenario has one; a plant.csv row per vehicle.
 // Times are global µs.
 //
 // Each radio-driven vehicle has an FM receiver: when no Actuation has
@@ -27,6 +28,10 @@
 #include "common/testbed/settings.h"
 
 namespace drhc {
+
+// How often the viewer gets each vehicle's Truth (Hz): a frame rate the page
+// draws at, not the plant's truth rate.
+inline constexpr double kViewerTruthHz = 25.0;
 
 class PlantCore {
  public:
@@ -61,6 +66,9 @@ class PlantCore {
   Plant plant_;
   double step_s_;
   std::int64_t step_us_, truth_every_;
+  // Every how many Truths one also goes to the viewer (0: no viewer), for
+  // about kViewerTruthHz.
+  std::int64_t viewer_every_ = 0, truths_ = 0;
   std::map<int, int> index_;            // vehicle id → plant index
   std::map<int, RadioChannel> direct_;  // simulated vehicles' channels
   std::map<int, Party> truth_to_;       // where each seen vehicle's Truth goes

@@ -61,6 +61,13 @@ struct TestbedConfig {
     std::uint64_t seed = 1;
     std::vector<std::pair<int, std::vector<double>>> channels;  // vehicle id → neutral
   } radio;
+  // The viewer process (viewer/main.cc), a listener: empty address, none.
+  // With one, plant_sim sends it every Truth, vision_emulator every frame
+  // and each node its StatePlan and NodeStatus every step.
+  struct Viewer {
+    std::string address;
+    bool on() const { return !address.empty(); }
+  } viewer;
 };
 
 }  // namespace drhc

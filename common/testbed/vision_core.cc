@@ -4,7 +4,8 @@
 
 namespace drhc {
 
-VisionCore::VisionCore(const TestbedConfig& cfg, std::ostream* log) : log_(log) {
+VisionCore::VisionCore(const TestbedConfig& cfg, std::ostream* log)
+    : to_viewer_(cfg.viewer.on()), log_(log) {
   for (const VehicleConfig& v : cfg.plant.vehicles) {
     // No camera without a node to send to, nor for a simulated vehicle
     // (mixed reality: plant_sim sends its node the exact state).
@@ -34,11 +35,12 @@ void VisionCore::Tick(std::int64_t now_us, Outbox* out) {
   for (auto& [id, cam] : cameras_) {
     for (const VisionFrame& f : cam.emulator.Poll(now_us)) {
       if (log_) WriteVisionRow(*log_, id, f);
-      out->push_back({Party::Node(id), now_us,
-                      wire::Measurement{static_cast<std::uint16_t>(id),
-                                        f.capture_us,
-                                        {f.pose.x, f.pose.y, f.pose.theta},
-                                        {f.velocity.x, f.velocity.y, f.velocity.theta}}});
+      wire::Measurement m{static_cast<std::uint16_t>(id),
+                          f.capture_us,
+                          {f.pose.x, f.pose.y, f.pose.theta},
+                          {f.velocity.x, f.velocity.y, f.velocity.theta}};
+      if (to_viewer_) out->push_back({Party::Viewer(), now_us, m});
+      out->push_back({Party::Node(id), now_us, std::move(m)});
     }
   }
 }

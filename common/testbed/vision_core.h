@@ -3,8 +3,9 @@
 // seed (the camera seed + the vehicle id).
 //
 // In: Truth. Out: on every Tick, each frame released by then as a
-// Measurement to its vehicle's node, stamped with its capture time; a
-// vision.csv row per frame. Times are global µs.
+// Measurement to its vehicle's node (and a copy to the viewer when the
+// scenario has one), stamped with its capture time; a vision.csv row per
+// frame. Times are global µs.
 #pragma once
 
 #include <cstdint>
@@ -37,6 +38,7 @@ class VisionCore {
     VisionEmulator emulator;
   };
   std::map<int, Camera> cameras_;
+  bool to_viewer_;
   std::ostream* log_;
 };
 

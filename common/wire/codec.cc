@@ -132,6 +132,16 @@ void PutPayload(Writer& w, const Payload& payload) {
           w.Put(m.id), w.Put(m.sent_us);
         } else if constexpr (std::is_same_v<T, Pong>) {
           w.Put(m.id), w.Put(m.ping_sent_us), w.Put(m.pong_sent_us);
+        } else if constexpr (std::is_same_v<T, NodeStatus>) {
+          w.Put(m.vehicle), w.Put(m.step_us);
+          w.Number(m.solve_ms), w.Put(m.iterations), w.Put(m.status), w.Put(m.flags);
+          w.Put(m.missed), w.Put(m.fallbacks);
+          w.Number(m.measurement_age_ms), w.Number(m.comm_delay_ms), w.Number(m.sync_error_us);
+          w.Count(m.neighbours.size(), kMaxStatusNeighbours, "NodeStatus.neighbours");
+          for (const NeighbourStatus& n : m.neighbours) {
+            if (n.state > 3) throw std::invalid_argument("NodeStatus neighbour state above 3");
+            w.Put(n.vehicle), w.Put(n.state), w.Number(n.age_ms);
+          }
         }
       },
       payload);
@@ -233,6 +243,29 @@ std::optional<Payload> GetPayload(MessageType type, std::span<const std::uint8_t
       out = std::move(m);
       break;
     }
+    case MessageType::kNodeStatus: {
+      NodeStatus m;
+      m.vehicle = r.Get<std::uint16_t>();
+      m.step_us = r.Get<std::int64_t>();
+      m.solve_ms = r.Number<float>();
+      m.iterations = r.Get<std::uint16_t>();
+      m.status = r.Get<std::uint8_t>();
+      m.flags = r.Get<std::uint8_t>();
+      m.missed = r.Get<std::uint32_t>();
+      m.fallbacks = r.Get<std::uint32_t>();
+      m.measurement_age_ms = r.Number<float>();
+      m.comm_delay_ms = r.Number<float>();
+      m.sync_error_us = r.Number<float>();
+      m.neighbours.resize(r.Count(kMaxStatusNeighbours));
+      for (NeighbourStatus& n : m.neighbours) {
+        n.vehicle = r.Get<std::uint16_t>();
+        n.state = r.Get<std::uint8_t>();
+        n.age_ms = r.Number<float>();
+        r.Require(n.state <= 3);
+      }
+      out = std::move(m);
+      break;
+    }
   }
   if (!r.done()) return std::nullopt;
   return out;
@@ -240,7 +273,7 @@ std::optional<Payload> GetPayload(MessageType type, std::span<const std::uint8_t
 
 bool KnownType(std::uint8_t t) {
   return t >= static_cast<std::uint8_t>(MessageType::kTimeBeacon) &&
-         t <= static_cast<std::uint8_t>(MessageType::kPong);
+         t <= static_cast<std::uint8_t>(MessageType::kNodeStatus);
 }
 
 std::array<std::uint8_t, kTagSize> Tag(const Key& key, std::span<const std::uint8_t> data) {
@@ -321,6 +354,7 @@ bool TimesPlausible(const Payload& payload, std::int64_t send_time_us) {
   }
   if (const auto* m = std::get_if<Command>(&payload)) return near(m->start_us);
   if (const auto* m = std::get_if<Actuation>(&payload)) return near(m->time_us);
+  if (const auto* m = std::get_if<NodeStatus>(&payload)) return near(m->step_us);
   if (const auto* m = std::get_if<TimeSyncReply>(&payload)) {
     // The master's receive and send times: in order, the turnaround short.
     // (Unsigned: t3 − t2 of any two int64 values must not overflow.)

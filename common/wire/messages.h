@@ -22,11 +22,13 @@ enum class MessageType : std::uint8_t {
   kHeartbeat = 9,
   kPing = 10,
   kPong = 11,
+  kNodeStatus = 12,
 };
 
 inline constexpr int kMaxStateSize = 8;     // entries of a state vector
 inline constexpr int kMaxInputSize = 4;     // entries of an input vector
 inline constexpr int kMaxPlanSamples = 64;  // samples in a plan or command
+inline constexpr int kMaxStatusNeighbours = 32;  // neighbours in a NodeStatus
 
 // The master's clock, broadcast at a fixed rate (the leader's clock in 6.1).
 struct TimeBeacon {
@@ -104,8 +106,43 @@ struct Pong {
   bool operator==(const Pong&) const = default;
 };
 
+// One neighbour in a node's status: its state as the node's table sees it
+// at the step (NeighbourState, common/node/neighbours.h: 0 unknown, 1 FRESH,
+// 2 STALE, 3 LOST) and how long ago its last plan arrived (ms, capped at
+// kMaxStatusAgeMs).
+struct NeighbourStatus {
+  std::uint16_t vehicle = 0;
+  std::uint8_t state = 0;
+  float age_ms = 0.0f;
+  bool operator==(const NeighbourStatus&) const = default;
+};
+inline constexpr float kMaxStatusAgeMs = 1e5f;
+// A node's step as a watcher (the viewer) sees it: the step's solve, the
+// node's counters so far, and what it knows of its inputs. Sent only to the
+// viewer, once per step.
+struct NodeStatus {
+  inline static constexpr std::uint8_t kFallback = 1;  // flags: the step used the fallback plan
+  inline static constexpr std::uint8_t kNeutral = 2;   // flags: the step commanded neutral
+  std::uint16_t vehicle = 0;
+  std::int64_t step_us = 0;  // t_s of the step
+  float solve_ms = 0.0f;     // the step's compute time as its log has it
+  std::uint16_t iterations = 0;
+  std::uint8_t status = 0;  // SolveStatus (common/solver/solver.h)
+  std::uint8_t flags = 0;
+  std::uint32_t missed = 0, fallbacks = 0;  // deadlines missed, fallback steps, so far
+  float measurement_age_ms = -1.0f;  // at the step; < 0: no measurement yet
+  // The largest one-way delay (send stamp → arrival) of the StatePlans
+  // received since the last step, ms; < 0: none arrived.
+  float comm_delay_ms = -1.0f;
+  // The process clock's bound on |global estimate − master| (µs, capped at
+  // 1e6); 0 in lockstep, where there is one exact clock.
+  float sync_error_us = 0.0f;
+  std::vector<NeighbourStatus> neighbours;  // ≤ kMaxStatusNeighbours
+  bool operator==(const NodeStatus&) const = default;
+};
+
 using Payload = std::variant<TimeBeacon, TimeSyncRequest, TimeSyncReply, Truth, Measurement,
-                             StatePlan, Command, Actuation, Heartbeat, Ping, Pong>;
+                             StatePlan, Command, Actuation, Heartbeat, Ping, Pong, NodeStatus>;
 
 // The type byte of a payload (the variant index + 1).
 inline MessageType TypeOf(const Payload& p) { return static_cast<MessageType>(p.index() + 1); }
