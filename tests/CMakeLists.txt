@@ -34,6 +34,9 @@ drhc_test(config_test)
 drhc_test(cores_test)
 target_compile_definitions(cores_test PRIVATE
   DRHC_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scripts/scenarios")
+drhc_test(view_test)
+target_compile_definitions(view_test PRIVATE
+  DRHC_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scripts/scenarios")
 drhc_test(sysid_test)
 target_compile_definitions(sysid_test PRIVATE
   DRHC_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scripts/scenarios")

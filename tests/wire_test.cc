@@ -45,7 +45,9 @@ std::vector<Payload> OneOfEach() {
           Actuation{2, 7000, {3.0, -2.5}},
           Heartbeat{1, 0},
           Ping{9, 100},
-          Pong{9, 100, 150}};
+          Pong{9, 100, 150},
+          NodeStatus{3, 1'000'000, 2.5f, 4, 1, NodeStatus::kFallback, 2, 1, 41.0f, 0.25f, 37.5f,
+                     {{1, 1, 12.0f}, {2, 3, 900.0f}}}};
 }
 
 TEST(WireTest, EveryMessageTypeRoundTrips) {
@@ -138,6 +140,7 @@ TEST(WireTest, EncoderRefusesWhatDecodeWouldReject) {
   EXPECT_THROW(enc.Encode(Command{1, 0, 20000, 0, {}}, 0), std::invalid_argument);
   EXPECT_EQ(enc.next_sequence(), 1u);  // nothing was sent
 }
+
 
 // Recomputes the CRC of an unsigned datagram after a hand edit, so that the
 // edit reaches the checks behind it.
@@ -270,7 +273,7 @@ std::vector<BadCase> BadDatagrams() {
   c.push_back({"unknown flag", edit([](auto& d) { d[4] = 2; }), Reject::kBadFlags});
   c.push_back({"reserved set", edit([](auto& d) { d[35] = 1; }), Reject::kBadFlags});
   c.push_back({"type 0", edit([](auto& d) { d[3] = 0; }), Reject::kUnknownType});
-  c.push_back({"type 12", edit([](auto& d) { d[3] = 12; }), Reject::kUnknownType});
+  c.push_back({"type 13", edit([](auto& d) { d[3] = 13; }), Reject::kUnknownType});
   c.push_back({"type 255", edit([](auto& d) { d[3] = 255; }), Reject::kUnknownType});
   c.push_back({"payload size + 1", edit([](auto& d) { d[32] += 1; }), Reject::kLengthMismatch});
   c.push_back({"payload size - 1", edit([](auto& d) { d[32] -= 1; }), Reject::kLengthMismatch});
@@ -314,6 +317,23 @@ std::vector<BadCase> BadDatagrams() {
   c.push_back(
       {"send time beyond 100 years", Raw(9, {1, 0}, 50, -kMaxSendTimeUs - 1), Reject::kBadField});
   return c;
+}
+
+TEST(WireTest, NodeStatusWithAnUnknownNeighbourStateIsRejected) {
+  Encoder enc(1, 1);
+  NodeStatus st{3, 10, 1.0f, 1, 0, 0, 0, 0, 5.0f, 0.1f, 2.0f, {{2, 4, 1.0f}}};
+  EXPECT_THROW(enc.Encode(st, 10), std::invalid_argument);  // 4 is no NeighbourState
+  st.neighbours[0].state = 3;
+  std::vector<std::uint8_t> d = enc.Encode(st, 10);
+  // The last neighbour's state byte sits before its 4-byte age, at the
+  // payload's end: make it 4 behind a valid CRC.
+  std::uint16_t payload = 0;
+  std::memcpy(&payload, d.data() + 32, 2);
+  d[kHeaderSize + payload - 5] = 4;
+  Reseal(&d);
+  Decoder dec;
+  EXPECT_FALSE(dec.Decode(d));
+  EXPECT_EQ(dec.last_reject(), Reject::kBadField);
 }
 
 TEST(WireTest, RejectsEachBadDatagramForItsReasonWithoutChangingState) {
@@ -462,7 +482,7 @@ TEST(WireTest, DecodesTheCommittedFuzzSeedCorpus) {
     }
     ++files;
   }
-  EXPECT_EQ(files, 22);
+  EXPECT_EQ(files, 24);
 }
 
 }  // namespace

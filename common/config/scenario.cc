@@ -213,6 +213,9 @@ std::vector<FaultEvent> LoadFaults(const ConfigNode& fs, const Scenario& s) {
   } else {
     for (const FleetVehicle& v : s.vehicles) processes.insert("node_" + std::to_string(v.id));
   }
+  // The viewer (with --view, or a scenario's viewer.address): killing or
+  // stopping it must not disturb the fleet.
+  if (s.testbed.viewer.on()) processes.insert("viewer");
   std::string known;
   for (const std::string& p : processes) known += (known.empty() ? "" : ", ") + p;
   std::vector<FaultEvent> out;

@@ -30,6 +30,10 @@ std::string ScenarioFactsYaml(const Scenario& sc) {
   out << YAML::Key << "radio_bridge" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
       << "address" << YAML::Value << tb.radio.address << YAML::Key << "log" << YAML::Value
       << tb.radio.log << YAML::Key << "seed" << YAML::Value << tb.radio.seed << YAML::EndMap;
+  if (tb.viewer.on()) {
+    out << YAML::Key << "viewer" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
+        << "address" << YAML::Value << tb.viewer.address << YAML::EndMap;
+  }
   out << YAML::EndMap;
   out << YAML::Key << "obstacles" << YAML::Value << YAML::BeginSeq;
   for (const ObstacleConfig& o : sc.obstacles) {

@@ -32,10 +32,11 @@ Scene SceneOf(const Scenario& sc, const std::string& name) {
     sv.role = ToString(v.role);
     for (const VehicleConfig& pv : sc.testbed.plant.vehicles) {
       if (pv.id != v.id) continue;
-      // Every vehicle model's state starts with its position, except the
-      // angle-only one ([r θ]) and the test stands (no position).
-      if (v.model == ModelKind::kWheeled || v.model == ModelKind::kHovercraft) {
-        sv.start = Eigen::Vector2d(pv.initial_state[0], pv.initial_state[1]);
+      // Where the model keeps its position (none for the angle-only one
+      // and the test stands).
+      const ModelFacts& f = Facts(v.model);
+      if (f.pose_x >= 0 && f.pose_y >= 0) {
+        sv.start = Eigen::Vector2d(pv.initial_state[f.pose_x], pv.initial_state[f.pose_y]);
       }
     }
     cover(sv.start, 0.1);

@@ -27,7 +27,8 @@ int main(int argc, char** argv) {
                          Actuation{1, 5, {1.5, -1.5}},
                          Heartbeat{1, 0},
                          Ping{1, 5},
-                         Pong{1, 5, 6}};
+                         Pong{1, 5, 6},
+                         NodeStatus{1, 5, 1.5f, 2, 0, 0, 0, 0, 40.0f, 0.2f, 30.0f, {{2, 1, 10.0f}}}};
   for (bool sign : {false, true}) {
     Encoder enc(1, 1000, sign ? std::optional<Key>(Key{}) : std::nullopt);
     for (const Payload& p : all) {
