@@ -112,6 +112,13 @@ add_test(NAME experiments.fault_schedule
          COMMAND /usr/bin/python3 ${drhc_experiments_test} faults)
 set_tests_properties(experiments.fault_schedule PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE
                      ENVIRONMENT "DRHC_BIN=${CMAKE_BINARY_DIR}/bin")
+# The viewer in headless Chromium: a lockstep replay and a live process run
+# (tests/viewer_test.py).
+foreach(what replay live)
+  add_test(NAME viewer.${what} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/viewer_test.py ${what})
+  set_tests_properties(viewer.${what} PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE
+                       ENVIRONMENT "DRHC_BIN=${CMAKE_BINARY_DIR}/bin")
+endforeach()
 # Hostile datagrams against a running fleet (experiments_test.py flood).
 add_executable(wire_flood wire_flood.cc)
 target_link_libraries(wire_flood PRIVATE common)
