@@ -13,10 +13,13 @@
 What the page drew comes from the page itself: it reports its frames, each
 vehicle's pose updates and every error it saw to the viewer over its
 WebSocket, and the viewer's /status shows the last report of every page.
-Chromium's own log must hold no console message (the page writes none).
+Over the DevTools Protocol the page must log no console message, exception
+or error entry (it writes none by design), and the screenshot is taken
+there once every vehicle has been drawn.
 Everything runs on loopback; every process and browser started here is
 stopped, and the temporary folder removed.
 """
+import base64
 import json
 import os
 import pathlib
@@ -24,6 +27,7 @@ import re
 import shutil
 import signal
 import socket
+import struct
 import subprocess
 import sys
 import tempfile
@@ -51,13 +55,135 @@ def status(base):
     return json.loads(get(base + "status")[1])
 
 
-def browser(url, tmp, name, extra=()):
-    """Headless Chromium on url in its own session (killed as a group)."""
-    log = open(tmp / f"{name}.log", "w")
-    argv = [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
-            "--user-data-dir=" + str(tmp / f"{name}-profile"), "--enable-logging=stderr", "--v=0",
-            "--window-size=1400,900", *extra, url]
-    return subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT, start_new_session=True), tmp / f"{name}.log"
+class Page:
+    """Headless Chromium on url, in its own session (stopped as a group), and
+    a DevTools Protocol connection to its page: console messages and
+    exceptions as they happen (and those logged before it connected), and
+    screenshots on demand."""
+
+    def __init__(self, url, tmp, name):
+        self.profile = tmp / f"{name}-profile"
+        self.log = tmp / f"{name}.log"
+        argv = [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
+                "--user-data-dir=" + str(self.profile), "--remote-debugging-port=0",
+                "--window-size=1400,900", "--hide-scrollbars", url]
+        self.proc = subprocess.Popen(argv, stdout=open(self.log, "w"), stderr=subprocess.STDOUT,
+                                     start_new_session=True)
+        self.messages = []  # console calls, exceptions and log entries of level error or warning
+        port = self._devtools_port()
+        deadline = time.time() + 20
+        target = None
+        while target is None and time.time() < deadline:
+            pages = json.loads(get(f"http://127.0.0.1:{port}/json/list")[1])
+            target = next((t for t in pages if t["type"] == "page" and t["url"].startswith(url.split("?")[0])), None)
+            time.sleep(0.1)
+        check(target, f"Chromium shows no page at {url}")
+        self.ws = _WebSocket(target["webSocketDebuggerUrl"])
+        self.next_id = 0
+        for method in ("Runtime.enable", "Log.enable", "Page.enable"):
+            self.call(method)
+
+    def _devtools_port(self):
+        f = self.profile / "DevToolsActivePort"
+        deadline = time.time() + 20
+        while time.time() < deadline:
+            if f.exists() and f.read_text().strip():
+                return int(f.read_text().split()[0])
+            check(self.proc.poll() is None, f"Chromium exited {self.proc.returncode}: see {self.log}")
+            time.sleep(0.05)
+        raise AssertionError(f"Chromium wrote no DevToolsActivePort: see {self.log}")
+
+    def call(self, method, **params):
+        self.next_id += 1
+        self.ws.send(json.dumps({"id": self.next_id, "method": method, "params": params}))
+        while True:
+            m = json.loads(self.ws.recv())
+            if m.get("id") == self.next_id:
+                check("error" not in m, f"{method}: {m.get('error')}")
+                return m.get("result", {})
+            self._event(m)
+
+    def _event(self, m):
+        method, p = m.get("method"), m.get("params", {})
+        if method == "Runtime.consoleAPICalled":
+            self.messages.append(f"console.{p['type']}: " + " ".join(str(a.get("value", a.get("description")))
+                                                                      for a in p.get("args", [])))
+        elif method == "Runtime.exceptionThrown":
+            self.messages.append("exception: " + p["exceptionDetails"].get("text", "") + " " +
+                                 str(p["exceptionDetails"].get("exception", {}).get("description", "")))
+        elif method == "Log.entryAdded" and p["entry"]["level"] in ("error", "warning"):
+            self.messages.append(f"log {p['entry']['level']}: {p['entry']['text']} ({p['entry'].get('url', '')})")
+
+    def pump(self, seconds):
+        """Takes the page's events for a while."""
+        self.ws.sock.settimeout(0.1)
+        deadline = time.time() + seconds
+        while time.time() < deadline:
+            try:
+                self._event(json.loads(self.ws.recv()))
+            except socket.timeout:
+                pass
+        self.ws.sock.settimeout(10)
+
+    def screenshot(self, path):
+        data = base64.b64decode(self.call("Page.captureScreenshot", format="png")["data"])
+        path.write_bytes(data)
+        check(len(data) > 10_000, f"a {len(data)} B screenshot at {path}")
+
+    def stop(self, sig=signal.SIGTERM):
+        kill(self.proc, sig)
+
+
+class _WebSocket:
+    """The client side of RFC 6455, enough for the DevTools Protocol: text
+    frames out (masked), text frames in (fragmented or not)."""
+
+    def __init__(self, url):
+        m = re.match(r"ws://([^:/]+):(\d+)(/.*)", url)
+        self.sock = socket.create_connection((m.group(1), int(m.group(2))), timeout=10)
+        key = base64.b64encode(os.urandom(16)).decode()
+        self.sock.sendall((f"GET {m.group(3)} HTTP/1.1\r\nHost: {m.group(1)}:{m.group(2)}\r\n"
+                           f"Upgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Key: {key}\r\n"
+                           "Sec-WebSocket-Version: 13\r\n\r\n").encode())
+        reply = b""
+        while b"\r\n\r\n" not in reply:
+            chunk = self.sock.recv(4096)
+            check(chunk, "the DevTools WebSocket closed during its handshake")
+            reply += chunk
+        check(reply.startswith(b"HTTP/1.1 101"), f"DevTools refused the WebSocket: {reply[:80]!r}")
+        self.buf = reply.split(b"\r\n\r\n", 1)[1]
+
+    def send(self, text):
+        data = text.encode()
+        n = len(data)
+        head = bytes([0x81]) + (bytes([0x80 | n]) if n < 126 else
+                                bytes([0x80 | 126]) + struct.pack(">H", n) if n < 65536 else
+                                bytes([0x80 | 127]) + struct.pack(">Q", n))
+        mask = os.urandom(4)
+        self.sock.sendall(head + mask + bytes(b ^ mask[i % 4] for i, b in enumerate(data)))
+
+    def _read(self, n):
+        while len(self.buf) < n:
+            chunk = self.sock.recv(65536)
+            check(chunk, "the DevTools WebSocket closed")
+            self.buf += chunk
+        out, self.buf = self.buf[:n], self.buf[n:]
+        return out
+
+    def recv(self):
+        parts = []
+        while True:
+            b0, b1 = self._read(2)
+            n = b1 & 0x7F
+            if n == 126:
+                n = struct.unpack(">H", self._read(2))[0]
+            elif n == 127:
+                n = struct.unpack(">Q", self._read(8))[0]
+            payload = self._read(n)
+            if b0 & 0x0F in (0x1, 0x0):
+                parts.append(payload)
+                if b0 & 0x80:
+                    return b"".join(parts).decode()
 
 
 def kill(p, sig=signal.SIGTERM):
@@ -71,20 +197,6 @@ def kill(p, sig=signal.SIGTERM):
         except subprocess.TimeoutExpired:
             os.killpg(p.pid, signal.SIGKILL)
             p.wait()
-
-
-def console_messages(log):
-    return [l for l in log.read_text(errors="replace").splitlines() if "CONSOLE" in l]
-
-
-def screenshot(url, out, tmp):
-    """A screenshot of the page after it has drawn a while."""
-    p, log = browser(url, tmp, "shot", ["--hide-scrollbars", "--timeout=3000", f"--screenshot={out}"])
-    try:
-        p.wait(timeout=60)
-    finally:
-        kill(p)
-    check(out.exists() and out.stat().st_size > 10_000, f"no screenshot at {out}: see {log}")
 
 
 def wait_for_report(base, vehicles, min_updates, timeout_s):
@@ -152,27 +264,28 @@ def test_replay(tmp):
         while line and "http://" not in line:
             line = viewer.stdout.readline()
         base = re.search(r"http://[\d.:]+/", line).group(0)
-        page, log = browser(base, tmp, "page")
+        page = Page(base + "?t=1", tmp, "page")  # opens the replay 1 s in
         report = wait_for_report(base, [1, 2, 3], 20, 30)
         check(report["error_count"] == 0, f"the page saw errors: {report['errors']}")
         check(report["rows"] == 3, f"the page has {report['rows']} node rows, not 3")
+        page.screenshot(run / "view.png")
         bad = hostile_requests(base)
         before = status(base)["frames_pushed"]
         time.sleep(0.5)
         st = status(base)
         check(st["frames_pushed"] > before, "frames stopped after the bad requests")
         check(st["bad_requests"] >= bad, f"bad requests not counted: {st}")
-        kill(page)  # the browser closes
+        page.pump(0.5)
+        check(not page.messages, f"the page logged: {page.messages}")
+        page.stop()  # the browser closes
         time.sleep(0.5)
         st = status(base)
         check(st["clients"] == 0 and st["pages"]["1"]["open"] is False, f"the closed page is still open: {st}")
-        check(not console_messages(log), f"console messages: {console_messages(log)}")
-        screenshot(base, run / "view.png", tmp)
         print(f"viewer_test replay: {report['frames']} frames drawn, updates {report['updates']}, "
               f"screenshot {(run / 'view.png').stat().st_size} B")
     finally:
         if page:
-            kill(page)
+            page.stop()
         viewer.send_signal(signal.SIGTERM)
         viewer.wait(timeout=10)
     check(viewer.returncode == 0, f"viewer exited {viewer.returncode}")
@@ -197,7 +310,7 @@ def test_live(tmp):
                 base = m.group(1)
                 break
         check(base, "the launcher printed no viewer URL: " + "".join(out))
-        page, log = browser(base, tmp, "page")
+        page = Page(base, tmp, "page")
         # The fleet starts 2 s after clock_master: every vehicle moving on the
         # page, with its node's status and camera frames.
         report = wait_for_report(base, [1, 2, 3], 20, 20)
@@ -206,16 +319,17 @@ def test_live(tmp):
         for v in frame["vehicles"]:
             check("truth" in v and "measured" in v and "plan" in v and "status" in v,
                   f"vehicle {v['id']} lacks truth, camera pose, plan or status: {sorted(v)}")
+        page.screenshot(run / "view.png")
         hostile_requests(base)
-        kill(page, signal.SIGKILL)  # the browser dies mid-run
+        page.pump(0.5)
+        check(not page.messages, f"the page logged: {page.messages}")
+        page.stop(signal.SIGKILL)  # the browser dies mid-run
         page = None
-        screenshot(base, run / "view.png", tmp)
-        check(not console_messages(log), f"console messages: {console_messages(log)}")
         rest, _ = launcher.communicate(timeout=120)
         out.append(rest)
     finally:
         if page:
-            kill(page)
+            page.stop()
         kill(launcher)
     text = "".join(out)
     check(launcher.returncode == 0, f"the run failed:\n{text}")

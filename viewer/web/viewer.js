@@ -107,9 +107,9 @@ function draw() {
     const c = "hsl(" + hue(v.id) + ",65%,42%)";
     line(v.trail, "hsla(" + hue(v.id) + ",65%,42%,0.35)", 1.5);
     line(v.plan, c, 1.5, [5, 3]);
-    if (v.measured) vehicleShape(v.measured, "#e67e22", false, 0.05);
+    if (v.measured) vehicleShape(v.measured, "#e67e22", false, 0.03);
     if (v.truth) {
-      vehicleShape(v.truth, c, true, 0.06);
+      vehicleShape(v.truth, c, true, 0.035);
       const [u, w] = toPx(v.truth[0], v.truth[1]);
       ctx.fillStyle = "#222";
       ctx.font = "12px sans-serif";
@@ -149,7 +149,9 @@ function table() {
     cell(tr, v.id + " " + (roles[v.id] || ""), false, "id");
     const s = v.status;
     if (!s) {
-      cell(tr, "no status yet").colSpan = 9;
+      const wait = cell(tr, "no status yet");
+      wait.colSpan = 9;
+      wait.style.textAlign = "left";
     } else {
       cell(tr, fmt(s.solve_ms, 2));
       cell(tr, s.iterations);
@@ -218,8 +220,14 @@ function onFrame(f) {
 
 function send(obj) { if (socket && socket.readyState === WebSocket.OPEN) socket.send(JSON.stringify(obj)); }
 
+// A replay can open at a moment and a speed: /?t=12.5&speed=2.
+const query = new URLSearchParams(location.search);
 function connect() {
   socket = new WebSocket("ws://" + location.host + "/ws");
+  socket.onopen = () => {
+    if (query.has("speed")) send({ speed: Number(query.get("speed")) });
+    if (query.has("t")) send({ seek: Number(query.get("t")) });
+  };
   socket.onmessage = (m) => onFrame(JSON.parse(m.data));
   socket.onclose = () => {
     const mode = document.getElementById("mode");
