@@ -64,8 +64,11 @@ class Page:
     def __init__(self, url, tmp, name):
         self.profile = tmp / f"{name}-profile"
         self.log = tmp / f"{name}.log"
+        # No background connections (update checks, sync, QUIC probes): the
+        # machine's network is closed and the page needs only loopback.
         argv = [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
-                "--user-data-dir=" + str(self.profile), "--remote-debugging-port=0",
+                "--disable-quic", "--disable-background-networking", "--disable-component-update",
+                "--disable-sync", "--user-data-dir=" + str(self.profile), "--remote-debugging-port=0",
                 "--window-size=1400,900", "--hide-scrollbars", url]
         self.proc = subprocess.Popen(argv, stdout=open(self.log, "w"), stderr=subprocess.STDOUT,
                                      start_new_session=True)
