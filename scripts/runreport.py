@@ -172,6 +172,12 @@ def compute_metrics(run):
     solve = [float(r["solve_ms"]) for r in rows]
     ages = [float(r["measurement_age_ms"]) for r in rows if r["measurement_age_ms"] != ""]
     delays = [float(r["delay_us"]) for rs in run.rx.values() for r in rs]
+    # How old each live neighbour's plan was when a solve used it (logs
+    # before this column have none).
+    plan_ages = [float(a) for r in rows
+                 for a, st in zip((r.get("neighbour_plan_ages_ms") or "").split(" "),
+                                  (r.get("neighbour_states") or "").split(" "))
+                 if a != "" and st in ("fresh", "stale")]
     mode = run.info.get("mode", "processes")
     # Sync error (processes on one host): every node's clock offset (global −
     # local, at each StatePlan it received) against the master's, from its
@@ -225,6 +231,7 @@ def compute_metrics(run):
         "deadline_misses": sum(int(rs[-1]["missed"]) for rs in run.nodes.values() if rs),
         "solver_failures": sum(1 for r in rows if r["fallback"] == "1"),
         "comm_delay_us": {"p50": _pct(delays, 0.5), "p99": _pct(delays, 0.99)},
+        "plan_age_at_use_ms": {"p50": _pct(plan_ages, 0.5), "p99": _pct(plan_ages, 0.99)},
         "measurement_age_ms": {"p50": _pct(ages, 0.5), "max": max(ages) if ages else None},
         "sync_error_us": sync if sync else {"p50": None, "p99": None},
         "packets": {"sent": sent, "received": accepted, "rejected": rejected},
@@ -420,6 +427,8 @@ def write_report(run_dir):
              f"| deadline misses / solver failures | {m['deadline_misses']} / {m['solver_failures']} |",
              f"| comm delay p50 / p99 | {_fmt(m['comm_delay_us']['p50'], 1, ' µs')} / "
              f"{_fmt(m['comm_delay_us']['p99'], 1, ' µs')} |",
+             f"| neighbour plan age at use p50 / p99 | {_fmt(m['plan_age_at_use_ms']['p50'], 1, ' ms')} / "
+             f"{_fmt(m['plan_age_at_use_ms']['p99'], 1, ' ms')} |",
              f"| measurement age p50 / max | {_fmt(m['measurement_age_ms']['p50'], 1, ' ms')} / "
              f"{_fmt(m['measurement_age_ms']['max'], 1, ' ms')} |",
              f"| sync error p50 / p99 | {_fmt(m['sync_error_us']['p50'], 1, ' µs')} / "

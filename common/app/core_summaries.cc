@@ -30,6 +30,7 @@ nlohmann::json NodeSummaryJson(const NodeSummary& s, const wire::DecodeStats& da
           {"solve_ms", Spread(s.solve_ms)},
           {"measurement_age_ms", Spread(s.measurement_age_ms)},
           {"comm_delay_us", Spread(s.comm_delay_us)},
+          {"plan_age_at_use_ms", Spread(s.plan_age_at_use_ms)},
           {"datagrams", DatagramsJson(datagrams)}};
 }
 

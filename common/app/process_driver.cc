@@ -52,9 +52,15 @@ void ProcessDriver::Receive(std::function<void(const Arrival&)> fn) {
   const auto handler = [this, fn = std::move(fn)](const wire::Message& m,
                                                   const net::udp::endpoint& from, std::int64_t rx) {
     if (clock.Handle(m, from, rx) != net::SyncReply::kNotAReply) return;
-    const auto now = TimeAt(rx);
+    // rx is the kernel's arrival stamp (local µs), earlier than now by the
+    // time the datagram waited for the loop (a solve, say). The core's time
+    // is read now (it never runs backwards); the arrival is stamped that
+    // wait earlier, in global time.
+    const std::int64_t read_us = net::MonotonicNowUs();
+    const auto now = TimeAt(read_us);
     if (!now) return;
-    fn(Arrival{m.payload, m.header.send_time_us, now->global_us, now->global_us - rx,
+    const std::int64_t offset_us = now->global_us - read_us;
+    fn(Arrival{m.payload, m.header.send_time_us, rx + offset_us, offset_us,
                PartyOfSender(m.header.sender), now->synced});
   };
   ep.Start(handler);
@@ -117,7 +123,10 @@ void ProcessDriver::Send(Outbox box) {
     if (to == address_.end()) continue;
     net::UdpEndpoint& from = From(e.payload);
     if (e.send_us <= now->global_us) {
-      from.Send(e.payload, now->global_us, to->second);
+      // Stamped as it leaves: each datagram's own read of the clock, so the
+      // ones sent before it (and any preemption) are not in its delay.
+      const auto sent = TimeAt(net::MonotonicNowUs());
+      from.Send(e.payload, sent ? sent->global_us : now->global_us, to->second);
       continue;
     }
     // Later (the radio link's latency): stamped when it leaves.

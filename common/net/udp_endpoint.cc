@@ -1,5 +1,12 @@
 #include "common/net/udp_endpoint.h"
 
+#include <sys/socket.h>
+#include <netinet/in.h>
+#include <time.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <memory>
 #include <stdexcept>
 
@@ -18,6 +25,9 @@ UdpEndpoint::UdpEndpoint(boost::asio::io_context& io, EndpointConfig cfg)
   socket_.open(local.protocol());
   socket_.set_option(boost::asio::socket_base::receive_buffer_size(cfg.receive_buffer_bytes));
   socket_.bind(local);
+  const int on = 1;
+  kernel_stamps_ =
+      setsockopt(socket_.native_handle(), SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) == 0;
 }
 
 void UdpEndpoint::Send(const wire::Payload& payload, std::int64_t send_time_us,
@@ -68,33 +78,80 @@ void UdpEndpoint::Start(Handler handler) {
 }
 
 void UdpEndpoint::Receive() {
-  socket_.async_receive_from(boost::asio::buffer(buffer_), from_,
-                             [this](const boost::system::error_code& ec, std::size_t n) {
-                               if (ec == boost::asio::error::operation_aborted) return;
-                               if (!ec) {
-                                 const std::int64_t now = MonotonicNowUs();
-                                 // A full buffer (one byte beyond the largest valid datagram) means
-                                 // the datagram did not fit: the kernel truncated it.
-                                 const bool truncated = n == buffer_.size();
-                                 // The replay window's source key: IPv4 address and port.
-                                 const std::uint64_t source =
-                                     from_.address().is_v4()
-                                         ? (std::uint64_t{from_.address().to_v4().to_uint()} << 16) |
-                                               from_.port()
-                                         : 0;
-                                 const auto msg = decoder_.Decode(std::span(buffer_.data(), n),
-                                                                  truncated, source);
-                                 if (msg) {
-                                   stats_.OnAccepted(msg->header, now);
-                                   handler_(*msg, from_, now);
-                                 } else {
-                                   stats_.OnRejected(
-                                       wire::ClaimedSender(std::span(buffer_.data(), n)),
-                                       decoder_.last_reject());
-                                 }
-                               }
-                               Receive();
-                             });
+  socket_.async_wait(udp::socket::wait_read, [this](const boost::system::error_code& ec) {
+    if (ec == boost::asio::error::operation_aborted) return;
+    if (!ec) Drain();
+    Receive();
+  });
+}
+
+namespace {
+
+std::int64_t ClockUs(clockid_t c) {
+  timespec ts{};
+  clock_gettime(c, &ts);
+  return std::int64_t{ts.tv_sec} * 1'000'000 + ts.tv_nsec / 1000;
+}
+
+}  // namespace
+
+void UdpEndpoint::Drain() {
+  // At most this many per wake-up, so that one flooding peer cannot keep the
+  // loop from its timers.
+  constexpr int kMaxPerWake = 256;
+  for (int k = 0; k < kMaxPerWake; ++k) {
+    sockaddr_storage from{};
+    iovec iov{buffer_.data(), buffer_.size()};
+    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec))];
+    msghdr msg{};
+    msg.msg_name = &from;
+    msg.msg_namelen = sizeof from;
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    msg.msg_control = control;
+    msg.msg_controllen = sizeof control;
+    const ssize_t n = recvmsg(socket_.native_handle(), &msg, MSG_DONTWAIT);
+    if (n < 0) return;  // EAGAIN: drained (an error: the next wake-up tries again)
+    const std::int64_t now_mono = MonotonicNowUs();
+    std::int64_t rx = now_mono;
+    bool stamped = false;
+    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+      if (c->cmsg_level != SOL_SOCKET || c->cmsg_type != SCM_TIMESTAMPNS) continue;
+      timespec ts{};
+      std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
+      // The stamp is CLOCK_REALTIME: how long the datagram waited in the
+      // socket, in that clock, moves it back from now on the monotonic one
+      // (never forward, should the realtime clock step meanwhile).
+      const std::int64_t waited =
+          ClockUs(CLOCK_REALTIME) - (std::int64_t{ts.tv_sec} * 1'000'000 + ts.tv_nsec / 1000);
+      rx = now_mono - std::clamp<std::int64_t>(waited, 0, 10'000'000);
+      stamped = true;
+    }
+    if (!stamped) ++unstamped_;
+    if (from.ss_family == AF_INET) {
+      const auto* a = reinterpret_cast<const sockaddr_in*>(&from);
+      from_ = udp::endpoint(boost::asio::ip::address_v4(ntohl(a->sin_addr.s_addr)), ntohs(a->sin_port));
+    } else {
+      from_ = udp::endpoint();
+    }
+    const auto size = static_cast<std::size_t>(n);
+    OnDatagram(size, (msg.msg_flags & MSG_TRUNC) != 0 || size == buffer_.size(), rx);
+  }
+}
+
+void UdpEndpoint::OnDatagram(std::size_t n, bool truncated, std::int64_t rx_local_us) {
+  // The replay window's source key: IPv4 address and port.
+  const std::uint64_t source =
+      from_.address().is_v4()
+          ? (std::uint64_t{from_.address().to_v4().to_uint()} << 16) | from_.port()
+          : 0;
+  const auto msg = decoder_.Decode(std::span(buffer_.data(), n), truncated, source);
+  if (msg) {
+    stats_.OnAccepted(msg->header, rx_local_us);
+    handler_(*msg, from_, rx_local_us);
+  } else {
+    stats_.OnRejected(wire::ClaimedSender(std::span(buffer_.data(), n)), decoder_.last_reject());
+  }
 }
 
 udp::endpoint ParseEndpoint(const std::string& host_port) {

@@ -1,8 +1,15 @@
 // A UDP socket over Boost.Asio that speaks the wire protocol: asynchronous
 // receive into a buffer one byte larger than the largest valid datagram (a
-// full buffer means the kernel truncated it), decode, per-peer statistics,
-// send to one or many peers. The receive buffer size is configurable; the
-// kernel drops silently when it overflows.
+// full buffer, or MSG_TRUNC, means the kernel truncated it), decode,
+// per-peer statistics, send to one or many peers. The receive buffer size is
+// configurable; the kernel drops silently when it overflows.
+//
+// Every datagram's receive time is the kernel's (SO_TIMESTAMPNS: when the
+// packet reached the socket), in the local monotonic clock, not the time the
+// process got round to reading it: a node busy in a solve, or a master
+// waking from idle, no longer adds its own latency to one-way delays and
+// clock exchanges. Where the kernel gives no stamp the read time is used
+// (kernel_stamps() says which, and how many datagrams lacked one).
 #pragma once
 
 #include <chrono>
@@ -60,9 +67,16 @@ class UdpEndpoint {
 
   const PeerStatsTable& stats() const { return stats_; }
   const wire::DecodeStats& decode_stats() const { return decoder_.stats(); }
+  // Whether the kernel stamps arrivals (SO_TIMESTAMPNS took), and how many
+  // datagrams came without a stamp (read time used).
+  bool kernel_stamps() const { return kernel_stamps_; }
+  std::uint64_t unstamped() const { return unstamped_; }
 
  private:
   void Receive();
+  // Reads every datagram waiting (non-blocking), each with its arrival time.
+  void Drain();
+  void OnDatagram(std::size_t n, bool truncated, std::int64_t rx_local_us);
   bool Transmit(const std::vector<std::uint8_t>& bytes, const udp::endpoint& to);
   // Through the fault layer, if any, then Transmit.
   bool Emit(const wire::Payload& payload, const std::vector<std::uint8_t>& bytes,
@@ -76,6 +90,8 @@ class UdpEndpoint {
   std::vector<std::uint8_t> buffer_;
   udp::endpoint from_;
   LinkFaultLayer* faults_ = nullptr;
+  bool kernel_stamps_ = false;
+  std::uint64_t unstamped_ = 0;
 };
 
 // Resolves "host:port" (numeric IPv4). Throws std::invalid_argument naming it.

@@ -95,6 +95,12 @@ class NeighbourTable {
     }
     return std::nullopt;
   }
+  // The state time of id's last plan (global µs; its plan start), or nullopt.
+  std::optional<std::int64_t> plan_time_us(int id) const {
+    const auto it = table_.find(id);
+    if (it == table_.end()) return std::nullopt;
+    return it->second.state_time_us;
+  }
   std::int64_t age_us(int id, std::int64_t now_us) const {
     const auto it = table_.find(id);
     return it == table_.end() ? -1 : now_us - it->second.received_us;

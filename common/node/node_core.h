@@ -53,11 +53,14 @@ struct NodeOutput {
 };
 
 // The per-step CSV columns (x, y, θ, the reference and the state are at the
-// plan start t_plan_s).
+// plan start t_plan_s). Per neighbour: neighbour_ages_ms is the time since
+// its last plan arrived, neighbour_plan_ages_ms how old that plan was when
+// this step's solve started (from the plan's own state time: its delay
+// plus its wait for the step; empty for a neighbour never heard).
 inline constexpr const char* kNodeLogHeader =
     "t_s,t_plan_s,x,y,theta,ref_x,ref_y,state,measurement_age_ms,solve_ms,iterations,status,"
     "cost,fallback,neutral,u0,u1,actuation,neighbour_ids,neighbour_ages_ms,neighbour_states,"
-    "lost_events,missed";
+    "lost_events,missed,neighbour_plan_ages_ms";
 
 // LOG_rx.csv: every StatePlan received, with its one-way delay (send stamp
 // to arrival, both global) and the node's clock offset (global − local).
@@ -79,6 +82,8 @@ struct NodeSummary {
   std::vector<double> solve_ms;            // as logged (measured, or modeled in lockstep)
   std::vector<double> comm_delay_us;       // StatePlans received
   std::vector<double> measurement_age_ms;  // at each step
+  // Each live neighbour's plan at each step: solve start − its state time.
+  std::vector<double> plan_age_at_use_ms;
   double reference_lag_s = 0.0;            // a governed leader's, at the end
 };
 
@@ -283,7 +288,7 @@ class NodeCore {
     if (!x) return std::nullopt;
     if (estimator_.offset_free()) controller_.set_input_offset(estimator_.input_offset());
     bool any_neighbour = me_.neighbours.empty();
-    std::ostringstream ids, ages, states;
+    std::ostringstream ids, ages, states, plan_ages;
     for (std::size_t i = 0; i < me_.neighbours.size(); ++i) {
       const int id = me_.neighbours[i].neighbour;
       const NeighbourState st = table_.State(id, t_s);
@@ -294,6 +299,12 @@ class NodeCore {
       ids << sep << id;
       ages << sep << table_.age_us(id, t_s) * 1e-3;
       states << sep << ToString(st);
+      plan_ages << sep;
+      if (const auto plan_t = table_.plan_time_us(id)) {
+        const double age_ms = (started_us - *plan_t) * 1e-3;
+        plan_ages << age_ms;
+        if (active) summary_.plan_age_at_use_ms.push_back(age_ms);
+      }
     }
     if (!any_neighbour && !too_old) return std::nullopt;
     if (cfg_.rhc.separation_m > 0) ChooseOthers(t_s, t_plan, *x);
@@ -350,7 +361,9 @@ class NodeCore {
     if (const auto age = estimator_.measurement_age_us(t_s)) {
       summary_.measurement_age_ms.push_back(*age * 1e-3);
     }
-    if (log_) WriteRow(t_s, t_plan, *x, r, compute_us, ids.str(), ages.str(), states.str());
+    if (log_) {
+      WriteRow(t_s, t_plan, *x, r, compute_us, ids.str(), ages.str(), states.str(), plan_ages.str());
+    }
     if (plan_log_ && out.share_plan) WritePlanRow(t_s, sp);
     if (cfg_.to_viewer) out.status = Status(t_s, r, compute_us);
     max_delay_since_step_us_ = -1;
@@ -485,7 +498,7 @@ class NodeCore {
   // solve's wall time in a process, the modeled one in lockstep.
   void WriteRow(std::int64_t t_s, std::int64_t t_plan, const State& x, const StepResult& r,
                 std::int64_t compute_us, const std::string& ids, const std::string& ages,
-                const std::string& states) {
+                const std::string& states, const std::string& plan_ages) {
     std::ostream& log = *log_;
     log << t_s * 1e-6 << ',' << t_plan * 1e-6 << ',' << x[kPos.x] << ',' << x[kPos.y] << ','
         << x[ModelLayout<Model>::kTheta] << ',';
@@ -507,7 +520,7 @@ class NodeCore {
         << r.fallback << ',' << r.neutral << ',' << r.plan.inputs(0, 0) << ',';
     if (Model::kNu > 1) log << r.plan.inputs(0, 1);
     log << ',' << ToString(cfg_.rhc.actuation) << ',' << ids << ',' << ages << ',' << states << ','
-        << table_.lost_events() << ',' << missed_ << '\n';
+        << table_.lost_events() << ',' << missed_ << ',' << plan_ages << '\n';
   }
 
   const NodeConfig cfg_;
