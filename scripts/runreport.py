@@ -172,6 +172,11 @@ def compute_metrics(run):
     solve = [float(r["solve_ms"]) for r in rows]
     ages = [float(r["measurement_age_ms"]) for r in rows if r["measurement_age_ms"] != ""]
     delays = [float(r["delay_us"]) for rs in run.rx.values() for r in rs]
+    # Per link (sender → receiver vehicle): on several hosts, per host pair.
+    by_link = {}
+    for v, rs in run.rx.items():
+        for r in rs:
+            by_link.setdefault(f"{r['from']}->{v}", []).append(float(r["delay_us"]))
     # How old each live neighbour's plan was when a solve used it (logs
     # before this column have none).
     plan_ages = [float(a) for r in rows
@@ -181,10 +186,12 @@ def compute_metrics(run):
     mode = run.info.get("mode", "processes")
     # Sync error (processes on one host): every node's clock offset (global −
     # local, at each StatePlan it received) against the master's, from its
-    # summary; on several hosts the clocks differ and it is not measurable here.
+    # summary; on several machines the clocks differ and it is not measurable
+    # here (namespace hosts of scripts/hosts share this machine's: same_clock).
     sync = None
     truth_offset = _master_offset(run)
-    if mode == "processes" and truth_offset is not None and not run.info.get("hosts"):
+    same_clock = not run.info.get("hosts") or run.info.get("same_clock")
+    if mode == "processes" and truth_offset is not None and same_clock:
         errs = [abs(float(r["clock_offset_us"]) - truth_offset) for rs in run.rx.values() for r in rs]
         if errs:
             sync = {"p50": _pct(errs, 0.5), "p99": _pct(errs, 0.99)}
@@ -231,6 +238,8 @@ def compute_metrics(run):
         "deadline_misses": sum(int(rs[-1]["missed"]) for rs in run.nodes.values() if rs),
         "solver_failures": sum(1 for r in rows if r["fallback"] == "1"),
         "comm_delay_us": {"p50": _pct(delays, 0.5), "p99": _pct(delays, 0.99)},
+        "comm_delay_by_link_us": {k: {"p50": _pct(d, 0.5), "p99": _pct(d, 0.99), "n": len(d)}
+                                  for k, d in sorted(by_link.items())},
         "plan_age_at_use_ms": {"p50": _pct(plan_ages, 0.5), "p99": _pct(plan_ages, 0.99)},
         "measurement_age_ms": {"p50": _pct(ages, 0.5), "max": max(ages) if ages else None},
         "sync_error_us": sync if sync else {"p50": None, "p99": None},
@@ -354,6 +363,11 @@ def _plots_common(run, metrics, plt, save, made):
 
     fig, ax = plt.subplots(figsize=(6, 3.5))
     delays = [float(r["delay_us"]) for rs in run.rx.values() for r in rs]
+    # Per link (sender → receiver vehicle): on several hosts, per host pair.
+    by_link = {}
+    for v, rs in run.rx.items():
+        for r in rs:
+            by_link.setdefault(f"{r['from']}->{v}", []).append(float(r["delay_us"]))
     if delays:
         ax.hist(delays, bins=40)
     else:

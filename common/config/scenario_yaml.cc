@@ -74,7 +74,7 @@ YAML::Node Expand(const std::string& file, const YAML::Node& in) {
     ch["id"] = v["id"];
     for (const auto& kv : v) {
       const std::string key = kv.first.as<std::string>();
-      if (key == "id") continue;
+      if (key == "id" || key == "host") continue;  // host: where its node runs (below)
       if (kPlantKeys.count(key)) {
         pv[key] = kv.second;
       } else if (key == "neutral_v") {
@@ -87,7 +87,10 @@ YAML::Node Expand(const std::string& file, const YAML::Node& in) {
     plant["vehicles"].push_back(pv);
     YAML::Node node;
     node["id"] = v["id"];
-    node["address"] = At(host, base + 10 + static_cast<int>(k));
+    // A vehicle's node runs on its own host when it names one (the testbed
+    // and the clock stay on the top-level host).
+    const std::string node_host = v["host"] ? v["host"].as<std::string>() : host;
+    node["address"] = At(node_host, base + 10 + static_cast<int>(k));
     camera["nodes"].push_back(node);
     // Every vehicle has a radio channel (a simulated one's stays neutral and
     // unused, as in the long-form files).

@@ -18,7 +18,9 @@
 //     - {id: 2, model: wheeled, initial_state: [...], role: follower,
 //        neighbours: [{id: 1, r_ij: 0.1}], weights: {...}, solver: {...}}
 //
-// A vehicle entry's plant keys (model, initial_state, parameter_seed, which
+// A vehicle entry's host (default: the top-level host) is where its node
+// runs: its node address is host:base_port+10+k. Its plant keys (model,
+// initial_state, parameter_seed, which
 // defaults to the vehicle id, simulated, side) go to plant_sim.vehicles, its
 // neutral_v (default: zero volts) to its radio_bridge channel (vehicles
 // that are not simulated), everything else to its fleet.vehicles entry. A
