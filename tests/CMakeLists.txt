@@ -119,6 +119,10 @@ foreach(what replay live)
   set_tests_properties(viewer.${what} PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE
                        ENVIRONMENT "DRHC_BIN=${CMAKE_BINARY_DIR}/bin")
 endforeach()
+# A fleet across three network-namespace hosts (root; skipped otherwise).
+add_test(NAME experiments.hosts COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hosts_test.py)
+set_tests_properties(experiments.hosts PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
+                     ENVIRONMENT "DRHC_BIN=${CMAKE_BINARY_DIR}/bin")
 # Hostile datagrams against a running fleet (experiments_test.py flood).
 add_executable(wire_flood wire_flood.cc)
 target_link_libraries(wire_flood PRIVATE common)
