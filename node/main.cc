@@ -24,6 +24,8 @@ constexpr const char* kUsage =
     "            [--no-delay-compensation] [--set KEY=VALUE ...]\n"
     "       node --scenario FILE --central [--duration S] [--end T] [--log DIR/central.csv]\n"
     "  --duration S: stop after S s of wall time; --end T: stop at global time T s\n"
+    "  --zero-in S: with clock: leader, the leader's node (the time source) puts global\n"
+    "       t = 0 S s after its start\n"
     "  --central: the whole fleet's centralized controller (fleet.mode: centralized)\n"
     "       node --scenario FILE [--set KEY=VALUE ...] --check | --print-resolved |\n"
     "            --print-facts\n";
@@ -51,6 +53,8 @@ int main(int argc, char** argv) {
         opt.duration_s = cli::Positive(f, a.Value());
       } else if (f == "--end") {
         opt.end_s = cli::Number(f, a.Value());
+      } else if (f == "--zero-in") {
+        opt.serve_time_zero_in_s = cli::Number(f, a.Value());
       } else if (f == "--log") {
         opt.log_path = a.Value();
       } else if (f == "--set") {
@@ -104,6 +108,17 @@ int main(int argc, char** argv) {
                                   "not one node per vehicle");
     }
     if (!central) cfg = NodeConfigOf(sc, vehicle);
+    // With clock: leader the time source's node serves global time (from
+    // its start unless --zero-in); no other process may.
+    const bool source = !central && sc.testbed.clock_from_leader &&
+                        vehicle == sc.testbed.time_source_vehicle;
+    if (opt.serve_time_zero_in_s && !source) {
+      throw std::invalid_argument("--zero-in is for the time source: the scenario's clock is " +
+                                  std::string(sc.testbed.clock_from_leader
+                                                  ? "vehicle " + std::to_string(sc.testbed.time_source_vehicle) + "'s node"
+                                                  : "clock_master"));
+    }
+    if (source && !opt.serve_time_zero_in_s) opt.serve_time_zero_in_s = 0.0;
   } catch (const std::exception& e) {
     std::cerr << "node: " << e.what() << "\n";
     return 2;

@@ -144,8 +144,14 @@ def _closed_loop_cost(run):
 
 
 def _master_offset(run):
-    """clock_master's global − monotonic offset (µs), from its summary."""
-    return run.summaries.get("clock_master", {}).get("global_minus_monotonic_us")
+    """The time source's global − monotonic offset (µs), from its summary:
+    clock_master's, or with clock: leader the serving node's."""
+    if "clock_master" in run.summaries:
+        return run.summaries["clock_master"].get("global_minus_monotonic_us")
+    for s in run.summaries.values():
+        if "time_source" in s:
+            return s["time_source"].get("global_minus_monotonic_us")
+    return None
 
 
 def compute_metrics(run):

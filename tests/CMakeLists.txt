@@ -119,6 +119,10 @@ foreach(what replay live)
   set_tests_properties(viewer.${what} PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE
                        ENVIRONMENT "DRHC_BIN=${CMAKE_BINARY_DIR}/bin")
 endforeach()
+add_test(NAME experiments.leader_clock
+         COMMAND /usr/bin/python3 ${drhc_experiments_test} leader_clock)
+set_tests_properties(experiments.leader_clock PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE
+                     ENVIRONMENT "DRHC_BIN=${CMAKE_BINARY_DIR}/bin")
 # A fleet across three network-namespace hosts (root; skipped otherwise).
 add_test(NAME experiments.hosts COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hosts_test.py)
 set_tests_properties(experiments.hosts PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <span>
@@ -391,6 +391,33 @@ TEST(ScenarioTest, CentralizedModeNeedsOneModelAndNoOpenLoopVehicle) {
                 .faults.front()
                 .process,
             "central");
+}
+
+TEST(ScenarioTest, TheLeadersNodeCanBeTheClock) {
+  const std::string f = DRHC_SCENARIO_DIR "/wheeled_formation_3.yaml";
+  const TestbedConfig plain = LoadScenario(f).testbed;
+  EXPECT_FALSE(plain.clock_from_leader);
+  EXPECT_EQ(plain.clock_master_sender, wire::kClockMasterSender);
+  const Scenario s = LoadScenario(f, {"clock=leader"});
+  ASSERT_TRUE(s.testbed.clock_from_leader);
+  EXPECT_EQ(s.testbed.time_source_vehicle, 1);  // the first leader
+  EXPECT_EQ(s.testbed.clock_master_address, s.testbed.vision.nodes.at(1));
+  EXPECT_EQ(s.testbed.clock_master_sender, 1);
+  // Every process reads the same: plant_sim loads only the testbed sections.
+  const std::string resolved = ResolvedScenarioYaml(f, {"clock=leader"});
+  const auto path = std::filesystem::temp_directory_path() / "leader_clock_test.yaml";
+  std::ofstream(path) << resolved;
+  EXPECT_EQ(LoadTestbedConfig(path.string()).clock_master_address, s.testbed.vision.nodes.at(1));
+  std::filesystem::remove(path);
+  // No clock_master to kill, a bad source named, no leader node when centralized.
+  const auto expect = [&](std::vector<std::string> set, std::vector<std::string> words) {
+    const std::string e = ErrorOf([&] { LoadScenario(f, set); });
+    ASSERT_FALSE(e.empty()) << "accepted";
+    for (const std::string& w : words) EXPECT_NE(e.find(w), std::string::npos) << e;
+  };
+  expect({"clock=sundial"}, {"clock", "sundial", "leader"});
+  expect({"clock=leader", "faults=[{at_s: 1, kill: clock_master}]"}, {"clock_master"});
+  expect({"clock=leader", "mode=centralized"}, {"clock", "decentralized"});
 }
 
 TEST(ModelKindTest, OneTableNamesEveryKindWithItsSizesAndSides) {

@@ -19,6 +19,9 @@
                                       bounds, with a closed-loop cost each; a
                                       short centralized process run steps
                                       every vehicle from one process
+  experiments_test.py leader_clock    a process run with clock: leader: no
+                                      clock_master, the leader's node serves
+                                      time, every node syncs to it and steps
   experiments_test.py signed          a signed real-process run (key_file)
                                       syncs and steps: the launcher gives
                                       clock_master the key
@@ -327,6 +330,27 @@ def test_signed(tmp):
         fail(f"the signed node stepped {m['steps']} times in 4 s")
     master = json.loads((tmp / "run" / "clock_master.summary.json").read_text())
     print(f"signed: {m['steps']} node steps, clock_master summary {master}")
+
+
+def test_leader_clock(tmp):
+    # clock: leader (Fig.103): no clock_master; the leader's node serves
+    # global time and solves; everyone syncs to it and the fleet steps.
+    rc, m = run(["hovercraft_formation_3", "--duration", "8", "--port-base", "auto",
+                 "--set", "clock=leader"], tmp / "run", timeout=120)
+    if rc != 0 or m is None:
+        fail(f"leader-clock run exited {rc}")
+    if "clock_master" in m["exit_codes"] or any(m["exit_codes"].values()):
+        fail(f"exit codes {m['exit_codes']} (no clock_master expected)")
+    if "serving global time" not in (tmp / "run" / "node_1.out").read_text():
+        fail("node 1 did not serve global time")
+    for name, n in m["nodes"].items():
+        if n["steps"] < 70 or n["missed"]:
+            fail(f"{name}: {n['steps']} steps, {n['missed']} missed")
+    source = json.loads((tmp / "run" / "node_1.summary.json").read_text())["time_source"]
+    if m["sync_error_us"]["p99"] is None or m["sync_error_us"]["p99"] > 200:
+        fail(f"sync error against the leader's clock: {m['sync_error_us']}")
+    print(f"leader clock: {source['requests_answered']} requests answered, sync error "
+          f"{m['sync_error_us']}, comm delay {m['comm_delay_us']}")
 
 
 def csv_rows(path):
@@ -679,6 +703,8 @@ def main():
             test_orphans(tmp)
         elif sys.argv[1] == "faults":
             test_faults(tmp)
+        elif sys.argv[1] == "leader_clock":
+            test_leader_clock(tmp)
         elif sys.argv[1] == "signed":
             test_signed(tmp)
         elif sys.argv[1] == "centralized":

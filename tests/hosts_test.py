@@ -10,9 +10,10 @@ follower's node on h2 and one on h3), one CTest:
    host's address, misses no deadline, and its formation is within the same
    bound as on loopback; the one-way StatePlan delay (send stamp to the
    kernel's arrival) and the sync error against the master are measured.
-3. The same with h3's processes in a time namespace whose monotonic clock is
-   an hour ahead: node 3 compensates it (its offset to global time is the
-   master's minus an hour, within the same sync bound).
+3. The same with the leader's node as the clock (clock: leader), and with
+   h3's processes in a time namespace whose monotonic clock is an hour
+   ahead: node 3 compensates it (its offset to global time is the master's
+   minus an hour, within the same sync bound).
 4. scripts/hosts down removes every namespace it made, also when the test
    fails.
 """
@@ -48,9 +49,9 @@ def pct(values, q):
     return v[min(len(v) - 1, int(q * len(v)))] if v else None
 
 
-def run_fleet(hosts_file, out):
+def run_fleet(hosts_file, out, extra=()):
     argv = [str(EXPERIMENT), "hovercraft_formation_3", "--duration", "10", "--hosts", str(hosts_file),
-            "--out", str(out)]
+            "--out", str(out), *extra]
     for kv in PLACEMENT:
         argv += ["--set", kv]
     r = subprocess.run(argv, capture_output=True, text=True, timeout=120)
@@ -107,6 +108,14 @@ def main():
         # are reported in docs/hosts.md.
         check(m["comm_delay_us"]["p99"] <= 2000, f"comm delay p99 {m['comm_delay_us']['p99']} µs")
         check(m["sync_error_us"]["p99"] <= 200, f"sync error p99 {m['sync_error_us']['p99']} µs")
+
+        # The leader's node as the clock (Fig.103), across the hosts.
+        m = run_fleet(hosts_file, tmp / "leader", ["--set", "clock=leader"])
+        check(not (tmp / "leader" / "clock_master.out").exists(), "clock_master ran with clock: leader")
+        check(m["sync_error_us"]["p99"] is not None and m["sync_error_us"]["p99"] <= 200,
+              f"sync error against the leader's clock: {m['sync_error_us']}")
+        print(f"hosts_test: clock: leader across hosts: sync error p50 {m['sync_error_us']['p50']:.0f} µs "
+              f"p99 {m['sync_error_us']['p99']:.0f} µs")
 
         # h3 an hour ahead: its processes in a time namespace.
         text = hosts_file.read_text().replace(

@@ -30,6 +30,9 @@ struct NodeOptions {
   // Global time (s) at which the node stops: the scenario's end when the
   // clock master counts experiment time from 0 (clock_master --zero-in).
   std::optional<double> end_s;
+  // `clock: leader`: this node is the fleet's time source, global t = 0 this
+  // many seconds after it starts (as clock_master --zero-in).
+  std::optional<double> serve_time_zero_in_s;
 };
 
 // The first step time after t (floor division: t is negative before the
@@ -59,7 +62,7 @@ inline void EveryStep(ProcessDriver& driver, std::int64_t period_us, const NodeO
 
 // The process clock's error bound now (µs, capped at 1e6 for the wire).
 inline float SyncErrorUs(ProcessDriver& driver) {
-  const double e = driver.clock.estimator().ErrorBound(net::MonotonicNowUs());
+  const double e = driver.clock.ErrorBoundUs(net::MonotonicNowUs());
   return static_cast<float>(std::min(e, 1e6));
 }
 
@@ -69,6 +72,13 @@ int RunNode(const TestbedConfig& testbed, NodeConfig cfg, const NodeOptions& opt
   const std::string& bind = testbed.vision.nodes.at(id);  // LoadScenario checked it exists
   ProcessDriver driver(testbed, bind, static_cast<std::uint16_t>(id), WhenUnsynced::kWait,
                        SiblingLog(opt.log_path, "_link"));
+  std::optional<std::int64_t> time_offset_us;
+  if (opt.serve_time_zero_in_s) {
+    time_offset_us = -net::MonotonicNowUs() - std::llround(*opt.serve_time_zero_in_s * 1e6);
+    driver.clock.ServeTime(*time_offset_us);
+    std::cout << "node " << id << ": serving global time, global_minus_monotonic_us "
+              << *time_offset_us << std::endl;
+  }
   std::ofstream log(opt.log_path);
   if (!log) throw std::runtime_error("cannot write the log " + opt.log_path);
   std::ofstream rx_log(SiblingLog(opt.log_path, "_rx"));
@@ -100,6 +110,11 @@ int RunNode(const TestbedConfig& testbed, NodeConfig cfg, const NodeOptions& opt
   std::cout << NodeSummaryLines(s, driver.ep.decode_stats()) << std::flush;
   nlohmann::json summary = NodeSummaryJson(s, driver.ep.decode_stats());
   summary.update(DriverJson(driver));
+  if (time_offset_us) {
+    // As clock_master.summary.json: a same-host run measures sync error with it.
+    summary["time_source"] = {{"global_minus_monotonic_us", *time_offset_us},
+                              {"requests_answered", driver.clock.answered()}};
+  }
   WriteSummary(SummaryPath(opt.log_path, "node_" + std::to_string(id)), summary);
   return driver.ExitCode();
 }

@@ -21,7 +21,7 @@ ProcessDriver::ProcessDriver(const TestbedConfig& cfg, const std::string& bind,
                              std::uint16_t sender_id, WhenUnsynced when_unsynced,
                              const std::string& link_log)
     : ep(loop.io(), EndpointFor(cfg, bind, sender_id)),
-      clock(&loop, &ep, net::ParseEndpoint(cfg.clock_master_address)),
+      clock(&loop, &ep, net::ParseEndpoint(cfg.clock_master_address), 10.0, cfg.clock_master_sender),
       name_(PartyOfSender(sender_id) ? ToString(*PartyOfSender(sender_id))
                                      : "sender " + std::to_string(sender_id)),
       master_address_(cfg.clock_master_address),

@@ -206,8 +206,9 @@ namespace {
 // `faults:` — a list of {at_s, <action>: <process>[, for_s]}, one action
 // per event, each naming a process of this scenario.
 std::vector<FaultEvent> LoadFaults(const ConfigNode& fs, const Scenario& s) {
-  std::set<std::string> processes = {"clock_master", "plant_sim", "vision_emulator",
-                                     "radio_bridge"};
+  std::set<std::string> processes = {"plant_sim", "vision_emulator", "radio_bridge"};
+  // With clock: leader there is no clock_master: the leader's node is the clock.
+  if (!s.testbed.clock_from_leader) processes.insert("clock_master");
   if (s.mode == FleetMode::kCentralized) {
     processes.insert("central");  // the one controller process (node --central)
   } else {
@@ -539,6 +540,10 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
                                std::string(ToString(v.model)));
       }
     }
+  }
+  if (s.mode == FleetMode::kCentralized && s.testbed.clock_from_leader) {
+    root.Fail("clock", "leader needs a node per vehicle (fleet.mode decentralized): the "
+                       "centralized controller is not a leader's node");
   }
   if (root.Has("faults")) s.faults = LoadFaults(root["faults"], s);
   return s;

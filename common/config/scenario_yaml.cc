@@ -18,7 +18,8 @@ const std::set<std::string> kPlantKeys = {"model", "initial_state", "parameter_s
 const std::set<std::string> kCompactKeys = {"duration_s", "seed",   "key_file",  "obstacles",
                                             "lockstep",   "host",   "base_port", "rhc",
                                             "plant",      "camera", "radio",     "vehicles",
-                                            "faults",     "link_faults", "mode"};
+                                            "faults",     "link_faults", "mode",
+                                            "clock"};
 
 std::string At(const std::string& host, int port) { return host + ":" + std::to_string(port); }
 
@@ -45,7 +46,7 @@ YAML::Node Expand(const std::string& file, const YAML::Node& in) {
   }
   // Top-level keys that keep their place.
   for (const char* k :
-       {"duration_s", "seed", "key_file", "obstacles", "lockstep", "faults", "link_faults"}) {
+       {"duration_s", "seed", "key_file", "obstacles", "lockstep", "faults", "link_faults", "clock"}) {
     if (in[k]) out[k] = in[k];
   }
   // Sections copied from their compact names (or left to their defaults).

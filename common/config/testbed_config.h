@@ -2,7 +2,8 @@
 // radio_bridge; common/testbed/settings.h) from a scenario's sections. Validated once at load; errors name the file, key and value.
 //
 //   key_file: fleet.key                 # optional: signing on
-//   clock_master: {address: 127.0.0.1:9100}
+//   clock: clock_master                 # or leader: the leader's node serves time (Fig.103)
+//   clock_master: {address: 127.0.0.1:9100}   # (not needed with clock: leader)
 //   plant_sim:
 //     address: 127.0.0.1:9101
 //     step_s: 0.001                     # RK4 step

@@ -40,7 +40,12 @@ struct TestbedConfig {
   std::optional<wire::Key> key;
   std::string key_file;  // where key came from, as the scenario gives it (empty: none)
   LinkFaultSettings link_faults;  // `link_faults:`: none unless set
+  // The time source: clock_master's address and sender id (0xFFFF), or with
+  // `clock: leader` the leader's node's (its vehicle id).
   std::string clock_master_address;
+  std::uint16_t clock_master_sender = 0xFFFF;  // wire::kClockMasterSender
+  bool clock_from_leader = false;
+  int time_source_vehicle = 0;  // clock_from_leader: whose node serves time
   struct Plant {
     std::string address, log;
     double step_s = 0.001, truth_hz = 100.0;
