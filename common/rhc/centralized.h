@@ -204,7 +204,8 @@ class CentralizedController {
     Slot& s = *slots_[m];
     const Eigen::Vector2d me(s.x[kPos.x], s.x[kPos.y]);
     const double horizon = s.member.controller.horizon.horizon_s;
-    std::vector<std::pair<double, int>> near;
+    std::vector<std::pair<double, int>>& near = near_;  // (distance, member), reused
+    near.clear();
     for (int j = 0; j < size(); ++j) {
       if (j == m) continue;
       double closest = std::numeric_limits<double>::infinity();
@@ -224,33 +225,17 @@ class CentralizedController {
 
   static void MakePlan(Slot& s, const Eigen::VectorXd& p, Plan* out) {
     s.param.Evaluate(p, false, &s.samples);
-    const Model& model = s.param.model();
-    out->start_time_s = s.samples.start_time_s;
-    out->dt_s = s.samples.dt_s;
-    const int N = s.samples.num_stages();
-    out->inputs.resize(N, Model::kNu);
-    out->states.resize(N + 1, Model::kNx);
-    for (int k = 0; k < N; ++k) {
-      out->inputs.row(k) =
-          s.samples.u[k].cwiseMax(model.InputLower()).cwiseMin(model.InputUpper()).transpose();
-    }
-    for (int k = 0; k <= N; ++k) out->states.row(k) = s.samples.x[k].transpose();
+    PlanOfSamples(s.param.model(), s.samples, out);
   }
 
   static Plan NeutralPlan(const Slot& s, double t_s) {
     const HorizonConfig& h = s.member.controller.horizon;
-    const Model& model = s.param.model();
-    Plan plan;
-    plan.start_time_s = t_s;
-    plan.dt_s = h.horizon_s / h.interpolation_points;
-    const typename Model::Input neutral =
-        Model::Input::Zero().cwiseMax(model.InputLower()).cwiseMin(model.InputUpper());
-    plan.inputs = neutral.transpose().replicate(h.interpolation_points, 1);
-    plan.states = s.x.transpose().replicate(h.interpolation_points + 1, 1);
-    return plan;
+    return NeutralPlanOf(s.param.model(), t_s, s.x, h.horizon_s / h.interpolation_points,
+                         h.interpolation_points);
   }
 
   std::vector<std::unique_ptr<Slot>> slots_;
+  std::vector<std::pair<double, int>> near_;  // ChooseOthers' candidates, reused every step
   std::unique_ptr<JointRhcProblem> problem_;
   std::unique_ptr<Solver> solver_;
   WarmStart last_ws_, start_;

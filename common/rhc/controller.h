@@ -196,31 +196,14 @@ class RhcController {
  private:
   // The plan of decision vector p, into *plan (its matrices reused).
   void MakePlan(const Eigen::VectorXd& p, Plan* out) {
-    TrajectorySamples& s = plan_samples_;
-    param_.Evaluate(p, false, &s);
-    Plan& plan = *out;
-    plan.start_time_s = s.start_time_s;
-    plan.dt_s = s.dt_s;
-    const int N = s.num_stages();
-    plan.inputs.resize(N, Model::kNu);
-    plan.states.resize(N + 1, Model::kNx);
-    for (int k = 0; k < N; ++k) {
-      plan.inputs.row(k) =
-          s.u[k].cwiseMax(model_.InputLower()).cwiseMin(model_.InputUpper()).transpose();
-    }
-    for (int k = 0; k <= N; ++k) plan.states.row(k) = s.x[k].transpose();
+    param_.Evaluate(p, false, &plan_samples_);
+    PlanOfSamples(model_, plan_samples_, out);
   }
 
   // Neutral: zero inputs (inside the limits), state held.
   Plan NeutralPlan(double t_s, const State& x) const {
-    Plan plan;
-    plan.start_time_s = t_s;
-    plan.dt_s = cfg_.horizon.horizon_s / cfg_.horizon.interpolation_points;
-    const typename Model::Input neutral =
-        Model::Input::Zero().cwiseMax(model_.InputLower()).cwiseMin(model_.InputUpper());
-    plan.inputs = neutral.transpose().replicate(cfg_.horizon.interpolation_points, 1);
-    plan.states = x.transpose().replicate(cfg_.horizon.interpolation_points + 1, 1);
-    return plan;
+    const HorizonConfig& h = cfg_.horizon;
+    return NeutralPlanOf(model_, t_s, x, h.horizon_s / h.interpolation_points, h.interpolation_points);
   }
 
   ControllerConfig cfg_;

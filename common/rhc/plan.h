@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include "common/rhc/trajectory.h"
+
 namespace drhc {
 
 struct Plan {
@@ -20,5 +22,38 @@ struct Plan {
   // State at t, linearly interpolated; held outside the plan.
   Eigen::VectorXd StateAt(double t) const;
 };
+
+// The plan of a solved trajectory's samples: its inputs clipped to the
+// model's limits (the spline between bounded control points may overshoot
+// them), its states as predicted; into *out, whose matrices are reused. The
+// one way every controller (a node's, the centralized one) makes its plan.
+template <class Model>
+void PlanOfSamples(const Model& model, const TrajectorySamples& s, Plan* out) {
+  out->start_time_s = s.start_time_s;
+  out->dt_s = s.dt_s;
+  const int n = s.num_stages();
+  out->inputs.resize(n, Model::kNu);
+  out->states.resize(n + 1, Model::kNx);
+  for (int k = 0; k < n; ++k) {
+    out->inputs.row(k) =
+        s.u[k].cwiseMax(model.InputLower()).cwiseMin(model.InputUpper()).transpose();
+  }
+  for (int k = 0; k <= n; ++k) out->states.row(k) = s.x[k].transpose();
+}
+
+// The neutral plan: zero inputs (clipped into the limits), the state x held,
+// over `samples` intervals of dt_s from t_s.
+template <class Model>
+Plan NeutralPlanOf(const Model& model, double t_s, const typename Model::State& x, double dt_s,
+                   int samples) {
+  Plan plan;
+  plan.start_time_s = t_s;
+  plan.dt_s = dt_s;
+  const typename Model::Input neutral =
+      Model::Input::Zero().cwiseMax(model.InputLower()).cwiseMin(model.InputUpper());
+  plan.inputs = neutral.transpose().replicate(samples, 1);
+  plan.states = x.transpose().replicate(samples + 1, 1);
+  return plan;
+}
 
 }  // namespace drhc

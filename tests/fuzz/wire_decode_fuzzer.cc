@@ -1,9 +1,12 @@
 // libFuzzer target: Decode must never crash, hang or read out of bounds on any
 // bytes, with signing off and on, and neither must what consumes an accepted
-// message: the plant, camera, radio and node cores. Most mutations would die
-// at the CRC, so the CRC is recomputed over the mutated header and payload
-// first (when the datagram's own size field says where it goes): the
-// mutations then reach the payload parser, the field checks and the cores.
+// message: the plant, camera, radio and node cores and the viewer's view of
+// the fleet (and its frame). The same bytes, as text, are also a message
+// from a web page to the viewer, which must refuse it or act on it. Most
+// mutations would die at the CRC, so the CRC is recomputed over the mutated
+// header and payload first (when the datagram's own size field says where it
+// goes): the mutations then reach the payload parser, the field checks and
+// the cores.
 // Build with clang and -DDRHC_FUZZ=ON (scripts/sanitize does), then
 //   build-fuzz/bin/wire_decode_fuzzer tests/fuzz/corpus
 #include <cstddef>
@@ -17,6 +20,7 @@
 #include "common/testbed/plant_core.h"
 #include "common/testbed/radio_core.h"
 #include "common/testbed/vision_core.h"
+#include "common/view/viewer_app.h"
 #include "common/wire/codec.h"
 
 namespace {
@@ -35,7 +39,11 @@ struct Consumers {
   RadioCore radio{sc.testbed, nullptr, nullptr};
   NodeCore<WheeledModel> leader{NodeConfigOf(sc, 1), nullptr};
   NodeCore<WheeledModel> follower{NodeConfigOf(sc, 2), nullptr};
+  view::Scene scene = view::SceneOf(sc, "fuzz");
+  view::ViewerApp viewer{scene, {}, [this] { return std::optional<std::int64_t>(now_us); }};
   std::int64_t now_us = 0;
+
+  Consumers() { viewer.OnClientOpen(1); }  // a page is open: its reports are kept
 
   void Consume(const wire::Message& m) {
     now_us += 1'000;
@@ -45,6 +53,8 @@ struct Consumers {
     radio.OnMessage(a);
     leader.OnMessage(a);
     follower.OnMessage(a);
+    viewer.OnPayload(m.payload);
+    if (now_us % 64'000 == 0) viewer.FrameText();  // every 64th message: the page's frame
     Outbox out;
     plant.Step(now_us, &out);
     vision.Tick(now_us, &out);
@@ -77,5 +87,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::span<const std::uint8_t> bytes(d.data(), d.size());
   if (const auto m = plain.Decode(bytes)) consumers->Consume(*m);
   if (const auto m = keyed.Decode(bytes)) consumers->Consume(*m);
+  consumers->viewer.OnClientMessage(
+      1, std::string_view(reinterpret_cast<const char*>(data), size));
   return 0;
 }
