@@ -54,7 +54,7 @@ void FleetView::OnPayload(const wire::Payload& p) {
     if (v.truth && t->time_us < v.truth->t_us) return;  // an older one, reordered
     v.truth = Timed{t->time_us, pose};
     ++truths_;
-    if (t->time_us - v.trail_at_us >= kTrailEveryUs) {
+    if (!v.trail_at_us || t->time_us - *v.trail_at_us >= kTrailEveryUs) {
       v.trail.emplace_back(pose.x, pose.y);
       if (v.trail.size() > kTrailPoints) v.trail.pop_front();
       v.trail_at_us = t->time_us;

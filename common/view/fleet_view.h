@@ -50,7 +50,7 @@ class FleetView {
   struct Vehicle {
     std::optional<Timed> truth, measured;
     std::deque<Eigen::Vector2d> trail;
-    std::int64_t trail_at_us = INT64_MIN;
+    std::optional<std::int64_t> trail_at_us;  // the last trail point's time
     std::optional<wire::StatePlan> plan;
     std::optional<wire::NodeStatus> status;
   };
