@@ -110,12 +110,11 @@ int main(int argc, char** argv) {
     if (!central) cfg = NodeConfigOf(sc, vehicle);
     // With clock: leader the time source's node serves global time (from
     // its start unless --zero-in); no other process may.
-    const bool source = !central && sc.testbed.clock_from_leader &&
-                        vehicle == sc.testbed.time_source_vehicle;
+    const bool source = !central && sc.testbed.time_source_vehicle == vehicle;
     if (opt.serve_time_zero_in_s && !source) {
       throw std::invalid_argument("--zero-in is for the time source: the scenario's clock is " +
-                                  std::string(sc.testbed.clock_from_leader
-                                                  ? "vehicle " + std::to_string(sc.testbed.time_source_vehicle) + "'s node"
+                                  std::string(sc.testbed.clock_from_leader()
+                                                  ? "vehicle " + std::to_string(*sc.testbed.time_source_vehicle) + "'s node"
                                                   : "clock_master"));
     }
     if (source && !opt.serve_time_zero_in_s) opt.serve_time_zero_in_s = 0.0;

@@ -396,11 +396,11 @@ TEST(ScenarioTest, CentralizedModeNeedsOneModelAndNoOpenLoopVehicle) {
 TEST(ScenarioTest, TheLeadersNodeCanBeTheClock) {
   const std::string f = DRHC_SCENARIO_DIR "/wheeled_formation_3.yaml";
   const TestbedConfig plain = LoadScenario(f).testbed;
-  EXPECT_FALSE(plain.clock_from_leader);
+  EXPECT_FALSE(plain.clock_from_leader());
   EXPECT_EQ(plain.clock_master_sender, wire::kClockMasterSender);
   const Scenario s = LoadScenario(f, {"clock=leader"});
-  ASSERT_TRUE(s.testbed.clock_from_leader);
-  EXPECT_EQ(s.testbed.time_source_vehicle, 1);  // the first leader
+  ASSERT_TRUE(s.testbed.clock_from_leader());
+  EXPECT_EQ(s.testbed.time_source_vehicle, std::optional<int>(1));  // the first leader
   EXPECT_EQ(s.testbed.clock_master_address, s.testbed.vision.nodes.at(1));
   EXPECT_EQ(s.testbed.clock_master_sender, 1);
   // Every process reads the same: plant_sim loads only the testbed sections.

@@ -346,7 +346,11 @@ def test_leader_clock(tmp):
     for name, n in m["nodes"].items():
         if n["steps"] < 70 or n["missed"]:
             fail(f"{name}: {n['steps']} steps, {n['missed']} missed")
-    source = json.loads((tmp / "run" / "node_1.summary.json").read_text())["time_source"]
+    summary = json.loads((tmp / "run" / "node_1.summary.json").read_text())
+    source = summary["time_source"]
+    # Every arrival carried the kernel's stamp (docs/hosts.md).
+    if summary["rx_kernel_stamps"] is not True or summary["rx_unstamped"] != 0:
+        fail(f"receive stamps: kernel {summary['rx_kernel_stamps']}, unstamped {summary['rx_unstamped']}")
     if m["sync_error_us"]["p99"] is None or m["sync_error_us"]["p99"] > 200:
         fail(f"sync error against the leader's clock: {m['sync_error_us']}")
     print(f"leader clock: {source['requests_answered']} requests answered, sync error "

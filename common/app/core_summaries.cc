@@ -63,7 +63,11 @@ nlohmann::json LinkFaultsJson(const LinkFaultCounts& c) {
 
 nlohmann::json DriverJson(const ProcessDriver& d) {
   nlohmann::json j = {{"datagrams", DatagramsJson(d.ep.decode_stats())},
-                      {"sync", SyncJson(d.clock.health())}};
+                      {"sync", SyncJson(d.clock.health())},
+                      // Receive times from the kernel (SO_TIMESTAMPNS), and the
+                      // datagrams that came without one (their read time used).
+                      {"rx_kernel_stamps", d.ep.kernel_stamps()},
+                      {"rx_unstamped", d.ep.unstamped()}};
   if (d.faults().active()) j["link_faults"] = LinkFaultsJson(d.faults().counts());
   return j;
 }

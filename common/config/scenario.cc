@@ -208,7 +208,7 @@ namespace {
 std::vector<FaultEvent> LoadFaults(const ConfigNode& fs, const Scenario& s) {
   std::set<std::string> processes = {"plant_sim", "vision_emulator", "radio_bridge"};
   // With clock: leader there is no clock_master: the leader's node is the clock.
-  if (!s.testbed.clock_from_leader) processes.insert("clock_master");
+  if (!s.testbed.clock_from_leader()) processes.insert("clock_master");
   if (s.mode == FleetMode::kCentralized) {
     processes.insert("central");  // the one controller process (node --central)
   } else {
@@ -541,7 +541,7 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
       }
     }
   }
-  if (s.mode == FleetMode::kCentralized && s.testbed.clock_from_leader) {
+  if (s.mode == FleetMode::kCentralized && s.testbed.clock_from_leader()) {
     root.Fail("clock", "leader needs a node per vehicle (fleet.mode decentralized): the "
                        "centralized controller is not a leader's node");
   }

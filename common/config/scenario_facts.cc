@@ -19,8 +19,8 @@ std::string ScenarioFactsYaml(const Scenario& sc) {
   out << YAML::Key << "key_file" << YAML::Value << tb.key_file;
   // Who serves global time: clock_master, or the leader's node (the
   // launcher then starts no clock_master and that node first).
-  out << YAML::Key << "clock" << YAML::Value << (tb.clock_from_leader ? "leader" : "clock_master");
-  out << YAML::Key << "time_source_vehicle" << YAML::Value << tb.time_source_vehicle;
+  out << YAML::Key << "clock" << YAML::Value << (tb.clock_from_leader() ? "leader" : "clock_master");
+  out << YAML::Key << "time_source_vehicle" << YAML::Value << tb.time_source_vehicle.value_or(-1);
   out << YAML::Key << "processes" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "clock_master" << YAML::Value << YAML::Flow << YAML::BeginMap
       << YAML::Key << "address" << YAML::Value << tb.clock_master_address << YAML::EndMap;

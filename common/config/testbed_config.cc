@@ -111,17 +111,18 @@ TestbedConfig LoadTestbedConfig(const ConfigNode& root) {
   }
   // The time source (`clock:`): clock_master (default), or the leader's
   // node (Fig.103), resolved below once the nodes' addresses are known.
+  bool from_leader = false;
   if (root.Has("clock")) {
     const std::string source = root.String("clock");
     if (source != "clock_master" && source != "leader") {
       root.Fail("clock", "expected clock_master or leader, got '" + source + "'");
     }
-    c.clock_from_leader = source == "leader";
+    from_leader = source == "leader";
   }
   AddressBook addresses;
-  if (!c.clock_from_leader || root.Has("clock_master")) {
+  if (!from_leader || root.Has("clock_master")) {
     c.clock_master_address = Address(root["clock_master"], "address");
-    if (!c.clock_from_leader) {
+    if (!from_leader) {
       addresses.Add(root["clock_master"], "address", c.clock_master_address, "clock_master");
     }
   }
@@ -244,20 +245,20 @@ TestbedConfig LoadTestbedConfig(const ConfigNode& root) {
     c.radio.channels.emplace_back(id, neutral);
   }
 
-  if (c.clock_from_leader) {
+  if (from_leader) {
     // The first fleet vehicle whose role is leader (the default role) serves
     // time from its node's address, with its own sender id.
     const ConfigNode fleet = root["fleet"]["vehicles"];
-    for (std::size_t i = 0; i < fleet.size() && c.time_source_vehicle == 0; ++i) {
+    for (std::size_t i = 0; i < fleet.size() && !c.time_source_vehicle; ++i) {
       if (fleet[i].String("role", "leader") == "leader") {
         c.time_source_vehicle = static_cast<int>(fleet[i].Integer("id", 0, 0, 65279));
       }
     }
-    if (c.time_source_vehicle == 0 || !c.vision.nodes.count(c.time_source_vehicle)) {
+    if (!c.time_source_vehicle || !c.vision.nodes.count(*c.time_source_vehicle)) {
       root.Fail("clock", "leader needs a fleet vehicle with role leader and a node address");
     }
-    c.clock_master_address = c.vision.nodes.at(c.time_source_vehicle);
-    c.clock_master_sender = static_cast<std::uint16_t>(c.time_source_vehicle);
+    c.clock_master_address = c.vision.nodes.at(*c.time_source_vehicle);
+    c.clock_master_sender = static_cast<std::uint16_t>(*c.time_source_vehicle);
   }
 
   // The viewer, when the scenario (or the launcher's --view) gives it an

@@ -41,8 +41,6 @@ class SyncedClock {
     serve_offset_us_ = offset_us;
     source_health_.ever_synced = source_health_.synced = true;
   }
-  bool serving() const { return serve_offset_us_.has_value(); }
-  std::optional<std::int64_t> serve_offset_us() const { return serve_offset_us_; }
   std::int64_t answered() const { return answered_; }
   // Consumes TimeSyncReplies (from is the datagram's source). One from
   // anyone but the master, or answering no outstanding request, is dropped

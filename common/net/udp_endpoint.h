@@ -9,7 +9,8 @@
 // process got round to reading it: a node busy in a solve, or a master
 // waking from idle, no longer adds its own latency to one-way delays and
 // clock exchanges. Where the kernel gives no stamp the read time is used
-// (kernel_stamps() says which, and how many datagrams lacked one).
+// (kernel_stamps() says which, and unstamped() how many datagrams lacked
+// one: every process's summary has both).
 #pragma once
 
 #include <chrono>

@@ -44,8 +44,8 @@ struct TestbedConfig {
   // `clock: leader` the leader's node's (its vehicle id).
   std::string clock_master_address;
   std::uint16_t clock_master_sender = 0xFFFF;  // wire::kClockMasterSender
-  bool clock_from_leader = false;
-  int time_source_vehicle = 0;  // clock_from_leader: whose node serves time
+  std::optional<int> time_source_vehicle;  // with clock: leader, whose node serves time
+  bool clock_from_leader() const { return time_source_vehicle.has_value(); }
   struct Plant {
     std::string address, log;
     double step_s = 0.001, truth_hz = 100.0;
