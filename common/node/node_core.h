@@ -289,6 +289,7 @@ class NodeCore {
     if (estimator_.offset_free()) controller_.set_input_offset(estimator_.input_offset());
     bool any_neighbour = me_.neighbours.empty();
     std::ostringstream ids, ages, states, plan_ages;
+    neighbour_status_.clear();
     for (std::size_t i = 0; i < me_.neighbours.size(); ++i) {
       const int id = me_.neighbours[i].neighbour;
       const NeighbourState st = table_.State(id, t_s);
@@ -296,14 +297,20 @@ class NodeCore {
       if (i < ctx_.neighbour_active.size()) ctx_.neighbour_active[i] = active;
       any_neighbour = any_neighbour || active;
       const char* sep = i ? " " : "";
+      const double age_ms = table_.age_us(id, t_s) * 1e-3;
       ids << sep << id;
-      ages << sep << table_.age_us(id, t_s) * 1e-3;
+      ages << sep << age_ms;
       states << sep << ToString(st);
+      if (cfg_.to_viewer && i < static_cast<std::size_t>(wire::kMaxStatusNeighbours)) {
+        neighbour_status_.push_back(
+            {static_cast<std::uint16_t>(id), static_cast<std::uint8_t>(st),
+             static_cast<float>(std::clamp(age_ms, 0.0, double{wire::kMaxStatusAgeMs}))});
+      }
       plan_ages << sep;
       if (const auto plan_t = table_.plan_time_us(id)) {
-        const double age_ms = (started_us - *plan_t) * 1e-3;
-        plan_ages << age_ms;
-        if (active) summary_.plan_age_at_use_ms.push_back(age_ms);
+        const double plan_age_ms = (started_us - *plan_t) * 1e-3;
+        plan_ages << plan_age_ms;
+        if (active) summary_.plan_age_at_use_ms.push_back(plan_age_ms);
       }
     }
     if (!any_neighbour && !too_old) return std::nullopt;
@@ -431,7 +438,7 @@ class NodeCore {
   }
 
   // The step's NodeStatus for the viewer (sync error 0: the driver's).
-  wire::NodeStatus Status(std::int64_t t_s, const StepResult& r, std::int64_t compute_us) {
+  wire::NodeStatus Status(std::int64_t t_s, const StepResult& r, std::int64_t compute_us) const {
     wire::NodeStatus s;
     s.vehicle = static_cast<std::uint16_t>(me_.id);
     s.step_us = t_s;
@@ -450,14 +457,7 @@ class NodeCore {
       s.comm_delay_ms =
           std::min(static_cast<float>(max_delay_since_step_us_ * 1e-3), wire::kMaxStatusAgeMs);
     }
-    for (const FormationEdge& e : me_.neighbours) {
-      if (s.neighbours.size() >= static_cast<std::size_t>(wire::kMaxStatusNeighbours)) break;
-      const double age_ms = static_cast<double>(table_.age_us(e.neighbour, t_s)) * 1e-3;
-      s.neighbours.push_back(
-          {static_cast<std::uint16_t>(e.neighbour),
-           static_cast<std::uint8_t>(table_.State(e.neighbour, t_s)),
-           static_cast<float>(std::clamp(age_ms, 0.0, double{wire::kMaxStatusAgeMs}))});
-    }
+    s.neighbours = neighbour_status_;  // as the step saw them
     return s;
   }
 
@@ -540,6 +540,7 @@ class NodeCore {
   std::ostream *log_, *rx_log_, *plan_log_;
   NodeSummary summary_;
   std::int64_t max_delay_since_step_us_ = -1;  // of the StatePlans since the last step
+  std::vector<wire::NeighbourStatus> neighbour_status_;  // this step's, for Status (viewer only)
   std::int64_t steps_ = 0, missed_ = 0;
   bool solve_time_is_compute_ = false;
   bool reported_stale_ = false;  // Changes: the measurement was too old

@@ -22,17 +22,18 @@ double Round(double x, int digits = 4) {
 
 json PoseJson(const Pose& p) { return json::array({Round(p.x), Round(p.y), Round(p.theta)}); }
 
-const char* SolveStatusName(std::uint8_t s) {
-  static const std::string kNames[] = {
-      std::string(ToString(SolveStatus::kSuccess)),
-      std::string(ToString(SolveStatus::kAcceptable)),
-      std::string(ToString(SolveStatus::kMaxIterations)),
-      std::string(ToString(SolveStatus::kTimeBudgetExceeded)),
-      std::string(ToString(SolveStatus::kInfeasible)),
-      std::string(ToString(SolveStatus::kNumericalError)),
-      std::string(ToString(SolveStatus::kInvalidProblem)),
-      std::string(ToString(SolveStatus::kNotSolved))};
-  return s < std::size(kNames) ? kNames[s].c_str() : "unknown";
+std::string SolveStatusName(std::uint8_t s) {
+  if (s > static_cast<int>(SolveStatus::kNotSolved)) return "unknown";
+  return std::string(ToString(static_cast<SolveStatus>(s)));
+}
+
+// slot takes value unless it holds a newer one (a reordered datagram), and
+// counts what it took.
+template <class T, class TimeOf>
+void KeepNewest(std::optional<T>& slot, const T& value, TimeOf time_of, std::uint64_t* taken) {
+  if (slot && time_of(value) < time_of(*slot)) return;
+  slot = value;
+  ++*taken;
 }
 
 }  // namespace
@@ -62,21 +63,18 @@ void FleetView::OnPayload(const wire::Payload& p) {
   } else if (const auto* m = std::get_if<wire::Measurement>(&p)) {
     const auto it = vehicles_.find(m->vehicle);
     if (it == vehicles_.end()) return;
-    if (it->second.measured && m->capture_time_us < it->second.measured->t_us) return;
-    it->second.measured = Timed{m->capture_time_us, {m->pose[0], m->pose[1], m->pose[2]}};
-    ++measurements_;
+    KeepNewest(it->second.measured, Timed{m->capture_time_us, {m->pose[0], m->pose[1], m->pose[2]}},
+               [](const Timed& x) { return x.t_us; }, &measurements_);
   } else if (const auto* sp = std::get_if<wire::StatePlan>(&p)) {
     const auto it = vehicles_.find(sp->vehicle);
     if (it == vehicles_.end()) return;
-    if (it->second.plan && sp->plan_start_us < it->second.plan->plan_start_us) return;
-    it->second.plan = *sp;
-    ++plans_;
+    KeepNewest(it->second.plan, *sp, [](const wire::StatePlan& x) { return x.plan_start_us; },
+               &plans_);
   } else if (const auto* st = std::get_if<wire::NodeStatus>(&p)) {
     const auto it = vehicles_.find(st->vehicle);
     if (it == vehicles_.end()) return;
-    if (it->second.status && st->step_us < it->second.status->step_us) return;
-    it->second.status = *st;
-    ++statuses_;
+    KeepNewest(it->second.status, *st, [](const wire::NodeStatus& x) { return x.step_us; },
+               &statuses_);
   }
 }
 
