@@ -109,6 +109,18 @@ def main():
         check(m["comm_delay_us"]["p99"] <= 2000, f"comm delay p99 {m['comm_delay_us']['p99']} µs")
         check(m["sync_error_us"]["p99"] <= 200, f"sync error p99 {m['sync_error_us']['p99']} µs")
 
+        # The compact form's placement keys: the testbed on h1, vehicle 2's
+        # node on h2, vehicle 3's on h3.
+        compact = tmp / "compact"
+        r = subprocess.run([str(EXPERIMENT), "wheeled_formation_3", "--duration", "3", "--hosts",
+                            str(hosts_file), "--out", str(compact), "--set", "host=h1",
+                            "--set", "vehicles[1].host=h2", "--set", "vehicles[2].host=h3"],
+                           capture_output=True, text=True, timeout=120)
+        check(r.returncode == 0, f"the compact run failed:\n{r.stdout}{r.stderr}")
+        for v in (1, 2, 3):
+            text = (compact / f"node_{v}.out").read_text()
+            check(f"on {SUBNET}.{v}:" in text, f"compact: node {v} did not run on h{v}: {text[:200]}")
+
         # The leader's node as the clock (Fig.103), across the hosts.
         m = run_fleet(hosts_file, tmp / "leader", ["--set", "clock=leader"])
         check(not (tmp / "leader" / "clock_master.out").exists(), "clock_master ran with clock: leader")
