@@ -14,6 +14,7 @@ add_library(common
   cost/terms.cc
   link/envelope.cc
   link/link_faults.cc
+  models/actuators.cc
   models/angle.cc
   models/fan_map.cc
   models/hovercraft.cc

@@ -132,6 +132,40 @@ TEST(ConfigTest, IdCollisionsInputCountsAndSharedAddressesAreRejected) {
   ExpectEachRejected(cases);
 }
 
+TEST(ConfigTest, ActuatorsAreIdealByDefaultRealByNameOrSetOneByOne) {
+  const TestbedConfig ideal = LoadTestbedConfig(Write("act_ideal", kGood));
+  for (const VehicleConfig& v : ideal.plant.vehicles) EXPECT_TRUE(v.actuators.ideal()) << v.id;
+  // plant_sim's `real`: each vehicle what its kind has.
+  const TestbedConfig real = LoadTestbedConfig(
+      Write("act_real", Replace(kGood, "address: 127.0.0.1:9101", "address: 127.0.0.1:9101\n  actuators: real")));
+  EXPECT_FALSE(real.plant.vehicles[0].actuators.fan_maps);
+  EXPECT_DOUBLE_EQ(real.plant.vehicles[0].actuators.dead_band_v, 0.3);
+  EXPECT_DOUBLE_EQ(real.plant.vehicles[0].actuators.battery_sag_per_min, 0.05);
+  EXPECT_TRUE(real.plant.vehicles[1].actuators.fan_maps);
+  EXPECT_DOUBLE_EQ(real.plant.vehicles[1].actuators.dead_band_v, 0.0);
+  // A vehicle's own map overrides plant_sim's.
+  const TestbedConfig own = LoadTestbedConfig(Write(
+      "act_own", Replace(Replace(kGood, "address: 127.0.0.1:9101", "address: 127.0.0.1:9101\n  actuators: real"),
+                         "parameter_seed: 11}", "parameter_seed: 11, actuators: {dead_band_v: 0.5}}")));
+  EXPECT_DOUBLE_EQ(own.plant.vehicles[0].actuators.dead_band_v, 0.5);
+  EXPECT_DOUBLE_EQ(own.plant.vehicles[0].actuators.battery_sag_per_min, 0.0);
+  EXPECT_TRUE(own.plant.vehicles[1].actuators.fan_maps);
+}
+
+TEST(ConfigTest, ActuatorsAVehicleLacksOrABadPresetAreNamed) {
+  const BadCase cases[] = {
+      {"parameter_seed: 11}", "parameter_seed: 11, actuators: {fan_maps: true}}",
+       "plant_sim.vehicles[0].actuators.fan_maps", "a wheeled has no fan_maps"},
+      {"initial_state: [0, 0, 0, 2, 2, 0]}", "initial_state: [0, 0, 0, 2, 2, 0], actuators: {dead_band_v: 0.2}}",
+       "plant_sim.vehicles[1].actuators.dead_band_v", "a hovercraft has no dead_band_v"},
+      {"address: 127.0.0.1:9101", "address: 127.0.0.1:9101\n  actuators: realistic",
+       "plant_sim.actuators", "realistic"},
+      {"parameter_seed: 11}", "parameter_seed: 11, actuators: {dead_band_v: 9}}",
+       "plant_sim.vehicles[0].actuators.dead_band_v", "9"},
+  };
+  ExpectEachRejected(cases);
+}
+
 TEST(ConfigTest, TheCommittedTestbedConfigLoads) {
   const TestbedConfig c = LoadTestbedConfig(DRHC_SCENARIO_DIR "/testbed_wheeled.yaml");
   EXPECT_EQ(c.plant.vehicles.size(), 1u);

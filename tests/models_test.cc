@@ -2,6 +2,7 @@
 
 #include <random>
 
+#include "common/models/actuators.h"
 #include "common/models/angle.h"
 #include "common/models/fan_bench.h"
 #include "common/models/fan_map.h"
@@ -107,6 +108,70 @@ TEST(ModelsTest, FanMapEvaluatesThePolynomialOfTable5) {
   EXPECT_NEAR(FanMap::Main().DutyRatio(u), k, 1e-12);
   EXPECT_NEAR(FanMap::Main().MotorVoltage(u), 7.0 * k, 1e-12);
   EXPECT_DOUBLE_EQ(FanMap::Tail().DutyRatio(0.0), 0.0);
+}
+
+TEST(ActuatorsTest, IdealActuatorsPassTheCommandedVoltages) {
+  Actuators ideal;
+  Eigen::VectorXd eff;
+  ideal.Apply(Eigen::Vector2d(0.1, -7.0), 1e-3, &eff);
+  EXPECT_EQ(eff, Eigen::VectorXd(Eigen::Vector2d(0.1, -7.0)));
+  EXPECT_DOUBLE_EQ(ideal.battery_gain(), 1.0);
+}
+
+TEST(ActuatorsTest, FanMapsSaturateAtTheStepTestsAndAreAsymmetricBelow) {
+  const Actuators::Fan tail = Actuators::TailFan(FanMap::Tail());
+  const Actuators::Fan main = Actuators::MainFan(FanMap::Main());
+  // Table 4's map reaches ±1 at 0.67 V and -0.59 V, Table 5's at 0.48 V.
+  EXPECT_NEAR(tail.saturation_high_v(), 0.67, 0.01);
+  EXPECT_NEAR(tail.saturation_low_v(), -0.59, 0.01);
+  EXPECT_NEAR(main.saturation_high_v(), 0.48, 0.01);
+  // The step tests (54) was identified from saturate the maps: the plant
+  // gives there what the model believes, U_eff = U_step.
+  EXPECT_DOUBLE_EQ(tail.Input(1.2), 1.2);
+  EXPECT_DOUBLE_EQ(tail.Input(-1.2), -1.2);
+  EXPECT_DOUBLE_EQ(main.Input(1.5), 1.6);
+  // Beyond, no more thrust: 3 V acts as the step's voltage.
+  EXPECT_DOUBLE_EQ(tail.Input(3.0), 1.2);
+  EXPECT_DOUBLE_EQ(main.Input(3.0), 1.6);
+  // Below, the polynomial's shape: the tail pushes harder backwards (Fig.49),
+  // the main fan's map is near quadratic (0.3 V acts as about 0.55 V).
+  const double plus = tail.Input(0.3);
+  const double minus = tail.Input(-0.3);
+  EXPECT_NEAR(plus, 0.335, 0.005);
+  EXPECT_NEAR(minus, -0.405, 0.005);
+  EXPECT_NEAR(main.Input(0.3), 0.55, 0.01);
+  EXPECT_DOUBLE_EQ(main.Input(0.0), 0.0);
+  // A hovercraft's actuators with fan maps apply its own (perturbed) maps.
+  Actuators a(ModelKind::kHovercraft, ActuatorSettings::Real(ModelKind::kHovercraft), 3, 10.0);
+  Eigen::VectorXd eff;
+  a.Apply(Eigen::Vector2d(2.0, -2.0), 1e-3, &eff);
+  EXPECT_DOUBLE_EQ(eff[0], 1.6);
+  EXPECT_DOUBLE_EQ(eff[1], -1.2);
+  a.Apply(Eigen::Vector2d(0.3, 0.3), 1e-3, &eff);
+  EXPECT_GT(eff[0], 0.3);
+  EXPECT_NE(eff[1], plus);  // not Table 4's mean map
+  EXPECT_NEAR(eff[1], plus, 0.05);
+}
+
+TEST(ActuatorsTest, WheeledDeadBandAndBatterySag) {
+  ActuatorSettings s;
+  s.dead_band_v = 0.3;
+  s.battery_sag_per_min = 0.05;
+  Actuators a(ModelKind::kWheeled, s, 1, 10.0);
+  Eigen::VectorXd eff;
+  a.Apply(Eigen::Vector2d(0.2, -0.25), 1e-3, &eff);
+  EXPECT_EQ(eff, Eigen::VectorXd(Eigen::Vector2d::Zero()));  // inside the dead band
+  a.Apply(Eigen::Vector2d(5.0, -5.3), 1e-3, &eff);
+  EXPECT_NEAR(eff[0], 4.7, 1e-6);
+  EXPECT_NEAR(eff[1], -5.0, 1e-6);
+  // A minute at the limit (both wheels) costs 5 % of the gain.
+  for (int k = 0; k < 60000; ++k) a.Apply(Eigen::Vector2d(10.3, -10.3), 1e-3, &eff);
+  EXPECT_NEAR(a.battery_gain(), 0.95, 0.002);
+  a.Apply(Eigen::Vector2d(5.3, 5.3), 1e-3, &eff);
+  EXPECT_NEAR(eff[0], 5.0 * a.battery_gain(), 1e-3);
+  // It never falls below half.
+  for (int k = 0; k < 1200000; ++k) a.Apply(Eigen::Vector2d(10.3, 10.3), 1e-3, &eff);
+  EXPECT_DOUBLE_EQ(a.battery_gain(), 0.5);
 }
 
 TEST(ModelsTest, CircleReferenceIsFeasibleWithinTheVoltageLimit) {

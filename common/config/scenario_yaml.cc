@@ -12,7 +12,7 @@ namespace {
 // The keys of a compact vehicle entry that belong to plant_sim.vehicles and
 // to the radio channel; everything else is the fleet entry's.
 const std::set<std::string> kPlantKeys = {"model", "initial_state", "parameter_seed", "simulated",
-                                          "side"};
+                                          "side", "actuators"};
 
 // The top-level keys of the compact form.
 const std::set<std::string> kCompactKeys = {"duration_s", "seed",   "key_file",  "obstacles",

@@ -1,6 +1,7 @@
 #include "common/config/testbed_config.h"
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -87,6 +88,42 @@ LinkFaultConfig LoadLinkFault(const ConfigNode& n, LinkFaultConfig base) {
   return base;
 }
 
+// `actuators:` of a node (a plant vehicle, or plant_sim for all): `ideal`,
+// `real` (ActuatorSettings::Real), or a map of the settings. Strict (a
+// vehicle's own): a setting its kind does not have is an error; otherwise
+// (plant_sim's) each vehicle takes what fits it.
+ActuatorSettings LoadActuators(const ConfigNode& owner, ModelKind kind, bool strict) {
+  const ActuatorSettings real = ActuatorSettings::Real(kind);
+  if (!owner.HasMap("actuators")) {
+    const std::string preset = owner.String("actuators");
+    if (preset == "ideal") return {};
+    if (preset == "real") return real;
+    owner.Fail("actuators", "expected ideal, real or a map of fan_maps, dead_band_v, "
+                            "battery_sag_per_min, got '" + preset + "'");
+  }
+  const ConfigNode a = owner["actuators"];
+  ActuatorSettings s;
+  const bool hovercraft = kind == ModelKind::kHovercraft, wheeled = kind == ModelKind::kWheeled;
+  const auto refuse = [&](const char* key, bool fits) {
+    if (strict && !fits && a.Has(key)) {
+      a.Fail(key, std::string("a ") + ToString(kind) + " has no " + key +
+                      " (fan_maps: hovercraft; dead_band_v, battery_sag_per_min: wheeled)");
+    }
+    return fits;
+  };
+  if (refuse("fan_maps", hovercraft)) s.fan_maps = a.Bool("fan_maps", false);
+  if (refuse("dead_band_v", wheeled)) s.dead_band_v = a.Number("dead_band_v", 0.0, 0.0, 5.0);
+  if (refuse("battery_sag_per_min", wheeled)) {
+    s.battery_sag_per_min = a.Number("battery_sag_per_min", 0.0, 0.0, 0.5);
+  }
+  if (!strict) {  // plant_sim's map: the keys a kind lacks are read, not unknown
+    a.Has("fan_maps");
+    a.Has("dead_band_v");
+    a.Has("battery_sag_per_min");
+  }
+  return s;
+}
+
 }  // namespace
 
 TestbedConfig LoadTestbedConfig(const ConfigNode& root) {
@@ -134,6 +171,10 @@ TestbedConfig LoadTestbedConfig(const ConfigNode& root) {
   c.plant.step_s = p.Number("step_s", 0.001, 1e-5, 1e-3);  // ≥ 1 kHz
   c.plant.truth_hz = p.Number("truth_hz", 100.0, 100.0, 1000.0);
   c.plant.receiver_timeout_s = p.Number("receiver_timeout_s", 0.2, 0.01, 10.0);
+  // `actuators:` for every vehicle (each gets what fits its kind), or per
+  // vehicle (where a setting that does not fit is an error).
+  const std::optional<ConfigNode> fleet_actuators =
+      p.Has("actuators") ? std::optional<ConfigNode>(p) : std::nullopt;
   const ConfigNode vs = p["vehicles"];
   if (vs.size() == 0) p.Fail("vehicles", "needs at least one vehicle");
   for (std::size_t i = 0; i < vs.size(); ++i) {
@@ -164,6 +205,11 @@ TestbedConfig LoadTestbedConfig(const ConfigNode& root) {
     }
     vc.parameter_seed = static_cast<std::uint64_t>(v.Integer("parameter_seed", 1, 0, 1LL << 52));
     vc.simulated = v.Bool("simulated", false);
+    if (v.Has("actuators")) {
+      vc.actuators = LoadActuators(v, vc.model, /*strict=*/true);
+    } else if (fleet_actuators) {
+      vc.actuators = LoadActuators(*fleet_actuators, vc.model, /*strict=*/false);
+    }
     c.plant.vehicles.push_back(vc);
   }
 

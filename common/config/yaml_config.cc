@@ -58,6 +58,8 @@ bool ConfigNode::Has(const std::string& key) const {
   return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull();
 }
 
+bool ConfigNode::HasMap(const std::string& key) const { return Has(key) && node_[key].IsMap(); }
+
 ConfigNode ConfigNode::operator[](const std::string& key) const {
   if (!Has(key)) Fail(key, "is missing");
   return ConfigNode(file_, Child(key), node_[key], read_);

@@ -35,6 +35,8 @@ class ConfigNode {
   const std::string& file() const { return file_; }
 
   bool Has(const std::string& key) const;
+  // Has(key) and its value is a map (not a scalar or a list).
+  bool HasMap(const std::string& key) const;
   ConfigNode operator[](const std::string& key) const;  // required: throws if missing
   std::size_t size() const;
   ConfigNode operator[](std::size_t i) const;

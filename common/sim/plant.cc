@@ -11,11 +11,12 @@ Plant::Plant(double step_s) : step_s_(step_s) {
   if (!(step_s > 0)) throw std::invalid_argument("plant step must be > 0 s");
 }
 
-int Plant::AddVehicle(VehicleModel model, Eigen::VectorXd x0) {
+int Plant::AddVehicle(VehicleModel model, Eigen::VectorXd x0, Actuators actuators) {
   const int nx = std::visit([](const auto& m) { return std::decay_t<decltype(m)>::kNx; }, model);
   const int nu = std::visit([](const auto& m) { return std::decay_t<decltype(m)>::kNu; }, model);
   if (x0.size() != nx) throw std::invalid_argument("initial state has the wrong size");
-  vehicles_.push_back({model, std::move(x0), Eigen::VectorXd::Zero(nu)});
+  vehicles_.push_back({model, std::move(x0), Eigen::VectorXd::Zero(nu), std::move(actuators),
+                       Eigen::VectorXd::Zero(nu)});
   return num_vehicles() - 1;
 }
 
@@ -39,7 +40,8 @@ void Plant::Advance(double duration_s) {
           [&](const auto& m) {
             using M = std::decay_t<decltype(m)>;
             const typename M::State before = v.x;
-            const typename M::Input u = v.u;
+            v.actuators.Apply(v.u, step_s_, &v.u_eff);
+            const typename M::Input u = v.u_eff;
             typename M::State after = Rk4Step(m, before, u, step_s_);
             m.ApplyStiction(before, u, &after);
             v.x = after;

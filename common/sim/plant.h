@@ -1,7 +1,9 @@
 // The physical world of the testbed, socket-free: every vehicle of a fleet
 // (wheeled and hovercraft mixed) integrated with RK4 at a fixed step from the
 // voltages last applied to it (zero before the first), with its true
-// parameters and the discontinuous Coulomb friction. plant_sim wraps this in
+// parameters and the discontinuous Coulomb friction, through its actuators
+// (common/models/actuators.h: ideal, or the fan maps, dead band and battery
+// the models leave out). plant_sim wraps this in
 // real time; tests drive it in virtual time.
 #pragma once
 
@@ -10,6 +12,7 @@
 #include <variant>
 #include <vector>
 
+#include "common/models/actuators.h"
 #include "common/models/angle.h"
 #include "common/models/fan_bench.h"
 #include "common/models/hovercraft.h"
@@ -28,15 +31,18 @@ using VehicleModel =
 struct PlantVehicle {
   VehicleModel model;  // true parameters
   Eigen::VectorXd x;   // state
-  Eigen::VectorXd u;   // applied input (V)
+  Eigen::VectorXd u;   // applied input (V), as commanded
+  Actuators actuators;
+  Eigen::VectorXd u_eff;  // what the dynamics saw in the last step (V)
 };
 
 class Plant {
  public:
   explicit Plant(double step_s = 1e-3);
 
-  // Adds a vehicle with its true model and initial state; returns its index.
-  int AddVehicle(VehicleModel model, Eigen::VectorXd x0);
+  // Adds a vehicle with its true model, initial state and actuators;
+  // returns its index.
+  int AddVehicle(VehicleModel model, Eigen::VectorXd x0, Actuators actuators = {});
   // Voltages to apply from now on, clamped to the model's limits; non-finite
   // entries are ignored (the previous value stays).
   void SetInput(int vehicle, const Eigen::VectorXd& u);

@@ -20,7 +20,8 @@ PlantCore::PlantCore(const TestbedConfig& cfg, std::ostream* log)
   for (const VehicleConfig& v : cfg.plant.vehicles) {
     index_[v.id] = plant_.AddVehicle(
         TrueModel(v), Eigen::Map<const Eigen::VectorXd>(
-                          v.initial_state.data(), static_cast<Eigen::Index>(v.initial_state.size())));
+                          v.initial_state.data(), static_cast<Eigen::Index>(v.initial_state.size())),
+        TrueActuators(v));
     if (v.simulated) {
       direct_.emplace(v.id, RadioChannel(DirectChannel(cfg.radio.channel, Facts(v.model).nu)));
       truth_to_.emplace(v.id, Party::Node(v.id));

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "common/link/link_faults.h"
+#include "common/models/actuators.h"
 #include "common/models/kind.h"
 #include "common/sim/radio.h"
 #include "common/sim/vision.h"
@@ -30,6 +31,8 @@ struct VehicleConfig {
   // and the radio; plant_sim sends its exact state to its node and plays out
   // the node's Commands itself.
   bool simulated = false;
+  // What its drive does beyond the controller's model (ideal by default).
+  ActuatorSettings actuators;
 };
 
 // A test stand's side by name ("left", "tail", ...); empty for a vehicle.

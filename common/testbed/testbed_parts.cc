@@ -26,6 +26,10 @@ VehicleModel TrueModel(const VehicleConfig& v) {
       first_side ? FanBenchParamBounds::Tail() : FanBenchParamBounds::Main()));
 }
 
+Actuators TrueActuators(const VehicleConfig& v) {
+  return Actuators(v.model, v.actuators, v.parameter_seed, WheeledParams{}.voltage_limit_v);
+}
+
 bool PoseOfState(ModelKind kind, const double* s, std::size_t size, Pose* pose) {
   const ModelFacts& f = Facts(kind);
   if (f.pose_theta < 0 || size != static_cast<std::size_t>(f.nx)) return false;

@@ -17,6 +17,8 @@ namespace drhc {
 // The vehicle's true model: nominal parameters perturbed within the thesis's
 // bounds by its parameter seed; wheeled with discontinuous Coulomb friction.
 VehicleModel TrueModel(const VehicleConfig& v);
+// Its actuators as configured (fan maps of its own, by the same seed).
+Actuators TrueActuators(const VehicleConfig& v);
 
 // The pose the camera sees in a state of a kind (its ModelFacts pose rows; a
 // row it does not see is 0). False when the kind is not seen at all (a bench
