@@ -139,7 +139,7 @@ TEST(ConfigTest, ActuatorsAreIdealByDefaultRealByNameOrSetOneByOne) {
   const TestbedConfig real = LoadTestbedConfig(
       Write("act_real", Replace(kGood, "address: 127.0.0.1:9101", "address: 127.0.0.1:9101\n  actuators: real")));
   EXPECT_FALSE(real.plant.vehicles[0].actuators.fan_maps);
-  EXPECT_DOUBLE_EQ(real.plant.vehicles[0].actuators.dead_band_v, 0.3);
+  EXPECT_DOUBLE_EQ(real.plant.vehicles[0].actuators.dead_band_v, 0.05);
   EXPECT_DOUBLE_EQ(real.plant.vehicles[0].actuators.battery_sag_per_min, 0.05);
   EXPECT_TRUE(real.plant.vehicles[1].actuators.fan_maps);
   EXPECT_DOUBLE_EQ(real.plant.vehicles[1].actuators.dead_band_v, 0.0);

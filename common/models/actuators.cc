@@ -11,7 +11,7 @@ ActuatorSettings ActuatorSettings::Real(ModelKind kind) {
   ActuatorSettings s;
   if (kind == ModelKind::kHovercraft) s.fan_maps = true;
   if (kind == ModelKind::kWheeled) {
-    s.dead_band_v = 0.3;
+    s.dead_band_v = 0.05;
     s.battery_sag_per_min = 0.05;
   }
   return s;

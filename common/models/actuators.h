@@ -43,7 +43,8 @@ struct ActuatorSettings {
   double battery_sag_per_min = 0;  // wheeled only, fraction of gain per minute at the limit
   bool ideal() const { return !fan_maps && dead_band_v == 0.0 && battery_sag_per_min == 0.0; }
   // `actuators: real` for a kind: what it has of the above. Not in the
-  // thesis: a 0.3 V dead band (3 % of the ±10 V range) and 5 % of gain per
+  // thesis: a 0.05 V dead band (0.5 % of the ±10 V range; an eighth of the
+  // thesis's 0.4 V step tests) and 5 % of gain per
   // minute at 10 V (a pack losing a tenth of its voltage in a few minutes of
   // hard driving).
   static ActuatorSettings Real(ModelKind kind);
