@@ -270,6 +270,26 @@ TEST(ScenarioTest, ACommandTimeoutUnderTwoPeriodsIsRejected) {
 // The camera filter defaults by model (hovercraft kalman, wheeled
 // offset-free) unless a vehicle says otherwise; a bad choice is named, and
 // offset-free is refused for a model without an input offset.
+TEST(ScenarioTest, FanMapsActuatorModelIsAHovercraftNodesOnly) {
+  const std::string text = ScenarioText("hovercraft_formation_3");
+  const Scenario fans = LoadScenario(Write(
+      "fan_maps", Replace(text, "{id: 2, role: follower,", "{id: 2, actuator_model: fan_maps, role: follower,")));
+  EXPECT_FALSE(fans.vehicles[0].fan_maps);
+  EXPECT_TRUE(fans.vehicles[1].fan_maps);
+  const std::string bad = ErrorOf([&] {
+    LoadScenario(Write("fan_maps", Replace(text, "{id: 2, role: follower,",
+                                           "{id: 2, actuator_model: fans, role: follower,")));
+  });
+  EXPECT_NE(bad.find("actuator_model"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("fans"), std::string::npos) << bad;
+  const std::string wheeled = ErrorOf([&] {
+    LoadScenario(Write("fan_maps", Replace(ScenarioText("wheeled_formation_3"), "role: leader,",
+                                           "actuator_model: fan_maps, role: leader,")));
+  });
+  EXPECT_NE(wheeled.find("a hovercraft controller's (this vehicle is a wheeled"), std::string::npos)
+      << wheeled;
+}
+
 TEST(ScenarioTest, StateFilterDefaultsByModelAndIsNamedWhenBad) {
   EXPECT_EQ(LoadScenario(DRHC_SCENARIO_DIR "/hovercraft_formation_3.yaml").vehicles[0].state_filter,
             StateFilter::kKalman);

@@ -285,6 +285,39 @@ TEST(CoresTest, ANodesOutputGoesToTheRadioOrThePlantAndToTheNodesThatUseItsPlan)
   EXPECT_EQ(box[0].to, Party::Plant());
 }
 
+// actuator_model: fan_maps: the hovercraft leader plans in the fans'
+// effective volts and commands the FM voltages of their nominal maps, never
+// past where the maps saturate; the same leader on (54)'s FM volts asks for
+// more from this start (far behind its reference).
+TEST(CoresTest, AFanMapsNodeCommandsTheFmVoltagesOfItsEffectiveInputs) {
+  const Scenario linear = Load("hovercraft_formation_3");
+  const Scenario fans = Load("hovercraft_formation_3", {"fleet.vehicles[0].actuator_model=fan_maps"});
+  ASSERT_TRUE(fans.vehicles[0].fan_maps);
+  const auto command = [](const Scenario& sc) {
+    NodeCore<HovercraftModel> leader(NodeConfigOf(sc, 1), nullptr);
+    const auto& x0 = sc.testbed.plant.vehicles[0].initial_state;
+    leader.OnMessage(Arrival{wire::Measurement{1, 0, {x0[3], x0[4], x0[5]}, {0.0, 0.0, 0.0}}, 0,
+                             30'000, 0});
+    const auto out = leader.Step(100'000, 100'000, [](const StepResult&) { return 105'000; });
+    EXPECT_TRUE(out.has_value());
+    return out ? out->command.inputs : std::vector<float>{};
+  };
+  const Actuators::Fan main = Actuators::MainFan(), tail = Actuators::TailFan();
+  const std::vector<float> lin = command(linear), fan = command(fans);
+  ASSERT_EQ(lin.size(), fan.size());
+  ASSERT_GT(fan.size(), 2u);
+  float lin_max = 0;
+  for (std::size_t k = 0; k < fan.size(); k += 2) {
+    lin_max = std::max(lin_max, lin[k]);
+    EXPECT_GE(fan[k], 0.0f) << k;
+    EXPECT_LE(fan[k], main.saturation_high_v() + 1e-6) << k;
+    EXPECT_GE(fan[k + 1], tail.saturation_low_v() - 1e-6) << k;
+    EXPECT_LE(fan[k + 1], tail.saturation_high_v() + 1e-6) << k;
+  }
+  EXPECT_GT(lin_max, 1.0f);  // on (54)'s FM volts it asks past any saturation
+  EXPECT_GT(*std::max_element(fan.begin(), fan.end()), 0.1f);  // and this one does drive
+}
+
 // The camera stops: once the measurement is older than the limit the node
 // plans nothing (no prediction, no solve), commands neutral, shares no plan,
 // says so once; when frames return it plans again.

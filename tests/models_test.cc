@@ -153,6 +153,23 @@ TEST(ActuatorsTest, FanMapsSaturateAtTheStepTestsAndAreAsymmetricBelow) {
   EXPECT_NEAR(eff[1], plus, 0.05);
 }
 
+TEST(ActuatorsTest, AFansInverseGivesTheVoltageForAnEffectiveInput) {
+  // The main fans push forward only (0 to 1.6 V effective), the tail both ways.
+  const struct {
+    Actuators::Fan fan;
+    double lo, hi;
+  } cases[] = {{Actuators::MainFan(), 0.0, Actuators::kMainStepV},
+               {Actuators::TailFan(), -Actuators::kTailStepV, Actuators::kTailStepV}};
+  for (const auto& c : cases) {
+    for (double u = c.lo; u <= c.hi + 1e-9; u += 0.05) {
+      EXPECT_NEAR(c.fan.Input(c.fan.VoltageFor(u)), u, 1e-4) << u;
+    }
+    // Beyond what it gives: its saturation voltage.
+    EXPECT_DOUBLE_EQ(c.fan.VoltageFor(c.hi + 0.5), c.fan.saturation_high_v());
+    EXPECT_DOUBLE_EQ(c.fan.VoltageFor(0.0), 0.0);
+  }
+}
+
 TEST(ActuatorsTest, WheeledDeadBandAndBatterySag) {
   ActuatorSettings s;
   s.dead_band_v = 0.3;

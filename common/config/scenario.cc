@@ -495,6 +495,12 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
         vs[i].Fail("id", "(i−1)σ reaches past the horizon for vehicle " + std::to_string(fv.id));
       }
     }
+    fv.fan_maps = Choice(v, "actuator_model", false, {{"linear", false}, {"fan_maps", true}});
+    if (fv.fan_maps && (fv.model != ModelKind::kHovercraft || fv.role == Role::kOpenLoop)) {
+      v.Fail("actuator_model", "fan_maps is a hovercraft controller's (this vehicle is a " +
+                                   std::string(ToString(fv.model)) + ", " + ToString(fv.role) +
+                                   ")");
+    }
     if (v.Has("nominal_params")) {
       fv.nominal_params_file = v.String("nominal_params");
       fv.nominal_params = LoadNominalParams(v, fv.nominal_params_file, path, fv.model);
@@ -532,6 +538,10 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
       if (v.role == Role::kOpenLoop) {
         fleet.Fail("mode", "centralized, but vehicle " + std::to_string(v.id) +
                                " is open_loop (it has no place in a joint solve)");
+      }
+      if (v.fan_maps) {
+        fleet.Fail("mode", "centralized, but vehicle " + std::to_string(v.id) +
+                               " has actuator_model: fan_maps (only nodes map their fans)");
       }
       if (v.model != s.vehicles.front().model ||
           (v.model != ModelKind::kWheeled && v.model != ModelKind::kHovercraft)) {

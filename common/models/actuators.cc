@@ -47,6 +47,17 @@ double Actuators::Fan::Input(double u_h_v) const {
   return step_v_ * std::clamp(map_.DutyRatio(std::clamp(u_h_v, lo_, hi_)), -1.0, 1.0);
 }
 
+double Actuators::Fan::VoltageFor(double u_eff) const {
+  if (u_eff == 0.0) return 0.0;
+  double a = 0.0, b = u_eff > 0 ? hi_ : lo_;  // Input(a) = 0, Input(b) = ±U_step
+  if (std::abs(u_eff) >= std::abs(Input(b))) return b;
+  for (int k = 0; k < 60 && std::abs(b - a) > 1e-6; ++k) {
+    const double m = 0.5 * (a + b);
+    (std::abs(Input(m)) < std::abs(u_eff) ? a : b) = m;
+  }
+  return 0.5 * (a + b);
+}
+
 double Actuators::battery_gain() const {
   return std::max(0.5, 1.0 - settings_.battery_sag_per_min * drawn_limit_s_ / 60.0);
 }

@@ -73,6 +73,9 @@ class Actuators {
    public:
     Fan(const FanMap& map, double step_v);
     double Input(double u_h_v) const;  // U_eff (V) for FM voltage u_h
+    // The FM voltage whose U_eff is u_eff_v (bisection on the side of its
+    // sign, to 1 µV; its saturation voltage beyond what the fan gives; 0 for 0).
+    double VoltageFor(double u_eff_v) const;
     double saturation_low_v() const { return lo_; }   // ≤ 0: K = −1 from here down
     double saturation_high_v() const { return hi_; }  // ≥ 0: K = +1 from here up
 
@@ -80,8 +83,8 @@ class Actuators {
     FanMap map_;
     double step_v_, lo_, hi_;
   };
-  static Fan MainFan(const FanMap& map) { return Fan(map, kMainStepV); }
-  static Fan TailFan(const FanMap& map) { return Fan(map, kTailStepV); }
+  static Fan MainFan(const FanMap& map = FanMap::Main()) { return Fan(map, kMainStepV); }
+  static Fan TailFan(const FanMap& map = FanMap::Tail()) { return Fan(map, kTailStepV); }
 
  private:
   ModelKind kind_ = ModelKind::kWheeled;

@@ -58,6 +58,12 @@ struct FleetVehicle {
   // build/bin/sysid writes (identified_MODEL.yaml). Empty: nominal.
   ParamSet nominal_params;
   std::string nominal_params_file;
+  // `actuator_model: fan_maps` (hovercraft): the controller plans in the
+  // fans' effective volts (common/models/actuators.h), bounded at what they
+  // give (1.6 V main, ±1.2 V tail), and the node commands the FM voltage of
+  // the fans' nominal maps (Tables 4/5) that gives each. `linear` (the
+  // default): (54) on the FM volts, as the thesis.
+  bool fan_maps = false;
   ControllerConfig controller;
 };
 

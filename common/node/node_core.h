@@ -21,6 +21,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -32,6 +33,7 @@
 #include <vector>
 
 #include "common/link/envelope.h"
+#include "common/models/actuators.h"
 #include "common/node/neighbours.h"
 #include "common/node/node_config.h"
 #include "common/node/state_estimate.h"
@@ -94,7 +96,12 @@ Model NominalModel(const FleetVehicle& v) {
   if constexpr (std::is_same_v<Model, WheeledModel>) {
     return WheeledModel(WithIdentified(WheeledParams{}, v.nominal_params));
   } else if constexpr (std::is_same_v<Model, HovercraftModel>) {
-    return HovercraftModel(WithIdentified(HovercraftParams{}, v.nominal_params));
+    HovercraftParams p = WithIdentified(HovercraftParams{}, v.nominal_params);
+    if (v.fan_maps) {  // inputs in the fans' effective volts, to what they give
+      p.main_max_v = Actuators::kMainStepV;
+      p.tail_limit_v = Actuators::kTailStepV;
+    }
+    return HovercraftModel(p);
   } else {
     return Model();
   }
@@ -339,8 +346,10 @@ class NodeCore {
     const int samples =
         std::min<int>(static_cast<int>(r.plan.inputs.rows()), wire::kMaxPlanSamples);
     for (int k = 0; k < samples; ++k) {
-      for (int i = 0; i < Model::kNu; ++i)
-        cmd.inputs.push_back(static_cast<float>(r.plan.inputs(k, i)));
+      for (int i = 0; i < Model::kNu; ++i) {
+        const double u = r.plan.inputs(k, i);
+        cmd.inputs.push_back(static_cast<float>(me_.fan_maps ? fans_[i].VoltageFor(u) : u));
+      }
     }
     estimator_.OnCommanded(r.plan, std::max(out.sent_us, t_plan) * 1e-6);
     wire::StatePlan& sp = out.plan;
@@ -526,6 +535,8 @@ class NodeCore {
   const NodeConfig cfg_;
   const FleetVehicle& me_;
   std::int64_t sigma_us_, max_age_us_, period_us_;
+  // actuator_model: fan_maps: [main, tail] by the input order, nominal maps.
+  std::array<Actuators::Fan, 2> fans_{Actuators::MainFan(), Actuators::TailFan()};
   NeighbourTable table_;
   RhcController<Model> controller_;
   StepResult step_;  // the last step's result; its plan and solution buffers are reused
