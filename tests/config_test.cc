@@ -250,6 +250,35 @@ TEST(ScenarioTest, SigmaShiftStartsFollowerIAtIMinusOneSigma) {
   EXPECT_EQ(s.vehicles[0].controller.cost.shift_stages, 0);
   EXPECT_EQ(s.vehicles[1].controller.cost.shift_stages, 3);
   EXPECT_EQ(s.vehicles[2].controller.cost.shift_stages, 6);
+  // Their horizons run on to t + T + (i − 1)σ (88), in steps of dt.
+  EXPECT_EQ(s.vehicles[0].controller.horizon.interpolation_points, 50);
+  EXPECT_EQ(s.vehicles[1].controller.horizon.interpolation_points, 53);
+  EXPECT_NEAR(s.vehicles[1].controller.horizon.horizon_s, 1.06, 1e-12);
+  EXPECT_EQ(s.vehicles[2].controller.horizon.interpolation_points, 56);
+  EXPECT_NEAR(s.vehicles[2].controller.horizon.horizon_s, 1.12, 1e-12);
+  EXPECT_EQ(s.vehicles[2].controller.horizon.control_points, 4);
+  // σ left to `auto` is ζ + φ + T_SD (81): 1 ms + 5 ms + the camera's bound.
+  const std::string text = ScenarioText("hovercraft_formation_3");
+  const Scenario a = LoadScenario(Write(
+      "sigma_auto", Replace(Replace(text, "interpolation_points: 50}",
+                                    "interpolation_points: 50, prediction: sigma_shift}"),
+                            "delay_max_s: 0.06", "delay_max_s: 0.1")));
+  EXPECT_NEAR(a.rhc.sigma_s, 0.106, 1e-12);
+  EXPECT_EQ(a.vehicles[1].controller.cost.shift_stages, 5);  // 106 ms in 20 ms samples
+  // Past the samples a plan carries, or with one centralized horizon: named.
+  const std::string far = ErrorOf([&] {
+    LoadScenario(Write("sigma_far", Replace(text, "interpolation_points: 50}",
+                                            "interpolation_points: 50, prediction: sigma_shift, "
+                                            "sigma_s: 0.3}")));
+  });
+  EXPECT_NE(far.find("extends vehicle 2's horizon to 65 samples"), std::string::npos) << far;
+  const std::string central = ErrorOf([&] {
+    LoadScenario(Write("sigma_central",
+                       Replace(Replace(text, "interpolation_points: 50}",
+                                       "interpolation_points: 50, prediction: sigma_shift}"),
+                               "fleet:\n", "fleet:\n  mode: centralized\n")));
+  });
+  EXPECT_NE(central.find("prediction"), std::string::npos) << central;
   // Only the leader avoids the obstacle (87); followers keep formation (88).
   EXPECT_EQ(s.vehicles[0].controller.cost.obstacles.size(), 1u);
   EXPECT_TRUE(s.vehicles[1].controller.cost.obstacles.empty());

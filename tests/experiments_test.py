@@ -207,8 +207,10 @@ MODES = [
     # point: 6.2, 6.6, 7.8 cm for seeds 1-3 (shared plans: 0.4-0.7 cm).
     ("wheeled_formation_3_camera", "fleet.rhc.prediction=constant_velocity",
      [("formation_error_final_m", "<=", 0.10)]),
+    # (88) as written: 1.1, 1.0, 1.2 cm for seeds 1-3 (the approximation it
+    # replaced, σ before arrival and the window cut at t + T: 3.7-4.8 cm).
     ("wheeled_formation_3_camera", "fleet.rhc.prediction=sigma_shift",
-     [("formation_error_final_m", "<=", 0.06)]),
+     [("formation_error_final_m", "<=", 0.03)]),
     ("hovercraft_formation_3", "fleet.rhc.prediction=sigma_shift",
      HOVERCRAFT + [("formation_error_final_m", "<=", 0.05)]),
 ]

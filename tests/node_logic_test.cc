@@ -60,13 +60,14 @@ TEST(NodeLogicTest, ConstantVelocityAndSigmaShiftPredictions) {
   const Eigen::Vector2d cv = *t.PositionAt(1, 1'500'000, NeighbourPrediction::kConstantVelocity);
   EXPECT_NEAR(cv.x(), 0.5, 1e-5);
   EXPECT_NEAR(cv.y(), 0.25, 1e-5);
-  // σ shift: the plan is taken to start σ = 10 ms before it arrived (at
-  // 1.02 s), whatever its stamp: at 1.02 s + one sample it is at sample 1.
+  // σ shift (88) reads the plan by its own stamp, as a shared plan: one
+  // sample after its start it is at sample 1, however late it arrived.
   const std::int64_t dt = plan.plan_dt_us;
-  const Eigen::Vector2d sig =
-      *t.PositionAt(1, 1'020'000 + dt, NeighbourPrediction::kSigmaShift, 10'000);
-  EXPECT_NEAR(sig.x(), plan.positions[1][0], 1e-6);
-  EXPECT_NEAR(sig.y(), plan.positions[1][1], 1e-6);
+  for (const auto mode : {NeighbourPrediction::kSigmaShift, NeighbourPrediction::kSharedPlan}) {
+    const Eigen::Vector2d sig = *t.PositionAt(1, 1'000'000 + dt, mode);
+    EXPECT_NEAR(sig.x(), plan.positions[1][0], 1e-6);
+    EXPECT_NEAR(sig.y(), plan.positions[1][1], 1e-6);
+  }
 }
 
 TEST(NodeLogicTest, StateEstimatePredictsFromCaptureToStepStartWithTheSentInputs) {

@@ -15,6 +15,22 @@ nlohmann::json Spread(const std::vector<double>& v) {
           {"max", put(Percentile(v, 1.0))}};
 }
 
+// σ = ζ + φ + T_SD (81) as the run measured it (the medians of the plans'
+// delays and of the solves, the camera's bound), beside the scenario's σ and
+// the shift this node's (88) window used.
+nlohmann::json SigmaJson(const NodeSummary& s) {
+  const std::optional<double> zeta_us = Percentile(s.comm_delay_us, 0.5);
+  const std::optional<double> phi_ms = Percentile(s.solve_ms, 0.5);
+  nlohmann::json j = {{"scenario_s", s.sigma_s},
+                      {"window_shift_s", s.sigma_shift_s},
+                      {"t_sd_s", s.sensor_delay_bound_s},
+                      {"zeta_p50_s", zeta_us ? nlohmann::json(*zeta_us * 1e-6) : nullptr},
+                      {"phi_p50_s", phi_ms ? nlohmann::json(*phi_ms * 1e-3) : nullptr},
+                      {"measured_s", nullptr}};
+  if (zeta_us && phi_ms) j["measured_s"] = *zeta_us * 1e-6 + *phi_ms * 1e-3 + s.sensor_delay_bound_s;
+  return j;
+}
+
 }  // namespace
 
 nlohmann::json NodeSummaryJson(const NodeSummary& s, const wire::DecodeStats& datagrams) {
@@ -31,6 +47,7 @@ nlohmann::json NodeSummaryJson(const NodeSummary& s, const wire::DecodeStats& da
           {"measurement_age_ms", Spread(s.measurement_age_ms)},
           {"comm_delay_us", Spread(s.comm_delay_us)},
           {"plan_age_at_use_ms", Spread(s.plan_age_at_use_ms)},
+          {"sigma_81", SigmaJson(s)},
           {"datagrams", DatagramsJson(datagrams)}};
 }
 

@@ -298,6 +298,7 @@ NodeConfig NodeConfigOf(const Scenario& sc, int id) {
     if (uses) c.plan_recipients.push_back(v.id);
   }
   c.to_viewer = tb.viewer.on();
+  c.sensor_delay_bound_s = me->simulated ? 0.0 : tb.vision.camera.delay_max_s;
   return c;
 }
 
@@ -390,6 +391,7 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
     ls.start_s = l.Number("start_s", ls.start_s, -10.0, 0.0);
   }
   const ConfigNode fleet = root["fleet"];
+  bool sigma_given = false;
   if (fleet.Has("rhc")) {
     const ConfigNode r = fleet["rhc"];
     RhcSettings& rhc = s.rhc;
@@ -405,7 +407,14 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
                             {{"shared_plan", NeighbourPrediction::kSharedPlan},
                              {"constant_velocity", NeighbourPrediction::kConstantVelocity},
                              {"sigma_shift", NeighbourPrediction::kSigmaShift}});
-    rhc.sigma_s = r.Number("sigma_s", rhc.sigma_s, 0.0, rhc.horizon.horizon_s);
+    // σ (81) = ζ + φ + T_SD: a number, or `auto` (the default): the thesis's
+    // estimates of ζ (1 ms, Fig.101) and φ (5 ms, Fig.102) and this
+    // scenario's camera delay bound T_SD. Each node reports the σ its run
+    // measured (summary sigma_81).
+    if (r.Has("sigma_s") && r.String("sigma_s") != "auto") {
+      rhc.sigma_s = r.Number("sigma_s", rhc.sigma_s, 0.0, rhc.horizon.horizon_s);
+      sigma_given = true;
+    }
     rhc.delay_compensation = r.Bool("delay_compensation", true);
     rhc.max_measurement_age_s =
         r.Number("max_measurement_age_s", rhc.max_measurement_age_s, 0.01, 60.0);
@@ -416,6 +425,9 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
     rhc.separation_slots =
         static_cast<int>(r.Integer("separation_slots", rhc.separation_slots, 1, 64));
     rhc.leader_governor_m = r.Number("leader_governor_m", rhc.leader_governor_m, 0.0, 10.0);
+  }
+  if (!sigma_given) {
+    s.rhc.sigma_s = kSigmaZetaEstimateS + kSigmaPhiEstimateS + s.testbed.vision.camera.delay_max_s;
   }
   // Each node sends one Command per period, when its solve ends: a T_cmd
   // under two periods puts vehicles to neutral on ordinary solve-time jitter.
@@ -488,12 +500,22 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
     fv.controller = ControllerPreset(fv.model, fv.role == Role::kLeader, s.rhc.horizon,
                                      s.rhc.period_s, r_ij, s.obstacles);
     if (s.rhc.prediction == NeighbourPrediction::kSigmaShift && fv.role == Role::kFollower) {
-      const double dt = s.rhc.horizon.horizon_s / s.rhc.horizon.interpolation_points;
-      // (i − 1)σ with i the 1-based position in fleet.vehicles, in samples.
-      fv.controller.cost.shift_stages = static_cast<int>(std::lround(i * s.rhc.sigma_s / dt));
-      if (fv.controller.cost.shift_stages >= s.rhc.horizon.interpolation_points) {
-        vs[i].Fail("id", "(i−1)σ reaches past the horizon for vehicle " + std::to_string(fv.id));
+      // (88): the formation and effort terms over [t + (i−1)σ, t + T + (i−1)σ],
+      // i the 1-based position in fleet.vehicles, (i−1)σ in samples; the
+      // horizon runs on to its end.
+      HorizonConfig& h = fv.controller.horizon;
+      const double dt = h.horizon_s / h.interpolation_points;
+      const int shift = static_cast<int>(std::lround(i * s.rhc.sigma_s / dt));
+      if (h.interpolation_points + shift > wire::kMaxPlanSamples - 1) {
+        vs[i].Fail("id", "(i−1)σ = " + std::to_string(i * s.rhc.sigma_s) + " s extends vehicle " +
+                             std::to_string(fv.id) + "'s horizon to " +
+                             std::to_string(h.interpolation_points + shift) +
+                             " samples, past the " + std::to_string(wire::kMaxPlanSamples - 1) +
+                             " a plan carries");
       }
+      fv.controller.cost.shift_stages = shift;
+      h.interpolation_points += shift;
+      h.horizon_s += shift * dt;
     }
     fv.fan_maps = Choice(v, "actuator_model", false, {{"linear", false}, {"fan_maps", true}});
     if (fv.fan_maps && (fv.model != ModelKind::kHovercraft || fv.role == Role::kOpenLoop)) {
@@ -550,6 +572,10 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
                                std::string(ToString(v.model)));
       }
     }
+  }
+  if (s.mode == FleetMode::kCentralized && s.rhc.prediction == NeighbourPrediction::kSigmaShift) {
+    fleet["rhc"].Fail("prediction", "sigma_shift shifts each node's horizon by its (i−1)σ; the "
+                                    "centralized controller has one horizon and exchanges no plans");
   }
   if (s.mode == FleetMode::kCentralized && s.testbed.clock_from_leader()) {
     root.Fail("clock", "leader needs a node per vehicle (fleet.mode decentralized): the "

@@ -13,7 +13,7 @@
 //           interpolation_points: 50,
 //           actuation: on_the_fly,     # (18) | retarded (17)
 //           prediction: shared_plan,   # | constant_velocity | sigma_shift (88)
-//           sigma_s: 0.066,            # σ of (81), for sigma_shift
+//           sigma_s: auto,             # σ of (81) for sigma_shift (auto: 1 ms + 5 ms + T_SD)
 //           delay_compensation: true}
 //     vehicles:
 //       - {id: 1, role: leader, reference: {type: line91}}

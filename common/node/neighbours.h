@@ -26,9 +26,10 @@ inline const char* ToString(NeighbourState s) {
 //    before its start its first sample, after its end its last);
 //  - constant velocity: its state moved on at the plan's initial velocity
 //    (the first planned segment), ignoring the rest of the plan;
-//  - σ shift, the thesis's (88) without synchronized stamps: the plan taken to
-//    start σ before it arrived, whatever its stamp says (the controller also
-//    evaluates the formation term (i−1)σ into its horizon).
+//  - σ shift, the thesis's (88): the plan read in global time by its own
+//    stamp, as a shared plan; the follower's formation and effort terms
+//    run over [t + (i−1)σ, t + T + (i−1)σ], its horizon extended by (i−1)σ
+//    (common/config/scenario.cc).
 enum class NeighbourPrediction { kSharedPlan, kConstantVelocity, kSigmaShift };
 
 class NeighbourTable {
@@ -62,18 +63,17 @@ class NeighbourTable {
     }
     return age > stale_us_ ? NeighbourState::kStale : NeighbourState::kFresh;
   }
-  // Predicted position at global time t_us (needs a plan); sigma_us is σ
-  // for kSigmaShift.
+  // Predicted position at global time t_us (needs a plan).
   std::optional<Eigen::Vector2d> PositionAt(
-      int id, std::int64_t t_us, NeighbourPrediction mode = NeighbourPrediction::kSharedPlan,
-      std::int64_t sigma_us = 0) const {
+      int id, std::int64_t t_us, NeighbourPrediction mode = NeighbourPrediction::kSharedPlan) const {
     const auto it = table_.find(id);
     if (it == table_.end()) return std::nullopt;
     const Entry& e = it->second;
     const Plan& path = e.path;
     const double t = t_us * 1e-6;
     switch (mode) {
-      case NeighbourPrediction::kSharedPlan: {
+      case NeighbourPrediction::kSharedPlan:
+      case NeighbourPrediction::kSigmaShift: {
         // Past the plan's end (a plan as old as its age ends that much before
         // t + T; a STALE one much earlier) it goes on at its last velocity
         // rather than stopping there.
@@ -84,8 +84,6 @@ class NeighbourTable {
         const Eigen::Vector2d v = (last - path.states.row(n - 2).transpose()) / path.dt_s;
         return Eigen::Vector2d(last + v * (t - end_s));
       }
-      case NeighbourPrediction::kSigmaShift:  // as if it had started σ before it arrived
-        return path.StateAt(t - (e.received_us - sigma_us) * 1e-6 + path.start_time_s);
       case NeighbourPrediction::kConstantVelocity: {
         const Eigen::Vector2d p0 = path.states.row(0).transpose();
         if (path.states.rows() < 2) return p0;

@@ -67,14 +67,18 @@ struct FleetVehicle {
   ControllerConfig controller;
 };
 
+inline constexpr double kSigmaZetaEstimateS = 0.001;  // ζ of (81), stated estimate
+inline constexpr double kSigmaPhiEstimateS = 0.005;   // φ of (81), stated estimate
+
 struct RhcSettings {
   HorizonConfig horizon;  // T, N_c, N_i
   double period_s = 0.1;  // δ
   Actuation actuation = Actuation::kOnTheFly;
   NeighbourPrediction prediction = NeighbourPrediction::kSharedPlan;
-  // σ = ζ + φ + T_SD (81): ≈ 1 ms transmission, ≈ 5 ms computation and the
-  // camera's 60 ms delay bound (41).
-  double sigma_s = 0.066;
+  // σ = ζ + φ + T_SD (81) for sigma_shift: by default ζ ≈ 1 ms transmission
+  // (Fig.101), φ ≈ 5 ms computation (Fig.102) and the camera's delay bound
+  // (41), 60 ms unless the scenario's camera says otherwise.
+  double sigma_s = kSigmaZetaEstimateS + kSigmaPhiEstimateS + 0.06;
   bool delay_compensation = true;
   // A closed-loop node whose latest measurement is older than this at a step
   // plans nothing: it commands neutral and shares no plan until frames
@@ -113,6 +117,9 @@ struct NodeConfig {
   std::vector<FormationEdge> followers;
   // The scenario has a viewer: each step's StatePlan and NodeStatus go to it.
   bool to_viewer = false;
+  // T_SD of (81): the camera's delay bound (0 for a simulated vehicle, whose
+  // exact state arrives directly).
+  double sensor_delay_bound_s = 0.0;
 };
 
 // Calls f(std::type_identity<M>{}) with the model M the node of a kind runs:

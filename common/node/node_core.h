@@ -87,6 +87,9 @@ struct NodeSummary {
   // Each live neighbour's plan at each step: solve start − its state time.
   std::vector<double> plan_age_at_use_ms;
   double reference_lag_s = 0.0;            // a governed leader's, at the end
+  // (81): the scenario's σ, the (i−1)σ this node's window is shifted by (0
+  // unless sigma_shift), and T_SD, for the σ the run measured.
+  double sigma_s = 0.0, sigma_shift_s = 0.0, sensor_delay_bound_s = 0.0;
 };
 
 // The model a vehicle's controller and estimator use: nominal, with the
@@ -126,7 +129,6 @@ class NodeCore {
            std::ostream* plan_log = nullptr)
       : cfg_(std::move(cfg)),
         me_(cfg_.me),
-        sigma_us_(std::llround(cfg_.rhc.sigma_s * 1e6)),
         max_age_us_(std::llround(cfg_.rhc.max_measurement_age_s * 1e6)),
         period_us_(std::llround(me_.controller.period_s * 1e6)),
         table_(me_.controller.period_s),
@@ -138,6 +140,10 @@ class NodeCore {
         plan_log_(plan_log) {
     const FleetVehicle& me = me_;
     summary_.vehicle = me.id;
+    summary_.sigma_s = cfg_.rhc.sigma_s;
+    summary_.sigma_shift_s = me.controller.cost.shift_stages * me.controller.horizon.horizon_s /
+                             me.controller.horizon.interpolation_points;
+    summary_.sensor_delay_bound_s = cfg_.sensor_delay_bound_s;
     if (me.reference) {
       // The reference at its own time τ: τ = t without the governor; with
       // it τ runs at rate_ from tau_ at the plan start gov_t_s_, over the
@@ -153,14 +159,14 @@ class NodeCore {
       if (!me.neighbours.empty()) {
         ctx_.reference = [this, e = me.neighbours.front()](double t) {
           const auto p =
-              table_.PositionAt(e.neighbour, std::llround(t * 1e6), cfg_.rhc.prediction, sigma_us_);
+              table_.PositionAt(e.neighbour, std::llround(t * 1e6), cfg_.rhc.prediction);
           return ReferenceState(Eigen::Vector2d(0.0, p ? p->x() - e.r_ij_m : 0.0));
         };
       }
     } else {
       for (const FormationEdge& e : me.neighbours) {
         ctx_.neighbours.push_back([this, id = e.neighbour](double t) {
-          return table_.PositionAt(id, std::llround(t * 1e6), cfg_.rhc.prediction, sigma_us_)
+          return table_.PositionAt(id, std::llround(t * 1e6), cfg_.rhc.prediction)
               .value_or(Eigen::Vector2d::Zero());
         });
         ctx_.neighbour_active.push_back(false);
@@ -401,8 +407,7 @@ class NodeCore {
       if (st != NeighbourState::kFresh && st != NeighbourState::kStale) return;
       double closest = std::numeric_limits<double>::infinity();
       for (int k = 0; k <= 10; ++k) {  // the plan every tenth of the horizon
-        const auto q = table_.PositionAt(id, t_plan + k * horizon_us / 10, cfg_.rhc.prediction,
-                                         sigma_us_);
+        const auto q = table_.PositionAt(id, t_plan + k * horizon_us / 10, cfg_.rhc.prediction);
         if (q) closest = std::min(closest, (*q - me).norm());
       }
       if (closest <= cfg_.rhc.separation_radius_m) candidates_.push_back({closest, id});
@@ -412,7 +417,7 @@ class NodeCore {
     for (std::size_t k = 0;
          k < candidates_.size() && static_cast<int>(k) < cfg_.rhc.separation_slots; ++k) {
       ctx_.others.push_back([this, id = candidates_[k].second](double t) {
-        return table_.PositionAt(id, std::llround(t * 1e6), cfg_.rhc.prediction, sigma_us_)
+        return table_.PositionAt(id, std::llround(t * 1e6), cfg_.rhc.prediction)
             .value_or(Eigen::Vector2d(1e9, 1e9));
       });
     }
@@ -428,7 +433,7 @@ class NodeCore {
     for (const FormationEdge& f : cfg_.followers) {
       const NeighbourState st = table_.State(f.neighbour, t_s);
       if (st != NeighbourState::kFresh && st != NeighbourState::kStale) continue;
-      const auto q = table_.PositionAt(f.neighbour, t_plan, cfg_.rhc.prediction, sigma_us_);
+      const auto q = table_.PositionAt(f.neighbour, t_plan, cfg_.rhc.prediction);
       if (!q) continue;
       sum += std::abs((*q - me).norm() - f.r_ij_m);
       ++n;
@@ -534,7 +539,7 @@ class NodeCore {
 
   const NodeConfig cfg_;
   const FleetVehicle& me_;
-  std::int64_t sigma_us_, max_age_us_, period_us_;
+  std::int64_t max_age_us_, period_us_;
   // actuator_model: fan_maps: [main, tail] by the input order, nominal maps.
   std::array<Actuators::Fan, 2> fans_{Actuators::MainFan(), Actuators::TailFan()};
   NeighbourTable table_;
