@@ -14,7 +14,7 @@ vision_emulator:  # camera defaults: 25 Hz, σ 2 mm / 0.01 rad, central differen
   address: 127.0.0.1:9102
   nodes:
     - {id: 1, address: 127.0.0.1:9110}
-radio_bridge:  # radio defaults: 50 Hz frames, 12-bit D/A over ±10 V, 200 V/s, T_cmd 0.1 s, 5 ms latency
+radio_bridge:  # radio defaults: 50 Hz frames, 12-bit D/A over ±10 V, 200 V/s, T_cmd 0.25 s, 5 ms latency
   address: 127.0.0.1:9103
   channels: [{id: 1, neutral_v: [0, 0]}]
 fleet:
