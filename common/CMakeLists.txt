@@ -11,6 +11,7 @@ add_library(common
   config/scenario_yaml.cc
   config/testbed_config.cc
   config/yaml_config.cc
+  cost/path_around.cc
   cost/terms.cc
   link/envelope.cc
   link/link_faults.cc

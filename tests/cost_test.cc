@@ -73,6 +73,17 @@ std::vector<std::unique_ptr<CostTerm>> AllTerms(int nx, int nu, PositionIndex po
       std::make_unique<FacingTerm>("facing", pos, theta, 30.0, std::vector<double>{0.1, 0.2});
   facing->SetNeighbours({Eigen::Vector2d(0.4, -0.3), Eigen::Vector2d(-0.2, 0.5)}, {true, true});
   terms.push_back(std::move(facing));
+  // The path round an obstacle that hides the references from part of the
+  // random states (and leaves the rest in sight).
+  auto path = std::make_unique<PathTrackingTerm>(
+      "path", pos, std::vector<Disk>{{Eigen::Vector2d(1.2, 1.2), 0.3}}, 1.3, 0.8);
+  path->SetReference(std::vector<Eigen::Vector2d>(51, Eigen::Vector2d(2.0, 1.8)),
+                     Eigen::Vector2d(1.9, 2.1));
+  terms.push_back(std::move(path));
+  auto path_facing = std::make_unique<PathFacingTerm>(
+      "path_facing", pos, theta, std::vector<Disk>{{Eigen::Vector2d(1.2, 1.2), 0.3}}, 3.0);
+  path_facing->SetTerminalReference(Eigen::Vector2d(1.9, 2.1));
+  terms.push_back(std::move(path_facing));
   // Slots: one vehicle near enough to be active over most of the random
   // states, one empty, one too far to matter.
   auto separation = std::make_unique<SeparationTerm>("separation", pos, 3, 0.6, 1e4);
@@ -155,6 +166,68 @@ TEST(CostTest, HeadingAlignmentIsZeroBothWaysAndLargestSideways) {
   EXPECT_GT(cost(M_PI / 2), cost(M_PI / 4));
   t.SetNeighbourVelocity(std::vector<Eigen::Vector2d>(51, Eigen::Vector2d::Zero()));
   EXPECT_EQ(cost(1.0), 0.0);
+}
+
+TEST(PathAroundTest, StraightInSightRoundTheDiskBehindIt) {
+  const Disk d{Eigen::Vector2d::Zero(), 1.0};
+  // In sight: the straight distance, its gradient the unit vector from g.
+  const PathAround clear = PathLength({-2.0, 2.0}, {2.0, 2.0}, d);
+  EXPECT_FALSE(clear.around);
+  EXPECT_DOUBLE_EQ(clear.length_m, 4.0);
+  EXPECT_TRUE(clear.gradient.isApprox(Eigen::Vector2d(-1.0, 0.0)));
+  // Straight behind (the tie): two tangents of √3 and the arc between them,
+  // π − 2·acos(1/2), taken counter-clockwise from p (below the centre).
+  const PathAround behind = PathLength({-2.0, 0.0}, {2.0, 0.0}, d);
+  EXPECT_TRUE(behind.around);
+  EXPECT_NEAR(behind.length_m, 2.0 * std::sqrt(3.0) + M_PI / 3.0, 1e-12);
+  EXPECT_TRUE(behind.waypoint.isApprox(Eigen::Vector2d(-0.5, -std::sqrt(3.0) / 2)));
+  EXPECT_NEAR(behind.gradient.norm(), 1.0, 1e-12);
+  EXPECT_NEAR(behind.gradient.dot(behind.waypoint), 0.0, 1e-12);  // along the tangent
+  // Off the line, the shorter side: g a little above goes over the top.
+  EXPECT_GT(PathLength({-2.0, 0.0}, {2.0, 0.1}, d).waypoint.y(), 0.0);
+  EXPECT_LT(PathLength({-2.0, 0.0}, {2.0, -0.1}, d).waypoint.y(), 0.0);
+  // Continuous where the segment grazes the disk (y = 1), and ∂L/∂p is
+  // the length's gradient on both sides of it.
+  for (double y : {0.999, 1.0, 1.001, 0.5}) {
+    const Eigen::Vector2d p(-2.0, y), g(2.0, y);
+    const PathAround at = PathLength(p, g, d);
+    const double h = 1e-6;
+    for (int i = 0; i < 2; ++i) {
+      Eigen::Vector2d e = Eigen::Vector2d::Zero();
+      e[i] = h;
+      const double fd = (PathLength(p + e, g, d).length_m - PathLength(p - e, g, d).length_m) / (2 * h);
+      EXPECT_NEAR(at.gradient[i], fd, 1e-5) << y << " " << i;
+    }
+    if (y > 0.99) {
+      EXPECT_NEAR(at.length_m, 4.0, 0.01) << y;
+    }
+  }
+  // Several disks: the longest single-disk path; inside one: straight.
+  const PathAround two = PathLength({-2.0, 0.0}, {2.0, 0.0},
+                                    std::vector<Disk>{d, {Eigen::Vector2d(0.0, 3.0), 0.5}});
+  EXPECT_DOUBLE_EQ(two.length_m, behind.length_m);
+  EXPECT_FALSE(PathLength({0.1, 0.0}, {2.0, 0.0}, d).around);
+}
+
+TEST(CostTest, PathFacingPointsTheLeaderAlongItsFirstLeg) {
+  // The goal behind the disk: the first leg runs to the tangent point, not
+  // at the goal.
+  const std::vector<Disk> disks{{Eigen::Vector2d::Zero(), 1.0}};
+  PathFacingTerm t("path_facing", {0, 1}, 2, disks, 3.0);
+  t.SetTerminalReference(Eigen::Vector2d(2.0, 0.0));
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(5), u = Eigen::VectorXd::Zero(2), x0 = x;
+  x0[0] = -2.0;
+  x[0] = -2.0;
+  const Eigen::Vector2d leg = PathLength({-2.0, 0.0}, {2.0, 0.0}, disks).waypoint -
+                              Eigen::Vector2d(-2.0, 0.0);
+  const double psi = std::atan2(leg.y(), leg.x());
+  auto cost = [&](double theta) {
+    x[2] = theta;
+    return EvalTerm(t, true, x, u, x0).squaredNorm();
+  };
+  EXPECT_NEAR(cost(psi), 0.0, 1e-15);
+  EXPECT_GT(cost(0.0), 0.0);  // straight at the goal (and the disk) is not the way
+  EXPECT_NEAR(cost(psi + M_PI), 3.0 * leg.squaredNorm(), 1e-9);
 }
 
 TEST(CostTest, FacingIsZeroTowardsTheFormationAndLargestFacingAway) {

@@ -25,6 +25,11 @@
   experiments_test.py signed          a signed real-process run (key_file)
                                       syncs and steps: the launcher gives
                                       clock_master the key
+  experiments_test.py obstacle_ring   starts of scripts/obstacle_ring (the
+                                      saddle line facing the obstacle among
+                                      them) reach (91)'s held point and (92)
+                                      with the path cost; (87) as written
+                                      stays behind the obstacle at start 0
 
 Each run goes to a temporary folder that is removed afterwards; the process
 run uses loopback ports of its own (from its pid) and the launcher stops
@@ -683,6 +688,29 @@ def test_centralized(tmp):
     check_on_time("centralized processes", m)
 
 
+def test_obstacle_ring(tmp):
+    ring = ROOT / "scripts" / "obstacle_ring"
+    r = subprocess.run([str(ring), "--only", "16"], capture_output=True, text=True, timeout=30)
+    if r.returncode == 0 or "start 16" not in r.stderr:
+        fail(f"obstacle_ring --only 16: exit {r.returncode}, stderr {r.stderr!r}")
+    # Starts where (87) as written fails (0: on the saddle line, facing the
+    # obstacle; 4 and 12 facing away from the path), and for (92) three of
+    # the thirteen where it stays behind.
+    for reference, starts in (("line91_hold", "0,4,12"), ("circle92", "0,2,8")):
+        r = subprocess.run([str(ring), "--reference", reference, "--only", starts, "--check",
+                            "--out", str(tmp / f"ring_{reference}")],
+                           capture_output=True, text=True, timeout=600)
+        print(r.stdout, end="")
+        if r.returncode != 0:
+            fail(f"obstacle_ring {reference} starts {starts}: {r.stderr.strip()}")
+    r = subprocess.run([str(ring), "--literal", "--only", "0", "--out", str(tmp / "ring_literal")],
+                       capture_output=True, text=True, timeout=300)
+    print(r.stdout, end="")
+    if r.returncode != 0 or "FAIL" not in r.stdout:
+        fail(f"obstacle_ring --literal --only 0: expected start 0 to fail with (87) as written, "
+             f"got exit {r.returncode}: {r.stdout!r}")
+
+
 def main():
     if len(sys.argv) < 2:
         print(__doc__)
@@ -715,6 +743,8 @@ def main():
             test_signed(tmp)
         elif sys.argv[1] == "centralized":
             test_centralized(tmp)
+        elif sys.argv[1] == "obstacle_ring":
+            test_obstacle_ring(tmp)
         else:
             print(__doc__)
             return 2

@@ -135,6 +135,11 @@ void ApplyOverrides(const ConfigNode& v, ModelKind model, ControllerConfig* c) {
     c->cost.input_rate_weight = w.Number("input_rate_weight", c->cost.input_rate_weight, 0.0, 1e6);
     c->cost.heading_weight = w.Number("heading_weight", c->cost.heading_weight, 0.0, 1e6);
     c->cost.facing_weight = w.Number("facing_weight", c->cost.facing_weight, 0.0, 1e6);
+    c->cost.path_around_obstacles =
+        w.Bool("path_around_obstacles", c->cost.path_around_obstacles);
+    c->cost.path_facing_weight =
+        w.Number("path_facing_weight", c->cost.path_facing_weight, 0.0, 1e6);
+    c->cost.path_margin_m = w.Number("path_margin_m", c->cost.path_margin_m, 0.0, 10.0);
     c->cost.formation_terminal_at_end =
         Choice(w, "formation_terminal", c->cost.formation_terminal_at_end,
                {{"neighbour_now", false}, {"neighbour_at_end", true}});

@@ -228,6 +228,70 @@ void FacingTerm::SetNeighbours(const std::vector<Eigen::Vector2d>& positions,
   active_ = active;
 }
 
+PathTrackingTerm::PathTrackingTerm(std::string name, PositionIndex pos, std::vector<Disk> obstacles,
+                                   double stage_weight, double terminal_weight)
+    : CostTerm(std::move(name)),
+      pos_(pos),
+      obstacles_(std::move(obstacles)),
+      stage_weight_(stage_weight),
+      terminal_weight_(terminal_weight) {}
+
+void PathTrackingTerm::SetReference(const std::vector<Eigen::Vector2d>& reference,
+                                    const Eigen::Vector2d& terminal_reference) {
+  reference_.assign(reference.begin(), reference.end());
+  terminal_reference_ = terminal_reference;
+}
+
+void PathTrackingTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
+                                Eigen::Ref<Eigen::MatrixXd> dr_dx,
+                                Eigen::Ref<Eigen::MatrixXd> /*dr_du*/,
+                                Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const {
+  const double w = s.terminal ? terminal_weight_ : stage_weight_ * s.dt_s;
+  if (w <= 0) return;
+  const Eigen::Vector2d& goal =
+      s.terminal ? terminal_reference_ : reference_.at(static_cast<std::size_t>(s.k));
+  const Eigen::Vector2d p((*s.x)[pos_.x], (*s.x)[pos_.y]);
+  const PathAround path = PathLength(p, goal, obstacles_);
+  const double scale = std::sqrt(w);
+  const Eigen::Vector2d& u = path.gradient;
+  r.head<2>() = scale * path.length_m * u;
+  Eigen::Matrix2d J = Eigen::Matrix2d::Identity();
+  if (path.around) {
+    const double leg = (p - path.waypoint).norm();
+    const Eigen::Matrix2d uu = u * u.transpose();
+    J = uu + (leg > 1e-9 ? path.length_m / leg : 1.0) * (Eigen::Matrix2d::Identity() - uu);
+  }
+  J *= scale;
+  dr_dx(0, pos_.x) = J(0, 0);
+  dr_dx(0, pos_.y) = J(0, 1);
+  dr_dx(1, pos_.x) = J(1, 0);
+  dr_dx(1, pos_.y) = J(1, 1);
+}
+
+PathFacingTerm::PathFacingTerm(std::string name, PositionIndex pos, int theta_index,
+                               std::vector<Disk> obstacles, double weight)
+    : CostTerm(std::move(name)),
+      pos_(pos),
+      theta_(theta_index),
+      obstacles_(std::move(obstacles)),
+      weight_(weight) {}
+
+void PathFacingTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
+                              Eigen::Ref<Eigen::MatrixXd> dr_dx,
+                              Eigen::Ref<Eigen::MatrixXd> /*dr_du*/,
+                              Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const {
+  if (!s.terminal || s.x0 == nullptr) return;
+  const Eigen::Vector2d p0((*s.x0)[pos_.x], (*s.x0)[pos_.y]);
+  const Eigen::Vector2d leg = PathLength(p0, terminal_reference_, obstacles_).waypoint - p0;
+  const double mag = leg.norm();
+  if (mag < 1e-12) return;
+  const double psi = std::atan2(leg.y(), leg.x());
+  const double delta = std::remainder((*s.x)[theta_] - psi, 2.0 * std::numbers::pi);
+  const double scale = std::sqrt(weight_) * mag;
+  r[0] = scale * std::sin(0.5 * delta);
+  dr_dx(0, theta_) = scale * 0.5 * std::cos(0.5 * delta);
+}
+
 void FacingTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
                           Eigen::Ref<Eigen::MatrixXd> dr_dx, Eigen::Ref<Eigen::MatrixXd> /*dr_du*/,
                           Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const {

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "common/cost/path_around.h"
+
 namespace drhc {
 
 struct Stage {
@@ -75,6 +77,63 @@ class TrackingTerm : public CostTerm {
   std::vector<int> stage_idx_, terminal_idx_;
   std::vector<Eigen::VectorXd> reference_;
   Eigen::VectorXd terminal_reference_;
+};
+
+// Beyond the thesis: tracking (87) with the distance measured round the
+// obstacles (path_around.h), ∫ w L(p, p_D)² dτ + w_T L(p(t+T), p_D(t+T))²,
+// equal to (87)'s position part wherever the reference is in sight. A 1 s
+// horizon with (87)'s straight-line distance and the potential (85) is a local
+// method: behind the obstacle the two balance and the leader stops. The
+// residual is the 2-vector L·u, u = ∂L/∂p, so its gradient Jᵀr = L·∂L/∂p is
+// exact; J = u uᵀ + (L/‖p − W‖)(I − u uᵀ), W the path's first waypoint (the
+// identity, and r = p − p_D, in sight).
+class PathTrackingTerm : public CostTerm {
+ public:
+  PathTrackingTerm(std::string name, PositionIndex pos, std::vector<Disk> obstacles,
+                   double stage_weight, double terminal_weight);
+  // Reference positions per stage k = 0..N, and the terminal one.
+  void SetReference(const std::vector<Eigen::Vector2d>& reference,
+                    const Eigen::Vector2d& terminal_reference);
+
+  int stage_rows() const override { return stage_weight_ > 0 ? 2 : 0; }
+  int terminal_rows() const override { return terminal_weight_ > 0 ? 2 : 0; }
+  void Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::MatrixXd> dr_dx,
+                Eigen::Ref<Eigen::MatrixXd> dr_du,
+                Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const override;
+
+ private:
+  PositionIndex pos_;
+  std::vector<Disk> obstacles_;
+  double stage_weight_, terminal_weight_;
+  std::vector<Eigen::Vector2d> reference_;
+  Eigen::Vector2d terminal_reference_ = Eigen::Vector2d::Zero();
+};
+
+// Beyond the thesis: the leader's terminal pull to face along its path
+// (PathTrackingTerm's first leg from the horizon's start p0 towards the
+// terminal reference): √w·‖W − p0‖·sin((θ(t+T) − ψ)/2), ψ the direction of
+// W − p0. The hovercraft's main fans only push forward and a half turn takes
+// longer than the 1 s horizon, so a leader at rest facing away from its path
+// otherwise sees no gain in any input and stays there (w in 1/m², as
+// FacingTerm's).
+class PathFacingTerm : public CostTerm {
+ public:
+  PathFacingTerm(std::string name, PositionIndex pos, int theta_index, std::vector<Disk> obstacles,
+                 double weight);
+  void SetTerminalReference(const Eigen::Vector2d& p) { terminal_reference_ = p; }
+
+  int stage_rows() const override { return 0; }
+  int terminal_rows() const override { return 1; }
+  void Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::MatrixXd> dr_dx,
+                Eigen::Ref<Eigen::MatrixXd> dr_du,
+                Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const override;
+
+ private:
+  PositionIndex pos_;
+  int theta_;
+  std::vector<Disk> obstacles_;
+  double weight_;
+  Eigen::Vector2d terminal_reference_ = Eigen::Vector2d::Zero();
 };
 
 // How the desired angle θ_D of (66) enters the cost.

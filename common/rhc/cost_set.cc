@@ -12,7 +12,26 @@ CostTermSet::CostTermSet(const CostConfig& cfg, int nx, int nu, PositionIndex po
       throw std::invalid_argument("tracking weights need " + std::to_string(nx) +
                                   " entries (Q and R)");
     }
-    tracking_ = std::make_unique<TrackingTerm>("tracking", cfg.tracking_q, cfg.tracking_r);
+    Eigen::VectorXd q = cfg.tracking_q, r = cfg.tracking_r;
+    if (cfg.path_around_obstacles) {
+      // The position part goes round the obstacles: one weight for x and y.
+      if (q[pos.x] != q[pos.y] || r[pos.x] != r[pos.y]) {
+        throw std::invalid_argument(
+            "path_around_obstacles measures distance, not x and y apart: Q and R need equal x "
+            "and y weights");
+      }
+      std::vector<Disk> disks;
+      for (const ObstacleConfig& o : cfg.obstacles) disks.push_back({o.center_m, o.radius_m + cfg.path_margin_m});
+      path_ = std::make_unique<PathTrackingTerm>("path_tracking", pos, disks, q[pos.x], r[pos.x]);
+      views_.push_back(path_.get());
+      if (cfg.path_facing_weight > 0) {
+        path_facing_ = std::make_unique<PathFacingTerm>("path_facing", pos, theta_index, disks,
+                                                        cfg.path_facing_weight);
+        views_.push_back(path_facing_.get());
+      }
+      q[pos.x] = q[pos.y] = r[pos.x] = r[pos.y] = 0.0;
+    }
+    tracking_ = std::make_unique<TrackingTerm>("tracking", q, r);
     views_.push_back(tracking_.get());
   }
   if (cfg.angle_weight > 0.0 || cfg.angle_terminal_weight > 0.0) {
@@ -77,6 +96,13 @@ void CostTermSet::Update(double t0, double dt, int N, const StepContext& ctx) {
       angle_->SetReference(positions_, Eigen::Vector2d(terminal_[pos_.x], terminal_[pos_.y]));
     }
     if (tracking_) tracking_->SetReference(ref_, terminal_);
+    if (path_) {
+      ref_positions_.resize(N + 1);
+      for (int k = 0; k <= N; ++k) ref_positions_[k] = Eigen::Vector2d(ref_[k][pos_.x], ref_[k][pos_.y]);
+      const Eigen::Vector2d end(terminal_[pos_.x], terminal_[pos_.y]);
+      path_->SetReference(ref_positions_, end);
+      if (path_facing_) path_facing_->SetTerminalReference(end);
+    }
   }
   if (ctx.neighbours.size() != formation_.size()) {
     throw std::invalid_argument("step has " + std::to_string(ctx.neighbours.size()) +

@@ -50,6 +50,13 @@ struct CostConfig {
   bool formation_terminal_at_end = false;
   // Beyond the thesis: FacingTerm's weight (1/m²); 0: off.
   double facing_weight = 0.0;
+  // Beyond the thesis: tracking's position part measured round the
+  // obstacles (PathTrackingTerm, with Q and R's x weight, which must equal
+  // their y weight), and the leader's pull to face along that path
+  // (PathFacingTerm, 1/m²; 0: off).
+  bool path_around_obstacles = false;
+  double path_facing_weight = 0.0;
+  double path_margin_m = 0.1;  // the path keeps this far outside each obstacle's radius
   // Beyond the thesis: heading alignment with each neighbour's motion
   // (s/m², see HeadingAlignmentTerm); 0: off.
   double heading_weight = 0.0;
@@ -102,6 +109,8 @@ class CostTermSet {
   std::vector<std::unique_ptr<FormationTerm>> formation_;
   std::vector<std::unique_ptr<HeadingAlignmentTerm>> heading_;  // one per edge, or none
   std::unique_ptr<FacingTerm> facing_;
+  std::unique_ptr<PathTrackingTerm> path_;
+  std::unique_ptr<PathFacingTerm> path_facing_;
   std::unique_ptr<SeparationTerm> separation_;
   std::vector<std::vector<Eigen::Vector2d>> others_;  // its slots' samples
   std::vector<const CostTerm*> views_;
@@ -110,7 +119,7 @@ class CostTermSet {
   // Update's buffers, reused every step (the terms copy from them).
   std::vector<Eigen::VectorXd> ref_;
   Eigen::VectorXd terminal_;
-  std::vector<Eigen::Vector2d> positions_, velocities_, at_end_;
+  std::vector<Eigen::Vector2d> positions_, velocities_, at_end_, ref_positions_;
   std::vector<bool> active_edges_;
 };
 

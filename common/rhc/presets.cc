@@ -82,6 +82,13 @@ ControllerConfig HovercraftObstacleController(const PresetOptions& opt) {
   // differences of the exact gradient needs 2-3.
   c.solver.hessian = HessianMode::kGradientDifferences;
   c.cost.obstacles.push_back({Eigen::Vector2d(1.5, 1.25), 0.4, opt.obstacle_weight});
+  // Beyond the thesis: (84)'s distance measured round the obstacles, and a
+  // pull to face along that path (PathTrackingTerm, PathFacingTerm). With
+  // (87) as written (path_around_obstacles: false) a leader behind the
+  // obstacle stops where the potential and the tracking pull balance, and
+  // one at rest facing away from its path stays there (docs/design.md).
+  c.cost.path_around_obstacles = true;
+  c.cost.path_facing_weight = 3.0;
   return c;
 }
 
