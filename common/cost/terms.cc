@@ -228,6 +228,19 @@ void FacingTerm::SetNeighbours(const std::vector<Eigen::Vector2d>& positions,
   active_ = active;
 }
 
+namespace {
+
+// The facing terms' residual scale·sin((θ − ψ)/2) (zero facing ψ, largest
+// facing away, whatever θ's winding) and its derivative in θ.
+void FaceResidual(double scale, double theta, double psi, int theta_index,
+                  Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::MatrixXd> dr_dx) {
+  const double delta = std::remainder(theta - psi, 2.0 * std::numbers::pi);
+  r[0] = scale * std::sin(0.5 * delta);
+  dr_dx(0, theta_index) = scale * 0.5 * std::cos(0.5 * delta);
+}
+
+}  // namespace
+
 PathTrackingTerm::PathTrackingTerm(std::string name, PositionIndex pos, std::vector<Disk> obstacles,
                                    double stage_weight, double terminal_weight)
     : CostTerm(std::move(name)),
@@ -285,11 +298,8 @@ void PathFacingTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
   const Eigen::Vector2d leg = PathLength(p0, terminal_reference_, obstacles_).waypoint - p0;
   const double mag = leg.norm();
   if (mag < 1e-12) return;
-  const double psi = std::atan2(leg.y(), leg.x());
-  const double delta = std::remainder((*s.x)[theta_] - psi, 2.0 * std::numbers::pi);
-  const double scale = std::sqrt(weight_) * mag;
-  r[0] = scale * std::sin(0.5 * delta);
-  dr_dx(0, theta_) = scale * 0.5 * std::cos(0.5 * delta);
+  FaceResidual(std::sqrt(weight_) * mag, (*s.x)[theta_], std::atan2(leg.y(), leg.x()), theta_,
+               r, dr_dx);
 }
 
 void FacingTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
@@ -306,11 +316,8 @@ void FacingTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
   }
   const double mag = g.norm();
   if (mag < 1e-12) return;
-  const double psi = std::atan2(-g.y(), -g.x());
-  const double delta = std::remainder((*s.x)[theta_] - psi, 2.0 * std::numbers::pi);
-  const double scale = std::sqrt(weight_) * mag;
-  r[0] = scale * std::sin(0.5 * delta);
-  dr_dx(0, theta_) = scale * 0.5 * std::cos(0.5 * delta);
+  FaceResidual(std::sqrt(weight_) * mag, (*s.x)[theta_], std::atan2(-g.y(), -g.x()), theta_, r,
+               dr_dx);
 }
 
 SeparationTerm::SeparationTerm(std::string name, PositionIndex pos, int slots, double safety_m,
