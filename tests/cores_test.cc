@@ -290,8 +290,12 @@ TEST(CoresTest, ANodesOutputGoesToTheRadioOrThePlantAndToTheNodesThatUseItsPlan)
 // past where the maps saturate; the same leader on (54)'s FM volts asks for
 // more from this start (far behind its reference).
 TEST(CoresTest, AFanMapsNodeCommandsTheFmVoltagesOfItsEffectiveInputs) {
-  const Scenario linear = Load("hovercraft_formation_3");
-  const Scenario fans = Load("hovercraft_formation_3", {"fleet.vehicles[0].actuator_model=fan_maps"});
+  // No wall-clock budget to speak of: an instrumented build (scripts/sanitize)
+  // solves 3-10 times slower, and a solve over budget commands neutral.
+  const std::string budget = "fleet.vehicles[0].solver.time_budget_s=10";
+  const Scenario linear = Load("hovercraft_formation_3", {budget});
+  const Scenario fans =
+      Load("hovercraft_formation_3", {budget, "fleet.vehicles[0].actuator_model=fan_maps"});
   ASSERT_TRUE(fans.vehicles[0].fan_maps);
   const auto command = [](const Scenario& sc) {
     NodeCore<HovercraftModel> leader(NodeConfigOf(sc, 1), nullptr);
@@ -512,6 +516,13 @@ TEST(CoresTest, TheFaultLayerDrawsEachFateAtItsRate) {
   EXPECT_NEAR(k.reordered / double(copies), 0.05, 0.004);
   EXPECT_NEAR(k.corrupted / double(copies), 0.001, 0.0003);
   EXPECT_EQ(k.blackout, 1000);
+  // Summed over senders (SeededNetwork::fault_counts), field by field.
+  LinkFaultCounts twice;
+  twice += k;
+  twice += k;
+  EXPECT_EQ(twice, (LinkFaultCounts{2 * k.datagrams, 2 * k.lost, 2 * k.burst_lost,
+                                    2 * k.blackout, 2 * k.delayed, 2 * k.reordered,
+                                    2 * k.duplicated, 2 * k.corrupted}));
   EXPECT_NE(log.str().find(",node_7,plans,node_1,burst_lost,0\n"), std::string::npos);
   // Without faults no draw is made: a lockstep run without them is unchanged.
   LinkFaultLayer none(LinkFaultSettings{}, 7, "node_7", nullptr);

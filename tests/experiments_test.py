@@ -63,9 +63,7 @@ BOUNDS = {
     "angle_regulation": [("angle_error_max_after_5s_rad", "<=", 0.01)],
     # (59)/(60), simulated as Fig.83: steady tracking ≤ 3 cm.
     "wheeled_circle": [("tracking_rms_steady_m", "<=", 0.03)],
-    # Through the camera and radio, with the offset-free estimate (0.46-0.52
-    # cm for seeds 1-2; 4.4 cm from the raw camera state, whose nominal
-    # model is off by the plant's perturbation).
+    # Through the camera and radio, with the offset-free estimate.
     "wheeled_circle_exp1": [("tracking_rms_steady_m", "<=", 0.03)],
     "wheeled_circle_exp2": [("tracking_rms_steady_m", "<=", 0.03)],
     "testbed_wheeled": [("tracking_rms_steady_m", "<=", 0.03)],
@@ -75,28 +73,22 @@ BOUNDS = {
     "wheeled_formation_2": FORMATION,
     "wheeled_formation_3": FORMATION,
     # Mixed reality: the leader goes through the camera, the followers are
-    # simulated (worst edge 0.39-0.47 cm for seeds 1-3).
+    # simulated.
     "wheeled_formation_3_mixed_a": FORMATION,
     "wheeled_formation_3_mixed_b": FORMATION,
-    # All three through the camera (beyond the thesis; worst edge 0.60-0.97
-    # cm for seeds 1-3).
+    # All three through the camera (beyond the thesis).
     "wheeled_formation_3_camera": FORMATION,
-    # Six (the front triangle's edges weighed 3): worst edge 0.20-0.87 cm
-    # for seeds 1-3.
+    # Six (the front triangle's edges weighed 3).
     "wheeled_formation_6": FORMATION,
-    # 20 s: the fleet reaches the line at about 15 s, and the triangle is
-    # still closing (worst edge 1.0, 6.2, 7.0 cm for seeds 1-3).
+    # 20 s: the fleet reaches the line at about 15 s, and the triangle may
+    # still be closing: only the clearance is asserted.
     "hovercraft_obstacle_line": HOVERCRAFT,
-    # Settled formations, with the hovercraft camera filter: worst edge
-    # 0.32, 0.40, 0.94 cm (circle) and 0.90, 0.89, 0.69 cm (fast circle) for
-    # seeds 1-3.
+    # Settled formations, with the hovercraft camera filter.
     "hovercraft_obstacle_circle": HOVERCRAFT + FORMATION,
     "hovercraft_obstacle_circle_fast": HOVERCRAFT + FORMATION,
-    # Section 6.3 (the node-fleet issue's bound is a 3 cm mean): worst edge
-    # 0.55 cm at seed 1, mean 0.35-0.61 cm for seeds 1-5.
+    # Section 6.3, with a 3 cm bound on the mean over the edges.
     "hovercraft_formation_3": HOVERCRAFT + FORMATION + [("formation_error_final_m", "<=", 0.03)],
-    # The leader on the model identified from its step tests (worst edge
-    # 0.41, 0.59, 0.97 cm for seeds 1-3).
+    # The leader on the model identified from its step tests.
     "hovercraft_formation_3_identified": HOVERCRAFT + FORMATION + [
         ("formation_error_final_m", "<=", 0.03)],
     "compute_time": [("tracking_rms_steady_m", "<=", 0.05)],
@@ -187,10 +179,10 @@ def test_determinism(tmp):
 
 
 # (scenario, rhc setting added, bounds): retarded actuation (17) and the
-# constant-velocity and σ-shift (88) neighbour predictions. Measured (mean
-# formation error, seeds 1, 2, 3): retarded 4.1, 2.5, 3.9 cm, constant
-# velocity 2.1, 1.9, 1.7 cm, σ shift 3.9, 3.9, 4.0 cm; hovercraft with σ
-# shift 0.7, 0.8, 1.8 cm, clearance ≥ 0.28 m.
+# constant-velocity and σ-shift (88) neighbour predictions. What each
+# measures, with its command, is in docs/results.md ("The other actuation and
+# prediction modes", "The σ compensation of (88) as written"); the numbers in
+# the comments below are seeds 1, 2, 3 of the mean formation error.
 # Each bound applies to the median over seeds 1-3: these runs are chaotic,
 # and the BLAS that MUMPS links (reference BLAS or OpenBLAS, whichever the
 # machine has) changes their rounding. With OpenBLAS, constant velocity at
@@ -209,7 +201,7 @@ MODES = [
     # Constant velocity runs a neighbour circling at 1 rad/s along its
     # tangent for the whole 1 s horizon (0.37 m off at t + T), and the
     # wheeled followers' K = 10 on the terminal term pulls towards that
-    # point: 6.2, 6.6, 7.8 cm for seeds 1-3 (shared plans: 0.4-0.7 cm).
+    # point: 6.2, 6.6, 7.8 cm (shared plans: 0.47, 0.26, 1.19 cm).
     ("wheeled_formation_3_camera", "fleet.rhc.prediction=constant_velocity",
      [("formation_error_final_m", "<=", 0.10)]),
     # (88) as written: 1.1, 1.0, 1.2 cm for seeds 1-3 (the approximation it

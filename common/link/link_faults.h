@@ -75,6 +75,19 @@ struct FaultOutcome {
 struct LinkFaultCounts {
   std::int64_t datagrams = 0, lost = 0, burst_lost = 0, blackout = 0, delayed = 0,
                reordered = 0, duplicated = 0, corrupted = 0;
+  // Field by field: the counts of several senders summed.
+  LinkFaultCounts& operator+=(const LinkFaultCounts& o) {
+    datagrams += o.datagrams;
+    lost += o.lost;
+    burst_lost += o.burst_lost;
+    blackout += o.blackout;
+    delayed += o.delayed;
+    reordered += o.reordered;
+    duplicated += o.duplicated;
+    corrupted += o.corrupted;
+    return *this;
+  }
+  bool operator==(const LinkFaultCounts&) const = default;
 };
 
 class LinkFaultLayer {

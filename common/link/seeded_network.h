@@ -64,17 +64,7 @@ class SeededNetwork {
   // What the fault layer did, summed over every sender.
   LinkFaultCounts fault_counts() const {
     LinkFaultCounts sum;
-    for (const auto& [party, l] : layers_) {
-      const LinkFaultCounts& c = l.counts();
-      sum.datagrams += c.datagrams;
-      sum.lost += c.lost;
-      sum.burst_lost += c.burst_lost;
-      sum.blackout += c.blackout;
-      sum.delayed += c.delayed;
-      sum.reordered += c.reordered;
-      sum.duplicated += c.duplicated;
-      sum.corrupted += c.corrupted;
-    }
+    for (const auto& [party, l] : layers_) sum += l.counts();
     return sum;
   }
   bool faults_active() const { return faults_.active(); }
