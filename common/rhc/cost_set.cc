@@ -31,8 +31,10 @@ CostTermSet::CostTermSet(const CostConfig& cfg, int nx, int nu, PositionIndex po
       }
       q[pos.x] = q[pos.y] = r[pos.x] = r[pos.y] = 0.0;
     }
-    tracking_ = std::make_unique<TrackingTerm>("tracking", q, r);
-    views_.push_back(tracking_.get());
+    if ((q.array() != 0).any() || (r.array() != 0).any()) {  // anything left besides position
+      tracking_ = std::make_unique<TrackingTerm>("tracking", q, r);
+      views_.push_back(tracking_.get());
+    }
   }
   if (cfg.angle_weight > 0.0 || cfg.angle_terminal_weight > 0.0) {
     angle_ = std::make_unique<DesiredAngleTerm>("desired_angle", cfg.angle_mode, cfg.angle_weight,
@@ -85,22 +87,18 @@ CostTermSet::CostTermSet(const CostConfig& cfg, int nx, int nu, PositionIndex po
 void CostTermSet::Update(double t0, double dt, int N, const StepContext& ctx) {
   // Every buffer below keeps its size from one step to the next, so a
   // steady-state update allocates nothing.
-  if (tracking_ || angle_) {
+  if (tracking_ || angle_ || path_) {
     if (!ctx.reference) throw std::invalid_argument("this cost needs a reference trajectory");
     ref_.resize(N + 1);
     for (int k = 0; k <= N; ++k) ref_[k] = ctx.reference(t0 + k * dt);
     terminal_ = ctx.terminal_reference ? *ctx.terminal_reference : ref_[N];
-    if (angle_) {
-      positions_.resize(N + 1);
-      for (int k = 0; k <= N; ++k) positions_[k] = Eigen::Vector2d(ref_[k][pos_.x], ref_[k][pos_.y]);
-      angle_->SetReference(positions_, Eigen::Vector2d(terminal_[pos_.x], terminal_[pos_.y]));
-    }
     if (tracking_) tracking_->SetReference(ref_, terminal_);
-    if (path_) {
+    if (angle_ || path_) {  // the terms that see the reference's position only
       ref_positions_.resize(N + 1);
       for (int k = 0; k <= N; ++k) ref_positions_[k] = Eigen::Vector2d(ref_[k][pos_.x], ref_[k][pos_.y]);
       const Eigen::Vector2d end(terminal_[pos_.x], terminal_[pos_.y]);
-      path_->SetReference(ref_positions_, end);
+      if (angle_) angle_->SetReference(ref_positions_, end);
+      if (path_) path_->SetReference(ref_positions_, end);
       if (path_facing_) path_facing_->SetTerminalReference(end);
     }
   }
