@@ -57,10 +57,12 @@ TEST(CentralizedTest, JointJacobianMatchesFiniteDifferences) {
     problems.push_back(std::make_unique<RhcProblem>(params.back().get(), costs.back()->terms()));
     members.push_back(problems.back().get());
   }
-  // The edges of Triangle(), with both terminal forms.
+  // The edges of Triangle(), with both terminal forms, and an angle
+  // difference edge (33) (on x: a wheeled vehicle has no lone angle).
   const std::vector<JointEdge> edges = {{1, 0, 0.1, 10, 10, 1, false},
                                         {2, 0, 0.1, 10, 10, 3, true},
-                                        {2, 1, 0.12, 5, 0, 1, true}};
+                                        {2, 1, 0.12, 5, 0, 1, true},
+                                        {1, 2, 0.05, 3, 2, 1, true, true}};
   for (int v = 0; v < 3; ++v) {
     StepContext ctx;
     ctx.reference = m[0].reference;
@@ -70,7 +72,7 @@ TEST(CentralizedTest, JointJacobianMatchesFiniteDifferences) {
     costs[v]->Update(1.0, 0.02, 50, ctx);
     costs[v]->SwitchOffFormation();
   }
-  const JointRhcProblem joint(members, edges, kPos);
+  JointRhcProblem joint(members, edges, kPos);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> U(-4.0, 4.0);
   Eigen::VectorXd p(joint.num_variables());
@@ -95,6 +97,33 @@ TEST(CentralizedTest, JointJacobianMatchesFiniteDifferences) {
   Eigen::VectorXd jtr;
   joint.TransposeTimes(J, r, &jtr);
   EXPECT_LT(RelativeError(jtr, J.transpose() * r), 1e-12);
+  // The difference edge's stage rows are p_1 − p_2 + r_12, scaled (the
+  // members' samples are p's again after this evaluation).
+  joint.Residuals(p, &r, nullptr);
+  const int last = joint.num_residuals() - 51;  // its 50 stage rows and 1 terminal
+  EXPECT_NEAR(r[last + 49], std::sqrt(3 * 0.02) * (members[1]->samples().x[50][kPos.x] -
+                                                   members[2]->samples().x[50][kPos.x] + 0.05),
+              1e-12);
+  // Edge 0 switched off: its rows and its Jacobian blocks are zero, in the J
+  // that held its values, and the rest is unchanged.
+  joint.set_edge_active(0, false);
+  Eigen::VectorXd r_off;
+  joint.Residuals(p, &r_off, &J);
+  int start = 0;
+  for (int v = 0; v < 3; ++v) start += members[v]->num_residuals();
+  const int rows0 = 51;  // edge 0: 50 stage rows and its terminal row
+  EXPECT_EQ(r_off.segment(start, rows0).norm(), 0.0);
+  EXPECT_EQ(J.middleRows(start, rows0).norm(), 0.0);
+  EXPECT_EQ((r_off - r).head(start).norm(), 0.0);
+  EXPECT_EQ((r_off - r).tail(r.size() - start - rows0).norm(), 0.0);
+  const Eigen::MatrixXd numeric_off = NumericJacobian(
+      [&](const Eigen::VectorXd& q) {
+        Eigen::VectorXd out;
+        joint.Residuals(q, &out, nullptr);
+        return out;
+      },
+      p);
+  EXPECT_LT(RelativeError(J, numeric_off), 1e-5);
 }
 
 TEST(CentralizedTest, JointCostIsTheSumOfTheVehiclesCosts) {

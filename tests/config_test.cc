@@ -476,6 +476,31 @@ TEST(ScenarioTest, CentralizedModeNeedsOneModelAndNoOpenLoopVehicle) {
             "central");
 }
 
+TEST(ScenarioTest, NeighbourhoodModeGivesEachNodeItsNeighboursAndRefusesWhatItLacks) {
+  const std::string f = DRHC_SCENARIO_DIR "/wheeled_formation_3.yaml";
+  const Scenario sc = LoadScenario(f, {"mode=neighbourhood"});
+  EXPECT_EQ(sc.mode, FleetMode::kNeighbourhood);
+  EXPECT_EQ(ToString(sc.mode), "neighbourhood");
+  // Vehicle 3 estimates 1 and 2, in its neighbours' order; every node shares
+  // its inputs (its followers measure ε against them).
+  const NodeConfig c3 = NodeConfigOf(sc, 3);
+  ASSERT_EQ(c3.neighbourhood.size(), 2u);
+  EXPECT_EQ(c3.neighbourhood[0].id, 1);
+  EXPECT_EQ(c3.neighbourhood[1].id, 2);
+  EXPECT_TRUE(NodeConfigOf(sc, 1).neighbourhood.empty());
+  EXPECT_TRUE(NodeConfigOf(sc, 1).share_inputs);
+  EXPECT_FALSE(NodeConfigOf(LoadScenario(f), 1).share_inputs);
+  const auto expect = [&](const std::string& file, std::vector<std::string> set,
+                          std::vector<std::string> words) {
+    const std::string e = ErrorOf([&] { LoadScenario(file, set); });
+    ASSERT_FALSE(e.empty()) << "accepted";
+    for (const std::string& w : words) EXPECT_NE(e.find(w), std::string::npos) << e;
+  };
+  expect(f, {"mode=neighbourhood", "rhc.separation_m=0.05"}, {"fleet.mode", "separation_m"});
+  expect(f, {"mode=neighbourhood", "rhc.prediction=sigma_shift"}, {"fleet.mode", "sigma_shift"});
+  expect(f, {"mode=neighbourhood", "rhc.leader_governor_m=0.05"}, {"fleet.mode", "governor"});
+}
+
 TEST(ScenarioTest, TheLeadersNodeCanBeTheClock) {
   const std::string f = DRHC_SCENARIO_DIR "/wheeled_formation_3.yaml";
   const TestbedConfig plain = LoadScenario(f).testbed;

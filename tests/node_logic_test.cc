@@ -6,7 +6,9 @@
 #include <numbers>
 
 #include "common/models/integrate.h"
+#include "common/node/neighbourhood.h"
 #include "common/node/neighbours.h"
+#include "common/rhc/presets.h"
 #include "common/node/state_estimate.h"
 #include "common/sim/vision.h"
 
@@ -24,6 +26,93 @@ wire::StatePlan PlanOf(int vehicle, std::int64_t start_us, Eigen::Vector2d p0, E
     p.positions.push_back({static_cast<float>(q.x()), static_cast<float>(q.y())});
   }
   return p;
+}
+
+// A vehicle's plan as its node shares it (fleet.mode neighbourhood: with
+// its inputs).
+wire::StatePlan SharedPlanOf(int vehicle, const Eigen::VectorXd& x, const Plan& plan) {
+  wire::StatePlan p;
+  p.vehicle = static_cast<std::uint16_t>(vehicle);
+  p.state_time_us = p.plan_start_us = std::llround(plan.start_time_s * 1e6);
+  p.state.assign(x.data(), x.data() + x.size());
+  p.plan_dt_us = static_cast<std::uint32_t>(std::llround(plan.dt_s * 1e6));
+  for (Eigen::Index k = 0; k < plan.states.rows(); ++k) {
+    p.positions.push_back({static_cast<float>(plan.states(k, WheeledModel::kX)),
+                           static_cast<float>(plan.states(k, WheeledModel::kY))});
+  }
+  p.num_inputs = WheeledModel::kNu;
+  for (Eigen::Index k = 0; k < plan.inputs.rows(); ++k) {
+    for (int i = 0; i < WheeledModel::kNu; ++i) p.inputs.push_back(static_cast<float>(plan.inputs(k, i)));
+  }
+  return p;
+}
+
+// The first approach's node (24)-(27): it predicts its neighbour's state
+// from the neighbour's shared state and inputs, estimates its plan, and
+// measures ε (25) against the plan the neighbour then shares: zero for the
+// estimate itself, positive for the leader's own (which ignores the follower).
+TEST(NodeLogicTest, NeighbourhoodSolverEstimatesItsNeighbourAndMeasuresTheMismatch) {
+  FleetVehicle leader, follower;
+  leader.id = 1;
+  leader.reference = ReferenceSpec{};  // circle76
+  leader.controller = WheeledCircleController();
+  follower.id = 2;
+  follower.role = Role::kFollower;
+  follower.neighbours = {{1, 0.1, 1.0}};
+  follower.controller = WheeledFollowerController({0.1});
+  for (FleetVehicle* v : {&leader, &follower}) v->controller.solver.time_budget_s = 0.0;
+  RhcController<WheeledModel> own(WheeledModel(), leader.controller);  // the leader's node
+  NeighbourhoodSolver<WheeledModel> joint(follower, {leader});
+  ASSERT_EQ(joint.size(), 2);
+  NeighbourTable table(0.1);
+  WheeledModel::State xl, xf;
+  xl << 2.37, 0.88, 1.5, 0.0, 0.0;
+  xf << 2.30, 0.85, 1.5, 0.0, 0.0;
+  StepContext lctx;
+  lctx.reference = PositionStateReference(MakeReference(*leader.reference), WheeledModel::kNx,
+                                          WheeledModel::kX, WheeledModel::kY);
+  StepResult mine;
+  std::vector<MismatchSample> eps;
+  // t = 0: the leader plans and shares; the follower steps at 0.1 s.
+  const StepResult l0 = own.Step(0.0, xl, lctx);
+  table.OnStatePlan(SharedPlanOf(1, xl, l0.plan), 1000);
+  joint.Step(0.1, xf, table, {true}, &mine, &eps);
+  EXPECT_TRUE(eps.empty());  // no estimate yet to compare
+  ASSERT_TRUE(IsUsable(mine.solve.status));
+  // Its estimate starts where the leader's own plan says it is at 0.1 s:
+  // the leader's state moved on with the inputs it planned.
+  const Plan& est = joint.estimate(1);
+  EXPECT_NEAR(est.start_time_s, 0.1, 1e-12);
+  const Eigen::VectorXd at = l0.plan.StateAt(0.1);
+  EXPECT_LT((est.states.row(0).transpose() - at).norm(), 1e-4);
+  // The leader's own plan from 0.1 s (it tracks its reference alone): ε > 0
+  // against the follower's estimate of it, and (27)'s bound is finite.
+  const WheeledModel::State xl1 = at;
+  const StepResult l1 = own.Step(0.1, xl1, lctx);
+  table.OnStatePlan(SharedPlanOf(1, xl1, l1.plan), 101'000);
+  joint.Step(0.2, xf, table, {true}, &mine, &eps);
+  ASSERT_EQ(eps.size(), 1u);
+  EXPECT_EQ(eps[0].neighbour, 1);
+  EXPECT_GT(eps[0].epsilon, 1e-8);
+  EXPECT_TRUE(std::isfinite(eps[0].bound));
+  EXPECT_GT(eps[0].bound, 0.0);
+  // A leader that shares exactly the follower's estimate of it: ε ≈ 0 (the
+  // plan's floats).
+  const Plan est2 = joint.estimate(1);
+  table.OnStatePlan(SharedPlanOf(1, est2.states.row(0).transpose(), est2), 201'000);
+  eps.clear();
+  joint.Step(0.3, xf, table, {true}, &mine, &eps);
+  ASSERT_EQ(eps.size(), 1u);
+  EXPECT_LT(eps[0].epsilon, 1e-9);
+  EXPECT_TRUE(eps[0].held());
+  // A neighbour not heard (LOST) is not measured, and its edge is off: the
+  // follower's plan then is its own terms' alone, so it differs.
+  eps.clear();
+  StepResult alone;
+  joint.Step(0.4, xf, table, {false}, &alone, &eps);
+  EXPECT_TRUE(eps.empty());
+  joint.Step(0.4, xf, table, {true}, &mine, &eps);
+  EXPECT_GT((alone.plan.states - mine.plan.states).norm(), 1e-3);
 }
 
 TEST(NodeLogicTest, NeighbourPlansAreReadAtTheirAgeAndGoStaleThenLost) {

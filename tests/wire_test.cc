@@ -29,6 +29,8 @@ std::vector<Payload> OneOfEach() {
   plan.solve_ms = 1.7f;
   plan.iterations = 2;
   plan.status = 1;
+  plan.num_inputs = 2;  // its planned inputs, as a node of fleet.mode neighbourhood shares them
+  for (int k = 0; k < 50; ++k) plan.inputs.insert(plan.inputs.end(), {0.1f * k, -0.1f * k});
   Command cmd;
   cmd.vehicle = 3;
   cmd.start_us = 1'000'000;
@@ -138,6 +140,12 @@ TEST(WireTest, EncoderRefusesWhatDecodeWouldReject) {
   EXPECT_THROW(enc.Encode(Actuation{1, 0, {std::nan("")}}, 0), std::invalid_argument);
   EXPECT_THROW(enc.Encode(Truth{1, 0, std::vector<double>(9, 0.0), {}}, 0), std::invalid_argument);
   EXPECT_THROW(enc.Encode(Command{1, 0, 20000, 0, {}}, 0), std::invalid_argument);
+  StatePlan ragged;  // 3 inputs at 2 a sample
+  ragged.num_inputs = 2;
+  ragged.inputs = {1.0f, 2.0f, 3.0f};
+  EXPECT_THROW(enc.Encode(ragged, 0), std::invalid_argument);
+  ragged.num_inputs = 0;  // inputs without a size
+  EXPECT_THROW(enc.Encode(ragged, 0), std::invalid_argument);
   EXPECT_EQ(enc.next_sequence(), 1u);  // nothing was sent
 }
 
@@ -244,6 +252,19 @@ std::vector<BadCase> BadDatagrams() {
   Append(&plan_zero_dt, 1.0f);
   Append<std::uint16_t>(&plan_zero_dt, 1);
   Append<std::uint8_t>(&plan_zero_dt, 0);
+  Append<std::uint8_t>(&plan_zero_dt, 0);  // no inputs
+  Append<std::uint8_t>(&plan_zero_dt, 0);
+  // A plan whose input samples have no inputs each (num_inputs 0, 1 sample),
+  // and one with 5 inputs a sample: both its inputs field's fault.
+  std::vector<std::uint8_t> plan_inputs_unsized = plan_zero_dt, plan_five_inputs;
+  std::memcpy(plan_inputs_unsized.data() + 2 + 8 + 1 + 8, "\x20\x4e\x00\x00", 4);  // dt 20 ms
+  plan_inputs_unsized.back() = 1;
+  Append(&plan_inputs_unsized, 0.5f);
+  plan_five_inputs = plan_inputs_unsized;
+  plan_five_inputs.resize(plan_five_inputs.size() - 6);
+  Append<std::uint8_t>(&plan_five_inputs, 5);
+  Append<std::uint8_t>(&plan_five_inputs, 1);
+  for (int i = 0; i < 5; ++i) Append(&plan_five_inputs, 0.5f);
 
   Encoder signer(1, 1000, TestKey(1)), wrong_key(1, 1000, TestKey(2)), other(99, 1000);
   for (int i = 0; i < 49; ++i) signer.Encode(Heartbeat{}, 0), wrong_key.Encode(Heartbeat{}, 0);
@@ -269,7 +290,8 @@ std::vector<BadCase> BadDatagrams() {
   c.push_back({"magic low", edit([](auto& d) { d[0] ^= 1; }), Reject::kBadMagic});
   c.push_back({"magic high", edit([](auto& d) { d[1] = 0; }), Reject::kBadMagic});
   c.push_back({"version 0", edit([](auto& d) { d[2] = 0; }), Reject::kBadVersion});
-  c.push_back({"version 2", edit([](auto& d) { d[2] = 2; }), Reject::kBadVersion});
+  c.push_back({"version 1 (before StatePlan inputs)", edit([](auto& d) { d[2] = 1; }), Reject::kBadVersion});
+  c.push_back({"version 3", edit([](auto& d) { d[2] = 3; }), Reject::kBadVersion});
   c.push_back({"unknown flag", edit([](auto& d) { d[4] = 2; }), Reject::kBadFlags});
   c.push_back({"reserved set", edit([](auto& d) { d[35] = 1; }), Reject::kBadFlags});
   c.push_back({"type 0", edit([](auto& d) { d[3] = 0; }), Reject::kUnknownType});
@@ -311,6 +333,8 @@ std::vector<BadCase> BadDatagrams() {
   c.push_back({"command with 0 inputs", Raw(7, cmd_zero_inputs), Reject::kBadField});
   c.push_back({"command dt 0", Raw(7, cmd_zero_dt), Reject::kBadField});
   c.push_back({"plan dt 0", Raw(6, plan_zero_dt), Reject::kBadField});
+  c.push_back({"plan input samples of 0 inputs", Raw(6, plan_inputs_unsized), Reject::kBadField});
+  c.push_back({"plan with 5 inputs a sample", Raw(6, plan_five_inputs), Reject::kBadField});
   c.push_back({"payload too short for its type", Raw(3, too_short_payload), Reject::kBadField});
   c.push_back({"payload too long for its type", Raw(1, extra_payload), Reject::kBadField});
   c.push_back({"value beyond 1e6", Raw(8, huge_value), Reject::kBadField});

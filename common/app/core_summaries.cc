@@ -31,6 +31,16 @@ nlohmann::json SigmaJson(const NodeSummary& s) {
   return j;
 }
 
+// fleet.mode neighbourhood: ε_ij of (25) over the run and the share of
+// them that met (27); null for a node that estimated no neighbour.
+nlohmann::json MismatchJson(const NodeSummary& s) {
+  if (s.epsilon.empty()) return nullptr;
+  return {{"epsilon", Spread(s.epsilon)},
+          {"samples", s.epsilon.size()},
+          {"check_27_held", s.check_27_held},
+          {"check_27_held_fraction", static_cast<double>(s.check_27_held) / s.epsilon.size()}};
+}
+
 }  // namespace
 
 nlohmann::json NodeSummaryJson(const NodeSummary& s, const wire::DecodeStats& datagrams) {
@@ -48,6 +58,7 @@ nlohmann::json NodeSummaryJson(const NodeSummary& s, const wire::DecodeStats& da
           {"comm_delay_us", Spread(s.comm_delay_us)},
           {"plan_age_at_use_ms", Spread(s.plan_age_at_use_ms)},
           {"sigma_81", SigmaJson(s)},
+          {"mismatch_25", MismatchJson(s)},
           {"datagrams", DatagramsJson(datagrams)}};
 }
 

@@ -189,7 +189,15 @@ void ApplyOverrides(const ConfigNode& v, ModelKind model, ControllerConfig* c) {
 }  // namespace
 
 std::string ToString(FleetMode m) {
-  return m == FleetMode::kCentralized ? "centralized" : "decentralized";
+  switch (m) {
+    case FleetMode::kDecentralized:
+      return "decentralized";
+    case FleetMode::kNeighbourhood:
+      return "neighbourhood";
+    case FleetMode::kCentralized:
+      return "centralized";
+  }
+  return "?";
 }
 
 std::string ToString(FaultEvent::Action a) {
@@ -254,6 +262,41 @@ std::vector<FaultEvent> LoadFaults(const ConfigNode& fs, const Scenario& s) {
 
 }  // namespace
 
+namespace {
+
+// fleet.mode neighbourhood: each node's joint problem holds its own and its
+// neighbours' shooting problems, so they share a model and none is open loop;
+// the parts of the second approach that read other vehicles' plans as data
+// (separation from everyone, the leader's governor, the (88) shift, fan maps)
+// are not built for it.
+void ValidateNeighbourhoods(const ConfigNode& fleet, const Scenario& s) {
+  const auto refuse = [&](const std::string& what) {
+    fleet.Fail("mode", "neighbourhood (the first approach), but " + what);
+  };
+  if (s.rhc.separation_m > 0) refuse("rhc.separation_m is set (separation is built for decentralized and centralized)");
+  if (s.rhc.leader_governor_m > 0) refuse("rhc.leader_governor_m is set (the governor reads shared plans)");
+  if (s.rhc.prediction == NeighbourPrediction::kSigmaShift) {
+    refuse("rhc.prediction is sigma_shift (each node's window would differ from its estimates')");
+  }
+  for (const FleetVehicle& v : s.vehicles) {
+    if (v.fan_maps) refuse("vehicle " + std::to_string(v.id) + " has actuator_model: fan_maps");
+    for (const FormationEdge& e : v.neighbours) {
+      const FleetVehicle* n = s.Find(e.neighbour);
+      if (!n) continue;  // reported by the graph check
+      if (n->role == Role::kOpenLoop) {
+        refuse("vehicle " + std::to_string(v.id) + "'s neighbour " + std::to_string(n->id) +
+               " is open_loop (it has no place in a joint solve)");
+      }
+      if (n->model != v.model) {
+        refuse("vehicle " + std::to_string(v.id) + " (" + ToString(v.model) + ") and its neighbour " +
+               std::to_string(n->id) + " (" + ToString(n->model) + ") differ in model");
+      }
+    }
+  }
+}
+
+}  // namespace
+
 const FleetVehicle* Scenario::Find(int id) const {
   for (const FleetVehicle& v : vehicles) {
     if (v.id == id) return &v;
@@ -304,6 +347,10 @@ NodeConfig NodeConfigOf(const Scenario& sc, int id) {
   }
   c.to_viewer = tb.viewer.on();
   c.sensor_delay_bound_s = me->simulated ? 0.0 : tb.vision.camera.delay_max_s;
+  if (sc.mode == FleetMode::kNeighbourhood) {
+    c.share_inputs = true;
+    for (const FormationEdge& e : me->neighbours) c.neighbourhood.push_back(*sc.Find(e.neighbour));
+  }
   return c;
 }
 
@@ -559,7 +606,9 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
   }
   s.mode = Choice(fleet, "mode", FleetMode::kDecentralized,
                   {{"decentralized", FleetMode::kDecentralized},
+                   {"neighbourhood", FleetMode::kNeighbourhood},
                    {"centralized", FleetMode::kCentralized}});
+  if (s.mode == FleetMode::kNeighbourhood) ValidateNeighbourhoods(fleet, s);
   if (s.mode == FleetMode::kCentralized) {
     for (const FleetVehicle& v : s.vehicles) {
       if (v.role == Role::kOpenLoop) {

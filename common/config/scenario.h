@@ -8,7 +8,7 @@
 //   seed: 1                      # recorded with the run; seeds the processes
 //   obstacles: [{center: [1.5, 1.25], radius: 0.4}]          # (90), world
 //   fleet:
-//     mode: decentralized          # | centralized (one joint solve for the fleet)
+//     mode: decentralized          # | neighbourhood (24)-(27) | centralized (one joint solve)
 //     rhc: {horizon_s: 1.0, period_s: 0.1, control_points: 4,   # (80)
 //           interpolation_points: 50,
 //           actuation: on_the_fly,     # (18) | retarded (17)
@@ -91,11 +91,16 @@ struct FaultEvent {
 };
 std::string ToString(FaultEvent::Action a);
 
-// Who solves (fleet.mode): a node per vehicle on its own problem (the
-// thesis's DRHC), or one centralized controller on the fleet's joint problem
-// (the baseline; common/node/central_core.h). Centralized needs one model
-// for the fleet (wheeled or hovercraft) and no open-loop vehicle.
-enum class FleetMode { kDecentralized, kCentralized };
+// Who solves (fleet.mode): a node per vehicle on its own problem with its
+// neighbours' shared plans as data (decentralized: the thesis's second DRHC
+// approach (28)-(30)); a node per vehicle on the joint problem of its
+// neighbourhood, its neighbours' inputs estimated beside its own
+// (neighbourhood: the first approach (24)-(27); common/node/neighbourhood.h);
+// or one centralized controller on the fleet's joint problem (the baseline;
+// common/node/central_core.h). Centralized needs one model for the fleet
+// (wheeled or hovercraft) and no open-loop vehicle; neighbourhood one model
+// per neighbourhood and no open-loop neighbour.
+enum class FleetMode { kDecentralized, kNeighbourhood, kCentralized };
 std::string ToString(FleetMode m);
 
 struct Scenario {

@@ -42,13 +42,22 @@ class NeighbourTable {
     if (p.positions.empty() || p.plan_dt_us == 0) return;  // nothing to predict from
     const auto [it, first] = table_.try_emplace(p.vehicle);
     Entry& e = it->second;
-    if (!first && p.state_time_us <= e.state_time_us) return;  // older than ours
-    e.state_time_us = p.state_time_us;
-    e.path.start_time_s = p.plan_start_us * 1e-6;
-    e.path.dt_s = p.plan_dt_us * 1e-6;
-    e.path.states.resize(static_cast<Eigen::Index>(p.positions.size()), 2);
+    if (!first && p.state_time_us <= e.shared.state_time_us) return;  // older than ours
+    Shared& s = e.shared;
+    s.state_time_us = p.state_time_us;
+    s.state = Eigen::Map<const Eigen::VectorXd>(p.state.data(),
+                                                static_cast<Eigen::Index>(p.state.size()));
+    Plan& path = s.path;
+    path.start_time_s = p.plan_start_us * 1e-6;
+    path.dt_s = p.plan_dt_us * 1e-6;
+    path.states.resize(static_cast<Eigen::Index>(p.positions.size()), 2);
     for (std::size_t k = 0; k < p.positions.size(); ++k) {
-      e.path.states.row(static_cast<Eigen::Index>(k)) << p.positions[k][0], p.positions[k][1];
+      path.states.row(static_cast<Eigen::Index>(k)) << p.positions[k][0], p.positions[k][1];
+    }
+    const int nu = p.num_inputs;
+    path.inputs.resize(nu ? static_cast<Eigen::Index>(p.inputs.size()) / nu : 0, nu);
+    for (Eigen::Index k = 0; k < path.inputs.rows(); ++k) {
+      for (int i = 0; i < nu; ++i) path.inputs(k, i) = p.inputs[k * nu + i];
     }
     e.received_us = now_us;
     e.counted_lost = false;
@@ -68,8 +77,7 @@ class NeighbourTable {
       int id, std::int64_t t_us, NeighbourPrediction mode = NeighbourPrediction::kSharedPlan) const {
     const auto it = table_.find(id);
     if (it == table_.end()) return std::nullopt;
-    const Entry& e = it->second;
-    const Plan& path = e.path;
+    const Plan& path = it->second.shared.path;
     const double t = t_us * 1e-6;
     switch (mode) {
       case NeighbourPrediction::kSharedPlan:
@@ -97,7 +105,19 @@ class NeighbourTable {
   std::optional<std::int64_t> plan_time_us(int id) const {
     const auto it = table_.find(id);
     if (it == table_.end()) return std::nullopt;
-    return it->second.state_time_us;
+    return it->second.shared.state_time_us;
+  }
+  // What id last shared, or nullptr if it was never heard.
+  struct Shared {
+    std::int64_t state_time_us = 0;  // global µs, its plan start
+    Eigen::VectorXd state;           // its full state then, as sent
+    // Its planned positions (x, y) in global time, and its planned inputs
+    // (empty unless it shares them: fleet.mode neighbourhood).
+    Plan path;
+  };
+  const Shared* Latest(int id) const {
+    const auto it = table_.find(id);
+    return it == table_.end() ? nullptr : &it->second.shared;
   }
   std::int64_t age_us(int id, std::int64_t now_us) const {
     const auto it = table_.find(id);
@@ -112,8 +132,7 @@ class NeighbourTable {
 
  private:
   struct Entry {
-    std::int64_t state_time_us = 0;
-    Plan path;                     // planned positions (x, y) in global time
+    Shared shared;
     std::int64_t received_us = 0;  // global µs
     bool counted_lost = false;
   };

@@ -11,6 +11,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "common/models/actuators.h"
 #include "common/models/kind.h"
 #include "common/node/neighbours.h"
 #include "common/node/state_estimate.h"
@@ -120,7 +121,32 @@ struct NodeConfig {
   // T_SD of (81): the camera's delay bound (0 for a simulated vehicle, whose
   // exact state arrives directly).
   double sensor_delay_bound_s = 0.0;
+  // fleet.mode neighbourhood (the first approach (24)-(27)): each
+  // neighbour's vehicle (model, reference, edges, controller) in
+  // me.neighbours' order, for the joint problem the node solves; and this
+  // node's StatePlans carry its planned inputs (for ε (25) at its
+  // followers). Empty and false otherwise.
+  std::vector<FleetVehicle> neighbourhood;
+  bool share_inputs = false;
 };
+
+// The model a vehicle's controller and estimator use: nominal, with the
+// parameters of its nominal_params file in their place.
+template <class Model>
+Model NominalModel(const FleetVehicle& v) {
+  if constexpr (std::is_same_v<Model, WheeledModel>) {
+    return WheeledModel(WithIdentified(WheeledParams{}, v.nominal_params));
+  } else if constexpr (std::is_same_v<Model, HovercraftModel>) {
+    HovercraftParams p = WithIdentified(HovercraftParams{}, v.nominal_params);
+    if (v.fan_maps) {  // inputs in the fans' effective volts, to what they give
+      p.main_max_v = Actuators::kMainStepV;
+      p.tail_limit_v = Actuators::kTailStepV;
+    }
+    return HovercraftModel(p);
+  } else {
+    return Model();
+  }
+}
 
 // Calls f(std::type_identity<M>{}) with the model M the node of a kind runs:
 // wheeled and hovercraft their own; the angle-only hovercraft and the test

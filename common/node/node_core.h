@@ -25,6 +25,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <sstream>
@@ -34,6 +35,7 @@
 
 #include "common/link/envelope.h"
 #include "common/models/actuators.h"
+#include "common/node/neighbourhood.h"
 #include "common/node/neighbours.h"
 #include "common/node/node_config.h"
 #include "common/node/state_estimate.h"
@@ -90,25 +92,11 @@ struct NodeSummary {
   // (81): the scenario's σ, the (i−1)σ this node's window is shifted by (0
   // unless sigma_shift), and T_SD, for the σ the run measured.
   double sigma_s = 0.0, sigma_shift_s = 0.0, sensor_delay_bound_s = 0.0;
+  // fleet.mode neighbourhood: every ε_ij of (25) measured (one per
+  // neighbour and step) and how many of them met (27).
+  std::vector<double> epsilon;
+  std::int64_t check_27_held = 0;
 };
-
-// The model a vehicle's controller and estimator use: nominal, with the
-// parameters of its nominal_params file in their place.
-template <class Model>
-Model NominalModel(const FleetVehicle& v) {
-  if constexpr (std::is_same_v<Model, WheeledModel>) {
-    return WheeledModel(WithIdentified(WheeledParams{}, v.nominal_params));
-  } else if constexpr (std::is_same_v<Model, HovercraftModel>) {
-    HovercraftParams p = WithIdentified(HovercraftParams{}, v.nominal_params);
-    if (v.fan_maps) {  // inputs in the fans' effective volts, to what they give
-      p.main_max_v = Actuators::kMainStepV;
-      p.tail_limit_v = Actuators::kTailStepV;
-    }
-    return HovercraftModel(p);
-  } else {
-    return Model();
-  }
-}
 
 // How often a node checks its neighbours and measurement (Changes) between steps,
 // µs: a silent neighbour is LOST within 500 ms plus this.
@@ -173,6 +161,9 @@ class NodeCore {
       }
     }
     seen_.assign(me.neighbours.size(), NeighbourState::kUnknown);
+    if (!cfg_.neighbourhood.empty() && !me.schedule) {
+      joint_ = std::make_unique<NeighbourhoodSolver<Model>>(me, cfg_.neighbourhood);
+    }
     if (log_) {
       *log_ << kNodeLogHeader << '\n';
       log_->precision(9);
@@ -299,14 +290,19 @@ class NodeCore {
     // not (a fan on its bench is never seen): its state is only logged.
     if (!x && me_.schedule) x = State::Zero();
     if (!x) return std::nullopt;
-    if (estimator_.offset_free()) controller_.set_input_offset(estimator_.input_offset());
+    if (estimator_.offset_free()) {
+      controller_.set_input_offset(estimator_.input_offset());
+      if (joint_) joint_->set_input_offset(estimator_.input_offset());
+    }
     bool any_neighbour = me_.neighbours.empty();
     std::ostringstream ids, ages, states, plan_ages;
     neighbour_status_.clear();
+    active_.resize(me_.neighbours.size());
     for (std::size_t i = 0; i < me_.neighbours.size(); ++i) {
       const int id = me_.neighbours[i].neighbour;
       const NeighbourState st = table_.State(id, t_s);
       const bool active = st == NeighbourState::kFresh || st == NeighbourState::kStale;
+      active_[i] = active;
       if (i < ctx_.neighbour_active.size()) ctx_.neighbour_active[i] = active;
       any_neighbour = any_neighbour || active;
       const char* sep = i ? " " : "";
@@ -336,6 +332,13 @@ class NodeCore {
       ++summary_.stale_measurement_steps;
     } else if (solved) {
       solved(t_plan * 1e-6, *x, &step_);
+    } else if (joint_) {
+      mismatch_.clear();
+      joint_->Step(t_plan * 1e-6, *x, table_, active_, &step_, &mismatch_);
+      for (const MismatchSample& m : mismatch_) {
+        summary_.epsilon.push_back(m.epsilon);
+        summary_.check_27_held += m.held() ? 1 : 0;
+      }
     } else {
       controller_.Step(t_plan * 1e-6, *x, ctx_, &step_);  // reuses step_'s buffers
     }
@@ -372,6 +375,12 @@ class NodeCore {
     sp.solve_ms = static_cast<float>(r.solve.solve_time_s * 1e3);
     sp.iterations = static_cast<std::uint16_t>(r.solve.iterations);
     sp.status = static_cast<std::uint8_t>(r.solve.status);
+    if (cfg_.share_inputs) {  // the same samples as the Command's (before any fan map)
+      sp.num_inputs = Model::kNu;
+      for (int k = 0; k < samples; ++k) {
+        for (int i = 0; i < Model::kNu; ++i) sp.inputs.push_back(static_cast<float>(r.plan.inputs(k, i)));
+      }
+    }
     ++steps_;
     const std::int64_t compute_us = out.sent_us - t_s;
     summary_.solve_ms.push_back(solve_time_is_compute_ ? compute_us * 1e-3
@@ -544,6 +553,11 @@ class NodeCore {
   std::array<Actuators::Fan, 2> fans_{Actuators::MainFan(), Actuators::TailFan()};
   NeighbourTable table_;
   RhcController<Model> controller_;
+  // fleet.mode neighbourhood (a node with neighbours): the joint solve of
+  // its neighbourhood in place of controller_, and its ε this step.
+  std::unique_ptr<NeighbourhoodSolver<Model>> joint_;
+  std::vector<MismatchSample> mismatch_;
+  std::vector<bool> active_;  // per neighbour this step: FRESH or STALE
   StepResult step_;  // the last step's result; its plan and solution buffers are reused
   StateEstimator<Model> estimator_;
   StepContext ctx_;

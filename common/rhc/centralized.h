@@ -20,6 +20,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -71,8 +72,10 @@ class CentralizedController {
                                       "'s neighbour " + std::to_string(j) + " is not in the fleet");
         }
         const FormationEdgeConfig& f = cost.formation[e];
+        // The angle model's edges are (33)'s angle differences.
         edges.push_back({static_cast<int>(m), j, f.r_ij_m, f.stage_weight, f.terminal_weight,
-                         1 + cost.shift_stages, cost.formation_terminal_at_end});
+                         1 + cost.shift_stages, cost.formation_terminal_at_end,
+                         std::is_same_v<Model, AngleModel>});
         // The data-only terms' view of the neighbour: its last joint plan,
         // or where it is now before the first plan.
         const Slot* n = slots_[j].get();
@@ -95,6 +98,29 @@ class CentralizedController {
 
   int size() const { return static_cast<int>(slots_.size()); }
   const JointRhcProblem& problem() const { return *problem_; }
+  // Member m's nominal model (the one its part of the joint problem predicts with).
+  const Model& model(int m) const { return slots_[m]->param.model(); }
+  // Member m's learned input disturbance d (offset-free control): its part
+  // of the horizon is predicted with f(x, u + d), for models that take one.
+  template <class Input>
+  void SetInputOffset(int m, const Input& d) {
+    if constexpr (requires(Model mod, Param p) {
+                    mod.set_input_offset(d);
+                    p.set_model(mod);
+                  }) {
+      Model mod = slots_[m]->param.model();
+      mod.set_input_offset(d);
+      slots_[m]->param.set_model(mod);
+    }
+  }
+  // Every edge of member m on or off (off: a vehicle nobody hears; its own
+  // terms stay, decoupled from the rest).
+  void SetEdgesOf(int m, bool on) {
+    for (int k = 0; k < problem_->num_edges(); ++k) {
+      const JointEdge& e = problem_->edge(k);
+      if (e.i == m || e.j == m) problem_->set_edge_active(k, on);
+    }
+  }
 
   // One joint step from the vehicles' states at t_s (in member order) into
   // out (one StepResult per vehicle; each carries the joint solve's status,

@@ -42,6 +42,7 @@ JointRhcProblem::JointRhcProblem(std::vector<const RhcProblem*> members,
     edge_rows_.push_back(EdgeRows(e, num_stages_));
     num_residuals_ += edge_rows_.back();
   }
+  active_.assign(edges_.size(), 1);
 }
 
 void JointRhcProblem::TransposeTimes(const Eigen::MatrixXd& J, const Eigen::VectorXd& r,
@@ -120,12 +121,32 @@ void JointRhcProblem::Residuals(const Eigen::VectorXd& p, Eigen::VectorXd* r,
     row += n;
   }
   const int N = num_stages_;
-  for (const JointEdge& e : edges_) {
+  for (std::size_t k = 0; k < edges_.size(); ++k) {
+    const JointEdge& e = edges_[k];
+    if (!active_[k]) {  // zero rows, and zero Jacobian blocks (J keeps what it had)
+      const int n = edge_rows_[k];
+      r->segment(row, n).setZero();
+      if (jac) {
+        dr_dp->block(row, offsets_[e.i], n, size(e.i)).setZero();
+        dr_dp->block(row, offsets_[e.j], n, size(e.j)).setZero();
+      }
+      row += n;
+      continue;
+    }
     const TrajectorySamples& si = members_[e.i]->samples();
     const TrajectorySamples& sj = members_[e.j]->samples();
     const auto pair_row = [&](int ki, int kj, double scale) {
       const Eigen::VectorXd& xi = si.x[ki];
       const Eigen::VectorXd& xj = sj.x[kj];
+      if (e.difference) {
+        (*r)[row] = scale * (xi[pos_.x] - xj[pos_.x] + e.r_ij_m);
+        if (jac) {
+          dr_dp->block(row, offsets_[e.i], 1, size(e.i)) = scale * si.dx_dp[ki].row(pos_.x);
+          dr_dp->block(row, offsets_[e.j], 1, size(e.j)) = -scale * sj.dx_dp[kj].row(pos_.x);
+        }
+        ++row;
+        return;
+      }
       const Eigen::Vector2d d(xi[pos_.x] - xj[pos_.x], xi[pos_.y] - xj[pos_.y]);
       const double n = std::sqrt(d.squaredNorm() + eps_ * eps_);
       (*r)[row] = scale * (n - e.r_ij_m);

@@ -20,6 +20,10 @@ struct JointEdge {
   double stage_weight = 1.0, terminal_weight = 1.0;  // P and K of (57)
   int first_stage = 1;                               // (88)'s shifted window
   bool terminal_at_end = false;  // compare p_i(t+T) with p_j(t+T), not p_j(t)
+  // The angle example's (33) instead of a distance: the signed residual
+  // p_i − p_j + r_ij on the position's first coordinate (θ of the angle
+  // model), so that θ_i settles at θ_j − θ_ij.
+  bool difference = false;
 };
 
 class JointRhcProblem : public LeastSquaresNlp {
@@ -33,6 +37,12 @@ class JointRhcProblem : public LeastSquaresNlp {
   // Where member m's variables start in p, and how many it has.
   int offset(int m) const { return offsets_[m]; }
   int size(int m) const { return members_[m]->num_variables(); }
+  int num_edges() const { return static_cast<int>(edges_.size()); }
+  const JointEdge& edge(int k) const { return edges_[k]; }
+  // Edge k on or off: off, its rows are zero (the structure stays; a node of
+  // fleet.mode neighbourhood switches off the edges of a neighbour it does
+  // not hear).
+  void set_edge_active(int k, bool on) { active_[k] = on; }
 
   int num_variables() const override { return num_variables_; }
   int num_residuals() const override { return num_residuals_; }
@@ -54,6 +64,7 @@ class JointRhcProblem : public LeastSquaresNlp {
  private:
   std::vector<const RhcProblem*> members_;
   std::vector<JointEdge> edges_;
+  std::vector<char> active_;  // per edge
   PositionIndex pos_;
   double eps_;
   std::vector<int> offsets_;

@@ -115,6 +115,14 @@ void PutPayload(Writer& w, const Payload& payload) {
           w.Count(m.positions.size(), kMaxPlanSamples, "StatePlan.positions");
           for (const auto& p : m.positions) w.Number(p[0]), w.Number(p[1]);
           w.Number(m.solve_ms), w.Put(m.iterations), w.Put(m.status);
+          if (m.num_inputs > kMaxInputSize ||
+              (m.num_inputs == 0 ? !m.inputs.empty() : m.inputs.size() % m.num_inputs != 0)) {
+            throw std::invalid_argument("StatePlan needs 0..4 inputs per sample");
+          }
+          w.Put(m.num_inputs);
+          w.Count(m.num_inputs ? m.inputs.size() / m.num_inputs : 0, kMaxPlanSamples,
+                  "StatePlan.inputs");
+          for (float x : m.inputs) w.Number(x);
         } else if constexpr (std::is_same_v<T, Command>) {
           if (m.num_inputs < 1 || m.num_inputs > kMaxInputSize || m.inputs.size() % m.num_inputs) {
             throw std::invalid_argument("Command needs 1..4 inputs per sample");
@@ -197,6 +205,12 @@ std::optional<Payload> GetPayload(MessageType type, std::span<const std::uint8_t
       m.solve_ms = r.Number<float>();
       m.iterations = r.Get<std::uint16_t>();
       m.status = r.Get<std::uint8_t>();
+      m.num_inputs = r.Get<std::uint8_t>();
+      r.Require(m.num_inputs <= kMaxInputSize);
+      const std::size_t input_samples = r.Count(kMaxPlanSamples);
+      r.Require(m.num_inputs > 0 || input_samples == 0);
+      if (r.ok()) m.inputs.resize(input_samples * m.num_inputs);
+      for (float& x : m.inputs) x = r.Number<float>();
       out = std::move(m);
       break;
     }

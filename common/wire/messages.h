@@ -71,6 +71,12 @@ struct StatePlan {
   float solve_ms = 0.0f;
   std::uint16_t iterations = 0;
   std::uint8_t status = 0;
+  // The planned inputs, samples × num_inputs (row k held over
+  // [plan_start + k·dt, plan_start + (k+1)·dt)), ≤ kMaxPlanSamples samples;
+  // none (num_inputs 0) unless the neighbours estimate this vehicle's inputs
+  // (fleet.mode neighbourhood: the mismatch ε of (25) compares them).
+  std::uint8_t num_inputs = 0;  // 0..kMaxInputSize
+  std::vector<float> inputs;
   bool operator==(const StatePlan&) const = default;
 };
 // An input trajectory over global time for the radio to play out.

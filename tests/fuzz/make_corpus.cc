@@ -15,7 +15,8 @@ int main(int argc, char** argv) {
   }
   const std::filesystem::path dir = argv[1];
   std::filesystem::create_directories(dir);
-  StatePlan plan{3, 1000, {1, 2, 0.5}, 1000, 20000, {{0.1f, 0.2f}, {0.3f, 0.4f}}, 1.5f, 2, 1};
+  StatePlan plan{3,    1000, {1, 2, 0.5}, 1000, 20000, {{0.1f, 0.2f}, {0.3f, 0.4f}},
+                 1.5f, 2,    1,           2,    {0.5f, -0.5f, 0.25f, -0.25f}};
   Command cmd{3, 1000, 20000, 2, {1.0f, -1.0f, 2.0f, -2.0f}};
   const Payload all[] = {TimeBeacon{5},
                          TimeSyncRequest{6},
