@@ -2,7 +2,7 @@
 """Writes a scenario with a triangular lattice of N wheeled vehicles behind the
 leader to stdout (the compact form, docs/scenarios.md):
 
-  scripts/lattice_scenario.py N [--mode decentralized|centralized]
+  scripts/lattice_scenario.py N [--mode decentralized|neighbourhood|centralized]
                                 [--backend ipopt|dense_lm] [--duration S] > /tmp/lattice.yaml
   scripts/experiment /tmp/lattice.yaml --lockstep
 
@@ -40,7 +40,8 @@ def lattice(n):
 def main():
     ap = argparse.ArgumentParser(usage=__doc__)
     ap.add_argument("n", type=int)
-    ap.add_argument("--mode", choices=("decentralized", "centralized"), default="decentralized")
+    ap.add_argument("--mode", choices=("decentralized", "neighbourhood", "centralized"),
+                    default="decentralized")
     ap.add_argument("--backend", choices=("ipopt", "dense_lm"))
     ap.add_argument("--duration", type=float, default=30.0)
     args = ap.parse_args()

@@ -150,6 +150,11 @@ add_test(NAME experiments.centralized
          COMMAND /usr/bin/python3 ${drhc_experiments_test} centralized)
 set_tests_properties(experiments.centralized PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE
                      ENVIRONMENT "DRHC_BIN=${CMAKE_BINARY_DIR}/bin")
+add_test(NAME experiments.neighbourhood
+         COMMAND /usr/bin/python3 ${drhc_experiments_test} neighbourhood)
+set_tests_properties(experiments.neighbourhood PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE
+                     ENVIRONMENT "DRHC_BIN=${CMAKE_BINARY_DIR}/bin")
+
 add_test(NAME experiments.signed_processes
          COMMAND /usr/bin/python3 ${drhc_experiments_test} signed)
 set_tests_properties(experiments.signed_processes PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE

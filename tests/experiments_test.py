@@ -19,6 +19,11 @@
                                       bounds, with a closed-loop cost each; a
                                       short centralized process run steps
                                       every vehicle from one process
+  experiments_test.py neighbourhood   fleet.mode neighbourhood (the first
+                                      approach): the angle example and the
+                                      triangle hold, ε (25) and (27) are
+                                      reported, plans carry inputs; a short
+                                      process run measures ε too
   experiments_test.py leader_clock    a process run with clock: leader: no
                                       clock_master, the leader's node serves
                                       time, every node syncs to it and steps
@@ -661,6 +666,10 @@ def test_centralized(tmp):
         if not cost or not cost["total"] > 0 or set(cost["by_vehicle"]) != {"1", "2", "3"}:
             fail(f"wheeled_formation_3 {mode}: closed_loop_cost {cost}")
         costs[mode] = cost["total"]
+    # The second approach's StatePlans carry no inputs: 521 bytes each.
+    sent = node_summary(tmp / "decentralized", 1)["plans_sent"]
+    if sent["datagrams"] < 290 or sent["bytes"] != 521 * sent["datagrams"]:
+        fail(f"wheeled_formation_3 decentralized: node 1 sent {sent}")
     # The centralized run shares no plans: it has no StatePlans to count.
     if m["packets"]["sent"] != 0:
         fail(f"centralized run sent {m['packets']['sent']} StatePlans")
@@ -678,6 +687,59 @@ def test_centralized(tmp):
         if m["nodes"][f"node_{v}"]["steps"] < 50:
             fail(f"centralized processes: vehicle {v} made {m['nodes'][f'node_{v}']['steps']} steps in 6 s")
     check_on_time("centralized processes", m)
+
+
+def node_summary(run_dir, v):
+    return json.loads((run_dir / f"node_{v}.summary.json").read_text())
+
+
+def test_neighbourhood(tmp):
+    """fleet.mode neighbourhood, the first DRHC approach (24)-(27): the angle
+    example and wheeled_formation_3 hold, each follower reports ε (25) and
+    the check (27), and its StatePlans carry its inputs (921 bytes, not 521)."""
+    out = tmp / "angle"
+    rc, m = run(["angle_regulation", "--lockstep", "--set", "fleet.mode=neighbourhood"], out)
+    if rc != 0 or m is None or m["fleet_mode"] != "neighbourhood":
+        fail(f"angle_regulation neighbourhood: launcher exited {rc}, metrics {m and m['fleet_mode']}")
+    check_bounds("angle_regulation neighbourhood", [m], BOUNDS["angle_regulation"])
+    mm = node_summary(out, 2)["mismatch_25"]
+    # H2's estimate of H1 matches H1's own plan once both settle.
+    if not mm or mm["samples"] < 90 or not mm["epsilon"]["p50"] <= 1e-3:
+        fail(f"angle_regulation neighbourhood: node 2 mismatch_25 {mm}")
+    if node_summary(out, 1)["mismatch_25"] is not None:
+        fail("angle_regulation neighbourhood: the leader estimates nobody, yet reports ε")
+    # The literal approach on the triangle: it holds, but looser than the
+    # second approach (docs/approaches.md); with the prior on the shared
+    # plans within the formation bound.
+    for label, extra, edge_bound in (("literal", [], 0.05),
+                                     ("prior", ["--set", "fleet.rhc.neighbourhood_prior_weight=10"], 0.02)):
+        out = tmp / f"triangle_{label}"
+        rc, m = run(["wheeled_formation_3", "--lockstep", "--set", "mode=neighbourhood"] + extra, out)
+        if rc != 0 or m is None:
+            fail(f"wheeled_formation_3 neighbourhood {label}: launcher exited {rc}")
+        check_bounds(f"wheeled_formation_3 neighbourhood {label}", [m],
+                     [("formation_edges.*.final_m", "<=", edge_bound)])
+        if not m["closed_loop_cost"] or not 0 < m["closed_loop_cost"]["total"] < 2.0:
+            fail(f"wheeled_formation_3 neighbourhood {label}: closed_loop_cost {m['closed_loop_cost']}")
+        for v, neighbours in ((2, 1), (3, 2)):
+            s = node_summary(out, v)
+            mm = s["mismatch_25"]
+            if not mm or mm["samples"] < 290 * neighbours or mm["check_27_held_fraction"] < 0.9:
+                fail(f"wheeled_formation_3 neighbourhood {label}: node {v} mismatch_25 {mm}")
+        for v in (1, 2):  # the nodes whose plans others use
+            sent = node_summary(out, v)["plans_sent"]
+            if sent["datagrams"] < 290 or sent["bytes"] != 921 * sent["datagrams"]:
+                fail(f"wheeled_formation_3 neighbourhood {label}: node {v} sent {sent}")
+    # Real processes: the inputs cross the wire and ε is measured there too.
+    out = tmp / "processes"
+    rc, m = run(["wheeled_formation_3", "--set", "mode=neighbourhood", "--duration", "6",
+                 "--port-base", "auto"], out, timeout=120)
+    if rc != 0 or m is None or any(m["exit_codes"].values()):
+        fail(f"neighbourhood processes: launcher exited {rc}, exit codes {m and m['exit_codes']}")
+    check_on_time("neighbourhood processes", m)
+    mm = node_summary(out, 3)["mismatch_25"]
+    if not mm or mm["samples"] < 80:
+        fail(f"neighbourhood processes: node 3 mismatch_25 {mm}")
 
 
 def test_obstacle_ring(tmp):
@@ -737,6 +799,8 @@ def main():
             test_centralized(tmp)
         elif sys.argv[1] == "obstacle_ring":
             test_obstacle_ring(tmp)
+        elif sys.argv[1] == "neighbourhood":
+            test_neighbourhood(tmp)
         else:
             print(__doc__)
             return 2

@@ -74,6 +74,21 @@ TEST(WireTest, EveryMessageTypeRoundTrips) {
   }
 }
 
+TEST(WireTest, DatagramSizeIsTheEncodedSize) {
+  Encoder enc(7, 1000);
+  for (const Payload& p : OneOfEach()) EXPECT_EQ(DatagramSize(p), enc.Encode(p, 1'000'000).size());
+  // A wheeled StatePlan of 51 positions: 521 bytes, and 921 with its 50
+  // samples of 2 inputs (fleet.mode neighbourhood; docs/approaches.md).
+  StatePlan plan;
+  plan.state.assign(5, 0.0);
+  plan.plan_dt_us = 20'000;
+  plan.positions.assign(51, {0.0f, 0.0f});
+  EXPECT_EQ(DatagramSize(plan), 521u);
+  plan.num_inputs = 2;
+  plan.inputs.assign(100, 0.0f);
+  EXPECT_EQ(DatagramSize(plan), 921u);
+}
+
 TEST(WireTest, SendTimesBeforeTheExperimentsZeroAreAccepted) {
   // clock_master --zero-in makes global time negative for a while: replies
   // and plans sent then must get through; absurd stamps must not.

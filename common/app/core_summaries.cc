@@ -36,6 +36,7 @@ nlohmann::json SigmaJson(const NodeSummary& s) {
 nlohmann::json MismatchJson(const NodeSummary& s) {
   if (s.epsilon.empty()) return nullptr;
   return {{"epsilon", Spread(s.epsilon)},
+          {"epsilon_positions", Spread(s.epsilon_positions)},
           {"samples", s.epsilon.size()},
           {"check_27_held", s.check_27_held},
           {"check_27_held_fraction", static_cast<double>(s.check_27_held) / s.epsilon.size()}};
@@ -59,6 +60,7 @@ nlohmann::json NodeSummaryJson(const NodeSummary& s, const wire::DecodeStats& da
           {"plan_age_at_use_ms", Spread(s.plan_age_at_use_ms)},
           {"sigma_81", SigmaJson(s)},
           {"mismatch_25", MismatchJson(s)},
+          {"plans_sent", {{"datagrams", s.plans_sent}, {"bytes", s.plan_bytes_sent}}},
           {"datagrams", DatagramsJson(datagrams)}};
 }
 

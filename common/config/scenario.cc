@@ -477,6 +477,8 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
     rhc.separation_slots =
         static_cast<int>(r.Integer("separation_slots", rhc.separation_slots, 1, 64));
     rhc.leader_governor_m = r.Number("leader_governor_m", rhc.leader_governor_m, 0.0, 10.0);
+    rhc.neighbourhood_prior_weight =
+        r.Number("neighbourhood_prior_weight", rhc.neighbourhood_prior_weight, 0.0, 1e6);
   }
   if (!sigma_given) {
     s.rhc.sigma_s = kSigmaZetaEstimateS + kSigmaPhiEstimateS + s.testbed.vision.camera.delay_max_s;
@@ -609,6 +611,10 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
                    {"neighbourhood", FleetMode::kNeighbourhood},
                    {"centralized", FleetMode::kCentralized}});
   if (s.mode == FleetMode::kNeighbourhood) ValidateNeighbourhoods(fleet, s);
+  if (s.mode != FleetMode::kNeighbourhood && s.rhc.neighbourhood_prior_weight > 0) {
+    fleet["rhc"].Fail("neighbourhood_prior_weight",
+                      "is for fleet.mode neighbourhood (this fleet is " + ToString(s.mode) + ")");
+  }
   if (s.mode == FleetMode::kCentralized) {
     for (const FleetVehicle& v : s.vehicles) {
       if (v.role == Role::kOpenLoop) {

@@ -48,6 +48,7 @@ namespace drhc {
 struct MismatchSample {
   int neighbour = 0;
   double epsilon = 0.0, bound = 0.0;
+  double epsilon_positions = 0.0;  // ε's state part, ∫ 2‖p_{j,j} − p_{j,i}‖² (m² s)
   bool held() const { return epsilon <= bound; }
 };
 
@@ -61,7 +62,14 @@ class NeighbourhoodSolver {
   // me and its neighbours (NodeConfig::neighbourhood, in me.neighbours'
   // order). Throws std::invalid_argument if they cannot share a joint
   // problem (LoadScenario refuses those scenarios first).
-  NeighbourhoodSolver(const FleetVehicle& me, const std::vector<FleetVehicle>& neighbours) {
+  // prior_weight > 0 (beyond the thesis; RhcSettings::neighbourhood_prior_weight):
+  // each neighbour without a reference of its own (a follower) also tracks
+  // its last shared plan's positions with this weight (m⁻², stage and
+  // terminal), so that its estimate carries what its plan knows of vehicles
+  // beyond this neighbourhood.
+  NeighbourhoodSolver(const FleetVehicle& me, const std::vector<FleetVehicle>& neighbours,
+                      double prior_weight = 0.0)
+      : prior_weight_(prior_weight) {
     if (neighbours.size() != me.neighbours.size()) {
       throw std::invalid_argument("neighbourhood of vehicle " + std::to_string(me.id) + ": " +
                                   std::to_string(neighbours.size()) + " vehicles for " +
@@ -70,8 +78,8 @@ class NeighbourhoodSolver {
     ids_.push_back(me.id);
     for (const FleetVehicle& v : neighbours) ids_.push_back(v.id);
     std::vector<CentralizedMember<Model>> members;
-    members.push_back(Member(me));
-    for (const FleetVehicle& v : neighbours) members.push_back(Member(v));
+    members.push_back(Member(me, false));
+    for (const FleetVehicle& v : neighbours) members.push_back(Member(v, true));
     // The joint solve takes this node's solver settings (member 0's) but
     // always Gauss-Newton's Hessian: one from gradient differences costs a
     // gradient per variable of the whole neighbourhood (24 for three
@@ -93,6 +101,7 @@ class NeighbourhoodSolver {
             const std::vector<bool>& active, StepResult* out,
             std::vector<MismatchSample>* mismatch) {
     states_[0] = x;
+    table_ = &table;
     for (std::size_t m = 1; m < ids_.size(); ++m) {
       const NeighbourTable::Shared* s = table.Latest(ids_[m]);
       const bool heard = m - 1 < active.size() && active[m - 1] && s &&
@@ -127,9 +136,26 @@ class NeighbourhoodSolver {
   // A member of the joint problem: the vehicle's own controller, with only
   // the edges between members (and, for the angle example, (33)'s tracking
   // of the neighbour's angle as an edge).
-  CentralizedMember<Model> Member(const FleetVehicle& v) {
+  CentralizedMember<Model> Member(const FleetVehicle& v, bool neighbour) {
     CentralizedMember<Model> m{NominalModel<Model>(v), v.controller, {}, {}, 1.0};
-    if (v.reference) {
+    const bool prior = neighbour && !v.reference && prior_weight_ > 0 &&
+                       !std::is_same_v<Model, AngleModel>;
+    if (prior) {  // its shared plan's positions as its reference (its own node's view of it)
+      const int index = MemberOf(v.id);
+      m.reference = PositionStateReference(
+          [this, id = v.id, index](double t) -> Eigen::Vector2d {
+            if (table_) {
+              if (const auto p = table_->PositionAt(id, std::llround(t * 1e6))) return *p;
+            }
+            return Eigen::Vector2d(states_[index][kPos.x], states_[index][kPos.y]);
+          },
+          Model::kNx, kPos.x, kPos.y);
+      Eigen::VectorXd q = Eigen::VectorXd::Zero(Model::kNx);
+      q[kPos.x] = q[kPos.y] = prior_weight_;
+      m.controller.cost.tracking_q = q;
+      m.controller.cost.tracking_r = q;
+      references_.push_back({});  // (27) measures no reference error for it
+    } else if (v.reference) {
       m.reference = PositionStateReference(MakeReference(*v.reference), Model::kNx, kPos.x, kPos.y);
       references_.push_back(m.reference);
     } else {
@@ -199,14 +225,14 @@ class NeighbourhoodSolver {
       return;
     }
     const Eigen::Index n = std::min({est.inputs.rows(), own.inputs.rows(), own.states.rows()});
-    double eps = 0.0;
+    double positions = 0.0, inputs = 0.0;
     for (Eigen::Index k = 0; k < n; ++k) {
-      const double dp = PositionError2(own.states(k, 0), own.states(k, 1), est.states(k, kPos.x),
-                                       est.states(k, kPos.y));
-      const double du = (own.inputs.row(k) - est.inputs.row(k)).squaredNorm();
-      eps += est.dt_s * (2.0 * dp + du);
+      positions += est.dt_s * 2.0 *
+                   PositionError2(own.states(k, 0), own.states(k, 1), est.states(k, kPos.x),
+                                  est.states(k, kPos.y));
+      inputs += est.dt_s * (own.inputs.row(k) - est.inputs.row(k)).squaredNorm();
     }
-    out->push_back({ids_[m], eps, bounds_[m]});
+    out->push_back({ids_[m], positions + inputs, bounds_[m], positions});
   }
 
   // ‖a − b‖² of two positions (the angle model's "position" is (θ, θ): once).
@@ -241,6 +267,8 @@ class NeighbourhoodSolver {
     return own_error(0) + own_error(m) + pair + u_own + u_est;
   }
 
+  double prior_weight_ = 0.0;
+  const NeighbourTable* table_ = nullptr;  // the current step's (the priors read it)
   std::vector<int> ids_;  // member m's vehicle id; 0 is this node's
   std::vector<std::function<ReferenceState(double)>> references_;  // per member, empty for none
   std::vector<std::vector<FormationEdge>> edges_;  // per member, the edges kept

@@ -103,6 +103,12 @@ struct RhcSettings {
   // behind and runs at full speed once it holds; its followers then share
   // their plans with it.
   double leader_governor_m = 0.0;
+  // Beyond the thesis, fleet.mode neighbourhood only (0: off, the first
+  // approach as written): each neighbour that is a follower also tracks its
+  // last shared plan's positions with this weight (m⁻²) in the node's joint
+  // problem (NeighbourhoodSolver), so that what the neighbour knows of
+  // vehicles beyond this node's neighbourhood reaches its estimate.
+  double neighbourhood_prior_weight = 0.0;
 };
 
 struct NodeConfig {

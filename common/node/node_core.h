@@ -40,6 +40,7 @@
 #include "common/node/node_config.h"
 #include "common/node/state_estimate.h"
 #include "common/util/percentile.h"
+#include "common/wire/codec.h"
 #include "common/wire/messages.h"
 
 namespace drhc {
@@ -94,8 +95,11 @@ struct NodeSummary {
   double sigma_s = 0.0, sigma_shift_s = 0.0, sensor_delay_bound_s = 0.0;
   // fleet.mode neighbourhood: every ε_ij of (25) measured (one per
   // neighbour and step) and how many of them met (27).
-  std::vector<double> epsilon;
+  std::vector<double> epsilon, epsilon_positions;  // the latter ε's state part
   std::int64_t check_27_held = 0;
+  // StatePlans this node sent to other nodes (not the viewer), and their
+  // bytes as unsigned datagrams (wire::DatagramSize).
+  std::int64_t plans_sent = 0, plan_bytes_sent = 0;
 };
 
 // How often a node checks its neighbours and measurement (Changes) between steps,
@@ -162,7 +166,8 @@ class NodeCore {
     }
     seen_.assign(me.neighbours.size(), NeighbourState::kUnknown);
     if (!cfg_.neighbourhood.empty() && !me.schedule) {
-      joint_ = std::make_unique<NeighbourhoodSolver<Model>>(me, cfg_.neighbourhood);
+      joint_ = std::make_unique<NeighbourhoodSolver<Model>>(me, cfg_.neighbourhood,
+                                                            cfg_.rhc.neighbourhood_prior_weight);
     }
     if (log_) {
       *log_ << kNodeLogHeader << '\n';
@@ -337,6 +342,7 @@ class NodeCore {
       joint_->Step(t_plan * 1e-6, *x, table_, active_, &step_, &mismatch_);
       for (const MismatchSample& m : mismatch_) {
         summary_.epsilon.push_back(m.epsilon);
+        summary_.epsilon_positions.push_back(m.epsilon_positions);
         summary_.check_27_held += m.held() ? 1 : 0;
       }
     } else {
@@ -396,6 +402,11 @@ class NodeCore {
       WriteRow(t_s, t_plan, *x, r, compute_us, ids.str(), ages.str(), states.str(), plan_ages.str());
     }
     if (plan_log_ && out.share_plan) WritePlanRow(t_s, sp);
+    if (out.share_plan && !cfg_.plan_recipients.empty()) {
+      const auto n = static_cast<std::int64_t>(cfg_.plan_recipients.size());
+      summary_.plans_sent += n;
+      summary_.plan_bytes_sent += n * static_cast<std::int64_t>(wire::DatagramSize(sp));
+    }
     if (cfg_.to_viewer) out.status = Status(t_s, r, compute_us);
     max_delay_since_step_us_ = -1;
     return out;

@@ -357,6 +357,13 @@ Key LoadKeyFile(const std::string& path) {
   return key;
 }
 
+std::size_t DatagramSize(const Payload& payload) {
+  std::vector<std::uint8_t> bytes;
+  Writer w(&bytes);
+  PutPayload(w, payload);
+  return kHeaderSize + bytes.size() + kCrcSize;
+}
+
 bool TimesPlausible(const Payload& payload, std::int64_t send_time_us) {
   const auto near = [&](std::int64_t t) {
     return t >= send_time_us - kMaxStampSkewUs && t <= send_time_us + kMaxStampSkewUs;

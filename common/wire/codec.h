@@ -57,6 +57,9 @@ inline constexpr std::int64_t kMaxSendTimeUs = 100LL * 365 * 24 * 3600 * 1'000'0
 inline constexpr std::int64_t kMaxStampSkewUs = 60'000'000;
 // Whether payload's times are plausible for a datagram stamped send_time_us.
 bool TimesPlausible(const Payload& payload, std::int64_t send_time_us);
+// The bytes of payload's unsigned datagram (header, payload, CRC): what a
+// run's traffic is counted in where nothing is encoded (lockstep).
+std::size_t DatagramSize(const Payload& payload);
 
 using Key = std::array<std::uint8_t, 32>;
 // The sender field of a datagram's header as it stands, unchecked (what a
