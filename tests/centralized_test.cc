@@ -81,14 +81,16 @@ TEST(CentralizedTest, JointJacobianMatchesFiniteDifferences) {
   Eigen::MatrixXd J;
   joint.Residuals(p, &r, &J);
   ASSERT_EQ(r.size(), joint.num_residuals());
-  const Eigen::MatrixXd numeric = NumericJacobian(
-      [&](const Eigen::VectorXd& q) {
-        Eigen::VectorXd out;
-        joint.Residuals(q, &out, nullptr);
-        return out;
-      },
-      p);
-  EXPECT_LT(RelativeError(J, numeric), 1e-5);
+  const auto numeric = [&] {  // central differences of the residuals at p
+    return NumericJacobian(
+        [&](const Eigen::VectorXd& q) {
+          Eigen::VectorXd out;
+          joint.Residuals(q, &out, nullptr);
+          return out;
+        },
+        p);
+  };
+  EXPECT_LT(RelativeError(J, numeric()), 1e-5);
   // The block normal matrix is the dense JᵀJ.
   Eigen::MatrixXd blocks;
   joint.NormalMatrix(J, &blocks);
@@ -116,14 +118,7 @@ TEST(CentralizedTest, JointJacobianMatchesFiniteDifferences) {
   EXPECT_EQ(J.middleRows(start, rows0).norm(), 0.0);
   EXPECT_EQ((r_off - r).head(start).norm(), 0.0);
   EXPECT_EQ((r_off - r).tail(r.size() - start - rows0).norm(), 0.0);
-  const Eigen::MatrixXd numeric_off = NumericJacobian(
-      [&](const Eigen::VectorXd& q) {
-        Eigen::VectorXd out;
-        joint.Residuals(q, &out, nullptr);
-        return out;
-      },
-      p);
-  EXPECT_LT(RelativeError(J, numeric_off), 1e-5);
+  EXPECT_LT(RelativeError(J, numeric()), 1e-5);
 }
 
 TEST(CentralizedTest, JointCostIsTheSumOfTheVehiclesCosts) {
