@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -31,8 +32,11 @@ radio_bridge:
   channels: [{id: 1, neutral_v: [0, 0]}]
 )";
 
+// CTest runs each test case as its own process, several at once: the
+// process id keeps their files apart.
 std::string Write(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / ("drhc_config_" + name + ".yaml");
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("drhc_config_" + std::to_string(getpid()) + "_" + name + ".yaml");
   std::ofstream(path) << text;
   return path.string();
 }

@@ -83,7 +83,8 @@ class NeighbourhoodSolver {
     // The joint solve takes this node's solver settings (member 0's) but
     // always Gauss-Newton's Hessian: one from gradient differences costs a
     // gradient per variable of the whole neighbourhood (24 for three
-    // wheeled members: 6 ms an iteration in a node process, against 0.8).
+    // wheeled members: 6 ms an iteration in a node process, against
+    // 0.4-0.7 ms).
     members[0].controller.solver.hessian = HessianMode::kGaussNewton;
     controller_ = std::make_unique<CentralizedController<Model>>(std::move(members));
     states_.assign(ids_.size(), State::Zero());
