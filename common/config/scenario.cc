@@ -264,10 +264,19 @@ std::vector<FaultEvent> LoadFaults(const ConfigNode& fs, const Scenario& s) {
 
 namespace {
 
+// Why vehicle v cannot be a member of a joint problem (the centralized one,
+// or a neighbourhood node's), or empty.
+std::string NotAJointMember(const FleetVehicle& v) {
+  const std::string who = "vehicle " + std::to_string(v.id);
+  if (v.role == Role::kOpenLoop) return who + " is open_loop (it has no place in a joint solve)";
+  if (v.fan_maps) return who + " has actuator_model: fan_maps (only a node's own controller maps its fans)";
+  return "";
+}
+
 // fleet.mode neighbourhood: each node's joint problem holds its own and its
-// neighbours' shooting problems, so they share a model and none is open loop;
-// the parts of the second approach that read other vehicles' plans as data
-// (separation from everyone, the leader's governor, the (88) shift, fan maps)
+// neighbours' shooting problems, so they share a model and each can be a
+// member; the parts of the second approach that read other vehicles' plans
+// as data (separation from everyone, the leader's governor, the (88) shift)
 // are not built for it.
 void ValidateNeighbourhoods(const ConfigNode& fleet, const Scenario& s) {
   const auto refuse = [&](const std::string& what) {
@@ -279,14 +288,11 @@ void ValidateNeighbourhoods(const ConfigNode& fleet, const Scenario& s) {
     refuse("rhc.prediction is sigma_shift (each node's window would differ from its estimates')");
   }
   for (const FleetVehicle& v : s.vehicles) {
-    if (v.fan_maps) refuse("vehicle " + std::to_string(v.id) + " has actuator_model: fan_maps");
+    if (v.fan_maps) refuse(NotAJointMember(v));
     for (const FormationEdge& e : v.neighbours) {
       const FleetVehicle* n = s.Find(e.neighbour);
       if (!n) continue;  // reported by the graph check
-      if (n->role == Role::kOpenLoop) {
-        refuse("vehicle " + std::to_string(v.id) + "'s neighbour " + std::to_string(n->id) +
-               " is open_loop (it has no place in a joint solve)");
-      }
+      if (const std::string why = NotAJointMember(*n); !why.empty()) refuse(why);
       if (n->model != v.model) {
         refuse("vehicle " + std::to_string(v.id) + " (" + ToString(v.model) + ") and its neighbour " +
                std::to_string(n->id) + " (" + ToString(n->model) + ") differ in model");
@@ -617,13 +623,8 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
   }
   if (s.mode == FleetMode::kCentralized) {
     for (const FleetVehicle& v : s.vehicles) {
-      if (v.role == Role::kOpenLoop) {
-        fleet.Fail("mode", "centralized, but vehicle " + std::to_string(v.id) +
-                               " is open_loop (it has no place in a joint solve)");
-      }
-      if (v.fan_maps) {
-        fleet.Fail("mode", "centralized, but vehicle " + std::to_string(v.id) +
-                               " has actuator_model: fan_maps (only nodes map their fans)");
+      if (const std::string why = NotAJointMember(v); !why.empty()) {
+        fleet.Fail("mode", "centralized, but " + why);
       }
       if (v.model != s.vehicles.front().model ||
           (v.model != ModelKind::kWheeled && v.model != ModelKind::kHovercraft)) {

@@ -88,8 +88,7 @@ class NeighbourhoodSolver {
     members[0].controller.solver.hessian = HessianMode::kGaussNewton;
     controller_ = std::make_unique<CentralizedController<Model>>(std::move(members));
     states_.assign(ids_.size(), State::Zero());
-    heard_.assign(ids_.size(), -1);  // unknown: the first step sets every member's edges
-    estimates_.resize(ids_.size());
+    heard_.assign(ids_.size(), 1);  // the problem starts with every edge on
     bounds_.assign(ids_.size(), 0.0);
   }
 
@@ -97,7 +96,7 @@ class NeighbourhoodSolver {
   // from the table (active[k]: neighbour k is FRESH or STALE; a neighbour not
   // heard has its edges switched off), the joint solve, this vehicle's
   // result into *out. The ε of the previous step's estimates are appended to
-  // *mismatch.
+  // *mismatch (not null).
   void Step(double t_plan_s, const State& x, const NeighbourTable& table,
             const std::vector<bool>& active, StepResult* out,
             std::vector<MismatchSample>* mismatch) {
@@ -110,18 +109,17 @@ class NeighbourhoodSolver {
       if (heard) {
         MeasureMismatch(static_cast<int>(m), *s, mismatch);
         states_[m] = PredictedState(m, *s, t_plan_s);
-      } else if (!estimates_[m].empty()) {  // our own estimate of it, as a guess
-        states_[m] = estimates_[m].StateAt(t_plan_s);
+      } else if (!estimate(static_cast<int>(m)).empty()) {  // our own estimate of it, as a guess
+        states_[m] = estimate(static_cast<int>(m)).StateAt(t_plan_s);
       }
       if (heard_[m] != heard) controller_->SetEdgesOf(static_cast<int>(m), heard);
       heard_[m] = heard;
     }
     controller_->Step(t_plan_s, states_, &results_);
     *out = results_[0];
+    // (27)'s right side at the start of each new estimate x_{j,i}, u_{j,i}.
     for (std::size_t m = 1; m < ids_.size(); ++m) {
-      // The estimate x_{j,i}, u_{j,i} and (27)'s right side at its start.
-      estimates_[m] = results_[m].plan;
-      bounds_[m] = heard_[m] == 1 ? Bound(static_cast<int>(m), t_plan_s) : 0.0;
+      bounds_[m] = heard_[m] ? Bound(static_cast<int>(m)) : 0.0;
     }
   }
 
@@ -130,8 +128,12 @@ class NeighbourhoodSolver {
   void set_input_offset(const Input& d) { controller_->SetInputOffset(0, d); }
 
   int size() const { return static_cast<int>(ids_.size()); }
-  // The last step's estimate of member m's plan (m ≥ 1: a neighbour).
-  const Plan& estimate(int m) const { return estimates_[m]; }
+  // The last step's estimate of member m's plan (m ≥ 1: a neighbour;
+  // empty before the first step).
+  const Plan& estimate(int m) const {
+    static const Plan kNone;
+    return m < static_cast<int>(results_.size()) ? results_[m].plan : kNone;
+  }
 
  private:
   // A member of the joint problem: the vehicle's own controller, with only
@@ -144,10 +146,8 @@ class NeighbourhoodSolver {
     if (prior) {  // its shared plan's positions as its reference (its own node's view of it)
       const int index = MemberOf(v.id);
       m.reference = PositionStateReference(
-          [this, id = v.id, index](double t) -> Eigen::Vector2d {
-            if (table_) {
-              if (const auto p = table_->PositionAt(id, std::llround(t * 1e6))) return *p;
-            }
+          [this, id = v.id, index](double t) -> Eigen::Vector2d {  // only ever within Step
+            if (const auto p = table_->PositionAt(id, std::llround(t * 1e6))) return *p;
             return Eigen::Vector2d(states_[index][kPos.x], states_[index][kPos.y]);
           },
           Model::kNx, kPos.x, kPos.y);
@@ -164,7 +164,6 @@ class NeighbourhoodSolver {
     }
     CostConfig& cost = m.controller.cost;
     std::vector<FormationEdgeConfig> kept;
-    std::vector<FormationEdge> kept_edges;
     const bool angle = std::is_same_v<Model, AngleModel>;
     for (std::size_t e = 0; e < v.neighbours.size(); ++e) {
       const int j = MemberOf(v.neighbours[e].neighbour);
@@ -176,7 +175,6 @@ class NeighbourhoodSolver {
       } else {
         kept.push_back(cost.formation.at(e));
       }
-      kept_edges.push_back(v.neighbours[e]);
       m.neighbours.push_back(j);
     }
     if (angle && !v.reference) {
@@ -185,7 +183,6 @@ class NeighbourhoodSolver {
       cost.formation_terminal_at_end = true;  // as the node's reference: θ_j at t + T
     }
     cost.formation = std::move(kept);
-    edges_.push_back(std::move(kept_edges));
     return m;
   }
 
@@ -219,9 +216,9 @@ class NeighbourhoodSolver {
   // that plan starts where the estimate does.
   void MeasureMismatch(int m, const NeighbourTable::Shared& s,
                        std::vector<MismatchSample>* out) const {
-    const Plan& est = estimates_[m];
+    const Plan& est = estimate(m);
     const Plan& own = s.path;
-    if (!out || est.empty() || own.inputs.cols() != Model::kNu ||
+    if (est.empty() || own.inputs.cols() != Model::kNu ||
         std::abs(own.start_time_s - est.start_time_s) > 1e-6) {
       return;
     }
@@ -242,26 +239,23 @@ class NeighbourhoodSolver {
     return (ax - bx) * (ax - bx) + (ay - by) * (ay - by);
   }
 
-  // (27)'s right side for member m at t (the start of its estimate).
-  double Bound(int m, double t) const {
+  // (27)'s right side for member m's new estimate, at its start: the
+  // errors from the references, the edges' from this vehicle to m, and both
+  // first inputs.
+  double Bound(int m) const {
+    const double t = results_[0].plan.start_time_s;
     const auto own_error = [&](int v) {
       if (!references_[v]) return 0.0;
       const Eigen::VectorXd ref = references_[v](t);
       return PositionError2(states_[v][kPos.x], states_[v][kPos.y], ref[kPos.x], ref[kPos.y]);
     };
     double pair = 0.0;
-    for (const FormationEdge& e : edges_[0]) {
-      if (e.neighbour != ids_[m]) continue;
-      const State& xi = states_[0];
-      const State& xj = states_[m];
-      if constexpr (std::is_same_v<Model, AngleModel>) {
-        const double d = xi[kPos.x] - xj[kPos.x] + e.r_ij_m;
-        pair += d * d;
-      } else {
-        const double d =
-            std::hypot(xi[kPos.x] - xj[kPos.x], xi[kPos.y] - xj[kPos.y]) - e.r_ij_m;
-        pair += d * d;
-      }
+    const JointRhcProblem& joint = controller_->problem();
+    for (int k = 0; k < joint.num_edges(); ++k) {
+      const JointEdge& e = joint.edge(k);
+      if (e.i != 0 || e.j != m) continue;
+      const double d = JointRhcProblem::EdgeError(e, states_[0], states_[m], kPos, 0.0);
+      pair += d * d;
     }
     const double u_own = results_[0].plan.inputs.row(0).squaredNorm();
     const double u_est = results_[m].plan.inputs.row(0).squaredNorm();
@@ -272,13 +266,13 @@ class NeighbourhoodSolver {
   const NeighbourTable* table_ = nullptr;  // the current step's (the priors read it)
   std::vector<int> ids_;  // member m's vehicle id; 0 is this node's
   std::vector<std::function<ReferenceState(double)>> references_;  // per member, empty for none
-  std::vector<std::vector<FormationEdge>> edges_;  // per member, the edges kept
   std::unique_ptr<CentralizedController<Model>> controller_;
   std::vector<State> states_;
-  std::vector<signed char> heard_;  // per member: its edges are on (1), off (0), unset (-1)
+  std::vector<char> heard_;  // per member: its edges are on
+  // The last joint step's results: this vehicle's, and the estimates
+  // x_{j,i}, u_{j,i} of its neighbours (read before the next step replaces them).
   std::vector<StepResult> results_;
-  std::vector<Plan> estimates_;  // the last step's x_{j,i}, u_{j,i}
-  std::vector<double> bounds_;   // (27)'s right side for each estimate
+  std::vector<double> bounds_;  // (27)'s right side for each estimate
 };
 
 }  // namespace drhc

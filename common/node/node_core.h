@@ -161,9 +161,11 @@ class NodeCore {
           return table_.PositionAt(id, std::llround(t * 1e6), cfg_.rhc.prediction)
               .value_or(Eigen::Vector2d::Zero());
         });
-        ctx_.neighbour_active.push_back(false);
       }
     }
+    // Per neighbour, whether it is FRESH or STALE this step: the formation
+    // terms' switch, and the neighbourhood's (the angle model's too).
+    ctx_.neighbour_active.assign(me.neighbours.size(), false);
     seen_.assign(me.neighbours.size(), NeighbourState::kUnknown);
     if (!cfg_.neighbourhood.empty() && !me.schedule) {
       joint_ = std::make_unique<NeighbourhoodSolver<Model>>(me, cfg_.neighbourhood,
@@ -302,13 +304,11 @@ class NodeCore {
     bool any_neighbour = me_.neighbours.empty();
     std::ostringstream ids, ages, states, plan_ages;
     neighbour_status_.clear();
-    active_.resize(me_.neighbours.size());
     for (std::size_t i = 0; i < me_.neighbours.size(); ++i) {
       const int id = me_.neighbours[i].neighbour;
       const NeighbourState st = table_.State(id, t_s);
       const bool active = st == NeighbourState::kFresh || st == NeighbourState::kStale;
-      active_[i] = active;
-      if (i < ctx_.neighbour_active.size()) ctx_.neighbour_active[i] = active;
+      ctx_.neighbour_active[i] = active;
       any_neighbour = any_neighbour || active;
       const char* sep = i ? " " : "";
       const double age_ms = table_.age_us(id, t_s) * 1e-3;
@@ -339,7 +339,7 @@ class NodeCore {
       solved(t_plan * 1e-6, *x, &step_);
     } else if (joint_) {
       mismatch_.clear();
-      joint_->Step(t_plan * 1e-6, *x, table_, active_, &step_, &mismatch_);
+      joint_->Step(t_plan * 1e-6, *x, table_, ctx_.neighbour_active, &step_, &mismatch_);
       for (const MismatchSample& m : mismatch_) {
         summary_.epsilon.push_back(m.epsilon);
         summary_.epsilon_positions.push_back(m.epsilon_positions);
@@ -568,7 +568,6 @@ class NodeCore {
   // its neighbourhood in place of controller_, and its ε this step.
   std::unique_ptr<NeighbourhoodSolver<Model>> joint_;
   std::vector<MismatchSample> mismatch_;
-  std::vector<bool> active_;  // per neighbour this step: FRESH or STALE
   StepResult step_;  // the last step's result; its plan and solution buffers are reused
   StateEstimator<Model> estimator_;
   StepContext ctx_;

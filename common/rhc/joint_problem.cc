@@ -14,6 +14,16 @@ int EdgeRows(const JointEdge& e, int num_stages) {
 
 }  // namespace
 
+double JointRhcProblem::EdgeError(const JointEdge& e, const Eigen::VectorXd& xi,
+                                  const Eigen::VectorXd& xj, PositionIndex pos,
+                                  double smoothing_m, double* norm) {
+  if (e.difference) return xi[pos.x] - xj[pos.x] + e.r_ij_m;
+  const Eigen::Vector2d d(xi[pos.x] - xj[pos.x], xi[pos.y] - xj[pos.y]);
+  const double n = std::sqrt(d.squaredNorm() + smoothing_m * smoothing_m);
+  if (norm) *norm = n;
+  return n - e.r_ij_m;
+}
+
 JointRhcProblem::JointRhcProblem(std::vector<const RhcProblem*> members,
                                  std::vector<JointEdge> edges, PositionIndex pos,
                                  double smoothing_m)
@@ -138,24 +148,22 @@ void JointRhcProblem::Residuals(const Eigen::VectorXd& p, Eigen::VectorXd* r,
     const auto pair_row = [&](int ki, int kj, double scale) {
       const Eigen::VectorXd& xi = si.x[ki];
       const Eigen::VectorXd& xj = sj.x[kj];
-      if (e.difference) {
-        (*r)[row] = scale * (xi[pos_.x] - xj[pos_.x] + e.r_ij_m);
-        if (jac) {
+      double n = 0.0;  // a distance edge's ‖p_i − p_j‖_ε
+      const double error = EdgeError(e, xi, xj, pos_, eps_, &n);
+      (*r)[row] = scale * error;
+      if (jac) {  // each row's two blocks, written once each
+        if (e.difference) {
           dr_dp->block(row, offsets_[e.i], 1, size(e.i)) = scale * si.dx_dp[ki].row(pos_.x);
           dr_dp->block(row, offsets_[e.j], 1, size(e.j)) = -scale * sj.dx_dp[kj].row(pos_.x);
+        } else {
+          // the norm's gradient, d/‖d‖_ε, on both vehicles' positions
+          const double gx = scale * (xi[pos_.x] - xj[pos_.x]) / n;
+          const double gy = scale * (xi[pos_.y] - xj[pos_.y]) / n;
+          dr_dp->block(row, offsets_[e.i], 1, size(e.i)) =
+              gx * si.dx_dp[ki].row(pos_.x) + gy * si.dx_dp[ki].row(pos_.y);
+          dr_dp->block(row, offsets_[e.j], 1, size(e.j)) =
+              -(gx * sj.dx_dp[kj].row(pos_.x) + gy * sj.dx_dp[kj].row(pos_.y));
         }
-        ++row;
-        return;
-      }
-      const Eigen::Vector2d d(xi[pos_.x] - xj[pos_.x], xi[pos_.y] - xj[pos_.y]);
-      const double n = std::sqrt(d.squaredNorm() + eps_ * eps_);
-      (*r)[row] = scale * (n - e.r_ij_m);
-      if (jac) {  // each row's two blocks, written once each
-        const double gx = scale * d.x() / n, gy = scale * d.y() / n;
-        dr_dp->block(row, offsets_[e.i], 1, size(e.i)) =
-            gx * si.dx_dp[ki].row(pos_.x) + gy * si.dx_dp[ki].row(pos_.y);
-        dr_dp->block(row, offsets_[e.j], 1, size(e.j)) =
-            -(gx * sj.dx_dp[kj].row(pos_.x) + gy * sj.dx_dp[kj].row(pos_.y));
       }
       ++row;
     };

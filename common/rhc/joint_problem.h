@@ -37,6 +37,12 @@ class JointRhcProblem : public LeastSquaresNlp {
   // Where member m's variables start in p, and how many it has.
   int offset(int m) const { return offsets_[m]; }
   int size(int m) const { return members_[m]->num_variables(); }
+  // Edge e's error between the states xi and xj (positions at pos):
+  // ‖p_i − p_j‖_ε − r_ij (with norm: ‖p_i − p_j‖_ε there), or p_i − p_j +
+  // r_ij for a difference edge. Its rows are this error scaled.
+  static double EdgeError(const JointEdge& e, const Eigen::VectorXd& xi,
+                          const Eigen::VectorXd& xj, PositionIndex pos, double smoothing_m,
+                          double* norm = nullptr);
   int num_edges() const { return static_cast<int>(edges_.size()); }
   const JointEdge& edge(int k) const { return edges_[k]; }
   // Edge k on or off: off, its rows are zero (the structure stays; a node of
