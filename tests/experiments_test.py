@@ -145,6 +145,10 @@ def run(args, out, timeout=600):
     return r.returncode, json.loads((out / "metrics.json").read_text()) if (out / "metrics.json").exists() else None
 
 
+def node_summary(run_dir, v):
+    return json.loads((run_dir / f"node_{v}.summary.json").read_text())
+
+
 def test_scenario(name, tmp):
     if name not in BOUNDS:
         fail(f"{name}: no bounds in tests/experiments_test.py for this scenario")
@@ -687,10 +691,6 @@ def test_centralized(tmp):
         if m["nodes"][f"node_{v}"]["steps"] < 50:
             fail(f"centralized processes: vehicle {v} made {m['nodes'][f'node_{v}']['steps']} steps in 6 s")
     check_on_time("centralized processes", m)
-
-
-def node_summary(run_dir, v):
-    return json.loads((run_dir / f"node_{v}.summary.json").read_text())
 
 
 def test_neighbourhood(tmp):
