@@ -3,38 +3,60 @@
 leader to stdout (the compact form, docs/scenarios.md):
 
   scripts/lattice_scenario.py N [--mode decentralized|neighbourhood|centralized]
-                                [--backend ipopt|dense_lm] [--duration S] > /tmp/lattice.yaml
+                                [--backend ipopt|dense_lm] [--duration S] [--literal]
+                                > /tmp/lattice.yaml
   scripts/experiment /tmp/lattice.yaml --lockstep
 
-The leader starts at (77)'s point heading along +x and tracks the circle (76)
-with (75). The followers fill rows behind it, row r holding r + 1 vehicles
-0.1 m apart, rows sqrt(3)/2 · 0.1 m apart: every pair 0.1 m apart at the start
-is an edge of both vehicles' costs, r_ij = 0.1 m ((57)/(61)), as
-wheeled_formation_6's lattice of six. All vehicles are simulated (exact
-state, inputs applied directly), as the thesis's formation simulations.
-Ports: base_port 9100 (9110 + i - 1 for node i; scripts/experiment
---port-base moves them).
+The leader starts at (77)'s point and tracks the circle (76) with (75). The
+followers fill rows behind it, row r holding r + 1 vehicles 0.1 m apart, rows
+sqrt(3)/2 · 0.1 m apart. All vehicles are simulated (exact state, inputs
+applied directly), as the thesis's formation simulations. Ports: base_port
+9100 (9110 + i - 1 for node i; scripts/experiment --port-base moves them).
+
+By default the lattice is one that holds at any size (docs/scale.md):
+  - every vehicle heads along +y, the circle's direction at t = 0, and the
+    rows lie behind the leader along -y;
+  - each follower keeps edges only to the vehicles 0.1 m from it in the row
+    ahead (a directed graph: nobody is held back by the vehicles behind it);
+  - each edge is in the displacement form, `offset: [dx, dy]` = p_i - p_j at
+    the start (FormationTerm), not a distance.
+--literal writes the lattice as first tried, with the thesis's formation
+(57) taken literally: everyone heading +x with the rows along -x, every pair
+0.1 m apart an edge of both vehicles' costs, r_ij = 0.1 m (as
+wheeled_formation_6's lattice of six).
 """
 import argparse
 import math
 import sys
 
 SPACING_M = 0.1
+ROW_M = SPACING_M * math.sqrt(3) / 2
 LEADER = (2.37, 0.88)  # (77)
 
 
-def lattice(n):
-    """Positions of n vehicles: the leader, then rows behind it (−x)."""
+def lattice(n, literal):
+    """Positions of n vehicles: the leader, then rows behind it (-x literal, else -y)."""
     pts = [LEADER]
     r = 1
     while len(pts) < n:
         for k in range(r + 1):
             if len(pts) == n:
                 break
-            pts.append((LEADER[0] - r * SPACING_M * math.sqrt(3) / 2,
-                        LEADER[1] + (k - r / 2) * SPACING_M))
+            back, side = r * ROW_M, (k - r / 2) * SPACING_M
+            pts.append((LEADER[0] - back, LEADER[1] + side) if literal
+                       else (LEADER[0] + side, LEADER[1] - back))
         r += 1
     return pts
+
+
+def edges(pts, i, literal):
+    """Follower i's neighbours: every vehicle 0.1 m away (literal), or those in the row ahead."""
+    near = [j for j in range(len(pts)) if j != i and abs(math.dist(pts[i], pts[j]) - SPACING_M) < 1e-6]
+    if literal:
+        return ", ".join(f"{{id: {j + 1}, r_ij: {SPACING_M}}}" for j in near)
+    ahead = [j for j in near if pts[j][1] > pts[i][1] + 1e-6]
+    return ", ".join(f"{{id: {j + 1}, offset: [{pts[i][0] - pts[j][0]:.4f}, {pts[i][1] - pts[j][1]:.4f}]}}"
+                     for j in ahead)
 
 
 def main():
@@ -44,26 +66,26 @@ def main():
                     default="decentralized")
     ap.add_argument("--backend", choices=("ipopt", "dense_lm"))
     ap.add_argument("--duration", type=float, default=30.0)
+    ap.add_argument("--literal", action="store_true",
+                    help="distances (57) on every pair 0.1 m apart, heading +x")
     args = ap.parse_args()
     if not 2 <= args.n <= 80:
         ap.error(f"N = {args.n}: need 2 <= N <= 80 vehicles")
     if not args.duration > 0:
         ap.error(f"--duration {args.duration}: need > 0 s")
-    pts = lattice(args.n)
+    pts = lattice(args.n, args.literal)
+    heading = "0" if args.literal else "1.5708"
     solver = f", solver: {{backend: {args.backend}}}" if args.backend else ""
     out = [f"# A triangular lattice of {args.n} wheeled vehicles behind the leader on (76)",
            f"# (scripts/lattice_scenario.py {' '.join(sys.argv[1:])}).",
            f"duration_s: {args.duration:g}", "seed: 1", "base_port: 9100", f"mode: {args.mode}",
            "rhc: {horizon_s: 1.0, period_s: 0.1, control_points: 4, interpolation_points: 50}",
            "vehicles:",
-           f"  - {{id: 1, model: wheeled, initial_state: [{LEADER[0]}, {LEADER[1]}, 0, 0, 0], simulated: true,"
-           f" role: leader, reference: {{type: circle76}}{solver}}}"]
+           f"  - {{id: 1, model: wheeled, initial_state: [{LEADER[0]}, {LEADER[1]}, {heading}, 0, 0],"
+           f" simulated: true, role: leader, reference: {{type: circle76}}{solver}}}"]
     for i in range(1, args.n):
-        near = [j for j in range(args.n) if j != i and
-                abs(math.dist(pts[i], pts[j]) - SPACING_M) < 1e-6]
-        edges = ", ".join(f"{{id: {j + 1}, r_ij: {SPACING_M}}}" for j in near)
-        out.append(f"  - {{id: {i + 1}, model: wheeled, initial_state: [{pts[i][0]:.4f}, {pts[i][1]:.4f}, 0, 0, 0],"
-                   f" simulated: true, role: follower, neighbours: [{edges}]{solver}}}")
+        out.append(f"  - {{id: {i + 1}, model: wheeled, initial_state: [{pts[i][0]:.4f}, {pts[i][1]:.4f}, {heading}, 0, 0],"
+                   f" simulated: true, role: follower, neighbours: [{edges(pts, i, args.literal)}]{solver}}}")
     print("\n".join(out))
 
 

@@ -57,12 +57,15 @@ TEST(CentralizedTest, JointJacobianMatchesFiniteDifferences) {
     problems.push_back(std::make_unique<RhcProblem>(params.back().get(), costs.back()->terms()));
     members.push_back(problems.back().get());
   }
-  // The edges of Triangle(), with both terminal forms, and an angle
-  // difference edge (33) (on x: a wheeled vehicle has no lone angle).
-  const std::vector<JointEdge> edges = {{1, 0, 0.1, 10, 10, 1, false},
-                                        {2, 0, 0.1, 10, 10, 3, true},
-                                        {2, 1, 0.12, 5, 0, 1, true},
-                                        {1, 2, 0.05, 3, 2, 1, true, true}};
+  // The edges of Triangle(), with both terminal forms, a displacement edge,
+  // and an angle difference edge (33) (on x: a wheeled vehicle has no lone
+  // angle).
+  const std::vector<JointEdge> edges = {
+      {1, 0, 0.1, 10, 10, 1, false},
+      {2, 0, 0.1, 10, 10, 3, true},
+      {2, 1, 0.12, 5, 0, 1, true},
+      {2, 1, 0.1, 4, 6, 2, false, false, Eigen::Vector2d(0.05, -0.0866)},
+      {1, 2, 0.05, 3, 2, 1, true, true}};
   for (int v = 0; v < 3; ++v) {
     StepContext ctx;
     ctx.reference = m[0].reference;
@@ -129,6 +132,8 @@ TEST(CentralizedTest, JointCostIsTheSumOfTheVehiclesCosts) {
   // (from the previous joint plan), not from p.
   auto m = Triangle();
   for (auto& v : m) v.controller.cost.heading_weight = 0.0;
+  // Vehicle 3's edge to 2 in the displacement form (FormationTerm's offset).
+  m[2].controller.cost.formation[1].offset_m = Eigen::Vector2d(0.05, -0.0866);
   const auto x = TriangleStates();
   CentralizedController<WheeledModel> central(m);
   std::vector<StepResult> out;

@@ -243,6 +243,35 @@ TEST(ScenarioTest, AnEdgeWeightScalesOnlyThatEdgesFormationTerm) {
   EXPECT_EQ(s.vehicles[2].state_filter, StateFilter::kOffsetFree);  // the wheeled default
 }
 
+TEST(ScenarioTest, AnOffsetGivesTheDisplacementFormWithRIjItsLength) {
+  const std::string text = ScenarioText("wheeled_formation_3");
+  const std::string edges = "neighbours: [{id: 1, r_ij: 0.1}, {id: 2, r_ij: 0.1}]";
+  const Scenario s = LoadScenario(Write(
+      "offset", Replace(text, edges, "neighbours: [{id: 1, offset: [0.06, -0.08]}, {id: 2, r_ij: 0.1}]")));
+  const CostConfig& c = s.vehicles[2].controller.cost;
+  ASSERT_EQ(c.formation.size(), 2u);
+  ASSERT_TRUE(c.formation[0].offset_m.has_value());
+  EXPECT_EQ(*c.formation[0].offset_m, Eigen::Vector2d(0.06, -0.08));
+  EXPECT_NEAR(c.formation[0].r_ij_m, 0.1, 1e-12);  // |d_ij|, for the metrics
+  EXPECT_FALSE(c.formation[1].offset_m.has_value());
+  // The leader's view of the edges to it carries the offset too.
+  EXPECT_TRUE(s.vehicles[2].neighbours[0].offset_m.has_value());
+  // An r_ij that is not |offset|, or an offset that is not two numbers, is named.
+  const std::string both = ErrorOf([&] {
+    LoadScenario(Write("offset_r", Replace(text, edges,
+                                           "neighbours: [{id: 1, offset: [0.06, -0.08], r_ij: 0.2}, "
+                                           "{id: 2, r_ij: 0.1}]")));
+  });
+  EXPECT_NE(both.find("r_ij"), std::string::npos) << both;
+  EXPECT_NE(both.find("differs from |offset|"), std::string::npos) << both;
+  const std::string one = ErrorOf([&] {
+    LoadScenario(Write("offset_1", Replace(text, edges,
+                                           "neighbours: [{id: 1, offset: [0.06]}, {id: 2, r_ij: 0.1}]")));
+  });
+  EXPECT_NE(one.find("offset"), std::string::npos) << one;
+  EXPECT_NE(one.find("expected [x, y]"), std::string::npos) << one;
+}
+
 TEST(ScenarioTest, SigmaShiftStartsFollowerIAtIMinusOneSigma) {
   const Scenario s = LoadScenario(
       Write("sigma", Replace(ScenarioText("hovercraft_formation_3"), "interpolation_points: 50}",

@@ -66,6 +66,11 @@ std::vector<std::unique_ptr<CostTerm>> AllTerms(int nx, int nu, PositionIndex po
   formation->SetNeighbour(std::vector<Eigen::Vector2d>(51, Eigen::Vector2d(0.4, -0.3)),
                           Eigen::Vector2d(-0.5, 0.2));
   terms.push_back(std::move(formation));
+  auto displacement = std::make_unique<FormationTerm>("formation_displacement", pos, 0.1, 1.5,
+                                                      1.2, 1, 1e-3, Eigen::Vector2d(0.05, -0.0866));
+  displacement->SetNeighbour(std::vector<Eigen::Vector2d>(51, Eigen::Vector2d(0.4, -0.3)),
+                             Eigen::Vector2d(-0.5, 0.2));
+  terms.push_back(std::move(displacement));
   auto heading = std::make_unique<HeadingAlignmentTerm>("heading", theta, 0.03);
   heading->SetNeighbourVelocity(std::vector<Eigen::Vector2d>(51, Eigen::Vector2d(0.6, -0.4)));
   terms.push_back(std::move(heading));

@@ -343,7 +343,7 @@ NodeConfig NodeConfigOf(const Scenario& sc, int id) {
     for (const FormationEdge& e : v.neighbours) {
       if (e.neighbour != id) continue;
       uses = true;
-      c.followers.push_back({v.id, e.r_ij_m, e.weight});
+      c.followers.push_back({v.id, e.r_ij_m, e.weight, e.offset_m});
     }
     // A governed leader hears the followers that keep an edge to it.
     if (sc.rhc.leader_governor_m > 0 && v.role == Role::kLeader) {
@@ -549,7 +549,16 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
       for (std::size_t j = 0; j < ns.size(); ++j) {
         FormationEdge e;
         e.neighbour = static_cast<int>(ns[j].Integer("id", 0, 0, 65534));
-        e.r_ij_m = ns[j].Number("r_ij", 0.1, 0.0, 100.0);
+        if (ns[j].Has("offset")) {
+          e.offset_m = Point(ns[j], "offset");
+          const double r = e.offset_m->norm();
+          if (!(r <= 100.0)) ns[j].Fail("offset", "expected |offset| <= 100 m");
+          if (ns[j].Has("r_ij") && std::abs(ns[j].Number("r_ij", r, 0.0, 100.0) - r) > 1e-9) {
+            ns[j].Fail("r_ij", "differs from |offset| = " + std::to_string(r) +
+                                   " m (give one of them)");
+          }
+        }
+        e.r_ij_m = ns[j].Number("r_ij", e.offset_m ? e.offset_m->norm() : 0.1, 0.0, 100.0);
         e.weight = ns[j].Number("weight", 1.0, 0.0, 1e6);
         if (e.neighbour == fv.id) ns[j].Fail("id", "a vehicle cannot be its own neighbour");
         fv.neighbours.push_back(e);
@@ -592,6 +601,7 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
          ++j) {
       fv.controller.cost.formation[j].stage_weight *= fv.neighbours[j].weight;
       fv.controller.cost.formation[j].terminal_weight *= fv.neighbours[j].weight;
+      fv.controller.cost.formation[j].offset_m = fv.neighbours[j].offset_m;
     }
     std::erase_if(fv.controller.cost.obstacles,
                   [](const ObstacleConfig& o) { return o.weight <= 0; });

@@ -154,14 +154,15 @@ void InputRateTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
 
 FormationTerm::FormationTerm(std::string name, PositionIndex pos, double r_ij_m,
                              double stage_weight, double terminal_weight, int first_stage,
-                             double smoothing_m)
+                             double smoothing_m, std::optional<Eigen::Vector2d> offset_m)
     : CostTerm(std::move(name)),
       pos_(pos),
       r_ij_(r_ij_m),
       stage_weight_(stage_weight),
       terminal_weight_(terminal_weight),
       first_stage_(first_stage),
-      eps_(smoothing_m) {
+      eps_(smoothing_m),
+      offset_(offset_m) {
   if (r_ij_m < 0 || stage_weight < 0 || terminal_weight < 0) {
     throw std::invalid_argument("formation r_ij and weights must be >= 0");
   }
@@ -181,6 +182,12 @@ void FormationTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
   const double scale = Scale(s, s.terminal ? terminal_weight_ : stage_weight_);
   const Eigen::Vector2d pj = s.terminal ? terminal_neighbour_ : neighbour_[s.k];
   const Eigen::Vector2d e((*s.x)[pos_.x] - pj.x(), (*s.x)[pos_.y] - pj.y());
+  if (offset_) {  // the displacement form: r = √w (p_i − p_j − d_ij)
+    r.head<2>() = scale * (e - *offset_);
+    dr_dx(0, pos_.x) = scale;
+    dr_dx(1, pos_.y) = scale;
+    return;
+  }
   const double d = std::sqrt(e.squaredNorm() + eps_ * eps_);
   r[0] = scale * (d - r_ij_);
   dr_dx(0, pos_.x) = scale * e.x() / d;

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -219,16 +220,26 @@ class InputRateTerm : public CostTerm {
 // horizon that is the same integrand starting (i−1)σ into the horizon
 // (first_stage = 1 + round((i−1)σ/dt)), with the neighbour sampled by the
 // caller at those times.
+//
+// Beyond the thesis: the displacement form (Oh, Park & Ahn, "A survey of
+// multi-agent formation control", Automatica 53, 2015): with an offset d_ij
+// the residual is the vector p_i − p_j − d_ij (two rows a sample) instead of
+// ‖p_i − p_j‖ − r_ij. Distances alone leave a lattice free to fold (a vehicle
+// with two neighbours meets both distances mirrored across their line, on top
+// of a third vehicle); the offsets fix the shape, and each vehicle's cost is
+// then convex in its positions. It needs every vehicle's positions in one
+// frame, which the overhead camera gives.
 class FormationTerm : public CostTerm {
  public:
   FormationTerm(std::string name, PositionIndex pos, double r_ij_m, double stage_weight,
-                double terminal_weight, int first_stage = 1, double smoothing_m = 1e-3);
+                double terminal_weight, int first_stage = 1, double smoothing_m = 1e-3,
+                std::optional<Eigen::Vector2d> offset_m = std::nullopt);
   // Neighbour positions at the stage times k = 0..N, and p_j(t) for the terminal.
   void SetNeighbour(const std::vector<Eigen::Vector2d>& positions,
                     const Eigen::Vector2d& terminal_position);
 
-  int stage_rows() const override { return stage_weight_ > 0 ? 1 : 0; }
-  int terminal_rows() const override { return terminal_weight_ > 0 ? 1 : 0; }
+  int stage_rows() const override { return stage_weight_ > 0 ? rows() : 0; }
+  int terminal_rows() const override { return terminal_weight_ > 0 ? rows() : 0; }
   void Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r, Eigen::Ref<Eigen::MatrixXd> dr_dx,
                 Eigen::Ref<Eigen::MatrixXd> dr_du,
                 Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const override;
@@ -237,10 +248,13 @@ class FormationTerm : public CostTerm {
   void set_active(bool active) { active_ = active; }
 
  private:
+  int rows() const { return offset_ ? 2 : 1; }
+
   PositionIndex pos_;
   double r_ij_, stage_weight_, terminal_weight_;
   int first_stage_;
   double eps_;
+  std::optional<Eigen::Vector2d> offset_;
   bool active_ = true;
   std::vector<Eigen::Vector2d> neighbour_;
   Eigen::Vector2d terminal_neighbour_;

@@ -36,6 +36,9 @@ struct FormationEdge {
   int neighbour = 0;
   double r_ij_m = 0.1;
   double weight = 1.0;  // scales this edge's P and K (beyond the thesis: (61) weighs all alike)
+  // `offset: [dx, dy]`: the displacement form p_i − p_j = d_ij (m, camera
+  // frame; FormationTerm) instead of (57)'s distance; r_ij is then ‖d_ij‖.
+  std::optional<Eigen::Vector2d> offset_m = std::nullopt;
 };
 
 struct FleetVehicle {

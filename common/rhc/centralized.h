@@ -75,7 +75,7 @@ class CentralizedController {
         // The angle model's edges are (33)'s angle differences.
         edges.push_back({static_cast<int>(m), j, f.r_ij_m, f.stage_weight, f.terminal_weight,
                          1 + cost.shift_stages, cost.formation_terminal_at_end,
-                         std::is_same_v<Model, AngleModel>});
+                         std::is_same_v<Model, AngleModel>, f.offset_m});
         // The data-only terms' view of the neighbour: its last joint plan,
         // or where it is now before the first plan.
         const Slot* n = slots_[j].get();

@@ -61,7 +61,8 @@ CostTermSet::CostTermSet(const CostConfig& cfg, int nx, int nu, PositionIndex po
     const FormationEdgeConfig& e = cfg.formation[i];
     formation_.push_back(std::make_unique<FormationTerm>("formation_" + std::to_string(i), pos,
                                                          e.r_ij_m, e.stage_weight,
-                                                         e.terminal_weight, 1 + cfg.shift_stages));
+                                                         e.terminal_weight, 1 + cfg.shift_stages,
+                                                         1e-3, e.offset_m));
     views_.push_back(formation_.back().get());
     if (cfg.heading_weight > 0.0) {
       heading_.push_back(std::make_unique<HeadingAlignmentTerm>(

@@ -25,6 +25,9 @@ struct FormationEdgeConfig {
   double r_ij_m = 0.1;
   double stage_weight = 1.0;     // P of (57), K of (88)
   double terminal_weight = 1.0;  // K of (57); 0 for (88), which has none
+  // Beyond the thesis: the displacement form, p_i − p_j = d_ij (m, in the
+  // camera's frame) in place of the distance ‖p_i − p_j‖ = r_ij (FormationTerm).
+  std::optional<Eigen::Vector2d> offset_m = std::nullopt;
 };
 
 struct CostConfig {

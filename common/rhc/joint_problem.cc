@@ -7,9 +7,12 @@
 namespace drhc {
 namespace {
 
-// Rows an edge writes: one per stage of its window, and one terminal.
+// Rows an edge writes: one per stage of its window, and one terminal (two
+// each for a displacement edge).
 int EdgeRows(const JointEdge& e, int num_stages) {
-  return (e.stage_weight > 0 ? num_stages - e.first_stage + 1 : 0) + (e.terminal_weight > 0 ? 1 : 0);
+  const int samples =
+      (e.stage_weight > 0 ? num_stages - e.first_stage + 1 : 0) + (e.terminal_weight > 0 ? 1 : 0);
+  return e.offset ? 2 * samples : samples;
 }
 
 }  // namespace
@@ -19,6 +22,7 @@ double JointRhcProblem::EdgeError(const JointEdge& e, const Eigen::VectorXd& xi,
                                   double smoothing_m, double* norm) {
   if (e.difference) return xi[pos.x] - xj[pos.x] + e.r_ij_m;
   const Eigen::Vector2d d(xi[pos.x] - xj[pos.x], xi[pos.y] - xj[pos.y]);
+  if (e.offset) return (d - *e.offset).norm();
   const double n = std::sqrt(d.squaredNorm() + smoothing_m * smoothing_m);
   if (norm) *norm = n;
   return n - e.r_ij_m;
@@ -148,6 +152,17 @@ void JointRhcProblem::Residuals(const Eigen::VectorXd& p, Eigen::VectorXd* r,
     const auto pair_row = [&](int ki, int kj, double scale) {
       const Eigen::VectorXd& xi = si.x[ki];
       const Eigen::VectorXd& xj = sj.x[kj];
+      if (e.offset) {  // two rows: √w (p_i − p_j − d_ij), each coordinate's
+        for (const int c : {pos_.x, pos_.y}) {
+          (*r)[row] = scale * (xi[c] - xj[c] - (*e.offset)[c == pos_.x ? 0 : 1]);
+          if (jac) {
+            dr_dp->block(row, offsets_[e.i], 1, size(e.i)) = scale * si.dx_dp[ki].row(c);
+            dr_dp->block(row, offsets_[e.j], 1, size(e.j)) = -scale * sj.dx_dp[kj].row(c);
+          }
+          ++row;
+        }
+        return;
+      }
       double n = 0.0;  // a distance edge's ‖p_i − p_j‖_ε
       const double error = EdgeError(e, xi, xj, pos_, eps_, &n);
       (*r)[row] = scale * error;

@@ -8,6 +8,7 @@
 // FormationTerm. Variables: p = [p_1; …; p_V], each member's block in order.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "common/rhc/problem.h"
@@ -24,6 +25,9 @@ struct JointEdge {
   // p_i − p_j + r_ij on the position's first coordinate (θ of the angle
   // model), so that θ_i settles at θ_j − θ_ij.
   bool difference = false;
+  // The displacement form (FormationTerm): the vector p_i − p_j − d_ij, two
+  // rows a sample, instead of the distance error.
+  std::optional<Eigen::Vector2d> offset = std::nullopt;
 };
 
 class JointRhcProblem : public LeastSquaresNlp {
@@ -39,7 +43,8 @@ class JointRhcProblem : public LeastSquaresNlp {
   int size(int m) const { return members_[m]->num_variables(); }
   // Edge e's error between the states xi and xj (positions at pos):
   // ‖p_i − p_j‖_ε − r_ij (with norm: ‖p_i − p_j‖_ε there), or p_i − p_j +
-  // r_ij for a difference edge. Its rows are this error scaled.
+  // r_ij for a difference edge. Its rows are this error scaled. For a
+  // displacement edge it is ‖p_i − p_j − d_ij‖, whose rows are the vector's.
   static double EdgeError(const JointEdge& e, const Eigen::VectorXd& xi,
                           const Eigen::VectorXd& xj, PositionIndex pos, double smoothing_m,
                           double* norm = nullptr);
