@@ -382,6 +382,22 @@ TEST(CoresTest, ANodeWithAStaleMeasurementCommandsNeutralAndResumesWithFrames) {
   EXPECT_NE(changes[1].find("fresh again"), std::string::npos) << changes[1];
 }
 
+// Separation in fleet order: a node keeps apart only from the vehicles
+// listed before it, and shares its plan for separation only with those after
+// it (the vehicles with an edge to it still get it); mutual: everyone with
+// everyone.
+TEST(CoresTest, SeparationInFleetOrderYieldsOnlyToTheVehiclesBeforeIt) {
+  const Scenario ordered = Load("wheeled_formation_6", {"rhc.separation_m=0.05",
+                                                        "rhc.separation_priority=fleet_order"});
+  EXPECT_EQ(NodeConfigOf(ordered, 3).separation_ahead, std::vector<int>({1, 2}));
+  EXPECT_EQ(NodeConfigOf(ordered, 3).plan_recipients, std::vector<int>({2, 4, 5, 6}));
+  EXPECT_TRUE(NodeConfigOf(ordered, 1).separation_ahead.empty());  // it yields to nobody
+  EXPECT_EQ(NodeConfigOf(ordered, 6).plan_recipients, std::vector<int>({3, 5}));  // its edges
+  const Scenario mutual = Load("wheeled_formation_6", {"rhc.separation_m=0.05"});
+  EXPECT_TRUE(NodeConfigOf(mutual, 3).separation_ahead.empty());
+  EXPECT_EQ(NodeConfigOf(mutual, 3).plan_recipients, std::vector<int>({1, 2, 4, 5, 6}));
+}
+
 // The leader's reference governor: a follower whose edge to the leader is
 // 0.2 m off slows the leader's reference to 1 / (1 + 0.2 / g) of real time;
 // once the follower is in its place the reference runs at full speed again.

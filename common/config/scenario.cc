@@ -338,8 +338,15 @@ NodeConfig NodeConfigOf(const Scenario& sc, int id) {
               tb.vision.camera.sigma_position_m, tb.vision.camera.sigma_angle_rad,
               me->state_filter == StateFilter::kOffsetFree};
   for (const FleetVehicle& v : sc.vehicles) {
-    // With separation on every vehicle keeps apart from every other: all-to-all.
-    bool uses = sc.rhc.separation_m > 0 && v.id != id && v.role != Role::kOpenLoop;
+    // With separation on every vehicle keeps apart from every other (all-to-all),
+    // or in fleet order from those listed before it.
+    const bool ahead = v.index < me->index;
+    bool uses = sc.rhc.separation_m > 0 && v.id != id && v.role != Role::kOpenLoop &&
+                !(sc.rhc.separation_in_fleet_order && ahead);
+    if (sc.rhc.separation_m > 0 && sc.rhc.separation_in_fleet_order && ahead &&
+        v.role != Role::kOpenLoop) {
+      c.separation_ahead.push_back(v.id);
+    }
     for (const FormationEdge& e : v.neighbours) {
       if (e.neighbour != id) continue;
       uses = true;
@@ -482,6 +489,8 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
     rhc.separation_weight = r.Number("separation_weight", rhc.separation_weight, 0.0, 1e9);
     rhc.separation_slots =
         static_cast<int>(r.Integer("separation_slots", rhc.separation_slots, 1, 64));
+    rhc.separation_in_fleet_order = Choice(r, "separation_priority", rhc.separation_in_fleet_order,
+                                           {{"mutual", false}, {"fleet_order", true}});
     rhc.leader_governor_m = r.Number("leader_governor_m", rhc.leader_governor_m, 0.0, 10.0);
     rhc.neighbourhood_prior_weight =
         r.Number("neighbourhood_prior_weight", rhc.neighbourhood_prior_weight, 0.0, 1e6);
@@ -509,6 +518,7 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
   for (std::size_t i = 0; i < vs.size(); ++i) {
     const ConfigNode v = vs[i];
     FleetVehicle fv;
+    fv.index = static_cast<int>(i) + 1;
     fv.id = static_cast<int>(v.Integer("id", 0, 0, 65534));
     if (s.Find(fv.id)) v.Fail("id", "vehicle " + std::to_string(fv.id) + " is listed twice");
     const auto p = plant.find(fv.id);
@@ -643,6 +653,11 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
                                std::string(ToString(v.model)));
       }
     }
+  }
+  if (s.mode == FleetMode::kCentralized && s.rhc.separation_in_fleet_order) {
+    fleet["rhc"].Fail("separation_priority",
+                      "fleet_order is the nodes' order of who yields to whom; the centralized "
+                      "controller plans every vehicle at once (use mutual)");
   }
   if (s.mode == FleetMode::kCentralized && s.rhc.prediction == NeighbourPrediction::kSigmaShift) {
     fleet["rhc"].Fail("prediction", "sigma_shift shifts each node's horizon by its (i−1)σ; the "

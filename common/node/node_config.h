@@ -98,6 +98,14 @@ struct RhcSettings {
   double separation_radius_m = 1.0;
   double separation_weight = 1e4;
   int separation_slots = 4;
+  // `separation_priority: fleet_order` (beyond the thesis): a vehicle keeps
+  // apart only from the vehicles listed before it in fleet.vehicles, and
+  // shares its plan only with those after it; the first yields to nobody.
+  // The priority order of sequential DMPC (Richards & How, "Decentralized
+  // model predictive control of cooperating UAVs", CDC 2004). `mutual` (the
+  // default): everyone from everyone, and two vehicles that both dodge the
+  // other's last plan can swing into each other (docs/scale.md).
+  bool separation_in_fleet_order = false;
   // Beyond the thesis: a reference governor on every leader (0: off, the
   // thesis's leader, which keeps no formation term). The leader's reference
   // runs at the rate 1 / (1 + E / leader_governor_m) of real time, E the mean
@@ -122,6 +130,9 @@ struct NodeConfig {
   ActuatorLink actuator;
   CameraFilter filter;
   std::vector<int> plan_recipients;  // the vehicles whose cost uses this node's StatePlan
+  // separation_in_fleet_order: the vehicles listed before this one (the
+  // only ones it keeps apart from).
+  std::vector<int> separation_ahead;
   // The edges other vehicles have to this one (their id and r_ij): what a
   // leader's governor measures.
   std::vector<FormationEdge> followers;

@@ -423,6 +423,11 @@ class NodeCore {
     candidates_.clear();
     table_.ForEachKnown([&](int id) {
       if (id == me_.id) return;
+      if (cfg_.rhc.separation_in_fleet_order &&
+          std::find(cfg_.separation_ahead.begin(), cfg_.separation_ahead.end(), id) ==
+              cfg_.separation_ahead.end()) {
+        return;  // it yields to us, not we to it
+      }
       const NeighbourState st = table_.State(id, t_s);
       if (st != NeighbourState::kFresh && st != NeighbourState::kStale) return;
       double closest = std::numeric_limits<double>::infinity();
