@@ -96,6 +96,10 @@ add_test(NAME experiments.scale_scenario
          COMMAND /usr/bin/python3 ${drhc_experiments_test} scale)
 set_tests_properties(experiments.scale_scenario PROPERTIES TIMEOUT 120
                      ENVIRONMENT "DRHC_BIN=${CMAKE_BINARY_DIR}/bin")
+add_test(NAME experiments.lattice
+         COMMAND /usr/bin/python3 ${drhc_experiments_test} lattice)
+set_tests_properties(experiments.lattice PROPERTIES TIMEOUT 300
+                     ENVIRONMENT "DRHC_BIN=${CMAKE_BINARY_DIR}/bin")
 add_test(NAME experiments.obstacle_ring
          COMMAND /usr/bin/python3 ${drhc_experiments_test} obstacle_ring)
 set_tests_properties(experiments.obstacle_ring PROPERTIES TIMEOUT 300

@@ -30,6 +30,13 @@
   experiments_test.py signed          a signed real-process run (key_file)
                                       syncs and steps: the launcher gives
                                       clock_master the key
+  experiments_test.py lattice         the default lattice of 12 (displacement
+                                      edges to the row ahead) holds in lockstep:
+                                      <= 1 cm mean, <= 2 cm worst edge, no
+                                      miss or fallback, no two vehicles within
+                                      4 cm; with separation in fleet order it
+                                      still holds and only vehicles listed
+                                      earlier send plans for separation
   experiments_test.py obstacle_ring   starts of scripts/obstacle_ring (the
                                       saddle line facing the obstacle among
                                       them) reach (91)'s held point and (92)
@@ -742,6 +749,39 @@ def test_neighbourhood(tmp):
         fail(f"neighbourhood processes: node 3 mismatch_25 {mm}")
 
 
+def test_lattice(tmp):
+    gen = ROOT / "scripts" / "lattice_scenario.py"
+    scenario = tmp / "lattice12.yaml"
+    scenario.write_text(subprocess.run([str(gen), "12", "--duration", "20"], capture_output=True,
+                                       text=True, timeout=30, check=True).stdout)
+    bounds = [("formation_error_final_m", "<=", 0.01),
+              ("formation_edges.*.final_m", "<=", 0.02),
+              ("min_separation_m", ">", 0.04),
+              ("tracking_rms_steady_m", "<=", 0.01)]
+    rc, m = run([str(scenario), "--lockstep"], tmp / "plain")
+    if rc != 0 or m is None or m["vehicles"] != 12:
+        fail(f"lattice of 12: launcher exited {rc}")
+    check_bounds("lattice of 12", [m], bounds)
+    # Separation in fleet order: the formation still holds; the last vehicle,
+    # which nobody keeps an edge to and which yields to all, sends no plan,
+    # and the leader sends its plan to all eleven.
+    rc, m = run([str(scenario), "--lockstep", "--set", "rhc.separation_m=0.05", "--set",
+                 "rhc.separation_priority=fleet_order"], tmp / "ordered")
+    if rc != 0 or m is None:
+        fail(f"lattice of 12, separation in fleet order: launcher exited {rc}")
+    for path, op, bound in bounds[:2]:
+        worst = max(lookup(m, path))
+        print(f"lattice of 12 ordered: {path} {worst:.4f} ({op} {bound})")
+        if not worst <= bound:
+            fail(f"lattice of 12, separation in fleet order: {path} = {worst} > {bound}")
+    last = node_summary(tmp / "ordered", 12)["plans_sent"]["datagrams"]
+    first = node_summary(tmp / "ordered", 1)["plans_sent"]["datagrams"]
+    steps = m["nodes"]["node_1"]["steps"]
+    if last != 0 or first != 11 * steps:
+        fail(f"lattice of 12 ordered: node 12 sent {last} plans, node 1 {first} in {steps} steps")
+    print(f"lattice: holds; in fleet order node 1 sent {first} plans, node 12 none")
+
+
 def test_obstacle_ring(tmp):
     ring = ROOT / "scripts" / "obstacle_ring"
     r = subprocess.run([str(ring), "--only", "16"], capture_output=True, text=True, timeout=30)
@@ -797,6 +837,8 @@ def main():
             test_signed(tmp)
         elif sys.argv[1] == "centralized":
             test_centralized(tmp)
+        elif sys.argv[1] == "lattice":
+            test_lattice(tmp)
         elif sys.argv[1] == "obstacle_ring":
             test_obstacle_ring(tmp)
         elif sys.argv[1] == "neighbourhood":
