@@ -4,7 +4,8 @@ leader to stdout (the compact form, docs/scenarios.md):
 
   scripts/lattice_scenario.py N [--mode decentralized|neighbourhood|centralized]
                                 [--backend ipopt|dense_lm] [--duration S] [--literal]
-                                > /tmp/lattice.yaml
+                                [--edges ahead|all] [--form displacement|distance]
+                                [--rows-along y|x] > /tmp/lattice.yaml
   scripts/experiment /tmp/lattice.yaml --lockstep
 
 The leader starts at (77)'s point and tracks the circle (76) with (75). The
@@ -23,7 +24,8 @@ By default the lattice is one that holds at any size (docs/scale.md):
 --literal writes the lattice as first tried, with the thesis's formation
 (57) taken literally: everyone heading +x with the rows along -x, every pair
 0.1 m apart an edge of both vehicles' costs, r_ij = 0.1 m (as
-wheeled_formation_6's lattice of six).
+wheeled_formation_6's lattice of six). It is --edges all --form distance
+--rows-along x; each of the three can be set alone.
 """
 import argparse
 import math
@@ -34,8 +36,8 @@ ROW_M = SPACING_M * math.sqrt(3) / 2
 LEADER = (2.37, 0.88)  # (77)
 
 
-def lattice(n, literal):
-    """Positions of n vehicles: the leader, then rows behind it (-x literal, else -y)."""
+def lattice(n, along_x):
+    """Positions of n vehicles: the leader, then rows behind it (along -x or -y)."""
     pts = [LEADER]
     r = 1
     while len(pts) < n:
@@ -43,20 +45,22 @@ def lattice(n, literal):
             if len(pts) == n:
                 break
             back, side = r * ROW_M, (k - r / 2) * SPACING_M
-            pts.append((LEADER[0] - back, LEADER[1] + side) if literal
+            pts.append((LEADER[0] - back, LEADER[1] + side) if along_x
                        else (LEADER[0] + side, LEADER[1] - back))
         r += 1
     return pts
 
 
-def edges(pts, i, literal):
-    """Follower i's neighbours: every vehicle 0.1 m away (literal), or those in the row ahead."""
+def edges(pts, i, all_pairs, distance, along_x):
+    """Follower i's neighbours: every vehicle 0.1 m away, or those of them in the row ahead."""
     near = [j for j in range(len(pts)) if j != i and abs(math.dist(pts[i], pts[j]) - SPACING_M) < 1e-6]
-    if literal:
+    axis = 0 if along_x else 1
+    if not all_pairs:
+        near = [j for j in near if pts[j][axis] > pts[i][axis] + 1e-6]
+    if distance:
         return ", ".join(f"{{id: {j + 1}, r_ij: {SPACING_M}}}" for j in near)
-    ahead = [j for j in near if pts[j][1] > pts[i][1] + 1e-6]
     return ", ".join(f"{{id: {j + 1}, offset: [{pts[i][0] - pts[j][0]:.4f}, {pts[i][1] - pts[j][1]:.4f}]}}"
-                     for j in ahead)
+                     for j in near)
 
 
 def main():
@@ -67,14 +71,20 @@ def main():
     ap.add_argument("--backend", choices=("ipopt", "dense_lm"))
     ap.add_argument("--duration", type=float, default=30.0)
     ap.add_argument("--literal", action="store_true",
-                    help="distances (57) on every pair 0.1 m apart, heading +x")
+                    help="--edges all --form distance --rows-along x")
+    ap.add_argument("--edges", choices=("ahead", "all"))
+    ap.add_argument("--form", choices=("displacement", "distance"))
+    ap.add_argument("--rows-along", choices=("y", "x"))
     args = ap.parse_args()
+    all_pairs = (args.edges or ("all" if args.literal else "ahead")) == "all"
+    distance = (args.form or ("distance" if args.literal else "displacement")) == "distance"
+    along_x = (args.rows_along or ("x" if args.literal else "y")) == "x"
     if not 2 <= args.n <= 80:
         ap.error(f"N = {args.n}: need 2 <= N <= 80 vehicles")
     if not args.duration > 0:
         ap.error(f"--duration {args.duration}: need > 0 s")
-    pts = lattice(args.n, args.literal)
-    heading = "0" if args.literal else "1.5708"
+    pts = lattice(args.n, along_x)
+    heading = "0" if along_x else "1.5708"
     solver = f", solver: {{backend: {args.backend}}}" if args.backend else ""
     out = [f"# A triangular lattice of {args.n} wheeled vehicles behind the leader on (76)",
            f"# (scripts/lattice_scenario.py {' '.join(sys.argv[1:])}).",
@@ -85,7 +95,7 @@ def main():
            f" simulated: true, role: leader, reference: {{type: circle76}}{solver}}}"]
     for i in range(1, args.n):
         out.append(f"  - {{id: {i + 1}, model: wheeled, initial_state: [{pts[i][0]:.4f}, {pts[i][1]:.4f}, {heading}, 0, 0],"
-                   f" simulated: true, role: follower, neighbours: [{edges(pts, i, args.literal)}]{solver}}}")
+                   f" simulated: true, role: follower, neighbours: [{edges(pts, i, all_pairs, distance, along_x)}]{solver}}}")
     print("\n".join(out))
 
 
