@@ -5,16 +5,18 @@ leader to stdout (the compact form, docs/scenarios.md):
   scripts/lattice_scenario.py N [--mode decentralized|neighbourhood|centralized]
                                 [--backend ipopt|dense_lm] [--duration S] [--literal]
                                 [--edges ahead|all] [--form displacement|distance]
-                                [--rows-along y|x] > /tmp/lattice.yaml
+                                [--rows-along y|x] [--start circle|77] [--ramp S]
+                                > /tmp/lattice.yaml
   scripts/experiment /tmp/lattice.yaml --lockstep
 
-The leader starts at (77)'s point and tracks the circle (76) with (75). The
-followers fill rows behind it, row r holding r + 1 vehicles 0.1 m apart, rows
+The leader tracks the circle (76) with (75). The followers fill rows behind it, row r holding r + 1 vehicles 0.1 m apart, rows
 sqrt(3)/2 · 0.1 m apart. All vehicles are simulated (exact state, inputs
 applied directly), as the thesis's formation simulations. Ports: base_port
 9100 (9110 + i - 1 for node i; scripts/experiment --port-base moves them).
 
 By default the lattice is one that holds at any size (docs/scale.md):
+  - the leader starts on (76) at its t = 0 point (2.35, 1.2), and the
+    reference starts from rest: its speed ramps up over 2 s (`ramp_s: 2`);
   - every vehicle heads along +y, the circle's direction at t = 0, and the
     rows lie behind the leader along -y;
   - each follower keeps edges only to the vehicles 0.1 m from it in the row
@@ -24,8 +26,9 @@ By default the lattice is one that holds at any size (docs/scale.md):
 --literal writes the lattice as first tried, with the thesis's formation
 (57) taken literally: everyone heading +x with the rows along -x, every pair
 0.1 m apart an edge of both vehicles' costs, r_ij = 0.1 m (as
-wheeled_formation_6's lattice of six). It is --edges all --form distance
---rows-along x; each of the three can be set alone.
+wheeled_formation_6's lattice of six), the leader at (77)'s point (2.37,
+0.88) and (76) running from t = 0. It is --edges all --form distance
+--rows-along x --start 77 --ramp 0; each can be set alone.
 """
 import argparse
 import math
@@ -33,20 +36,21 @@ import sys
 
 SPACING_M = 0.1
 ROW_M = SPACING_M * math.sqrt(3) / 2
-LEADER = (2.37, 0.88)  # (77)
+STARTS = {"circle": (2.35, 1.2),  # (76) at t = 0
+          "77": (2.37, 0.88)}     # (77)
 
 
-def lattice(n, along_x):
+def lattice(n, along_x, leader):
     """Positions of n vehicles: the leader, then rows behind it (along -x or -y)."""
-    pts = [LEADER]
+    pts = [leader]
     r = 1
     while len(pts) < n:
         for k in range(r + 1):
             if len(pts) == n:
                 break
             back, side = r * ROW_M, (k - r / 2) * SPACING_M
-            pts.append((LEADER[0] - back, LEADER[1] + side) if along_x
-                       else (LEADER[0] + side, LEADER[1] - back))
+            pts.append((leader[0] - back, leader[1] + side) if along_x
+                       else (leader[0] + side, leader[1] - back))
         r += 1
     return pts
 
@@ -75,7 +79,13 @@ def main():
     ap.add_argument("--edges", choices=("ahead", "all"))
     ap.add_argument("--form", choices=("displacement", "distance"))
     ap.add_argument("--rows-along", choices=("y", "x"))
+    ap.add_argument("--start", choices=("circle", "77"))
+    ap.add_argument("--ramp", type=float)
     args = ap.parse_args()
+    leader = STARTS[args.start or ("77" if args.literal else "circle")]
+    ramp = args.ramp if args.ramp is not None else (0.0 if args.literal else 2.0)
+    if not ramp >= 0:
+        ap.error(f"--ramp {args.ramp}: need >= 0 s")
     all_pairs = (args.edges or ("all" if args.literal else "ahead")) == "all"
     distance = (args.form or ("distance" if args.literal else "displacement")) == "distance"
     along_x = (args.rows_along or ("x" if args.literal else "y")) == "x"
@@ -83,16 +93,17 @@ def main():
         ap.error(f"N = {args.n}: need 2 <= N <= 80 vehicles")
     if not args.duration > 0:
         ap.error(f"--duration {args.duration}: need > 0 s")
-    pts = lattice(args.n, along_x)
+    pts = lattice(args.n, along_x, leader)
     heading = "0" if along_x else "1.5708"
     solver = f", solver: {{backend: {args.backend}}}" if args.backend else ""
+    ramp_key = f", ramp_s: {ramp:g}" if ramp > 0 else ""
     out = [f"# A triangular lattice of {args.n} wheeled vehicles behind the leader on (76)",
            f"# (scripts/lattice_scenario.py {' '.join(sys.argv[1:])}).",
            f"duration_s: {args.duration:g}", "seed: 1", "base_port: 9100", f"mode: {args.mode}",
            "rhc: {horizon_s: 1.0, period_s: 0.1, control_points: 4, interpolation_points: 50}",
            "vehicles:",
-           f"  - {{id: 1, model: wheeled, initial_state: [{LEADER[0]}, {LEADER[1]}, {heading}, 0, 0],"
-           f" simulated: true, role: leader, reference: {{type: circle76}}{solver}}}"]
+           f"  - {{id: 1, model: wheeled, initial_state: [{leader[0]}, {leader[1]}, {heading}, 0, 0],"
+           f" simulated: true, role: leader, reference: {{type: circle76{ramp_key}}}{solver}}}"]
     for i in range(1, args.n):
         out.append(f"  - {{id: {i + 1}, model: wheeled, initial_state: [{pts[i][0]:.4f}, {pts[i][1]:.4f}, {heading}, 0, 0],"
                    f" simulated: true, role: follower, neighbours: [{edges(pts, i, all_pairs, distance, along_x)}]{solver}}}")

@@ -10,6 +10,7 @@
 
 #include "common/config/scenario.h"
 #include "common/config/testbed_config.h"
+#include "common/rhc/reference.h"
 #include "common/config/yaml_config.h"
 #include "common/models/hovercraft.h"
 #include "common/models/kind.h"
@@ -270,6 +271,31 @@ TEST(ScenarioTest, AnOffsetGivesTheDisplacementFormWithRIjItsLength) {
   });
   EXPECT_NE(one.find("offset"), std::string::npos) << one;
   EXPECT_NE(one.find("expected [x, y]"), std::string::npos) << one;
+}
+
+TEST(ScenarioTest, ARampedReferenceStartsFromRestAndRunsOnHalfTheRampLate) {
+  const std::string text = ScenarioText("wheeled_formation_3");
+  const Scenario s = LoadScenario(
+      Write("ramp", Replace(text, "reference: {type: circle76}",
+                            "reference: {type: circle76, ramp_s: 2}")));
+  ASSERT_TRUE(s.vehicles[0].reference.has_value());
+  EXPECT_EQ(s.vehicles[0].reference->ramp_s, 2.0);
+  const PositionReference ramped = MakeReference(*s.vehicles[0].reference);
+  const PositionReference circle = ThesisCircle76();
+  // τ = t²/(2T) up to T = 2 s, then t − 1 s; at rest before 0.
+  EXPECT_LT((ramped(-1.0) - circle(0.0)).norm(), 1e-12);
+  EXPECT_LT((ramped(1.0) - circle(0.25)).norm(), 1e-12);
+  EXPECT_LT((ramped(5.0) - circle(4.0)).norm(), 1e-12);
+  // Its speed ramps up: from 0 at the start to the circle's 0.75 m/s at T.
+  const auto speed = [&](double t) { return (ramped(t + 1e-6) - ramped(t - 1e-6)).norm() / 2e-6; };
+  EXPECT_NEAR(speed(1e-3), 0.75 * 1e-3 / 2.0, 1e-6);
+  EXPECT_NEAR(speed(1.0), 0.375, 1e-6);
+  EXPECT_NEAR(speed(3.0), 0.75, 1e-6);
+  const std::string bad = ErrorOf([&] {
+    LoadScenario(Write("ramp_bad", Replace(text, "reference: {type: circle76}",
+                                           "reference: {type: circle76, ramp_s: -1}")));
+  });
+  EXPECT_NE(bad.find("ramp_s"), std::string::npos) << bad;
 }
 
 TEST(ScenarioTest, SigmaShiftStartsFollowerIAtIMinusOneSigma) {

@@ -31,10 +31,11 @@
                                       syncs and steps: the launcher gives
                                       clock_master the key
   experiments_test.py lattice         the default lattice of 12 (displacement
-                                      edges to the row ahead) holds in lockstep:
-                                      <= 1 cm mean, <= 2 cm worst edge, no
-                                      miss or fallback, no two vehicles within
-                                      4 cm; with separation in fleet order it
+                                      edges to the row ahead, a ramped start)
+                                      holds in lockstep: <= 1 cm mean, <= 2 cm
+                                      worst edge, no miss or fallback, no two
+                                      vehicles within the 5 cm safety
+                                      distance; with separation in fleet order it
                                       still holds and only vehicles listed
                                       earlier send plans for separation
   experiments_test.py obstacle_ring   starts of scripts/obstacle_ring (the
@@ -756,7 +757,7 @@ def test_lattice(tmp):
                                        text=True, timeout=30, check=True).stdout)
     bounds = [("formation_error_final_m", "<=", 0.01),
               ("formation_edges.*.final_m", "<=", 0.02),
-              ("min_separation_m", ">", 0.04),
+              ("min_separation_m", ">", 0.05),
               ("tracking_rms_steady_m", "<=", 0.01)]
     rc, m = run([str(scenario), "--lockstep"], tmp / "plain")
     if rc != 0 or m is None or m["vehicles"] != 12:

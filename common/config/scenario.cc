@@ -65,6 +65,7 @@ ReferenceSpec LoadReference(const ConfigNode& n) {
            "expected circle76, line63, line91, line91_hold, circle92, circle or constant, got '" +
                r.type + "'");
   }
+  r.ramp_s = n.Number("ramp_s", 0.0, 0.0, 600.0);
   return r;
 }
 

@@ -40,7 +40,15 @@ std::function<ReferenceState(double)> PositionStateReference(PositionReference r
   };
 }
 
-PositionReference MakeReference(const ReferenceSpec& s) {
+double RampedTime(double t, double ramp_s) {
+  if (!(ramp_s > 0)) return t;
+  if (t <= 0) return 0.0;
+  return t < ramp_s ? t * t / (2 * ramp_s) : t - 0.5 * ramp_s;
+}
+
+namespace {
+
+PositionReference Path(const ReferenceSpec& s) {
   if (s.type == "circle76") return ThesisCircle76();
   if (s.type == "line63") return ThesisLine63();
   if (s.type == "line91") return ThesisLine91();
@@ -48,6 +56,14 @@ PositionReference MakeReference(const ReferenceSpec& s) {
   if (s.type == "circle92") return CircleReference({2.5, 2.5}, 1.5, 0.01);
   if (s.type == "circle") return CircleReference(s.center_m, s.radius_m, s.rate_rad_s);
   return ConstantReference(s.position_m);
+}
+
+}  // namespace
+
+PositionReference MakeReference(const ReferenceSpec& s) {
+  PositionReference path = Path(s);
+  if (!(s.ramp_s > 0)) return path;
+  return [path = std::move(path), ramp = s.ramp_s](double t) { return path(RampedTime(t, ramp)); };
 }
 
 

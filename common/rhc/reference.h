@@ -29,8 +29,15 @@ struct ReferenceSpec {
   Eigen::Vector2d center_m = Eigen::Vector2d::Zero();
   Eigen::Vector2d position_m = Eigen::Vector2d::Zero();
   double radius_m = 1.0, rate_rad_s = 0.0;
+  // Beyond the thesis: a start from rest. With ramp_s = T > 0 the reference
+  // runs at its own time τ(t) = t²/(2T) for 0 ≤ t < T and t − T/2 after
+  // (τ = 0 before 0): its speed ramps up linearly from 0 over T seconds,
+  // and from T on it is the thesis's path, T/2 late.
+  double ramp_s = 0.0;
 };
 PositionReference MakeReference(const ReferenceSpec& spec);
+// τ(t) of ReferenceSpec::ramp_s.
+double RampedTime(double t_s, double ramp_s);
 
 
 
