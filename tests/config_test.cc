@@ -271,6 +271,14 @@ TEST(ScenarioTest, AnOffsetGivesTheDisplacementFormWithRIjItsLength) {
   });
   EXPECT_NE(one.find("offset"), std::string::npos) << one;
   EXPECT_NE(one.find("expected [x, y]"), std::string::npos) << one;
+  // The angle example has no positions to offset.
+  const std::string angle = ErrorOf([&] {
+    LoadScenario(Write("offset_angle", Replace(ScenarioText("angle_regulation"),
+                                               "neighbours: [{id: 1, r_ij: 0}]",
+                                               "neighbours: [{id: 1, offset: [0, 0]}]")));
+  });
+  EXPECT_NE(angle.find("the displacement form is a wheeled or hovercraft"), std::string::npos)
+      << angle;
 }
 
 TEST(ScenarioTest, ARampedReferenceStartsFromRestAndRunsOnHalfTheRampLate) {

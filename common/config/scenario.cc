@@ -561,6 +561,10 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
         FormationEdge e;
         e.neighbour = static_cast<int>(ns[j].Integer("id", 0, 0, 65534));
         if (ns[j].Has("offset")) {
+          if (fv.model != ModelKind::kWheeled && fv.model != ModelKind::kHovercraft) {
+            ns[j].Fail("offset", "the displacement form is a wheeled or hovercraft vehicle's (this "
+                                 "is a " + std::string(ToString(fv.model)) + ")");
+          }
           e.offset_m = Point(ns[j], "offset");
           const double r = e.offset_m->norm();
           if (!(r <= 100.0)) ns[j].Fail("offset", "expected |offset| <= 100 m");
