@@ -341,13 +341,10 @@ NodeConfig NodeConfigOf(const Scenario& sc, int id) {
   for (const FleetVehicle& v : sc.vehicles) {
     // With separation on every vehicle keeps apart from every other (all-to-all),
     // or in fleet order from those listed before it.
-    const bool ahead = v.index < me->index;
-    bool uses = sc.rhc.separation_m > 0 && v.id != id && v.role != Role::kOpenLoop &&
-                !(sc.rhc.separation_in_fleet_order && ahead);
-    if (sc.rhc.separation_m > 0 && sc.rhc.separation_in_fleet_order && ahead &&
-        v.role != Role::kOpenLoop) {
-      c.separation_ahead.push_back(v.id);
-    }
+    const bool separates = sc.rhc.separation_m > 0 && v.id != id && v.role != Role::kOpenLoop;
+    const bool yields_to_v = sc.rhc.separation_in_fleet_order && v.index < me->index;
+    if (separates && yields_to_v) c.separation_ahead.push_back(v.id);
+    bool uses = separates && !yields_to_v;
     for (const FormationEdge& e : v.neighbours) {
       if (e.neighbour != id) continue;
       uses = true;
@@ -568,12 +565,12 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
           e.offset_m = Point(ns[j], "offset");
           const double r = e.offset_m->norm();
           if (!(r <= 100.0)) ns[j].Fail("offset", "expected |offset| <= 100 m");
-          if (ns[j].Has("r_ij") && std::abs(ns[j].Number("r_ij", r, 0.0, 100.0) - r) > 1e-9) {
-            ns[j].Fail("r_ij", "differs from |offset| = " + std::to_string(r) +
-                                   " m (give one of them)");
-          }
         }
         e.r_ij_m = ns[j].Number("r_ij", e.offset_m ? e.offset_m->norm() : 0.1, 0.0, 100.0);
+        if (e.offset_m && std::abs(e.r_ij_m - e.offset_m->norm()) > 1e-9) {
+          ns[j].Fail("r_ij", "differs from |offset| = " + std::to_string(e.offset_m->norm()) +
+                                 " m (give one of them)");
+        }
         e.weight = ns[j].Number("weight", 1.0, 0.0, 1e6);
         if (e.neighbour == fv.id) ns[j].Fail("id", "a vehicle cannot be its own neighbour");
         fv.neighbours.push_back(e);
