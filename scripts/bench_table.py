@@ -18,14 +18,17 @@ def main():
         print(f"{name:<44}{row}{form}")
     names = {b["name"].replace("/iterations:1", ""): b for b in data["benchmarks"]}
     # Ratios between cases of one run (the machine is noisy between runs).
-    pairs = [("NaiveIpopt", "WheeledLeader/ipopt"), ("NaiveIpopt", "WheeledLeader/dense_lm")]
+    pairs = [("NaiveIpopt", "WheeledLeader/ipopt"), ("NaiveIpopt", "WheeledLeader/dense_lm"),
+             ("NaiveIpopt", "WheeledLeader/ceres")]
     # Each case: the path before the lean one over the lean one (and the
-    # probing oracle's share alone), and the lean Ipopt over the dense backend.
+    # probing oracle's share alone), the lean Ipopt over the dense backend, and
+    # Ceres over the dense backend.
     cases = sorted({n.rsplit("/", 1)[0] for n in names if n.endswith("/ipopt")})
     for case in cases:
         pairs += [(f"{case}/ipopt_mumps", f"{case}/ipopt"),
                   (f"{case}/ipopt_mumps", f"{case}/ipopt_mumps_probing"),
-                  (f"{case}/ipopt", f"{case}/dense_lm")]
+                  (f"{case}/ipopt", f"{case}/dense_lm"),
+                  (f"{case}/ceres", f"{case}/dense_lm")]
     for num, den in pairs:
         if num in names and den in names:
             print(f"{num} / {den} median: {names[num]['median_ms'] / names[den]['median_ms']:.2f}x")

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/bench/ceres_lm.h"
 #include "tests/harness/cases.h"
 
 namespace drhc {
@@ -25,6 +26,10 @@ namespace {
 struct Backend {
   std::string name;
   SolverOptions options;
+  // Held to the tight optimum. Ceres is not: where an input sits on its
+  // bound its projected steps stall above the optimum, and this test prints
+  // by how much (docs/rhc.md); it is held to the as-run checks.
+  bool reaches_optimum = true;
 };
 
 SolverOptions WithBackend(SolverBackend b, IpoptLinearSolver linear, IpoptMuOracle oracle) {
@@ -35,14 +40,22 @@ SolverOptions WithBackend(SolverBackend b, IpoptLinearSolver linear, IpoptMuOrac
   return o;
 }
 
-// The backends as the nodes run them.
+// Ceres's Levenberg-Marquardt with dense_lm's stops (tests/bench/ceres_lm.h).
+SolverOptions Ceres() {
+  SolverOptions o;
+  o.external = CeresBackend();
+  return o;
+}
+
+// The backends as the nodes run them, and Ceres as solver_bench runs it.
 std::vector<Backend> AsRun() {
   return {{"ipopt", WithBackend(SolverBackend::kIpopt, IpoptLinearSolver::kDense,
-                                IpoptMuOracle::kProbing)},
+                                IpoptMuOracle::kProbing), true},
           {"ipopt_mumps", WithBackend(SolverBackend::kIpopt, IpoptLinearSolver::kMumps,
-                                      IpoptMuOracle::kQualityFunction)},
+                                      IpoptMuOracle::kQualityFunction), true},
           {"dense_lm", WithBackend(SolverBackend::kDenseLm, IpoptLinearSolver::kDense,
-                                   IpoptMuOracle::kProbing)}};
+                                   IpoptMuOracle::kProbing), true},
+          {"ceres", Ceres(), false}};
 }
 
 // Stops tight enough that each backend goes to its optimum.
@@ -79,7 +92,14 @@ void Check(const std::string& name, const LeastSquaresNlp& nlp, const WarmStart&
   }
   ASSERT_EQ(best.status, SolveStatus::kSuccess) << name << ": no reference optimum";
   const double start_cost = nlp.Cost(start.p);
-  std::printf("%-30s optimum %.6e, as run:", name.c_str(), best.cost);
+  // How many of the optimum's variables sit on a bound (within 1e-6).
+  Eigen::VectorXd lo, hi;
+  nlp.VariableBounds(&lo, &hi);
+  const Eigen::VectorXd& p = best.solution.p;
+  const int on_bounds = static_cast<int>(
+      ((p - lo).array() < 1e-6 || (hi - p).array() < 1e-6).count());
+  std::printf("%-30s optimum %.6e (%d of %d on bounds), as run:", name.c_str(), best.cost,
+              on_bounds, static_cast<int>(p.size()));
   for (const Backend& b : AsRun()) {
     // Tight stops: the cost is what counts, so a Gauss-Newton solve that
     // ends at the iteration limit this close to the optimum passes too.
@@ -87,8 +107,10 @@ void Check(const std::string& name, const LeastSquaresNlp& nlp, const WarmStart&
     const SolveResult r = tight.Solve(nlp, start);
     ASSERT_TRUE(IsUsable(r.status) || r.status == SolveStatus::kMaxIterations)
         << name << ' ' << b.name << ": " << ToString(r.status);
-    EXPECT_LE(r.cost, best.cost * (1.0 + 1e-6) + 1e-12)
-        << name << ' ' << b.name << ": " << r.cost << " against the optimum " << best.cost;
+    if (b.reaches_optimum) {
+      EXPECT_LE(r.cost, best.cost * (1.0 + 1e-6) + 1e-12)
+          << name << ' ' << b.name << ": " << r.cost << " against the optimum " << best.cost;
+    }
     // As run, with the nodes' stops (most warm steps end after one or two
     // iterations): usable, and no worse than where it started. The gap to
     // the optimum is printed: what a step gives away for its speed.
@@ -98,6 +120,7 @@ void Check(const std::string& name, const LeastSquaresNlp& nlp, const WarmStart&
     EXPECT_LE(q.cost, start_cost * (1.0 + 1e-12))
         << name << ' ' << b.name << " as run: " << q.cost << " from " << start_cost;
     std::printf(" %s %+.1e", b.name.c_str(), (q.cost - best.cost) / best.cost);
+    if (!b.reaches_optimum) std::printf(" (tight %+.1e)", (r.cost - best.cost) / best.cost);
   }
   std::printf("\n");
 }

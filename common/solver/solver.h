@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <memory>
 #include <string_view>
 
@@ -42,8 +43,28 @@ std::string_view ToString(IpoptLinearSolver s);
 enum class IpoptMuOracle { kProbing, kQualityFunction };
 std::string_view ToString(IpoptMuOracle o);
 
+struct SolveResult;
+struct WarmStart;
+struct SolverOptions;
+
+// A backend built outside this library, behind the same facade: solver_bench
+// and the frozen-problem test plug Ceres in through it (tests/bench/ceres_lm.h),
+// so the fleet's binaries never link Ceres (its Debian package brings ATLAS,
+// whose BLAS would change the rounding of every Ipopt run).
+class ExternalBackend {
+ public:
+  virtual ~ExternalBackend() = default;
+  // Writes every field of *out, as Solver::Solve.
+  virtual void Solve(const LeastSquaresNlp& nlp, const WarmStart& start, SolveResult* out) = 0;
+  virtual void set_time_budget_s(double s) = 0;
+};
+using ExternalBackendFactory =
+    std::function<std::unique_ptr<ExternalBackend>(const SolverOptions&)>;
+
 struct SolverOptions {
   SolverBackend backend = SolverBackend::kIpopt;
+  // When set, the solver is the backend this makes, and `backend` is unused.
+  ExternalBackendFactory external;
   IpoptLinearSolver ipopt_linear_solver = IpoptLinearSolver::kDense;
   IpoptMuOracle ipopt_mu_oracle = IpoptMuOracle::kProbing;
   HessianMode hessian = HessianMode::kGaussNewton;  // Ipopt's; the dense backend is Gauss-Newton
@@ -136,6 +157,7 @@ class Solver {
   SolverOptions options_;
   std::unique_ptr<Impl> impl_;  // Ipopt, when it is the backend
   std::unique_ptr<DenseLmSolver> dense_;
+  std::unique_ptr<ExternalBackend> external_;
 };
 
 }  // namespace drhc

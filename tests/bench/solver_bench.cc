@@ -8,8 +8,9 @@
 // Every case runs with each backend in one run: CASE/ipopt (the lean Ipopt
 // path: dense LDLᵀ linear solver, probing μ oracle), CASE/ipopt_mumps (the
 // path before it: MUMPS, quality-function oracle), CASE/ipopt_mumps_probing
-// (MUMPS with the probing oracle: the two changes' shares apart) and
-// CASE/dense_lm (the dense Levenberg-Marquardt).
+// (MUMPS with the probing oracle: the two changes' shares apart),
+// CASE/dense_lm (the dense Levenberg-Marquardt) and CASE/ceres (Ceres
+// Solver's Levenberg-Marquardt with the same stops, tests/bench/ceres_lm.h).
 //
 //   build/bin/solver_bench --benchmark_format=json
 #include <benchmark/benchmark.h>
@@ -24,6 +25,7 @@
 #include "common/rhc/reference.h"
 #include "common/util/percentile.h"
 #include "tests/harness/cases.h"
+#include "tests/bench/ceres_lm.h"
 #include "tests/harness/metrics.h"
 
 namespace drhc {
@@ -134,13 +136,25 @@ struct Backend {
   SolverBackend solver;
   IpoptLinearSolver linear = IpoptLinearSolver::kDense;
   IpoptMuOracle oracle = IpoptMuOracle::kProbing;
+  ExternalBackendFactory external;  // Ceres
 };
 
 ControllerConfig With(ControllerConfig c, const Backend& b) {
   c.solver.backend = b.solver;
   c.solver.ipopt_linear_solver = b.linear;
   c.solver.ipopt_mu_oracle = b.oracle;
+  c.solver.external = b.external;
   return c;
+}
+
+CaseOptions Options(const Backend& b) {
+  CaseOptions opt;
+  opt.backend = b.solver;
+  opt.ipopt_linear_solver = b.linear;
+  opt.ipopt_mu_oracle = b.oracle;
+  opt.external_backend = b.external;
+  opt.allocations = Allocations;
+  return opt;
 }
 
 void BM_WheeledLeader(benchmark::State& state, const Backend& backend) {
@@ -189,12 +203,7 @@ void BM_NaiveIpopt(benchmark::State& state) {
 
 void BM_HovercraftLeaderObstacle(benchmark::State& state, const Backend& backend) {
   for (auto _ : state) {
-    CaseOptions opt;
-    opt.backend = backend.solver;
-    opt.ipopt_linear_solver = backend.linear;
-    opt.ipopt_mu_oracle = backend.oracle;
-    opt.allocations = Allocations;
-    const CaseResult r = RunHovercraftObstacle(opt);
+    const CaseResult r = RunHovercraftObstacle(Options(backend));
     Report(state, r.log, {HovercraftModel::kX, HovercraftModel::kY});
   }
 }
@@ -202,12 +211,8 @@ void BM_HovercraftLeaderObstacle(benchmark::State& state, const Backend& backend
 // A wheeled follower (57) with 1, 2 or 4 neighbours moving rigidly with the
 // circle (76), starting in its slot (tests/harness/cases.h).
 void BM_Follower(benchmark::State& state, const Backend& backend, int n) {
-  CaseOptions opt;
-  opt.backend = backend.solver;
-  opt.ipopt_linear_solver = backend.linear;
-  opt.ipopt_mu_oracle = backend.oracle;
+  CaseOptions opt = Options(backend);
   opt.duration_s = kDuration;
-  opt.allocations = Allocations;
   for (auto _ : state) {
     const FollowerCase f = RunFollowerOnCircle(opt, n, 0.0);
     const ClosedLoopLog& log = f.result.log;
@@ -223,19 +228,23 @@ void BM_Follower(benchmark::State& state, const Backend& backend, int n) {
   }
 }
 
-// CASE/ipopt, CASE/ipopt_mumps and CASE/dense_lm for every case the dense
-// backend can take (the flat form has general constraints: Ipopt only; the
+// CASE/ipopt, CASE/ipopt_mumps, CASE/dense_lm and CASE/ceres for every case
+// the dense backends can take (the flat form has general constraints: Ipopt only; the
 // naive baseline is Ipopt as it comes, MUMPS included).
 const bool kRegistered = [] {
   const auto ms = [](benchmark::internal::Benchmark* b) {
     b->Iterations(1)->Unit(benchmark::kMillisecond);
   };
   const std::vector<Backend> backends = {
-      {"ipopt", SolverBackend::kIpopt, IpoptLinearSolver::kDense},
+      {"ipopt", SolverBackend::kIpopt, IpoptLinearSolver::kDense, IpoptMuOracle::kProbing, {}},
       {"ipopt_mumps", SolverBackend::kIpopt, IpoptLinearSolver::kMumps,
-       IpoptMuOracle::kQualityFunction},
-      {"ipopt_mumps_probing", SolverBackend::kIpopt, IpoptLinearSolver::kMumps},
-      {"dense_lm", SolverBackend::kDenseLm}};
+       IpoptMuOracle::kQualityFunction, {}},
+      {"ipopt_mumps_probing", SolverBackend::kIpopt, IpoptLinearSolver::kMumps,
+       IpoptMuOracle::kProbing, {}},
+      {"dense_lm", SolverBackend::kDenseLm, IpoptLinearSolver::kDense, IpoptMuOracle::kProbing,
+       {}},
+      {"ceres", SolverBackend::kDenseLm, IpoptLinearSolver::kDense, IpoptMuOracle::kProbing,
+       CeresBackend()}};
   for (const Backend& backend : backends) {
     const std::string& b = backend.name;
     ms(benchmark::RegisterBenchmark(("WheeledLeader/" + b).c_str(), BM_WheeledLeader, backend));

@@ -14,6 +14,7 @@ void ApplySolverOptions(const CaseOptions& opt, SolverOptions* s) {
   s->backend = opt.backend;
   s->ipopt_linear_solver = opt.ipopt_linear_solver;
   s->ipopt_mu_oracle = opt.ipopt_mu_oracle;
+  s->external = opt.external_backend;
   if (opt.time_budget_s) s->time_budget_s = *opt.time_budget_s;
 }
 
