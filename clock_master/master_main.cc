@@ -4,7 +4,14 @@
 // clock_master.summary.json: its offset from the host's monotonic clock
 // (written at start, so a same-host run can measure every process's sync
 // error even if the master is killed) and, at its end, its datagram counts.
+// --steps-us A,B,... makes its time step: each SIGUSR1 adds the next of
+// them to the offset (the fault schedule's step_clock; an NTP step or a GPS
+// re-lock on the leader's machine would do the same).
+#include <cmath>
+#include <deque>
+#include <functional>
 #include <iostream>
+#include <sstream>
 
 #include "common/app/summary.h"
 
@@ -17,10 +24,28 @@ namespace {
 constexpr const char* kUsage =
     "usage: clock_master --bind HOST:PORT [--beacon-to HOST:PORT ...] [--beacon-hz HZ]\n"
     "                    [--key FILE] [--offset-us US | --zero-in S] [--duration S]\n"
-    "                    [--summary FILE]\n"
+    "                    [--summary FILE] [--steps-us US[,US...]]\n"
     "  Serves global time (this host's monotonic clock + offset-us) until SIGINT/SIGTERM\n"
     "  or --duration seconds. --zero-in S sets the offset so that global time is 0 s\n"
-    "  S seconds after start: an experiment's t = 0, as references like (91) expect.\n";
+    "  S seconds after start: an experiment's t = 0, as references like (91) expect.\n"
+    "  --steps-us: each SIGUSR1 steps global time by the next of these (µs).\n";
+
+// "500000,-2000" -> {500000, -2000}; each a nonzero whole number of µs.
+std::deque<std::int64_t> ParseSteps(const std::string& flag, const std::string& list) {
+  std::deque<std::int64_t> out;
+  std::stringstream in(list);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    const double us = drhc::cli::Number(flag, item);
+    if (us == 0.0 || us != std::floor(us) || std::abs(us) > 3.6e9) {
+      throw std::invalid_argument(flag + ": '" + item +
+                                  "' is not a nonzero whole number of µs within an hour");
+    }
+    out.push_back(static_cast<std::int64_t>(us));
+  }
+  if (out.empty()) throw std::invalid_argument(flag + ": no steps in '" + list + "'");
+  return out;
+}
 
 }  // namespace
 
@@ -31,6 +56,7 @@ int main(int argc, char** argv) {
   std::vector<net::udp::endpoint> beacon_to;
   double beacon_hz = 10.0, duration_s = 0.0;
   std::int64_t offset_us = 0;
+  std::deque<std::int64_t> steps_us;
   bool have_bind = false;
   std::string summary_path;
   try {
@@ -58,6 +84,8 @@ int main(int argc, char** argv) {
         duration_s = cli::Positive(f, a.Value());
       } else if (f == "--summary") {
         summary_path = a.Value();
+      } else if (f == "--steps-us") {
+        steps_us = ParseSteps(f, a.Value());
       } else {
         throw std::invalid_argument("unknown argument '" + f + "'");
       }
@@ -70,7 +98,28 @@ int main(int argc, char** argv) {
   try {
     net::EventLoop loop;
     net::UdpEndpoint ep(loop.io(), cfg);
-    const auto global_now = [offset_us] { return net::MonotonicNowUs() + offset_us; };
+    nlohmann::json summary = {{"global_minus_monotonic_us", offset_us}};
+    const auto global_now = [&offset_us] { return net::MonotonicNowUs() + offset_us; };
+    // Each SIGUSR1 takes the next step; one with none left is reported, no more.
+    boost::asio::signal_set step_signal(loop.io(), SIGUSR1);
+    std::function<void(const boost::system::error_code&, int)> on_step =
+        [&](const boost::system::error_code& ec, int) {
+          if (ec) return;
+          if (steps_us.empty()) {
+            std::cout << "clock_master: SIGUSR1 with no step left (--steps-us)" << std::endl;
+          } else {
+            offset_us += steps_us.front();
+            // In the summary too: a same-host run's sync errors after it are
+            // against the stepped offset.
+            summary["clock_steps"].push_back(
+                {{"monotonic_us", net::MonotonicNowUs()}, {"by_us", steps_us.front()}});
+            if (!summary_path.empty()) WriteSummary(summary_path, summary);
+            std::cout << "clock_master: time stepped by " << steps_us.front() << " us" << std::endl;
+            steps_us.pop_front();
+          }
+          step_signal.async_wait(on_step);
+        };
+    step_signal.async_wait(on_step);
     ep.Start([&](const wire::Message& m, const net::udp::endpoint& from, std::int64_t rx_local) {
       if (const auto* req = std::get_if<wire::TimeSyncRequest>(&m.payload)) {
         const std::int64_t t2 = rx_local + offset_us;
@@ -85,7 +134,6 @@ int main(int argc, char** argv) {
     // The offset lets a same-host run measure every process's sync error.
     std::cout << "clock_master: serving on " << cfg.bind_address << ":" << ep.local_port()
               << "\nclock_master: global_minus_monotonic_us " << offset_us << std::endl;
-    nlohmann::json summary = {{"global_minus_monotonic_us", offset_us}};
     if (!summary_path.empty()) WriteSummary(summary_path, summary);
     loop.Run(duration_s);
     const auto& d = ep.decode_stats();

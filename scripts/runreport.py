@@ -145,9 +145,14 @@ def _closed_loop_cost(run):
 
 def _master_offset(run):
     """The time source's global − monotonic offset (µs), from its summary:
-    clock_master's, or with clock: leader the serving node's."""
+    clock_master's, or with clock: leader the serving node's; None when there
+    is none for the whole run."""
     if "clock_master" in run.summaries:
-        return run.summaries["clock_master"].get("global_minus_monotonic_us")
+        master = run.summaries["clock_master"]
+        # A master whose time stepped (step_clock) has no one offset for the run.
+        if master.get("clock_steps"):
+            return None
+        return master.get("global_minus_monotonic_us")
     for s in run.summaries.values():
         if "time_source" in s:
             return s["time_source"].get("global_minus_monotonic_us")

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "common/config/scenario.h"
+#include "common/config/scenario_facts.h"
 #include "common/config/testbed_config.h"
 #include "common/rhc/reference.h"
 #include "common/config/yaml_config.h"
@@ -541,6 +542,33 @@ TEST(ScenarioTest, CentralizedModeNeedsOneModelAndNoOpenLoopVehicle) {
                 .faults.front()
                 .process,
             "central");
+}
+
+// The fault schedule's clock step: clock_master only, a nonzero by_s in
+// whole microseconds, in the facts the launcher reads.
+TEST(ScenarioTest, AClockStepIsClockMastersAndNeedsANonzeroStep) {
+  const std::string f = DRHC_SCENARIO_DIR "/wheeled_formation_3.yaml";
+  const Scenario s =
+      LoadScenario(f, {"faults=[{at_s: 4, step_clock: clock_master, by_s: -0.0250004}]"});
+  ASSERT_EQ(s.faults.size(), 1u);
+  EXPECT_EQ(s.faults[0].action, FaultEvent::Action::kStepClock);
+  EXPECT_EQ(ToString(s.faults[0].action), "step_clock");
+  EXPECT_DOUBLE_EQ(s.faults[0].by_s, -0.025);
+  EXPECT_NE(ScenarioFactsYaml(LoadScenario(
+                f, {"faults=[{at_s: 4, step_clock: clock_master, by_s: 0.5}]"}))
+                .find("by_s: 0.5"),
+            std::string::npos);
+  const auto expect = [&](const std::string& faults, std::vector<std::string> words) {
+    const std::string e = ErrorOf([&] { LoadScenario(f, {"faults=" + faults}); });
+    ASSERT_FALSE(e.empty()) << faults << " accepted";
+    for (const std::string& w : words) EXPECT_NE(e.find(w), std::string::npos) << e;
+  };
+  expect("[{at_s: 4, step_clock: node_2, by_s: 0.5}]", {"step_clock", "node_2", "monotonic"});
+  expect("[{at_s: 4, step_clock: clock_master}]", {"step_clock", "by_s"});
+  expect("[{at_s: 4, step_clock: clock_master, by_s: 0}]", {"by_s", "no step"});
+  expect("[{at_s: 4, step_clock: clock_master, by_s: 7200}]", {"by_s", "7200"});
+  expect("[{at_s: 4, step_clock: clock_master, kill: node_2, by_s: 1}]",
+         {"exactly one", "step_clock"});
 }
 
 TEST(ScenarioTest, NeighbourhoodModeGivesEachNodeItsNeighboursAndRefusesWhatItLacks) {

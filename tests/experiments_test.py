@@ -51,6 +51,7 @@ everything it started.
 import json
 import os
 import pathlib
+import re
 import shutil
 import signal
 import subprocess
@@ -476,6 +477,44 @@ def test_faults(tmp):
     print(f"faults 2: clock_master restarted at {t_restart:.2f} s: last valid command "
           f"{last_valid:.3f} s, radio neutral {1e3 * (neutral_at - last_valid):.0f} ms later, plant "
           f"on holdover from {flagged[0]:.2f} s; {summary['sync']['last_loss']}")
+
+    # 3. clock_master's time steps (it keeps running): by 1 ms at 2 s, under
+    # the 2 ms a correction may be, absorbed; by 0.5 s at 4 s, lost for good
+    # in every process, as a restart: the radio neutral within T_cmd + 20 ms
+    # of its last valid command, every process exits 3.
+    run_dir = tmp / "step"
+    rc, m = run([str(scenario), "--duration", "6", "--port-base", "auto", "--set",
+                 "faults=[{at_s: 2, step_clock: clock_master, by_s: 0.001},"
+                 " {at_s: 4, step_clock: clock_master, by_s: 0.5}]"], run_dir, timeout=120)
+    if m is None:
+        fail(f"clock-step run exited {rc} without metrics")
+    codes = m["exit_codes"]
+    processes = ("node_1", "plant_sim", "vision_emulator", "radio_bridge")
+    if rc == 0 or any(codes[n] != 3 for n in processes) or codes["clock_master"] != 0:
+        fail(f"clock-step run: launcher {rc}, exit codes {codes}")
+    done = csv_rows(run_dir / "faults.csv")
+    if [(f["action"], f["result"]) for f in done] != [
+            ("step_clock", "stepped by +0.001000 s"), ("step_clock", "stepped by +0.500000 s")]:
+        fail(f"faults.csv: {done}")
+    t_big = float(done[1]["t_s"])
+    for n in processes:
+        sync = json.loads((run_dir / f"{n}.summary.json").read_text())["sync"]
+        step = re.search(r"stepped by (-?[0-9.e+-]+) s", sync.get("last_loss", ""))
+        if sync["losses"] != 1 or not sync["master_stepped"] or not step or \
+                abs(float(step.group(1)) - 0.5) > 0.01:
+            fail(f"{n}: one loss, for the 0.5 s step, expected: {sync}")
+    commands = csv_rows(run_dir / "radio_commands.csv")
+    last_valid = max(int(r["t_us"]) for r in commands if r["valid"] == "1") * 1e-6
+    if last_valid < t_big - 0.3:
+        fail(f"the radio's last valid command at {last_valid:.3f} s, before the 0.5 s step at "
+             f"{t_big:.3f} s: the 1 ms step was not absorbed")
+    frames = [r for r in csv_rows(run_dir / "radio.csv") if int(r["t_us"]) * 1e-6 > last_valid]
+    neutral_at = next(int(r["t_us"]) * 1e-6 for r in frames if r["neutral"] == "1")
+    if neutral_at - last_valid > 0.25 + 0.02:
+        fail(f"radio neutral {neutral_at - last_valid:.3f} s after its last valid command")
+    print(f"faults 3: clock_master stepped by 1 ms at {float(done[0]['t_s']):.2f} s (absorbed) and "
+          f"by 0.5 s at {t_big:.2f} s: last valid command {last_valid:.3f} s, radio neutral "
+          f"{1e3 * (neutral_at - last_valid):.0f} ms later, every process exited 3")
 
 
 def test_orphans(tmp):

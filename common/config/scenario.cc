@@ -1,6 +1,7 @@
 #include "common/config/scenario.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -211,6 +212,8 @@ std::string ToString(FaultEvent::Action a) {
       return "restart";
     case FaultEvent::Action::kStop:
       return "stop";
+    case FaultEvent::Action::kStepClock:
+      return "step_clock";
   }
   return "?";
 }
@@ -239,8 +242,9 @@ std::vector<FaultEvent> LoadFaults(const ConfigNode& fs, const Scenario& s) {
     FaultEvent e;
     e.at_s = f.Number("at_s", 0.0, -2.0, s.duration_s);
     int actions = 0;
-    for (const FaultEvent::Action a : {FaultEvent::Action::kKill, FaultEvent::Action::kStart,
-                                       FaultEvent::Action::kRestart, FaultEvent::Action::kStop}) {
+    for (const FaultEvent::Action a :
+         {FaultEvent::Action::kKill, FaultEvent::Action::kStart, FaultEvent::Action::kRestart,
+          FaultEvent::Action::kStop, FaultEvent::Action::kStepClock}) {
       if (!f.Has(ToString(a))) continue;
       ++actions;
       e.action = a;
@@ -250,10 +254,21 @@ std::vector<FaultEvent> LoadFaults(const ConfigNode& fs, const Scenario& s) {
       }
     }
     if (actions != 1) {
-      f.Fail("at_s", "a fault needs exactly one of kill, start, restart, stop (it has " +
-                         std::to_string(actions) + ")");
+      f.Fail("at_s",
+             "a fault needs exactly one of kill, start, restart, stop, step_clock (it has " +
+                 std::to_string(actions) + ")");
     }
     if (e.action == FaultEvent::Action::kStop) e.for_s = f.Number("for_s", 1.0, 0.001, 86400.0);
+    if (e.action == FaultEvent::Action::kStepClock) {
+      if (e.process != "clock_master") {
+        f.Fail("step_clock", "only clock_master's time can step ('" + e.process +
+                                 "' runs on its host's monotonic clock)");
+      }
+      if (!f.Has("by_s")) f.Fail("step_clock", "needs by_s, the step of global time (s)");
+      // Whole microseconds, as clock_master takes them.
+      e.by_s = std::round(f.Number("by_s", 0.0, -3600.0, 3600.0) * 1e6) / 1e6;
+      if (e.by_s == 0.0) f.Fail("by_s", "a clock step of 0 s (under 1 µs) is no step");
+    }
     out.push_back(e);
   }
   std::stable_sort(out.begin(), out.end(),

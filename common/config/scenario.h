@@ -81,13 +81,17 @@ struct LockstepSettings {
 //   restart  kill, then start (a restarted clock_master counts time from its
 //            own start again: every process on the old timeline loses sync)
 //   stop     SIGSTOP it, SIGCONT for_s later (a frozen camera)
+//   step_clock  clock_master's time jumps by by_s (it keeps running); only
+//            clock_master: every other process's time is its host's
+//            monotonic clock, which cannot step
 // A lockstep run has no processes: it ignores the schedule.
 struct FaultEvent {
-  enum class Action { kKill, kStart, kRestart, kStop };
+  enum class Action { kKill, kStart, kRestart, kStop, kStepClock };
   double at_s = 0.0;
   Action action = Action::kKill;
   std::string process;  // clock_master, plant_sim, vision_emulator, radio_bridge, node_<id>
   double for_s = 0.0;   // stop only
+  double by_s = 0.0;    // step_clock only: the step of global time (s, nonzero)
 };
 std::string ToString(FaultEvent::Action a);
 

@@ -52,6 +52,7 @@ std::string ScenarioFactsYaml(const Scenario& sc) {
     out << YAML::Flow << YAML::BeginMap << YAML::Key << "at_s" << YAML::Value << f.at_s
         << YAML::Key << "action" << YAML::Value << ToString(f.action) << YAML::Key << "process"
         << YAML::Value << f.process << YAML::Key << "for_s" << YAML::Value << f.for_s
+        << YAML::Key << "by_s" << YAML::Value << f.by_s
         << YAML::EndMap;
   }
   out << YAML::EndSeq;
