@@ -37,11 +37,8 @@ void DenseLmSolver::Resize(int n, int m) {
   llt_.compute(A_);
 }
 
-void DenseLmSolver::Solve(const LeastSquaresNlp& nlp, const WarmStart& start,
-                          SolveResult* out) {
+bool StartBoxSolve(const LeastSquaresNlp& nlp, const WarmStart& start, SolveResult* out) {
   SolveResult& result = *out;
-  const auto t0 = Clock::now();
-  const int n = nlp.num_variables(), m = nlp.num_residuals();
   // No bound or constraint multipliers: they stay empty.
   result.solution.z_lower.resize(0);
   result.solution.z_upper.resize(0);
@@ -49,11 +46,21 @@ void DenseLmSolver::Solve(const LeastSquaresNlp& nlp, const WarmStart& start,
   result.iterations = 0;
   result.cost = 0.0;
   result.solve_time_s = 0.0;
-  if (n <= 0 || m <= 0 || start.p.size() != n || nlp.num_constraints() > 0) {
+  const int n = nlp.num_variables();
+  if (n <= 0 || nlp.num_residuals() <= 0 || start.p.size() != n || nlp.num_constraints() > 0) {
     result.status = SolveStatus::kInvalidProblem;  // general constraints: Ipopt only
     result.solution.p = start.p;
-    return;
+    return false;
   }
+  return true;
+}
+
+void DenseLmSolver::Solve(const LeastSquaresNlp& nlp, const WarmStart& start,
+                          SolveResult* out) {
+  SolveResult& result = *out;
+  const auto t0 = Clock::now();
+  const int n = nlp.num_variables(), m = nlp.num_residuals();
+  if (!StartBoxSolve(nlp, start, out)) return;
   Resize(n, m);
   const auto deadline = options_.time_budget_s > 0.0
                             ? t0 + std::chrono::duration_cast<Clock::duration>(

@@ -25,6 +25,13 @@
 
 namespace drhc {
 
+// The start of a solve by a box-constrained least-squares backend (this one,
+// or solver_bench's Ceres): resets *out (no multipliers, zero iterations,
+// cost and time) and says whether the problem is one (variables, residuals,
+// no general constraints, a start of its size); if not, the status is
+// kInvalidProblem and the solution is the start.
+bool StartBoxSolve(const LeastSquaresNlp& nlp, const WarmStart& start, SolveResult* out);
+
 class DenseLmSolver {
  public:
   explicit DenseLmSolver(const SolverOptions& options) : options_(options) {}

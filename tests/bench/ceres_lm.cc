@@ -6,6 +6,8 @@
 #include <limits>
 #include <memory>
 
+#include "common/solver/dense_lm.h"
+
 namespace drhc {
 namespace {
 
@@ -70,17 +72,7 @@ class CeresLm final : public ExternalBackend {
   void Solve(const LeastSquaresNlp& nlp, const WarmStart& start, SolveResult* out) override {
     SolveResult& result = *out;
     const int n = nlp.num_variables(), m = nlp.num_residuals();
-    result.solution.z_lower.resize(0);
-    result.solution.z_upper.resize(0);
-    result.solution.lambda.resize(0);
-    result.iterations = 0;
-    result.cost = 0.0;
-    result.solve_time_s = 0.0;
-    result.solution.p = start.p;
-    if (n <= 0 || m <= 0 || start.p.size() != n || nlp.num_constraints() > 0) {
-      result.status = SolveStatus::kInvalidProblem;
-      return;
-    }
+    if (!StartBoxSolve(nlp, start, out)) return;
     if (n != n_ || m != m_) Build(n, m);
     nlp.VariableBounds(&lo_, &hi_);
     cost_->set_nlp(&nlp);
