@@ -8,6 +8,9 @@
 // Ipopt's tight-tolerance optimum (MUMPS, Ipopt's default options) or lower.
 // With the stops the nodes use, each must be usable and no worse than its
 // start, and the relative gap to that optimum is printed (docs/rhc.md).
+// Ceres Solver, the dense backend's comparison, is solved too and held to the
+// as-run checks only; its tight gap is printed with each optimum's number of
+// variables on a bound, where it stalls.
 #include <gtest/gtest.h>
 
 #include <cmath>
