@@ -271,11 +271,13 @@ def test_modes(tmp):
 
 # The thesis's scenarios with every vehicle on the dense backend (solver:
 # {backend: dense_lm}) against the same bounds as with Ipopt, one seed each.
-DENSE = ["angle_regulation", "wheeled_circle", "testbed_wheeled", "wheeled_line_tuned",
+# Every scenario with a controller (the sysid_* step tests play schedules).
+DENSE = ["angle_regulation", "wheeled_circle", "wheeled_circle_exp1", "wheeled_circle_exp2",
+         "testbed_wheeled", "wheeled_line_tuned", "wheeled_line_untuned", "wheeled_line_angle",
          "wheeled_formation_2", "wheeled_formation_3", "wheeled_formation_3_camera",
-         "wheeled_formation_3_mixed_a", "wheeled_formation_6", "hovercraft_obstacle_line",
-         "hovercraft_obstacle_circle", "hovercraft_obstacle_circle_fast", "hovercraft_formation_3",
-         "hovercraft_formation_3_identified", "compute_time"]
+         "wheeled_formation_3_mixed_a", "wheeled_formation_3_mixed_b", "wheeled_formation_6",
+         "hovercraft_obstacle_line", "hovercraft_obstacle_circle", "hovercraft_obstacle_circle_fast",
+         "hovercraft_formation_3", "hovercraft_formation_3_identified", "compute_time"]
 
 
 def dense_sets(name):
