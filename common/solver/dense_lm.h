@@ -32,13 +32,13 @@ namespace drhc {
 // kInvalidProblem and the solution is the start.
 bool StartBoxSolve(const LeastSquaresNlp& nlp, const WarmStart& start, SolveResult* out);
 
-class DenseLmSolver {
+class DenseLmSolver final : public BoxBackend {
  public:
   explicit DenseLmSolver(const SolverOptions& options) : options_(options) {}
 
   // Writes every field of *out; its solution vectors are reused.
-  void Solve(const LeastSquaresNlp& nlp, const WarmStart& start, SolveResult* out);
-  void set_time_budget_s(double s) { options_.time_budget_s = s; }
+  void Solve(const LeastSquaresNlp& nlp, const WarmStart& start, SolveResult* out) override;
+  void set_time_budget_s(double s) override { options_.time_budget_s = s; }
 
  private:
   void Resize(int n, int m);

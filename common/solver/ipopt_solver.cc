@@ -306,11 +306,11 @@ struct Solver::Impl {
 
 Solver::Solver(SolverOptions options) : options_(options) {
   if (options_.external) {
-    external_ = options_.external(options_);
+    box_ = options_.external(options_);
     return;
   }
   if (options_.backend == SolverBackend::kDenseLm) {
-    dense_ = std::make_unique<DenseLmSolver>(options_);
+    box_ = std::make_unique<DenseLmSolver>(options_);
     return;
   }
   // The naive baseline keeps every Ipopt default, MUMPS included.
@@ -364,8 +364,7 @@ Solver::~Solver() = default;
 
 void Solver::set_time_budget_s(double s) {
   options_.time_budget_s = s;
-  if (dense_) dense_->set_time_budget_s(s);
-  if (external_) external_->set_time_budget_s(s);
+  if (box_) box_->set_time_budget_s(s);
 }
 
 SolveResult Solver::Solve(const LeastSquaresNlp& nlp, const WarmStart& start) {
@@ -375,12 +374,8 @@ SolveResult Solver::Solve(const LeastSquaresNlp& nlp, const WarmStart& start) {
 }
 
 void Solver::Solve(const LeastSquaresNlp& nlp, const WarmStart& start, SolveResult* out) {
-  if (dense_) {
-    dense_->Solve(nlp, start, out);
-    return;
-  }
-  if (external_) {
-    external_->Solve(nlp, start, out);
+  if (box_) {
+    box_->Solve(nlp, start, out);
     return;
   }
   SolveResult& result = *out;  // scalars reset; solution vectors reused

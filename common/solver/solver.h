@@ -47,24 +47,25 @@ struct SolveResult;
 struct WarmStart;
 struct SolverOptions;
 
-// A backend built outside this library, behind the same facade: solver_bench
-// and the frozen-problem test plug Ceres in through it (tests/bench/ceres_lm.h),
-// so the fleet's binaries never link Ceres (its Debian package brings ATLAS,
-// whose BLAS would change the rounding of every Ipopt run).
-class ExternalBackend {
+// A box-constrained least-squares backend behind the facade, in place of
+// Ipopt: the dense Levenberg-Marquardt (dense_lm.h), or one built outside
+// this library through SolverOptions::external. solver_bench and the
+// frozen-problem test plug Ceres in that way (tests/bench/ceres_lm.h), so the
+// fleet's binaries never link Ceres (its Debian package brings ATLAS, whose
+// BLAS would change the rounding of every Ipopt run).
+class BoxBackend {
  public:
-  virtual ~ExternalBackend() = default;
+  virtual ~BoxBackend() = default;
   // Writes every field of *out, as Solver::Solve.
   virtual void Solve(const LeastSquaresNlp& nlp, const WarmStart& start, SolveResult* out) = 0;
   virtual void set_time_budget_s(double s) = 0;
 };
-using ExternalBackendFactory =
-    std::function<std::unique_ptr<ExternalBackend>(const SolverOptions&)>;
+using BoxBackendFactory = std::function<std::unique_ptr<BoxBackend>(const SolverOptions&)>;
 
 struct SolverOptions {
   SolverBackend backend = SolverBackend::kIpopt;
   // When set, the solver is the backend this makes, and `backend` is unused.
-  ExternalBackendFactory external;
+  BoxBackendFactory external;
   IpoptLinearSolver ipopt_linear_solver = IpoptLinearSolver::kDense;
   IpoptMuOracle ipopt_mu_oracle = IpoptMuOracle::kProbing;
   HessianMode hessian = HessianMode::kGaussNewton;  // Ipopt's; the dense backend is Gauss-Newton
@@ -131,8 +132,6 @@ struct SolveResult {
   WarmStart solution;         // the returned point and its multipliers
 };
 
-class DenseLmSolver;
-
 // The backend chosen in the options, reused for every solve of a run. Ipopt:
 // one application (its setup and MUMPS's symbolic analysis are paid once
 // while the structure stays fixed); not thread-safe (MUMPS in Ipopt 3.11 is
@@ -155,9 +154,8 @@ class Solver {
  private:
   struct Impl;
   SolverOptions options_;
-  std::unique_ptr<Impl> impl_;  // Ipopt, when it is the backend
-  std::unique_ptr<DenseLmSolver> dense_;
-  std::unique_ptr<ExternalBackend> external_;
+  std::unique_ptr<Impl> impl_;       // Ipopt, when it is the backend
+  std::unique_ptr<BoxBackend> box_;  // otherwise: dense_lm or the external one
 };
 
 }  // namespace drhc

@@ -1,6 +1,6 @@
 # Ceres's Levenberg-Marquardt, the comparison for the dense backend: only the
 # benchmark and the frozen-problem test link it (common/solver/solver.h's
-# ExternalBackend says why).
+# BoxBackend says why).
 find_package(Ceres REQUIRED)
 add_library(ceres_lm STATIC ceres_lm.cc)
 target_link_libraries(ceres_lm PUBLIC common PRIVATE Ceres::ceres)

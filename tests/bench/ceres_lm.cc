@@ -44,7 +44,7 @@ class NlpCost final : public ceres::CostFunction {
   mutable Eigen::MatrixXd J_;
 };
 
-class CeresLm final : public ExternalBackend {
+class CeresLm final : public BoxBackend {
  public:
   explicit CeresLm(const SolverOptions& o) {
     options_.minimizer_type = ceres::TRUST_REGION;
@@ -124,8 +124,8 @@ class CeresLm final : public ExternalBackend {
 
 }  // namespace
 
-ExternalBackendFactory CeresBackend() {
-  return [](const SolverOptions& o) -> std::unique_ptr<ExternalBackend> {
+BoxBackendFactory CeresBackend() {
+  return [](const SolverOptions& o) -> std::unique_ptr<BoxBackend> {
     return std::make_unique<CeresLm>(o);
   };
 }

@@ -7,7 +7,7 @@
 // one thread. The Ceres problem is built once per structure and solved again
 // from each warm start.
 //
-// Not linked into the fleet's binaries (solver.h's ExternalBackend says why).
+// Not linked into the fleet's binaries (solver.h's BoxBackend says why).
 #pragma once
 
 #include "common/solver/solver.h"
@@ -16,6 +16,6 @@ namespace drhc {
 
 // Makes the Ceres backend for SolverOptions::external; it reads the options'
 // lm_* stops and time budget.
-ExternalBackendFactory CeresBackend();
+BoxBackendFactory CeresBackend();
 
 }  // namespace drhc

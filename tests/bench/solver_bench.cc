@@ -24,8 +24,8 @@
 #include "common/models/perturb.h"
 #include "common/rhc/reference.h"
 #include "common/util/percentile.h"
-#include "tests/harness/cases.h"
 #include "tests/bench/ceres_lm.h"
+#include "tests/harness/cases.h"
 #include "tests/harness/metrics.h"
 
 namespace drhc {
@@ -136,7 +136,7 @@ struct Backend {
   SolverBackend solver;
   IpoptLinearSolver linear = IpoptLinearSolver::kDense;
   IpoptMuOracle oracle = IpoptMuOracle::kProbing;
-  ExternalBackendFactory external;  // Ceres
+  BoxBackendFactory external;  // Ceres
 };
 
 ControllerConfig With(ControllerConfig c, const Backend& b) {

@@ -32,7 +32,7 @@ struct CaseOptions : PresetOptions {
   SolverBackend backend = SolverBackend::kIpopt;
   IpoptLinearSolver ipopt_linear_solver = IpoptLinearSolver::kDense;
   IpoptMuOracle ipopt_mu_oracle = IpoptMuOracle::kProbing;
-  ExternalBackendFactory external_backend;  // SolverOptions::external (Ceres)
+  BoxBackendFactory external_backend;  // SolverOptions::external (Ceres)
   // The solver's wall-clock budget, where the case sets it (the hovercraft
   // obstacle and follower cases); none: the preset's.
   std::optional<double> time_budget_s;
