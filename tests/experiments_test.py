@@ -381,6 +381,21 @@ def csv_rows(path):
     return list(csv.DictReader(open(path)))
 
 
+def radio_neutral_after_last_command(run_dir):
+    """(last valid command, first neutral frame after it), global s, of a run
+    whose commands stopped for good: the radio is neutral within T_cmd (0.25
+    s) + one 20 ms frame of it and stays neutral to the end."""
+    commands = csv_rows(run_dir / "radio_commands.csv")
+    last_valid = max(int(r["t_us"]) for r in commands if r["valid"] == "1") * 1e-6
+    frames = [r for r in csv_rows(run_dir / "radio.csv") if int(r["t_us"]) * 1e-6 > last_valid]
+    neutral_at = next(int(r["t_us"]) * 1e-6 for r in frames if r["neutral"] == "1")
+    if neutral_at - last_valid > 0.25 + 0.02:
+        fail(f"radio neutral {neutral_at - last_valid:.3f} s after its last valid command")
+    if any(r["neutral"] != "1" for r in frames if int(r["t_us"]) * 1e-6 >= neutral_at):
+        fail("the radio left neutral after its commands stopped")
+    return last_valid, neutral_at
+
+
 def test_faults(tmp):
     # The failsafes with the faults made for real by the launcher's schedule,
     # on thesis experiment 1 (one wheeled vehicle under the camera, driven
@@ -461,14 +476,7 @@ def test_faults(tmp):
     if rc == 0 or any(codes[n] != 3 for n in ("node_1", "plant_sim", "vision_emulator", "radio_bridge")):
         fail(f"restart run: launcher {rc}, exit codes {codes} (each process that lost sync exits 3)")
     t_restart = float(csv_rows(run_dir / "faults.csv")[0]["t_s"])
-    commands = csv_rows(run_dir / "radio_commands.csv")
-    last_valid = max(int(r["t_us"]) for r in commands if r["valid"] == "1") * 1e-6
-    frames = [r for r in csv_rows(run_dir / "radio.csv") if int(r["t_us"]) * 1e-6 > last_valid]
-    neutral_at = next(int(r["t_us"]) * 1e-6 for r in frames if r["neutral"] == "1")
-    if neutral_at - last_valid > 0.25 + 0.02:
-        fail(f"radio neutral {neutral_at - last_valid:.3f} s after its last valid command")
-    if any(r["neutral"] != "1" for r in frames if int(r["t_us"]) * 1e-6 >= neutral_at):
-        fail("the radio left neutral after the master's restart")
+    last_valid, neutral_at = radio_neutral_after_last_command(run_dir)
     plant = csv_rows(run_dir / "plant.csv")
     flagged = [int(r["t_us"]) * 1e-6 for r in plant if r["synced"] == "0"]
     if not flagged or flagged[0] > t_restart + 1.0 or float(plant[-1]["t_us"]) * 1e-6 < 5.5:
@@ -505,15 +513,10 @@ def test_faults(tmp):
         if sync["losses"] != 1 or not sync["master_stepped"] or not step or \
                 abs(float(step.group(1)) - 0.5) > 0.01:
             fail(f"{n}: one loss, for the 0.5 s step, expected: {sync}")
-    commands = csv_rows(run_dir / "radio_commands.csv")
-    last_valid = max(int(r["t_us"]) for r in commands if r["valid"] == "1") * 1e-6
+    last_valid, neutral_at = radio_neutral_after_last_command(run_dir)
     if last_valid < t_big - 0.3:
         fail(f"the radio's last valid command at {last_valid:.3f} s, before the 0.5 s step at "
              f"{t_big:.3f} s: the 1 ms step was not absorbed")
-    frames = [r for r in csv_rows(run_dir / "radio.csv") if int(r["t_us"]) * 1e-6 > last_valid]
-    neutral_at = next(int(r["t_us"]) * 1e-6 for r in frames if r["neutral"] == "1")
-    if neutral_at - last_valid > 0.25 + 0.02:
-        fail(f"radio neutral {neutral_at - last_valid:.3f} s after its last valid command")
     print(f"faults 3: clock_master stepped by 1 ms at {float(done[0]['t_s']):.2f} s (absorbed) and "
           f"by 0.5 s at {t_big:.2f} s: last valid command {last_valid:.3f} s, radio neutral "
           f"{1e3 * (neutral_at - last_valid):.0f} ms later, every process exited 3")
