@@ -26,6 +26,9 @@ import numpy as np
 import yaml
 
 FINAL_WINDOW_S = 5.0  # formation_error_final_m: mean over the last 5 s
+# Models whose plant state is no position in the plane: the angle-only
+# vehicle (31), the rig motor and the bench fan (plotted against time).
+NOT_IN_PLANE = ("angle", "motor", "fan")
 # The executables: build/bin, or DRHC_BIN (as scripts/experiment).
 BIN = pathlib.Path(os.environ.get("DRHC_BIN", pathlib.Path(__file__).resolve().parent.parent / "build" / "bin"))
 
@@ -174,7 +177,9 @@ def compute_metrics(run):
     if run.obstacles and len(t):
         clearance = min(float(np.min(np.linalg.norm(run.position_at(v, t) - c, axis=1) - rad))
                         for v in run.truth for c, rad in run.obstacles)
-    ids = sorted(run.truth)
+    # Separation is between vehicles in the plane: an angle-only vehicle's,
+    # a rig motor's or a bench fan's "position" is no place (see _load_truth).
+    ids = sorted(v for v in run.truth if run.models[v] not in NOT_IN_PLANE)
     separation = None
     if len(ids) > 1 and len(t):
         separation = min(float(np.min(np.linalg.norm(run.position_at(a, t) - run.position_at(b, t), axis=1)))
@@ -284,7 +289,7 @@ def _plots(run, metrics):
         plt.close(fig)
         made[name] = title
 
-    if all(m in ("angle", "motor", "fan") for m in run.models.values()):
+    if all(m in NOT_IN_PLANE for m in run.models.values()):
         # Angle-only vehicles (section 2.5, Fig.11): θ against time; rig
         # motors (section 3.2.1): the wheel angle φ; bench fans: V̄.
         fig, ax = plt.subplots(figsize=(7, 3.5))

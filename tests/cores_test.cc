@@ -120,6 +120,32 @@ TEST(CoresTest, RadioLogsEveryCommandAndCountsTheInvalidOnes) {
   EXPECT_NE(commands.str().find("2000,7,0,0\n"), std::string::npos) << commands.str();
 }
 
+TEST(CoresTest, ARepeatedCommandPlaysOnlyWhenItsFirstCopyWasLost) {
+  const Scenario sc = Load("testbed_wheeled");
+  RadioCore radio(sc.testbed, nullptr, nullptr);
+  wire::Command c;
+  c.vehicle = 1;
+  c.start_us = 0;
+  c.dt_us = 20'000;
+  c.num_inputs = 2;
+  c.inputs = std::vector<float>(2 * 50, 1.0f);
+  radio.OnMessage(Arrival{c, 0, 1'000, 0, Party::Node(1)});
+  radio.OnMessage(Arrival{c, 50'000, 51'000, 0, Party::Node(1)});  // its repeat
+  EXPECT_EQ(radio.commands_repeated(), 1);
+  EXPECT_EQ(radio.commands_invalid(), 0);
+  // The next Command lost, its repeat arrives: it is new to the channel and plays.
+  wire::Command next = c;
+  next.start_us = 100'000;
+  std::fill(next.inputs.begin(), next.inputs.end(), 2.0f);
+  radio.OnMessage(Arrival{next, 150'000, 151'000, 0, Party::Node(1)});
+  EXPECT_EQ(radio.commands_repeated(), 1);
+  EXPECT_EQ(radio.commands_invalid(), 0);
+  // A repeat from another sender is not one: it is the wrong sender's.
+  radio.OnMessage(Arrival{next, 160'000, 161'000, 0, Party::Node(2)});
+  EXPECT_EQ(radio.commands_repeated(), 1);
+  EXPECT_EQ(radio.commands_wrong_sender(), 1);
+}
+
 // Vehicle 1's Command: 3 V on both inputs for 2 s (start_us set by the caller).
 wire::Command ThreeVoltsForVehicleOne() {
   wire::Command c;

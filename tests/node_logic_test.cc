@@ -413,5 +413,64 @@ TEST(NodeLogicTest, OffsetFreeFilterLearnsTheMotorsMismatchAsAnInputOffset) {
   EXPECT_LT(camera.heading_rms_rad, 0.5 * plain.heading_rms_rad);
 }
 
+// A plan of constant inputs u from start_s, 2 s long.
+Plan ConstantPlan(double start_s, const WheeledModel::Input& u) {
+  Plan p;
+  p.start_time_s = start_s;
+  p.dt_s = 0.02;
+  p.inputs = u.transpose().replicate(100, 1);
+  p.states = Eigen::MatrixXd::Zero(101, WheeledModel::kNx);
+  return p;
+}
+
+// A simulated vehicle whose plant is the nominal model (d = 0) plays plan A
+// from 0 s; plan B, sent at 1 s, is lost, and plan C, sent at 1.5 s, comes
+// 30 ms late. Exact states every 10 ms, each with what the plant played.
+// Told what was played, the estimator predicts with A through B's time and
+// learns no offset; not told, it takes B for played and learns a false d.
+struct LostPlanRun {
+  double d_max_v = 0;           // the largest |d| learned over the run
+  double error_at_1_3_s_m = 0;  // At(1.3 s) against the truth, position
+};
+
+LostPlanRun RunWithALostPlan(bool told) {
+  const WheeledModel model;
+  StateEstimator<WheeledModel> est(model, true, {}, {true, 0.002, 0.01, true});
+  const WheeledModel::Input a(3.0, 3.5), b(6.0, 2.0), c(4.0, 4.0);
+  est.OnCommanded(ConstantPlan(0.0, a), 0.0);
+  WheeledModel::State x;
+  x << 2.5, 2.5, 0.0, 0.0, 0.0;
+  LostPlanRun out;
+  for (std::int64_t t = 0; t <= 2'000'000; t += 1000) {
+    if (t == 1'000'000) est.OnCommanded(ConstantPlan(1.0, b), 1.0);
+    if (t == 1'500'000) est.OnCommanded(ConstantPlan(1.5, c), 1.5);
+    const bool c_played = t > 1'530'000;
+    if (t % 10'000 == 0) {
+      est.OnExactState(x, t, told ? wire::Played::kCommand : wire::Played::kUnknown,
+                       c_played ? 1'500'000 : 0);
+      out.d_max_v = std::max(out.d_max_v, est.input_offset().cwiseAbs().maxCoeff());
+    }
+    if (t == 1'290'000) {
+      WheeledModel::State ahead = x;
+      for (int k = 0; k < 10; ++k) ahead = Rk4Step(model, ahead, a, 1e-3);
+      out.error_at_1_3_s_m = (est.At(1'300'000)->head<2>() - ahead.head<2>()).norm();
+    }
+    x = Rk4Step(model, x, c_played ? c : a, 1e-3);
+  }
+  return out;
+}
+
+TEST(NodeLogicTest, ExactStatesSayWhichPlanThePlantPlayed) {
+  const LostPlanRun told = RunWithALostPlan(true);
+  const LostPlanRun blind = RunWithALostPlan(false);
+  std::printf("told: |d| %.2e V, error at 1.3 s %.2e m; not told: |d| %.3f V, %.2e m\n",
+              told.d_max_v, told.error_at_1_3_s_m, blind.d_max_v, blind.error_at_1_3_s_m);
+  // Told, d only blips where C's late start is placed within its 10 ms
+  // between truths (by half of it).
+  EXPECT_LT(told.d_max_v, 0.05);
+  EXPECT_LT(told.error_at_1_3_s_m, 1e-6);
+  EXPECT_GT(blind.d_max_v, 1.0);  // the run shows what the flag is for
+}
+
 }  // namespace
 }  // namespace drhc

@@ -40,7 +40,7 @@ std::vector<Payload> OneOfEach() {
   return {TimeBeacon{123456789},
           TimeSyncRequest{42},
           TimeSyncReply{1, 2, 3},
-          Truth{2, 5000, {0.1, 0.2, 0.3, 4.0, 5.0, 6.0}, {1.5, -0.5}},
+          Truth{2, 5000, {0.1, 0.2, 0.3, 4.0, 5.0, 6.0}, {1.5, -0.5}, Played::kCommand, 4000},
           Measurement{2, 4000, {1.6, 1.2, 0.7}, {0.1, -0.2, 0.3}},
           plan,
           cmd,
@@ -121,6 +121,8 @@ TEST(WireTest, PayloadTimesFarFromTheirStampAreRejected) {
   cmd.num_inputs = 1;
   cmd.inputs = {0.5f};
   const std::vector<Payload> bad = {Truth{2, far, {1, 2, 3}, {0.5}},
+                                    Truth{2, now, {1, 2, 3}, {0.5}, Played::kCommand, far},
+                                    Truth{2, now, {1, 2, 3}, {0.5}, static_cast<Played>(3), now},
                                     Measurement{2, -far, {1, 2, 3}, {0, 0, 0}},
                                     plan,
                                     cmd,
@@ -136,7 +138,9 @@ TEST(WireTest, PayloadTimesFarFromTheirStampAreRejected) {
   EXPECT_EQ(dec.stats().accepted, 0u);
   plan.plan_start_us = now + kMaxStampSkewUs;
   cmd.start_us = now - kMaxStampSkewUs;
-  const std::vector<Payload> good = {Truth{2, now - 1000, {1, 2, 3}, {0.5}}, plan, cmd,
+  const std::vector<Payload> good = {Truth{2, now - 1000, {1, 2, 3}, {0.5}},
+                                     Truth{2, now, {1, 2, 3}, {0.5}, Played::kNeutral, far},
+                                     plan, cmd,
                                      TimeSyncReply{now + 123'456'789, 200, 300},
                                      TimeSyncRequest{-far}};  // t1: the client's local time
   for (const Payload& p : good) {
@@ -306,7 +310,9 @@ std::vector<BadCase> BadDatagrams() {
   c.push_back({"magic high", edit([](auto& d) { d[1] = 0; }), Reject::kBadMagic});
   c.push_back({"version 0", edit([](auto& d) { d[2] = 0; }), Reject::kBadVersion});
   c.push_back({"version 1 (before StatePlan inputs)", edit([](auto& d) { d[2] = 1; }), Reject::kBadVersion});
-  c.push_back({"version 3", edit([](auto& d) { d[2] = 3; }), Reject::kBadVersion});
+  c.push_back({"version 2 (before Truth names the Command played)", edit([](auto& d) { d[2] = 2; }),
+               Reject::kBadVersion});
+  c.push_back({"version 4", edit([](auto& d) { d[2] = 4; }), Reject::kBadVersion});
   c.push_back({"unknown flag", edit([](auto& d) { d[4] = 2; }), Reject::kBadFlags});
   c.push_back({"reserved set", edit([](auto& d) { d[35] = 1; }), Reject::kBadFlags});
   c.push_back({"type 0", edit([](auto& d) { d[3] = 0; }), Reject::kUnknownType});

@@ -50,9 +50,10 @@ int RunCentral(const Scenario& sc, const NodeOptions& opt) {
   }
   CentralCore<Model> core(configs, log_ptrs, plan_ptrs);
   driver.Receive([&](const Arrival& a) { core.OnMessage(a); });
-  driver.Every(std::chrono::microseconds(kNeighbourWatchdogUs), [&](std::int64_t now, Outbox*) {
+  driver.Every(std::chrono::microseconds(kNeighbourWatchdogUs), [&](std::int64_t now, Outbox* out) {
     for (int m = 0; m < core.size(); ++m) {
       for (const std::string& line : core.node(m).Changes(now)) std::cout << line << std::endl;
+      for (Envelope& e : core.node(m).RepeatDue(now)) out->push_back(std::move(e));
     }
   });
   EveryStep(driver, core.period_us(), opt, [&](std::int64_t t_s, std::int64_t now, Outbox* out) {

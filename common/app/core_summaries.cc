@@ -61,6 +61,8 @@ nlohmann::json NodeSummaryJson(const NodeSummary& s, const wire::DecodeStats& da
           {"sigma_81", SigmaJson(s)},
           {"mismatch_25", MismatchJson(s)},
           {"plans_sent", {{"datagrams", s.plans_sent}, {"bytes", s.plan_bytes_sent}}},
+          {"command_repeats", s.command_repeats},
+          {"commands_not_played", s.commands_not_played},
           {"datagrams", DatagramsJson(datagrams)}};
 }
 
@@ -128,7 +130,8 @@ nlohmann::json RadioSummaryJson(const RadioCore& radio) {
           {"commands", radio.commands_received()},
           {"commands_invalid", radio.commands_invalid()},
           {"commands_wrong_sender", radio.commands_wrong_sender()},
-          {"commands_unsynced", radio.commands_unsynced()}};
+          {"commands_unsynced", radio.commands_unsynced()},
+          {"commands_repeated", radio.commands_repeated()}};
 }
 
 }  // namespace drhc

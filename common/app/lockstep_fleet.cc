@@ -255,6 +255,7 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
     if (t >= 0 && t % kNeighbourWatchdogUs == 0) {  // the neighbour watchdog, as the node's
       each_node([&](int id, auto& core) {
         for (const std::string& line : core.Changes(t)) *nodes.at(id).out << line << '\n';
+        if (Outbox box = core.RepeatDue(t); !box.empty()) send(Party::Node(id), std::move(box));
       });
     }
     Outbox truth;

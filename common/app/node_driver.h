@@ -87,8 +87,9 @@ int RunNode(const TestbedConfig& testbed, NodeConfig cfg, const NodeOptions& opt
   driver.Receive([&](const Arrival& a) { core.OnMessage(a); });
   // Neighbour watchdog: state changes are printed as they happen (10 ms
   // resolution), not only at step times.
-  driver.Every(std::chrono::microseconds(kNeighbourWatchdogUs), [&](std::int64_t now, Outbox*) {
+  driver.Every(std::chrono::microseconds(kNeighbourWatchdogUs), [&](std::int64_t now, Outbox* out) {
     for (const std::string& line : core.Changes(now)) std::cout << line << std::endl;
+    *out = core.RepeatDue(now);
   });
   EveryStep(driver, core.period_us(), opt, [&](std::int64_t t_s, std::int64_t now, Outbox* out) {
     auto step = core.Step(t_s, now, [&](const StepResult&) {

@@ -100,6 +100,10 @@ struct NodeSummary {
   // StatePlans this node sent to other nodes (not the viewer), and their
   // bytes as unsigned datagrams (wire::DatagramSize).
   std::int64_t plans_sent = 0, plan_bytes_sent = 0;
+  std::int64_t command_repeats = 0;  // rhc.command_repeat: repeats sent
+  // Plans a simulated vehicle's truths showed were not played when due
+  // (lost, or late on the link; StateEstimator::NotePlayed).
+  int commands_not_played = 0;
 };
 
 // How often a node checks its neighbours and measurement (Changes) between steps,
@@ -198,6 +202,7 @@ class NodeCore {
     s.steps = steps_;
     s.missed = missed_;
     s.lost_events = table_.lost_events();
+    s.commands_not_played = estimator_.plans_not_played();
     return s;
   }
   // Lockstep: log the modeled compute time as solve_ms (the wall time of a
@@ -213,7 +218,8 @@ class NodeCore {
     } else if (const auto* t = std::get_if<wire::Truth>(&a.payload)) {
       // plant_sim's exact state: used only by a simulated vehicle.
       if (t->vehicle == me_.id && me_.simulated && static_cast<int>(t->state.size()) == Model::kNx) {
-        estimator_.OnExactState(Eigen::Map<const State>(t->state.data()), t->time_us);
+        estimator_.OnExactState(Eigen::Map<const State>(t->state.data()), t->time_us, t->played,
+                                t->command_start_us);
       }
     } else if (const auto* p = std::get_if<wire::StatePlan>(&a.payload)) {
       table_.OnStatePlan(*p, a.now_us);
@@ -230,7 +236,7 @@ class NodeCore {
   // simulated vehicle), the StatePlan to every node that uses it.
   Outbox Route(const NodeOutput& out) const {
     Outbox box;
-    box.push_back({me_.simulated ? Party::Plant() : Party::Radio(), out.sent_us, out.command});
+    box.push_back({Actuator(), out.sent_us, out.command});
     if (cfg_.to_viewer) box.push_back({Party::Viewer(), out.sent_us, out.status});
     if (!out.share_plan) return box;
     for (const int to : cfg_.plan_recipients) box.push_back({Party::Node(to), out.sent_us, out.plan});
@@ -409,10 +415,24 @@ class NodeCore {
     }
     if (cfg_.to_viewer) out.status = Status(t_s, r, compute_us);
     max_delay_since_step_us_ = -1;
+    if (cfg_.rhc.command_repeat) repeat_ = Repeat{out.sent_us + period_us_ / 2, out.command};
     return out;
+  }
+  // The repeat of the last step's Command (rhc.command_repeat), once it is
+  // due, half a period after the Command was sent; the drivers ask every
+  // kNeighbourWatchdogUs.
+  Outbox RepeatDue(std::int64_t now_us) {
+    Outbox box;
+    if (!repeat_ || now_us < repeat_->due_us) return box;
+    box.push_back({Actuator(), now_us, std::move(repeat_->command)});
+    repeat_.reset();
+    ++summary_.command_repeats;
+    return box;
   }
 
  private:
+  // Where Commands go: the plant plays a simulated vehicle's, the radio the rest.
+  Party Actuator() const { return me_.simulated ? Party::Plant() : Party::Radio(); }
   // The separation term's vehicles this step: every other vehicle whose
   // plan is FRESH or STALE and comes within separation_radius_m of this
   // one's position over the horizon, nearest first, at most
@@ -585,6 +605,11 @@ class NodeCore {
   std::ostream *log_, *rx_log_, *plan_log_;
   NodeSummary summary_;
   std::int64_t max_delay_since_step_us_ = -1;  // of the StatePlans since the last step
+  struct Repeat {
+    std::int64_t due_us;
+    wire::Command command;
+  };
+  std::optional<Repeat> repeat_;  // the last Command, until repeated
   std::vector<wire::NeighbourStatus> neighbour_status_;  // this step's, for Status (viewer only)
   std::int64_t steps_ = 0, missed_ = 0;
   bool solve_time_is_compute_ = false;

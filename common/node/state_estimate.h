@@ -18,6 +18,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -182,9 +183,13 @@ class StateEstimator {
   }
   // An exact state at time_us (a simulated vehicle's plant truth), taken as
   // it is. Offset-free, the filter still learns d from how far the
-  // prediction from the last one missed it.
-  void OnExactState(const State& x, std::int64_t time_us) {
+  // prediction from the last one missed it. played (and command_start_us):
+  // what the plant says the vehicle's inputs came from up to time_us.
+  void OnExactState(const State& x, std::int64_t time_us,
+                    wire::Played played = wire::Played::kUnknown,
+                    std::int64_t command_start_us = 0) {
     if (latest_ && time_us <= latest_->time_us) return;
+    NotePlayed(time_us, played, command_start_us);
     if (disturbance_ && latest_ && time_us - latest_->time_us <= kMaxGapUs) {
       CorrectExact(x, Predict(*latest_, time_us, &P_));
     } else if (disturbance_) {
@@ -195,9 +200,12 @@ class StateEstimator {
   // A plan whose inputs apply from effective_s (global s) on: on the fly,
   // when it was sent (the previous plan until then); retarded, at its start.
   void OnCommanded(const Plan& plan, double effective_s) {
-    commanded_.push_back({effective_s, plan});
+    commanded_.push_back({effective_s, std::llround(plan.start_time_s * 1e6), plan});
     while (commanded_.size() > 64) commanded_.pop_front();
   }
+  // How many plans a truth showed never played (lost on the link) or
+  // played later than sent (late), so far.
+  int plans_not_played() const { return plans_not_played_; }
   // State at t_us (global µs); nullopt before the first measurement.
   std::optional<State> At(std::int64_t t_us) const {
     if (!latest_) return std::nullopt;
@@ -335,11 +343,39 @@ class StateEstimator {
         Eigen::Matrix<double, Model::kNx, Model::kNx>::Identity() * (kExactSigma * kExactSigma);
     Update<Model::kNx>(H, R, innovation);
   }
-  // The newest plan in force at t_us (global µs), at t_us.
+  // What the plant played up to time_us corrects which plan was in force
+  // then. A plan sent after the one played whose time had come (kPlayGraceS
+  // ago: a clean link's trip, under 1 ms, is not a loss) never reached the
+  // vehicle, lost or late on the link: not in force (neutral: none is).
+  // The plan played, if it was taken for one of those, came late: in force
+  // from halfway between the last truth and this one. A Command this
+  // estimator never saw (from before a restart) changes nothing.
+  void NotePlayed(std::int64_t time_us, wire::Played played, std::int64_t start_us) {
+    if (played == wire::Played::kUnknown) return;
+    const double t_s = time_us * 1e-6;
+    auto match = commanded_.rend();
+    if (played == wire::Played::kCommand) {
+      match = std::find_if(commanded_.rbegin(), commanded_.rend(),
+                           [&](const Sent& s) { return s.start_us == start_us; });
+      if (match == commanded_.rend()) return;
+      if (match->not_played) {
+        match->not_played = false;
+        match->from_s = latest_ ? 0.5 * (latest_->time_us + time_us) * 1e-6 : t_s;
+      }
+    }
+    for (auto it = commanded_.rbegin(); it != match; ++it) {
+      if (it->from_s + kPlayGraceS <= t_s && !it->not_played) {
+        it->not_played = true;
+        ++plans_not_played_;
+      }
+    }
+  }
+  // The newest plan in force at t_us (global µs), at t_us; zero (the
+  // direct channel's neutral) before any.
   Input Commanded(std::int64_t t_us) const {
     const double t_s = t_us * 1e-6;
     for (auto it = commanded_.rbegin(); it != commanded_.rend(); ++it) {
-      if (it->first <= t_s) return Input(it->second.InputAt(t_s));
+      if (it->from_s <= t_s && !it->not_played) return Input(it->plan.InputAt(t_s));
     }
     return Input::Zero();
   }
@@ -352,6 +388,7 @@ class StateEstimator {
   }
 
   static constexpr std::int64_t kStepUs = 1000;  // prediction step
+  static constexpr double kPlayGraceS = 0.005;   // see NotePlayed
   // Longest gap between two measurements the filter predicts across, µs.
   static constexpr std::int64_t kMaxGapUs = 1'000'000;
 
@@ -364,7 +401,16 @@ class StateEstimator {
   std::int64_t delay_us_;
   std::optional<Latest> latest_;
   Covariance P_ = Covariance::Zero();
-  std::deque<std::pair<double, Plan>> commanded_;  // (in force from, plan)
+  // A plan sent as a Command: in force from from_s (global s) unless a
+  // truth showed the plant never played it.
+  struct Sent {
+    double from_s;
+    std::int64_t start_us;  // the Command's start, global µs
+    Plan plan;
+    bool not_played = false;
+  };
+  std::deque<Sent> commanded_;
+  int plans_not_played_ = 0;
 };
 
 using WheeledStateEstimator = StateEstimator<WheeledModel>;

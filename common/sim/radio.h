@@ -69,6 +69,19 @@ class RadioChannel {
 
   bool armed() const { return armed_; }
   bool neutral() const { return neutral_; }
+  // The start (global µs) of the newest valid Command, playing or waiting
+  // for its start; none before the first (or after Disarm).
+  std::optional<std::int64_t> newest_start_us() const {
+    if (pending_) return pending_->start_us;
+    if (command_) return command_->start_us;
+    return std::nullopt;
+  }
+  // The start (global µs) of the Command the last Frame played; none while
+  // neutral.
+  std::optional<std::int64_t> playing_start_us() const {
+    if (neutral_ || !command_) return std::nullopt;
+    return command_->start_us;
+  }
   // The value the D/A produces for v (after saturation).
   double Quantize(double v) const;
   double Lsb() const;  // one D/A step, V

@@ -93,6 +93,12 @@ void PlantCore::Step(std::int64_t t_us, Outbox* out) {
     wire::Truth truth{static_cast<std::uint16_t>(id), t,
                       std::vector<double>(v.x.data(), v.x.data() + v.x.size()),
                       std::vector<double>(v.u.data(), v.u.data() + v.u.size())};
+    if (const auto ch = direct_.find(id); ch != direct_.end()) {
+      // A simulated vehicle: the plant played its Command itself.
+      const std::optional<std::int64_t> start = ch->second.playing_start_us();
+      truth.played = start ? wire::Played::kCommand : wire::Played::kNeutral;
+      truth.command_start_us = start.value_or(0);
+    }
     if (to_viewer) out->push_back({Party::Viewer(), t, truth});
     if (to != truth_to_.end()) out->push_back({to->second, t, std::move(truth)});
   }

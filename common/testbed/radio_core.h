@@ -46,6 +46,9 @@ class RadioCore {
   std::int64_t commands_wrong_sender() const { return wrong_sender_; }
   // Commands that arrived while the process had no global time (invalid too).
   std::int64_t commands_unsynced() const { return unsynced_; }
+  // Repeats of a Command the channel already had (rhc.command_repeat): not
+  // played, not invalid.
+  std::int64_t commands_repeated() const { return repeated_; }
 
  private:
   std::map<int, RadioChannel> channels_;
@@ -55,7 +58,7 @@ class RadioCore {
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   std::ostream *frames_log_, *commands_log_;
   std::int64_t frames_ = 0, lost_ = 0, commands_ = 0, invalid_ = 0, wrong_sender_ = 0,
-               unsynced_ = 0;
+               unsynced_ = 0, repeated_ = 0;
 };
 
 }  // namespace drhc

@@ -104,6 +104,7 @@ void PutPayload(Writer& w, const Payload& payload) {
           w.Put(m.vehicle), w.Put(m.time_us);
           PutVector(w, m.state, kMaxStateSize, "Truth.state");
           PutVector(w, m.input, kMaxInputSize, "Truth.input");
+          w.Put(static_cast<std::uint8_t>(m.played)), w.Put(m.command_start_us);
         } else if constexpr (std::is_same_v<T, Measurement>) {
           w.Put(m.vehicle), w.Put(m.capture_time_us);
           for (double x : m.pose) w.Number(x);
@@ -180,6 +181,10 @@ std::optional<Payload> GetPayload(MessageType type, std::span<const std::uint8_t
       m.time_us = r.Get<std::int64_t>();
       m.state = GetVector(r, kMaxStateSize);
       m.input = GetVector(r, kMaxInputSize);
+      const std::uint8_t played = r.Get<std::uint8_t>();
+      r.Require(played <= static_cast<std::uint8_t>(Played::kCommand));
+      m.played = static_cast<Played>(played);
+      m.command_start_us = r.Get<std::int64_t>();
       out = std::move(m);
       break;
     }
@@ -368,7 +373,9 @@ bool TimesPlausible(const Payload& payload, std::int64_t send_time_us) {
   const auto near = [&](std::int64_t t) {
     return t >= send_time_us - kMaxStampSkewUs && t <= send_time_us + kMaxStampSkewUs;
   };
-  if (const auto* m = std::get_if<Truth>(&payload)) return near(m->time_us);
+  if (const auto* m = std::get_if<Truth>(&payload)) {
+    return near(m->time_us) && (m->played != Played::kCommand || near(m->command_start_us));
+  }
   if (const auto* m = std::get_if<Measurement>(&payload)) return near(m->capture_time_us);
   if (const auto* m = std::get_if<StatePlan>(&payload)) {
     return near(m->state_time_us) && near(m->plan_start_us);

@@ -45,11 +45,21 @@ struct TimeSyncReply {
   bool operator==(const TimeSyncReply&) const = default;
 };
 // Ground truth of one vehicle from the plant.
+// What a vehicle's inputs came from over the plant's last step. The plant
+// knows it for a simulated vehicle, whose Commands it plays itself; a
+// radio-driven vehicle's come from radio_bridge, which the plant cannot see.
+enum class Played : std::uint8_t {
+  kUnknown = 0,  // a radio-driven vehicle
+  kNeutral = 1,  // no command (before the first, or after T_cmd without one)
+  kCommand = 2,  // the Command that started at Truth::command_start_us
+};
 struct Truth {
   std::uint16_t vehicle = 0;
   std::int64_t time_us = 0;
   std::vector<double> state;  // ≤ kMaxStateSize
   std::vector<double> input;  // applied, ≤ kMaxInputSize
+  Played played = Played::kUnknown;
+  std::int64_t command_start_us = 0;  // global µs; with Played::kCommand only
   bool operator==(const Truth&) const = default;
 };
 // One camera frame of one vehicle, stamped with its capture time.

@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
   const Payload all[] = {TimeBeacon{5},
                          TimeSyncRequest{6},
                          TimeSyncReply{1, 2, 3},
-                         Truth{1, 5, {1, 2, 3, 4, 5}, {0.5, 0.6}},
+                         Truth{1, 5, {1, 2, 3, 4, 5}, {0.5, 0.6}, Played::kCommand, 5},
                          Measurement{1, 5, {1, 2, 3}, {0.1, 0.2, 0.3}},
                          plan,
                          cmd,
