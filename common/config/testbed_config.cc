@@ -139,7 +139,10 @@ TestbedConfig LoadTestbedConfig(const ConfigNode& root) {
   }
   if (root.Has("link_faults")) {
     const ConfigNode lf = root["link_faults"];
-    c.link_faults.seed = static_cast<std::uint64_t>(lf.Integer("seed", 1, 0, 1LL << 52));
+    // By default the scenario's seed (scripts/experiment --seed), so that
+    // seeds vary the faults with the rest.
+    const std::int64_t scenario_seed = root.Has("seed") ? root.Integer("seed", 1, 0, 1LL << 52) : 1;
+    c.link_faults.seed = static_cast<std::uint64_t>(lf.Integer("seed", scenario_seed, 0, 1LL << 52));
     const LinkFaultConfig all = lf.Has("all") ? LoadLinkFault(lf["all"], {}) : LinkFaultConfig{};
     for (int k = 0; k < kLinkKinds; ++k) {
       const std::string name = ToString(static_cast<LinkKind>(k));
