@@ -589,10 +589,11 @@ def test_link_faults(tmp):
           f"and {100 * median(faulty):.2f} cm, ratio {median(faulty) / median(clean):.1f}")
     if median(faulty) > 0.03:
         fail(f"the formation did not hold under link faults: median {100 * median(faulty):.2f} cm")
-    # The same on the dense backend with each Command repeated half a period
-    # later (rhc.command_repeat): a lost Command no longer puts a vehicle to
-    # neutral at T_cmd, and the truths say which plan the plant played.
-    dense = dense_sets("wheeled_formation_3") + ["--set", "rhc.command_repeat=true"]
+    # The same on the dense backend with each step's sends repeated half a
+    # period later (rhc.repeat_sends): a lost Command no longer puts a vehicle
+    # to neutral at T_cmd, a lost plan comes before the neighbour's next step,
+    # and the truths say which plan the plant played.
+    dense = dense_sets("wheeled_formation_3") + ["--set", "rhc.repeat_sends=true"]
     clean, faulty = [], []
     for seed in (1, 2, 3):
         for runs, extra, name in ((clean, [], "clean"), (faulty, ["--set", LINK_FAULTS], "faults")):
@@ -601,14 +602,14 @@ def test_link_faults(tmp):
             if rc != 0 or m is None or m["exit_codes"] != {"lockstep": 0}:
                 fail(f"dense {name} lockstep run at seed {seed} exited {rc}")
             runs.append(m["formation_error_final_m"])
-        repeats = node_summary(tmp / f"dense_faults_{seed}", 2)["command_repeats"]
-        if repeats < 250:
-            fail(f"seed {seed}: node 2 repeated {repeats} Commands in 30 s")
-    print(f"link faults, dense_lm, commands repeated: formation error clean "
+        repeats = node_summary(tmp / f"dense_faults_{seed}", 2)["repeats_sent"]
+        if repeats < 2 * 250:  # its Command and its plan to node 3, every step
+            fail(f"seed {seed}: node 2 repeated {repeats} datagrams in 30 s")
+    print(f"link faults, dense_lm, sends repeated: formation error clean "
           f"{[round(100 * e, 3) for e in clean]} cm, with faults {[round(100 * e, 3) for e in faulty]} "
           f"cm; ratio of medians {median(faulty) / median(clean):.1f}")
     if median(faulty) > 0.004:
-        fail(f"dense, commands repeated: median {100 * median(faulty):.2f} cm under link faults")
+        fail(f"dense, sends repeated: median {100 * median(faulty):.2f} cm under link faults")
     # As processes: the fault layer on every process's sends; receivers reject
     # the corrupted (CRC or tag) and duplicated (replay) copies. The clock
     # link keeps its loss, duplicates and corruption but not the jitter: with
@@ -616,7 +617,7 @@ def test_link_faults(tmp):
     # 2 ms limit for seconds and processes (rightly) wait unsynced
     # (docs/faults.md).
     rc, m = run(["wheeled_formation_3", "--duration", "12", "--port-base", "auto", "--set",
-                 LINK_FAULTS[:-1] + ", clock: {jitter_s: 0}}", "--set", "rhc.command_repeat=true"]
+                 LINK_FAULTS[:-1] + ", clock: {jitter_s: 0}}", "--set", "rhc.repeat_sends=true"]
                 + dense_sets("wheeled_formation_3"), tmp / "processes", timeout=120)
     if rc != 0 or m is None or any(m["exit_codes"].values()):
         fail(f"process run with link faults: launcher {rc}, exit codes {m and m['exit_codes']}")
@@ -635,10 +636,10 @@ def test_link_faults(tmp):
         fail(f"process run: receivers rejected {rejected} for {sent}")
     if m["steps"] < 3 * 10 * 9:
         fail(f"process run: {m['steps']} node steps in 12 s")
-    repeats = sum(node_summary(tmp / "processes", v)["command_repeats"] for v in (1, 2, 3))
+    repeats = sum(node_summary(tmp / "processes", v)["repeats_sent"] for v in (1, 2, 3))
     if repeats < 3 * 10 * 9:
-        fail(f"process run: {repeats} Commands repeated in 12 s")
-    print(f"link faults, processes (dense_lm, commands repeated): {sent}, receivers rejected "
+        fail(f"process run: {repeats} datagrams repeated in 12 s")
+    print(f"link faults, processes (dense_lm, sends repeated): {sent}, receivers rejected "
           f"{rejected}, formation error {100 * m['formation_error_final_m']:.2f} cm")
 
 

@@ -61,7 +61,7 @@ nlohmann::json NodeSummaryJson(const NodeSummary& s, const wire::DecodeStats& da
           {"sigma_81", SigmaJson(s)},
           {"mismatch_25", MismatchJson(s)},
           {"plans_sent", {{"datagrams", s.plans_sent}, {"bytes", s.plan_bytes_sent}}},
-          {"command_repeats", s.command_repeats},
+          {"repeats_sent", s.repeats_sent},
           {"commands_not_played", s.commands_not_played},
           {"datagrams", DatagramsJson(datagrams)}};
 }

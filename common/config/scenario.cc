@@ -494,7 +494,7 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
       sigma_given = true;
     }
     rhc.delay_compensation = r.Bool("delay_compensation", true);
-    rhc.command_repeat = r.Bool("command_repeat", rhc.command_repeat);
+    rhc.repeat_sends = r.Bool("repeat_sends", rhc.repeat_sends);
     rhc.max_measurement_age_s =
         r.Number("max_measurement_age_s", rhc.max_measurement_age_s, 0.01, 60.0);
     rhc.separation_m = r.Number("separation_m", rhc.separation_m, 0.0, 10.0);

@@ -89,14 +89,16 @@ struct RhcSettings {
   // return (the camera's 40 ms frames with their ≤ 60 ms delay are ~0.1 s
   // old at most; 0.5 s rides out a few lost frames).
   double max_measurement_age_s = 0.5;
-  // Beyond the thesis, for lossy links: each Command goes out a second time
-  // half a period after the first (a new datagram, the same Command). The
-  // radio's T_cmd (2.5 δ) puts a vehicle to neutral when two Commands in a
-  // row are lost: with 20 % independent loss one step in 25, with the
-  // repeat one in 625. The radio plays a repeat only when its first copy
-  // never came, so on a clean link it changes nothing but the traffic; off
-  // by default (docs/faults.md).
-  bool command_repeat = false;
+  // Beyond the thesis, for lossy links: each step's Command and StatePlans
+  // go out a second time half a period after the first (new datagrams, the
+  // same messages). The radio's T_cmd (2.5 δ) puts a vehicle to neutral when
+  // two Commands in a row are lost: with 20 % independent loss one step in
+  // 25, with the repeat one in 625; and a neighbour whose plan was lost gets
+  // it before its next step. The radio plays a repeated Command, and a node
+  // takes a repeated plan, only when the first copy never came, so on a
+  // clean link it changes nothing but the traffic; off by default
+  // (docs/faults.md).
+  bool repeat_sends = false;
   // Beyond the thesis: keep separation_m (centre to centre; 0: off) from
   // every other vehicle, not only graph neighbours (SeparationTerm). A node
   // then shares its plan with every vehicle (all-to-all) and keeps apart

@@ -100,7 +100,7 @@ struct NodeSummary {
   // StatePlans this node sent to other nodes (not the viewer), and their
   // bytes as unsigned datagrams (wire::DatagramSize).
   std::int64_t plans_sent = 0, plan_bytes_sent = 0;
-  std::int64_t command_repeats = 0;  // rhc.command_repeat: repeats sent
+  std::int64_t repeats_sent = 0;  // rhc.repeat_sends: datagrams sent again
   // Plans a simulated vehicle's truths showed were not played when due
   // (lost, or late on the link; StateEstimator::NotePlayed).
   int commands_not_played = 0;
@@ -415,18 +415,21 @@ class NodeCore {
     }
     if (cfg_.to_viewer) out.status = Status(t_s, r, compute_us);
     max_delay_since_step_us_ = -1;
-    if (cfg_.rhc.command_repeat) repeat_ = Repeat{out.sent_us + period_us_ / 2, out.command};
+    if (cfg_.rhc.repeat_sends) repeat_ = Repeat{out.sent_us + period_us_ / 2, out};
     return out;
   }
-  // The repeat of the last step's Command (rhc.command_repeat), once it is
-  // due, half a period after the Command was sent; the drivers ask every
-  // kNeighbourWatchdogUs.
+  // The repeat of the last step's Command and StatePlans (rhc.repeat_sends;
+  // not what goes to the viewer), once due: half a period after they were
+  // sent. The drivers ask every kNeighbourWatchdogUs.
   Outbox RepeatDue(std::int64_t now_us) {
     Outbox box;
     if (!repeat_ || now_us < repeat_->due_us) return box;
-    box.push_back({Actuator(), now_us, std::move(repeat_->command)});
+    repeat_->output.sent_us = now_us;
+    for (Envelope& e : Route(repeat_->output)) {
+      if (e.to != Party::Viewer()) box.push_back(std::move(e));
+    }
     repeat_.reset();
-    ++summary_.command_repeats;
+    summary_.repeats_sent += static_cast<std::int64_t>(box.size());
     return box;
   }
 
@@ -607,9 +610,9 @@ class NodeCore {
   std::int64_t max_delay_since_step_us_ = -1;  // of the StatePlans since the last step
   struct Repeat {
     std::int64_t due_us;
-    wire::Command command;
+    NodeOutput output;
   };
-  std::optional<Repeat> repeat_;  // the last Command, until repeated
+  std::optional<Repeat> repeat_;  // the last step's sends, until repeated
   std::vector<wire::NeighbourStatus> neighbour_status_;  // this step's, for Status (viewer only)
   std::int64_t steps_ = 0, missed_ = 0;
   bool solve_time_is_compute_ = false;

@@ -46,7 +46,7 @@ class RadioCore {
   std::int64_t commands_wrong_sender() const { return wrong_sender_; }
   // Commands that arrived while the process had no global time (invalid too).
   std::int64_t commands_unsynced() const { return unsynced_; }
-  // Repeats of a Command the channel already had (rhc.command_repeat): not
+  // Repeats of a Command the channel already had (rhc.repeat_sends): not
   // played, not invalid.
   std::int64_t commands_repeated() const { return repeated_; }
 
