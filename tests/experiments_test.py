@@ -72,6 +72,10 @@ SCENARIOS = ROOT / "scripts" / "scenarios"
 # misses and no solver failures.
 FORMATION = [("formation_edges.*.final_m", "<=", 0.02)]
 HOVERCRAFT = [("min_obstacle_clearance_m", ">", 0.0)]
+# No two vehicles closer than the safety distance (centre to centre), where the
+# scenario keeps it today; the wheeled formations that do not are listed in
+# docs/limits.md.
+SEPARATED = [("min_separation_m", ">", 0.05)]
 BOUNDS = {
     # Section 2.5: both angles within 0.01 rad of π/2 from 5 s on.
     "angle_regulation": [("angle_error_max_after_5s_rad", "<=", 0.01)],
@@ -96,20 +100,21 @@ BOUNDS = {
     "wheeled_formation_6": FORMATION,
     # 20 s: the fleet reaches the line at about 15 s, and the triangle may
     # still be closing: only the clearance is asserted.
-    "hovercraft_obstacle_line": HOVERCRAFT,
+    "hovercraft_obstacle_line": HOVERCRAFT + SEPARATED,
     # Settled formations, with the hovercraft camera filter.
-    "hovercraft_obstacle_circle": HOVERCRAFT + FORMATION,
-    "hovercraft_obstacle_circle_fast": HOVERCRAFT + FORMATION,
+    "hovercraft_obstacle_circle": HOVERCRAFT + FORMATION + SEPARATED,
+    "hovercraft_obstacle_circle_fast": HOVERCRAFT + FORMATION + SEPARATED,
     # Section 6.3, with a 3 cm bound on the mean over the edges.
-    "hovercraft_formation_3": HOVERCRAFT + FORMATION + [("formation_error_final_m", "<=", 0.03)],
+    "hovercraft_formation_3": HOVERCRAFT + FORMATION + SEPARATED + [
+        ("formation_error_final_m", "<=", 0.03)],
     # The leader on the model identified from its step tests.
-    "hovercraft_formation_3_identified": HOVERCRAFT + FORMATION + [
+    "hovercraft_formation_3_identified": HOVERCRAFT + FORMATION + SEPARATED + [
         ("formation_error_final_m", "<=", 0.03)],
     "compute_time": [("tracking_rms_steady_m", "<=", 0.05)],
     # Open-loop step tests: they only have to run (tests/sysid_test.cc checks
     # what is identified from them).
-    "sysid_hovercraft": [],
-    "sysid_wheeled": [],
+    "sysid_hovercraft": SEPARATED,
+    "sysid_wheeled": SEPARATED,
     "sysid_motor": [],
     "sysid_fan": [],
 }
