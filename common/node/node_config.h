@@ -90,11 +90,12 @@ struct RhcSettings {
   // old at most; 0.5 s rides out a few lost frames).
   double max_measurement_age_s = 0.5;
   // Beyond the thesis, for lossy links: each step's Command and StatePlans
-  // go out a second time half a period after the first (new datagrams, the
-  // same messages). The radio's T_cmd (2.5 δ) puts a vehicle to neutral when
-  // two Commands in a row are lost: with 20 % independent loss one step in
-  // 25, with the repeat one in 625; and a neighbour whose plan was lost gets
-  // it before its next step. The radio plays a repeated Command, and a node
+  // go out a second time a quarter period after the first (new datagrams,
+  // the same messages). The radio's T_cmd (2.5 δ) puts a vehicle to neutral
+  // when two Commands in a row are lost: with 20 % independent loss one step
+  // in 25, with the repeat one in 625 (a repeat half a period late would
+  // come as T_cmd runs out); and a neighbour whose plan was lost gets it
+  // before its next step. The radio plays a repeated Command, and a node
   // takes a repeated plan, only when the first copy never came, so on a
   // clean link it changes nothing but the traffic; off by default
   // (docs/faults.md).

@@ -415,12 +415,12 @@ class NodeCore {
     }
     if (cfg_.to_viewer) out.status = Status(t_s, r, compute_us);
     max_delay_since_step_us_ = -1;
-    if (cfg_.rhc.repeat_sends) repeat_ = Repeat{out.sent_us + period_us_ / 2, out};
+    if (cfg_.rhc.repeat_sends) repeat_ = Repeat{out.sent_us + period_us_ / 4, out};
     return out;
   }
   // The repeat of the last step's Command and StatePlans (rhc.repeat_sends;
-  // not what goes to the viewer), once due: half a period after they were
-  // sent. The drivers ask every kNeighbourWatchdogUs.
+  // not what goes to the viewer), once due: a quarter period after they
+  // were sent. The drivers ask every kNeighbourWatchdogUs.
   Outbox RepeatDue(std::int64_t now_us) {
     Outbox box;
     if (!repeat_ || now_us < repeat_->due_us) return box;
