@@ -567,46 +567,50 @@ def test_orphans(tmp):
 LINK_FAULTS = "link_faults={all: {loss: 0.2, jitter_s: 0.03, duplicate: 0.01, corrupt: 0.001}}"
 
 
+def clean_and_faulted(tmp, label, extra):
+    """wheeled_formation_3 in lockstep at seeds 1-3, clean and under
+    LINK_FAULTS, with the --set options extra: each run's formation error (m),
+    as (clean, faulted); the runs are in tmp / f"{label}_{clean|faults}_{seed}"."""
+    clean, faulty = [], []
+    for seed in (1, 2, 3):
+        for runs, faults, name in ((clean, [], "clean"), (faulty, ["--set", LINK_FAULTS], "faults")):
+            rc, m = run(["wheeled_formation_3", "--lockstep", "--seed", str(seed)] + extra + faults,
+                        tmp / f"{label}_{name}_{seed}")
+            if rc != 0 or m is None or m["exit_codes"] != {"lockstep": 0}:
+                fail(f"{label} {name} lockstep run at seed {seed} exited {rc}")
+            runs.append(m["formation_error_final_m"])
+    return clean, faulty
+
+
 def test_link_faults(tmp):
     # The issue's link faults on every link: 20 % loss, 0-30 ms jitter, 1 %
     # duplicates, 0.1 % corrupted, on wheeled_formation_3 (three simulated
     # wheeled vehicles): in lockstep at seeds 1-3 against the clean runs, and
     # once as processes. Nothing crashes, every step runs, the layer's counts
-    # match its rates, and the formation holds (median of seeds ≤ 3 cm; the
-    # ratio to the clean runs is reported).
-    clean, faulty = [], []
+    # match its rates, and the formation holds (median of seeds ≤ 3 cm on
+    # Ipopt, ≤ 0.4 cm on dense_lm with repeats; the ratio to the clean runs is
+    # reported).
+    median = lambda v: sorted(v)[1]  # noqa: E731
+    clean, faulty = clean_and_faulted(tmp, "ipopt", [])
     for seed in (1, 2, 3):
-        for runs, extra, name in ((clean, [], "clean"), (faulty, ["--set", LINK_FAULTS], "faults")):
-            rc, m = run(["wheeled_formation_3", "--lockstep", "--seed", str(seed)] + extra,
-                        tmp / f"{name}_{seed}")
-            if rc != 0 or m is None or m["exit_codes"] != {"lockstep": 0}:
-                fail(f"{name} lockstep run at seed {seed} exited {rc}")
-            runs.append(m["formation_error_final_m"])
-        counts = json.loads((tmp / f"faults_{seed}" / "link_faults.summary.json").read_text())
+        counts = json.loads((tmp / f"ipopt_faults_{seed}" / "link_faults.summary.json").read_text())
         share = counts["lost"] / counts["datagrams"]
         if not 0.18 < share < 0.22 or counts["duplicated"] == 0 or counts["corrupted"] == 0:
             fail(f"seed {seed}: link fault counts {counts}")
-        if not (tmp / f"faults_{seed}" / "link.csv").exists():
+        if not (tmp / f"ipopt_faults_{seed}" / "link.csv").exists():
             fail("lockstep wrote no link.csv")
-    median = lambda v: sorted(v)[1]  # noqa: E731
     print(f"link faults, lockstep: formation error clean {[round(100 * e, 2) for e in clean]} cm, "
           f"with faults {[round(100 * e, 2) for e in faulty]} cm; medians {100 * median(clean):.2f} "
           f"and {100 * median(faulty):.2f} cm, ratio {median(faulty) / median(clean):.1f}")
     if median(faulty) > 0.03:
         fail(f"the formation did not hold under link faults: median {100 * median(faulty):.2f} cm")
-    # The same on the dense backend with each step's sends repeated half a
+    # The same on the dense backend with each step's sends repeated a quarter
     # period later (rhc.repeat_sends): a lost Command no longer puts a vehicle
     # to neutral at T_cmd, a lost plan comes before the neighbour's next step,
     # and the truths say which plan the plant played.
-    dense = dense_sets("wheeled_formation_3") + ["--set", "rhc.repeat_sends=true"]
-    clean, faulty = [], []
+    clean, faulty = clean_and_faulted(
+        tmp, "dense", dense_sets("wheeled_formation_3") + ["--set", "rhc.repeat_sends=true"])
     for seed in (1, 2, 3):
-        for runs, extra, name in ((clean, [], "clean"), (faulty, ["--set", LINK_FAULTS], "faults")):
-            rc, m = run(["wheeled_formation_3", "--lockstep", "--seed", str(seed)] + dense + extra,
-                        tmp / f"dense_{name}_{seed}")
-            if rc != 0 or m is None or m["exit_codes"] != {"lockstep": 0}:
-                fail(f"dense {name} lockstep run at seed {seed} exited {rc}")
-            runs.append(m["formation_error_final_m"])
         repeats = node_summary(tmp / f"dense_faults_{seed}", 2)["repeats_sent"]
         if repeats < 2 * 250:  # its Command and its plan to node 3, every step
             fail(f"seed {seed}: node 2 repeated {repeats} datagrams in 30 s")

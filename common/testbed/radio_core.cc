@@ -36,19 +36,17 @@ void RadioCore::OnMessage(const Arrival& a) {
   // Without global time a command's start and age cannot be checked.
   if (!a.synced) ++unsynced_;
   const auto ch = channels_.find(c->vehicle);
+  const bool checkable = own && a.synced && ch != channels_.end();
   // The node's repeat of a Command the channel already has (its first copy
   // came): nothing to play, and not invalid. A repeat whose first copy was
   // lost is the newest and plays.
-  if (own && a.synced && ch != channels_.end() && ch->second.newest_start_us() == c->start_us) {
+  const bool repeat = checkable && ch->second.newest_start_us() == c->start_us;
+  const bool valid = checkable && !repeat && ch->second.OnCommand(*c, a.now_us, a.local_us());
+  if (repeat) {
     ++repeated_;
-    if (commands_log_) {
-      *commands_log_ << a.now_us << ',' << c->vehicle << ',' << c->start_us << ",0\n";
-    }
-    return;
+  } else if (!valid) {
+    ++invalid_;
   }
-  const bool valid = own && a.synced && ch != channels_.end() &&
-                     ch->second.OnCommand(*c, a.now_us, a.local_us());
-  if (!valid) ++invalid_;
   if (commands_log_) {
     *commands_log_ << a.now_us << ',' << c->vehicle << ',' << c->start_us << ',' << valid << '\n';
   }

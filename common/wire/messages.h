@@ -44,7 +44,6 @@ struct TimeSyncReply {
   std::int64_t t1_us = 0, t2_us = 0, t3_us = 0;
   bool operator==(const TimeSyncReply&) const = default;
 };
-// Ground truth of one vehicle from the plant.
 // What a vehicle's inputs came from over the plant's last step. The plant
 // knows it for a simulated vehicle, whose Commands it plays itself; a
 // radio-driven vehicle's come from radio_bridge, which the plant cannot see.
@@ -53,6 +52,7 @@ enum class Played : std::uint8_t {
   kNeutral = 1,  // no command (before the first, or after T_cmd without one)
   kCommand = 2,  // the Command that started at Truth::command_start_us
 };
+// Ground truth of one vehicle from the plant.
 struct Truth {
   std::uint16_t vehicle = 0;
   std::int64_t time_us = 0;
