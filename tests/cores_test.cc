@@ -499,6 +499,23 @@ TEST(CoresTest, TheLinkModelDelaysWithinItsBoundsAndKeepsEachPairInOrder) {
   EXPECT_FALSE(net.Due(1'000'000));
 }
 
+// A run's testbed starts before t = 0 (lockstep.start_s, −0.5 s): what it
+// sends then arrives after its own delay, not held back to t = 0 (a node's
+// first step at 0 needs the frames of the moments before it).
+TEST(CoresTest, TheLinkModelDeliversWhatWasSentBeforeZeroOnTime) {
+  SeededNetwork net(50e-6, 300e-6, 7);
+  for (int k = 0; k < 50; ++k) {
+    net.Send(Party::Plant(), {Party::Node(1), -500'000 + k * 10'000, wire::Heartbeat{}});
+  }
+  int n = 0;
+  while (const auto d = net.Due(1'000'000)) {
+    ++n;
+    EXPECT_GE(d->at_us - d->sent_us, 50);
+    EXPECT_LE(d->at_us - d->sent_us, 300);
+  }
+  EXPECT_EQ(n, 50);
+}
+
 // The fault layer's fates at their configured rates, over 200 000 datagrams:
 // independent loss, Gilbert–Elliott bursts of mean length 1/burst_exit,
 // delays within [delay, delay + jitter (+ reorder_s)], duplicates,

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <optional>
 #include <queue>
@@ -43,7 +44,10 @@ class SeededNetwork {
   // Puts e (from `from`) on the wire.
   void Send(const Party& from, Envelope e) {
     const std::int64_t delay = std::llround(delay_s_(rng_) * 1e6);
-    std::int64_t& last = last_[{from, e.to}];
+    // The latest arrival between these two parties so far; none yet, no
+    // floor (a run starts at negative global time, before its first step).
+    std::int64_t& last =
+        last_.try_emplace({from, e.to}, std::numeric_limits<std::int64_t>::min()).first->second;
     const std::int64_t at_us = std::max(e.send_us + delay, last);
     last = at_us;
     if (!faults_.active()) {
