@@ -224,10 +224,10 @@ MODES = [
     # Constant velocity runs a neighbour circling at 1 rad/s along its
     # tangent for the whole 1 s horizon (0.37 m off at t + T), and the
     # wheeled followers' K = 10 on the terminal term pulls towards that
-    # point: 6.2, 6.6, 7.8 cm (shared plans: 0.47, 0.26, 1.19 cm).
+    # point: 6.5, 7.3, 7.4 cm (shared plans: 1.96, 0.38, 0.41 cm).
     ("wheeled_formation_3_camera", "fleet.rhc.prediction=constant_velocity",
      [("formation_error_final_m", "<=", 0.10)]),
-    # (88) as written: 1.1, 1.0, 1.2 cm for seeds 1-3 (the approximation it
+    # (88) as written: 0.92, 0.95, 0.39 cm for seeds 1-3 (the approximation it
     # replaced, σ before arrival and the window cut at t + T: 3.7-4.8 cm).
     ("wheeled_formation_3_camera", "fleet.rhc.prediction=sigma_shift",
      [("formation_error_final_m", "<=", 0.03)]),
@@ -588,7 +588,7 @@ def test_link_faults(tmp):
     # wheeled vehicles): in lockstep at seeds 1-3 against the clean runs, and
     # once as processes. Nothing crashes, every step runs, the layer's counts
     # match its rates, and the formation holds (median of seeds ≤ 3 cm on
-    # Ipopt, ≤ 0.4 cm on dense_lm with repeats; the ratio to the clean runs is
+    # Ipopt, ≤ 0.2 cm on dense_lm with repeats; the ratio to the clean runs is
     # reported).
     median = lambda v: sorted(v)[1]  # noqa: E731
     clean, faulty = clean_and_faulted(tmp, "ipopt", [])
@@ -617,7 +617,7 @@ def test_link_faults(tmp):
     print(f"link faults, dense_lm, sends repeated: formation error clean "
           f"{[round(100 * e, 3) for e in clean]} cm, with faults {[round(100 * e, 3) for e in faulty]} "
           f"cm; ratio of medians {median(faulty) / median(clean):.1f}")
-    if median(faulty) > 0.004:
+    if median(faulty) > 0.002:
         fail(f"dense, sends repeated: median {100 * median(faulty):.2f} cm under link faults")
     # As processes: the fault layer on every process's sends; receivers reject
     # the corrupted (CRC or tag) and duplicated (replay) copies. The clock
