@@ -408,6 +408,45 @@ TEST(CoresTest, ANodeWithAStaleMeasurementCommandsNeutralAndResumesWithFrames) {
   EXPECT_NE(changes[1].find("fresh again"), std::string::npos) << changes[1];
 }
 
+// rhc.command_lead_s: on the fly, each step's Command and shared plan start
+// the lead after the step (so a Command late by less than that still starts
+// on time), planned from the state predicted to then; without it they start
+// at the step (18).
+TEST(CoresTest, ACommandLeadStartsThePlanThatLongAfterItsStep) {
+  const auto first_step = [](const std::vector<std::string>& overrides) {
+    const Scenario sc = Load("wheeled_formation_3_mixed_a", overrides);
+    NodeCore<WheeledModel> leader(NodeConfigOf(sc, 1), nullptr);  // under the camera
+    leader.OnMessage(Arrival{wire::Measurement{1, 0, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}}, 0, 30'000, 0});
+    const std::int64_t t = 100'000;
+    const auto out = leader.Step(t, t, [&](const StepResult&) { return t + 5'000; });
+    EXPECT_TRUE(out);
+    const Outbox box = leader.Route(*out);
+    EXPECT_EQ(box.size(), 3u);
+    const wire::Command* cmd = PayloadOf<wire::Command>(box.at(0));
+    const wire::StatePlan* plan = PayloadOf<wire::StatePlan>(box.at(1));
+    EXPECT_TRUE(cmd && plan);
+    EXPECT_EQ(cmd->start_us, plan->plan_start_us);
+    return cmd->start_us - t;
+  };
+  EXPECT_EQ(first_step({}), 0);
+  EXPECT_EQ(first_step({"fleet.rhc.command_lead_s=0.02"}), 20'000);
+  // Retarded actuation (17) is a whole period's lead.
+  EXPECT_EQ(first_step({"fleet.rhc.actuation=retarded"}), 100'000);
+  // Both at once, or a lead past the period, is a scenario error naming it.
+  for (const std::string bad : {"fleet.rhc.command_lead_s=0.02,fleet.rhc.actuation=retarded",
+                                "fleet.rhc.command_lead_s=0.2"}) {
+    std::vector<std::string> overrides;
+    std::stringstream in(bad);
+    for (std::string o; std::getline(in, o, ',');) overrides.push_back(o);
+    try {
+      Load("wheeled_formation_3_mixed_a", overrides);
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find("command_lead_s"), std::string::npos) << e.what();
+    }
+  }
+}
+
 // Separation in fleet order: a node keeps apart only from the vehicles
 // listed before it, and shares its plan for separation only with those after
 // it (the vehicles with an edge to it still get it); mutual: everyone with

@@ -588,8 +588,8 @@ def test_link_faults(tmp):
     # wheeled vehicles): in lockstep at seeds 1-3 against the clean runs, and
     # once as processes. Nothing crashes, every step runs, the layer's counts
     # match its rates, and the formation holds (median of seeds ≤ 3 cm on
-    # Ipopt, ≤ 0.2 cm on dense_lm with repeats; the ratio to the clean runs is
-    # reported).
+    # Ipopt, ≤ 0.2 cm on dense_lm with repeats, ≤ 1.5 times the clean run's
+    # with a 20 ms command lead as well).
     median = lambda v: sorted(v)[1]  # noqa: E731
     clean, faulty = clean_and_faulted(tmp, "ipopt", [])
     for seed in (1, 2, 3):
@@ -619,6 +619,18 @@ def test_link_faults(tmp):
           f"cm; ratio of medians {median(faulty) / median(clean):.1f}")
     if median(faulty) > 0.002:
         fail(f"dense, sends repeated: median {100 * median(faulty):.2f} cm under link faults")
+    # And with each plan starting 20 ms after its step (rhc.command_lead_s):
+    # a Command up to 20 ms late (less the solve) still starts on time, so
+    # the Commands' jitter no longer costs; the issue's 1.5 times the clean run.
+    clean, faulty = clean_and_faulted(
+        tmp, "lead", dense_sets("wheeled_formation_3") + ["--set", "rhc.repeat_sends=true",
+                                                          "--set", "rhc.command_lead_s=0.02"])
+    print(f"link faults, dense_lm, sends repeated, 20 ms lead: formation error clean "
+          f"{[round(100 * e, 3) for e in clean]} cm, with faults {[round(100 * e, 3) for e in faulty]} "
+          f"cm; ratio of medians {median(faulty) / median(clean):.2f}")
+    if median(faulty) > 1.5 * median(clean) or median(clean) > 0.002:
+        fail(f"dense, repeats, 20 ms lead: median {100 * median(faulty):.3f} cm under link faults "
+             f"against {100 * median(clean):.3f} cm clean (the bound is 1.5 times, and 0.2 cm clean)")
     # As processes: the fault layer on every process's sends; receivers reject
     # the corrupted (CRC or tag) and duplicated (replay) copies. The clock
     # link keeps its loss, duplicates and corruption but not the jitter: with
@@ -626,7 +638,8 @@ def test_link_faults(tmp):
     # 2 ms limit for seconds and processes (rightly) wait unsynced
     # (docs/faults.md).
     rc, m = run(["wheeled_formation_3", "--duration", "12", "--port-base", "auto", "--set",
-                 LINK_FAULTS[:-1] + ", clock: {jitter_s: 0}}", "--set", "rhc.repeat_sends=true"]
+                 LINK_FAULTS[:-1] + ", clock: {jitter_s: 0}}", "--set", "rhc.repeat_sends=true",
+                 "--set", "rhc.command_lead_s=0.02"]
                 + dense_sets("wheeled_formation_3"), tmp / "processes", timeout=120)
     if rc != 0 or m is None or any(m["exit_codes"].values()):
         fail(f"process run with link faults: launcher {rc}, exit codes {m and m['exit_codes']}")
@@ -648,7 +661,7 @@ def test_link_faults(tmp):
     repeats = sum(node_summary(tmp / "processes", v)["repeats_sent"] for v in (1, 2, 3))
     if repeats < 3 * 10 * 9:
         fail(f"process run: {repeats} datagrams repeated in 12 s")
-    print(f"link faults, processes (dense_lm, sends repeated): {sent}, receivers rejected "
+    print(f"link faults, processes (dense_lm, sends repeated, 20 ms lead): {sent}, receivers rejected "
           f"{rejected}, formation error {100 * m['formation_error_final_m']:.2f} cm")
 
 

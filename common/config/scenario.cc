@@ -483,6 +483,12 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
     rhc.actuation =
         Choice(r, "actuation", Actuation::kOnTheFly,
                {{"on_the_fly", Actuation::kOnTheFly}, {"retarded", Actuation::kRetarded}});
+    rhc.command_lead_s = r.Number("command_lead_s", 0.0, 0.0, rhc.period_s);
+    if (rhc.command_lead_s > 0 && rhc.actuation == Actuation::kRetarded) {
+      r.Fail("command_lead_s", "is " + r.String("command_lead_s") +
+                                   " with actuation: retarded, whose plans already start a "
+                                   "period after their step (use one or the other)");
+    }
     rhc.prediction = Choice(r, "prediction", NeighbourPrediction::kSharedPlan,
                             {{"shared_plan", NeighbourPrediction::kSharedPlan},
                              {"constant_velocity", NeighbourPrediction::kConstantVelocity},

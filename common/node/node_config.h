@@ -78,6 +78,12 @@ struct RhcSettings {
   HorizonConfig horizon;  // T, N_c, N_i
   double period_s = 0.1;  // δ
   Actuation actuation = Actuation::kOnTheFly;
+  // Beyond the thesis, on the fly: each plan starts this long after its step
+  // (s; 0 is (16) as written), planned from the state predicted to then, so
+  // a Command that is late by less than the lead (minus the solve) still
+  // starts on time; the radio holds it until its start, as it holds a
+  // retarded one. Retarded actuation (17) is the lead of a whole period.
+  double command_lead_s = 0.0;
   NeighbourPrediction prediction = NeighbourPrediction::kSharedPlan;
   // σ = ζ + φ + T_SD (81) for sigma_shift: by default ζ ≈ 1 ms transmission
   // (Fig.101), φ ≈ 5 ms computation (Fig.102) and the camera's delay bound

@@ -127,6 +127,7 @@ class NodeCore {
         me_(cfg_.me),
         max_age_us_(std::llround(cfg_.rhc.max_measurement_age_s * 1e6)),
         period_us_(std::llround(me_.controller.period_s * 1e6)),
+        lead_us_(std::llround(cfg_.rhc.command_lead_s * 1e6)),
         table_(me_.controller.period_s),
         controller_(NominalModel<Model>(me_), me_.controller),
         estimator_(NominalModel<Model>(me_), cfg_.rhc.delay_compensation, cfg_.actuator,
@@ -276,7 +277,7 @@ class NodeCore {
   // retarded) and the state there, as Step uses them; nullopt without a
   // measurement yet.
   std::int64_t PlanStart(std::int64_t t_s) const {
-    return cfg_.rhc.actuation == Actuation::kRetarded ? t_s + period_us_ : t_s;
+    return cfg_.rhc.actuation == Actuation::kRetarded ? t_s + period_us_ : t_s + lead_us_;
   }
   std::optional<State> PlanStartState(std::int64_t t_s) const {
     return MeasurementTooOld(t_s) ? estimator_.Measured() : estimator_.At(PlanStart(t_s));
@@ -588,6 +589,7 @@ class NodeCore {
   const NodeConfig cfg_;
   const FleetVehicle& me_;
   std::int64_t max_age_us_, period_us_;
+  std::int64_t lead_us_;  // rhc.command_lead_s, µs
   // actuator_model: fan_maps: [main, tail] by the input order, nominal maps.
   std::array<Actuators::Fan, 2> fans_{Actuators::MainFan(), Actuators::TailFan()};
   NeighbourTable table_;
