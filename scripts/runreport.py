@@ -269,6 +269,9 @@ def _node_stats(rows, period_s):
     solve = [float(r["solve_ms"]) for r in rows]
     p99 = _pct(solve, 0.99)
     return {"steps": len(rows), "missed": int(rows[-1]["missed"]) if rows else None,
+            # A follower's first step waits for a neighbour's plan (until
+            # then its vehicle stands at neutral); later, a node that synced late.
+            "first_step_s": float(rows[0]["t_s"]) if rows else None,
             "solve_ms_p50": _pct(solve, 0.5), "solve_ms_p99": p99,
             "solve_ms_max": max(solve) if solve else None,
             "p99_share_of_period": p99 / (period_s * 1e3) if solve else None}
