@@ -146,6 +146,65 @@ TEST(CoresTest, ARepeatedCommandPlaysOnlyWhenItsFirstCopyWasLost) {
   EXPECT_EQ(radio.commands_wrong_sender(), 1);
 }
 
+// radio_bridge.report_played: every frame, each radio-driven vehicle's node
+// hears what its channel played (neutral until armed, then the Command by
+// its start), whether or not the FM link loses the frame; a simulated
+// vehicle's node hears nothing. The node takes the word only from the radio,
+// and a Command the radio never played is then not in force for its
+// estimate (counted in commands_not_played).
+TEST(CoresTest, ARadioThatReportsWhatItPlayedTellsTheNodeWhichCommandsNeverPlayed) {
+  const Scenario sc = Load("wheeled_formation_3_mixed_a",
+                           {"radio_bridge.report_played=true", "radio_bridge.loss_probability=1"});
+  RadioCore radio(sc.testbed, nullptr, nullptr);
+  NodeCore<WheeledModel> node(NodeConfigOf(sc, 1), nullptr);  // vehicle 1: under the camera
+  const auto tick = [&](std::int64_t t) {
+    Outbox out;
+    radio.Tick(CoreTime{t, t, true}, &out);
+    std::vector<wire::Actuation> reports;
+    for (const Envelope& e : out) {
+      EXPECT_NE(e.to, Party::Plant());  // every FM frame lost
+      EXPECT_EQ(e.to, Party::Node(1));  // 2 and 3 are simulated
+      reports.push_back(*PayloadOf<wire::Actuation>(e));
+    }
+    EXPECT_EQ(reports.size(), 1u);
+    return reports.at(0);
+  };
+  EXPECT_EQ(tick(0).played, wire::Played::kNeutral);
+  // The node's Commands, one per period from its steps; the radio gets all
+  // but the fourth (lost), arms on the third and plays them by their start.
+  node.OnMessage(Arrival{wire::Measurement{1, 0, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}}, 0, 1'000, 0});
+  std::int64_t t = 20'000;
+  for (std::int64_t step = 100'000; step <= 600'000; step += 100'000) {
+    for (; t < step; t += 20'000) {
+      const wire::Actuation r = tick(t);
+      node.OnMessage(Arrival{r, t, t + 100, 0, Party::Radio()});
+      if (t % 40'000 == 0) {  // the camera's frames, 25 Hz
+        node.OnMessage(Arrival{wire::Measurement{1, t, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}}, t,
+                               t + 1'000, 0});
+      }
+    }
+    const auto out = node.Step(step, step, [&](const StepResult&) { return step + 1'000; });
+    ASSERT_TRUE(out);
+    const wire::Command cmd = std::get<wire::Command>(node.Route(*out).at(0).payload);
+    if (step != 400'000) radio.OnMessage(Arrival{cmd, step + 1'000, step + 1'200, 0, Party::Node(1)});
+  }
+  const wire::Actuation last = tick(t + 20'000);
+  EXPECT_EQ(last.played, wire::Played::kCommand);
+  EXPECT_EQ(last.command_start_us, 600'000);
+  // Not armed for the first two; the fourth never came.
+  EXPECT_EQ(node.summary().commands_not_played, 3);
+  // The same word from anyone but the radio changes nothing.
+  NodeCore<WheeledModel> other(NodeConfigOf(sc, 1), nullptr);
+  other.OnMessage(Arrival{wire::Measurement{1, 0, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}}, 0, 1'000, 0});
+  const auto first = other.Step(100'000, 100'000, [](const StepResult&) { return 101'000; });
+  ASSERT_TRUE(first);
+  wire::Actuation forged{1, 160'000, {0.0, 0.0}, wire::Played::kNeutral, 0};
+  other.OnMessage(Arrival{forged, 160'000, 160'100, 0, Party::Node(2)});
+  EXPECT_EQ(other.summary().commands_not_played, 0);
+  other.OnMessage(Arrival{forged, 160'000, 160'100, 0, Party::Radio()});
+  EXPECT_EQ(other.summary().commands_not_played, 1);
+}
+
 // Vehicle 1's Command: 3 V on both inputs for 2 s (start_us set by the caller).
 wire::Command ThreeVoltsForVehicleOne() {
   wire::Command c;

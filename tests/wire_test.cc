@@ -44,7 +44,7 @@ std::vector<Payload> OneOfEach() {
           Measurement{2, 4000, {1.6, 1.2, 0.7}, {0.1, -0.2, 0.3}},
           plan,
           cmd,
-          Actuation{2, 7000, {3.0, -2.5}},
+          Actuation{2, 7000, {3.0, -2.5}, Played::kCommand, 6000},
           Heartbeat{1, 0},
           Ping{9, 100},
           Pong{9, 100, 150},
@@ -127,6 +127,8 @@ TEST(WireTest, PayloadTimesFarFromTheirStampAreRejected) {
                                     plan,
                                     cmd,
                                     Actuation{2, far, {1.0}},
+                                    Actuation{2, now, {1.0}, Played::kCommand, -far},
+                                    Actuation{2, now, {1.0}, static_cast<Played>(3), now},
                                     TimeSyncReply{1, 300, 200},
                                     TimeSyncReply{1, 0, kMaxStampSkewUs + 1},
                                     // found by the fuzzer: t3 − t2 overflowed int64
@@ -312,7 +314,9 @@ std::vector<BadCase> BadDatagrams() {
   c.push_back({"version 1 (before StatePlan inputs)", edit([](auto& d) { d[2] = 1; }), Reject::kBadVersion});
   c.push_back({"version 2 (before Truth names the Command played)", edit([](auto& d) { d[2] = 2; }),
                Reject::kBadVersion});
-  c.push_back({"version 4", edit([](auto& d) { d[2] = 4; }), Reject::kBadVersion});
+  c.push_back({"version 3 (before Actuation names the Command played)",
+               edit([](auto& d) { d[2] = 3; }), Reject::kBadVersion});
+  c.push_back({"version 5", edit([](auto& d) { d[2] = 5; }), Reject::kBadVersion});
   c.push_back({"unknown flag", edit([](auto& d) { d[4] = 2; }), Reject::kBadFlags});
   c.push_back({"reserved set", edit([](auto& d) { d[35] = 1; }), Reject::kBadFlags});
   c.push_back({"type 0", edit([](auto& d) { d[3] = 0; }), Reject::kUnknownType});

@@ -268,6 +268,7 @@ TestbedConfig LoadTestbedConfig(const ConfigNode& root) {
   c.radio.latency_s = r.Number("latency_s", 0.005, 0.0, 1.0);
   c.radio.loss_probability = r.Number("loss_probability", 0.0, 0.0, 1.0);
   c.radio.seed = static_cast<std::uint64_t>(r.Integer("seed", 1, 0, 1LL << 52));
+  c.radio.report_played = r.Bool("report_played", false);
   const ConfigNode chans = r["channels"];
   for (std::size_t i = 0; i < chans.size(); ++i) {
     const int id = VehicleId(chans[i]);

@@ -222,6 +222,12 @@ class NodeCore {
         estimator_.OnExactState(Eigen::Map<const State>(t->state.data()), t->time_us, t->played,
                                 t->command_start_us);
       }
+    } else if (const auto* r = std::get_if<wire::Actuation>(&a.payload)) {
+      // radio_bridge's report of what it played (report_played): only from
+      // the radio, for a radio-driven vehicle.
+      if (r->vehicle == me_.id && !me_.simulated && a.from == Party::Radio()) {
+        estimator_.OnPlayedReport(r->time_us, r->played, r->command_start_us);
+      }
     } else if (const auto* p = std::get_if<wire::StatePlan>(&a.payload)) {
       table_.OnStatePlan(*p, a.now_us);
       const std::int64_t delay_us = a.now_us - a.sent_us;

@@ -189,13 +189,23 @@ class StateEstimator {
                     wire::Played played = wire::Played::kUnknown,
                     std::int64_t command_start_us = 0) {
     if (latest_ && time_us <= latest_->time_us) return;
-    NotePlayed(time_us, played, command_start_us);
+    NotePlayed(time_us, played, command_start_us,
+               latest_ ? std::optional<std::int64_t>(latest_->time_us) : std::nullopt);
     if (disturbance_ && latest_ && time_us - latest_->time_us <= kMaxGapUs) {
       CorrectExact(x, Predict(*latest_, time_us, &P_));
     } else if (disturbance_) {
       StartFilter();
     }
     SetLatest(time_us, x);
+  }
+  // The radio's word on what it played at time_us (radio_bridge.report_played;
+  // a radio-driven vehicle), as a simulated vehicle's Truth says it: plans it
+  // shows never played are not in force. Reports older than the last are
+  // ignored (the link may reorder them).
+  void OnPlayedReport(std::int64_t time_us, wire::Played played, std::int64_t command_start_us) {
+    if (last_report_us_ && time_us <= *last_report_us_) return;
+    NotePlayed(time_us, played, command_start_us, last_report_us_);
+    last_report_us_ = time_us;
   }
   // A plan whose inputs apply from effective_s (global s) on: on the fly,
   // when it was sent (the previous plan until then); retarded, at its start.
@@ -348,9 +358,11 @@ class StateEstimator {
   // ago: a clean link's trip, under 1 ms, is not a loss) never reached the
   // vehicle, lost or late on the link: not in force (neutral: none is).
   // The plan played, if it was taken for one of those, came late: in force
-  // from halfway between the last truth and this one. A Command this
-  // estimator never saw (from before a restart) changes nothing.
-  void NotePlayed(std::int64_t time_us, wire::Played played, std::int64_t start_us) {
+  // from halfway between the last word on it (since_us: the last truth or
+  // report) and this one. A Command this estimator never saw (from before a
+  // restart) changes nothing.
+  void NotePlayed(std::int64_t time_us, wire::Played played, std::int64_t start_us,
+                  std::optional<std::int64_t> since_us) {
     if (played == wire::Played::kUnknown) return;
     const double t_s = time_us * 1e-6;
     auto match = commanded_.rend();
@@ -360,7 +372,7 @@ class StateEstimator {
       if (match == commanded_.rend()) return;
       if (match->not_played) {
         match->not_played = false;
-        match->from_s = latest_ ? 0.5 * (latest_->time_us + time_us) * 1e-6 : t_s;
+        match->from_s = since_us ? 0.5 * (*since_us + time_us) * 1e-6 : t_s;
       }
     }
     for (auto it = commanded_.rbegin(); it != match; ++it) {
@@ -411,6 +423,7 @@ class StateEstimator {
   };
   std::deque<Sent> commanded_;
   int plans_not_played_ = 0;
+  std::optional<std::int64_t> last_report_us_;  // OnPlayedReport's last, global µs
 };
 
 using WheeledStateEstimator = StateEstimator<WheeledModel>;

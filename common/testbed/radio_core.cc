@@ -24,6 +24,11 @@ RadioCore::RadioCore(const TestbedConfig& cfg, std::ostream* frames, std::ostrea
     frames_log_->precision(9);
   }
   if (commands_log_) *commands_log_ << kRadioCommandsHeader << '\n';
+  if (cfg.radio.report_played) {
+    for (const VehicleConfig& v : cfg.plant.vehicles) {
+      if (!v.simulated && channels_.count(v.id)) report_to_.insert(v.id);
+    }
+  }
 }
 
 void RadioCore::OnMessage(const Arrival& a) {
@@ -60,13 +65,20 @@ void RadioCore::Tick(const CoreTime& t, Outbox* out) {
     const bool lost = uniform_(rng_) < loss_probability_;
     ++frames_;
     if (frames_log_) WriteRadioRow(*frames_log_, now_us, id, ch.neutral(), ch.armed(), lost, v);
+    wire::Actuation act{static_cast<std::uint16_t>(id), now_us,
+                        std::vector<double>(v.data(), v.data() + v.size())};
+    if (const auto start = ch.playing_start_us()) {
+      act.played = wire::Played::kCommand;
+      act.command_start_us = *start;
+    } else {
+      act.played = wire::Played::kNeutral;
+    }
+    if (report_to_.count(id)) out->push_back({Party::Node(id), now_us, act});
     if (lost) {
       ++lost_;
       continue;
     }
-    out->push_back({Party::Plant(), now_us + latency_us_,
-                    wire::Actuation{static_cast<std::uint16_t>(id), now_us,
-                                    std::vector<double>(v.data(), v.data() + v.size())}});
+    out->push_back({Party::Plant(), now_us + latency_us_, std::move(act)});
   }
 }
 

@@ -7,7 +7,9 @@
 //
 // In: Command, accepted only from the node of the vehicle it commands (the
 // arrival's sender; any other sender's is dropped and counted). Out: on every Tick (one radio frame), each channel's applied
-// voltages as an Actuation to plant_sim, leaving at now + latency; a
+// voltages as an Actuation to plant_sim, leaving at now + latency (with
+// radio_bridge.report_played, the same to each radio-driven vehicle's node,
+// at once, whether or not the FM link loses the frame); a
 // radio.csv row per frame and channel and a radio_commands.csv row per
 // Command. Times are global µs; the command timeout runs on local time.
 // Once its process has lost sync (CoreTime::synced false) every channel is
@@ -18,6 +20,7 @@
 #include <map>
 #include <ostream>
 #include <random>
+#include <set>
 
 #include "common/link/envelope.h"
 #include "common/sim/radio.h"
@@ -52,6 +55,7 @@ class RadioCore {
 
  private:
   std::map<int, RadioChannel> channels_;
+  std::set<int> report_to_;  // report_played: the radio-driven vehicles
   std::int64_t frame_us_, latency_us_;
   double loss_probability_;
   std::mt19937_64 rng_;

@@ -67,6 +67,10 @@ struct TestbedConfig {
     RadioConfig channel;  // neutral_v per channel below
     double latency_s = 0.005, loss_probability = 0.0;
     std::uint64_t seed = 1;
+    // Beyond the thesis: every frame, each radio-driven vehicle's node is
+    // also sent the frame's Actuation, which says which Command it played
+    // (as a Truth does for a simulated vehicle). Off: the thesis's one-way radio.
+    bool report_played = false;
     std::vector<std::pair<int, std::vector<double>>> channels;  // vehicle id → neutral
   } radio;
   // The viewer process (viewer/main.cc), a listener: empty address, none.

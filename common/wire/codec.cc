@@ -90,6 +90,13 @@ std::vector<double> GetVector(Reader& r, std::size_t max) {
   return v;
 }
 
+// What a Truth's or an Actuation's inputs came from: one of the three kinds.
+Played GetPlayed(Reader& r) {
+  const std::uint8_t played = r.Get<std::uint8_t>();
+  r.Require(played <= static_cast<std::uint8_t>(Played::kCommand));
+  return r.ok() ? static_cast<Played>(played) : Played::kUnknown;
+}
+
 void PutPayload(Writer& w, const Payload& payload) {
   std::visit(
       [&w](const auto& m) {
@@ -135,6 +142,7 @@ void PutPayload(Writer& w, const Payload& payload) {
         } else if constexpr (std::is_same_v<T, Actuation>) {
           w.Put(m.vehicle), w.Put(m.time_us);
           PutVector(w, m.voltages, kMaxInputSize, "Actuation.voltages");
+          w.Put(static_cast<std::uint8_t>(m.played)), w.Put(m.command_start_us);
         } else if constexpr (std::is_same_v<T, Heartbeat>) {
           w.Put(m.role), w.Put(m.health);
         } else if constexpr (std::is_same_v<T, Ping>) {
@@ -181,9 +189,7 @@ std::optional<Payload> GetPayload(MessageType type, std::span<const std::uint8_t
       m.time_us = r.Get<std::int64_t>();
       m.state = GetVector(r, kMaxStateSize);
       m.input = GetVector(r, kMaxInputSize);
-      const std::uint8_t played = r.Get<std::uint8_t>();
-      r.Require(played <= static_cast<std::uint8_t>(Played::kCommand));
-      m.played = static_cast<Played>(played);
+      m.played = GetPlayed(r);
       m.command_start_us = r.Get<std::int64_t>();
       out = std::move(m);
       break;
@@ -237,6 +243,8 @@ std::optional<Payload> GetPayload(MessageType type, std::span<const std::uint8_t
       m.vehicle = r.Get<std::uint16_t>();
       m.time_us = r.Get<std::int64_t>();
       m.voltages = GetVector(r, kMaxInputSize);
+      m.played = GetPlayed(r);
+      m.command_start_us = r.Get<std::int64_t>();
       out = std::move(m);
       break;
     }
@@ -381,7 +389,9 @@ bool TimesPlausible(const Payload& payload, std::int64_t send_time_us) {
     return near(m->state_time_us) && near(m->plan_start_us);
   }
   if (const auto* m = std::get_if<Command>(&payload)) return near(m->start_us);
-  if (const auto* m = std::get_if<Actuation>(&payload)) return near(m->time_us);
+  if (const auto* m = std::get_if<Actuation>(&payload)) {
+    return near(m->time_us) && (m->played != Played::kCommand || near(m->command_start_us));
+  }
   if (const auto* m = std::get_if<NodeStatus>(&payload)) return near(m->step_us);
   if (const auto* m = std::get_if<TimeSyncReply>(&payload)) {
     // The master's receive and send times: in order, the turnaround short.

@@ -36,8 +36,9 @@ namespace drhc::wire {
 inline constexpr std::uint16_t kMagic = 0xD7C3;
 // clock_master's sender id (the testbed processes' are in link/envelope.h).
 inline constexpr std::uint16_t kClockMasterSender = 0xFFFF;
-// 2: StatePlan carries its planned inputs; 3: Truth names the Command played.
-inline constexpr std::uint8_t kVersion = 3;
+// 2: StatePlan carries its planned inputs; 3: Truth names the Command played;
+// 4: so does Actuation.
+inline constexpr std::uint8_t kVersion = 4;
 inline constexpr std::size_t kHeaderSize = 36;
 inline constexpr std::size_t kCrcSize = 4;
 inline constexpr std::size_t kTagSize = 16;

@@ -50,7 +50,7 @@ struct TimeSyncReply {
 enum class Played : std::uint8_t {
   kUnknown = 0,  // a radio-driven vehicle
   kNeutral = 1,  // no command (before the first, or after T_cmd without one)
-  kCommand = 2,  // the Command that started at Truth::command_start_us
+  kCommand = 2,  // the Command that started at command_start_us
 };
 // Ground truth of one vehicle from the plant.
 struct Truth {
@@ -98,11 +98,15 @@ struct Command {
   std::vector<float> inputs;    // samples × num_inputs, ≤ kMaxPlanSamples samples
   bool operator==(const Command&) const = default;
 };
-// Voltages the radio applied, for the plant.
+// Voltages the radio applied at time_us, for the plant; and what they came
+// from, as a Truth says it (radio_bridge.report_played sends the same to the
+// vehicle's node, which then knows which of its Commands the radio played).
 struct Actuation {
   std::uint16_t vehicle = 0;
   std::int64_t time_us = 0;
   std::vector<double> voltages;  // ≤ kMaxInputSize
+  Played played = Played::kUnknown;
+  std::int64_t command_start_us = 0;  // global µs; with Played::kCommand only
   bool operator==(const Actuation&) const = default;
 };
 struct Heartbeat {

@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
                          Measurement{1, 5, {1, 2, 3}, {0.1, 0.2, 0.3}},
                          plan,
                          cmd,
-                         Actuation{1, 5, {1.5, -1.5}},
+                         Actuation{1, 5, {1.5, -1.5}, Played::kCommand, 4},
                          Heartbeat{1, 0},
                          Ping{1, 5},
                          Pong{1, 5, 6},
