@@ -200,11 +200,13 @@ class StateEstimator {
   }
   // The radio's word on what it played at time_us (radio_bridge.report_played;
   // a radio-driven vehicle), as a simulated vehicle's Truth says it: plans it
-  // shows never played are not in force. Reports older than the last are
-  // ignored (the link may reorder them).
+  // shows never played are not in force. The radio changes its output only
+  // at its frames, so a late plan is in force from the first frame that
+  // shows it. Reports older than the last are ignored (the link may reorder
+  // them).
   void OnPlayedReport(std::int64_t time_us, wire::Played played, std::int64_t command_start_us) {
     if (last_report_us_ && time_us <= *last_report_us_) return;
-    NotePlayed(time_us, played, command_start_us, last_report_us_);
+    NotePlayed(time_us, played, command_start_us, time_us);
     last_report_us_ = time_us;
   }
   // A plan whose inputs apply from effective_s (global s) on: on the fly,
