@@ -193,6 +193,15 @@ TEST(CoresTest, ARadioThatReportsWhatItPlayedTellsTheNodeWhichCommandsNeverPlaye
   EXPECT_EQ(last.command_start_us, 600'000);
   // Not armed for the first two; the fourth never came.
   EXPECT_EQ(node.summary().commands_not_played, 3);
+  // No more Commands: T_cmd runs out and the radio goes neutral. That ends
+  // the last one; those that played stay played.
+  wire::Actuation r;
+  for (t += 40'000; t <= 1'000'000; t += 20'000) {
+    r = tick(t);
+    node.OnMessage(Arrival{r, t, t + 100, 0, Party::Radio()});
+  }
+  EXPECT_EQ(r.played, wire::Played::kNeutral);
+  EXPECT_EQ(node.summary().commands_not_played, 3);
   // The same word from anyone but the radio changes nothing.
   NodeCore<WheeledModel> other(NodeConfigOf(sc, 1), nullptr);
   other.OnMessage(Arrival{wire::Measurement{1, 0, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}}, 0, 1'000, 0});

@@ -483,7 +483,9 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
     rhc.actuation =
         Choice(r, "actuation", Actuation::kOnTheFly,
                {{"on_the_fly", Actuation::kOnTheFly}, {"retarded", Actuation::kRetarded}});
-    rhc.command_lead_s = r.Number("command_lead_s", 0.0, 0.0, rhc.period_s);
+    // At most a period, and at most the 1 s ahead a radio channel takes a
+    // Command's start (common/sim/radio.cc).
+    rhc.command_lead_s = r.Number("command_lead_s", 0.0, 0.0, std::min(rhc.period_s, 1.0));
     if (rhc.command_lead_s > 0 && rhc.actuation == Actuation::kRetarded) {
       r.Fail("command_lead_s", "is " + r.String("command_lead_s") +
                                    " with actuation: retarded, whose plans already start a "

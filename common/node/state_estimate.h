@@ -202,12 +202,29 @@ class StateEstimator {
   // a radio-driven vehicle), as a simulated vehicle's Truth says it: plans it
   // shows never played are not in force. The radio changes its output only
   // at its frames, so a late plan is in force from the first frame that
-  // shows it. Reports older than the last are ignored (the link may reorder
-  // them).
+  // shows it, and a neutral spell (T_cmd ran out, the radio disarmed) ends
+  // the Command last shown playing at the first frame that shows neutral:
+  // it and the ones before it did play. Reports older than the last are
+  // ignored (the link may reorder them).
   void OnPlayedReport(std::int64_t time_us, wire::Played played, std::int64_t command_start_us) {
     if (last_report_us_ && time_us <= *last_report_us_) return;
-    NotePlayed(time_us, played, command_start_us, time_us);
     last_report_us_ = time_us;
+    if (played == wire::Played::kCommand) {
+      NotePlayed(time_us, played, command_start_us, time_us);
+      shown_playing_us_ = command_start_us;
+      return;
+    }
+    if (played != wire::Played::kNeutral) return;
+    for (auto it = commanded_.rbegin(); it != commanded_.rend(); ++it) {
+      if (shown_playing_us_ && it->start_us <= *shown_playing_us_) {
+        if (it->start_us == *shown_playing_us_) it->until_s = std::min(it->until_s, time_us * 1e-6);
+        break;
+      }
+      if (it->from_s + kPlayGraceS <= time_us * 1e-6 && !it->not_played) {
+        it->not_played = true;
+        ++plans_not_played_;
+      }
+    }
   }
   // A plan whose inputs apply from effective_s (global s) on: on the fly,
   // when it was sent (the previous plan until then); retarded, at its start.
@@ -389,7 +406,9 @@ class StateEstimator {
   Input Commanded(std::int64_t t_us) const {
     const double t_s = t_us * 1e-6;
     for (auto it = commanded_.rbegin(); it != commanded_.rend(); ++it) {
-      if (it->from_s <= t_s && !it->not_played) return Input(it->plan.InputAt(t_s));
+      if (it->from_s <= t_s && !it->not_played) {
+        return t_s < it->until_s ? Input(it->plan.InputAt(t_s)) : Input::Zero();
+      }
     }
     return Input::Zero();
   }
@@ -422,10 +441,13 @@ class StateEstimator {
     std::int64_t start_us;  // the Command's start, global µs
     Plan plan;
     bool not_played = false;
+    // Neutral from here on (global s): a radio report showed it end.
+    double until_s = std::numeric_limits<double>::infinity();
   };
   std::deque<Sent> commanded_;
   int plans_not_played_ = 0;
   std::optional<std::int64_t> last_report_us_;  // OnPlayedReport's last, global µs
+  std::optional<std::int64_t> shown_playing_us_;  // the newest start a report showed playing
 };
 
 using WheeledStateEstimator = StateEstimator<WheeledModel>;
