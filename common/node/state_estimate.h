@@ -215,16 +215,14 @@ class StateEstimator {
       return;
     }
     if (played != wire::Played::kNeutral) return;
-    for (auto it = commanded_.rbegin(); it != commanded_.rend(); ++it) {
-      if (shown_playing_us_ && it->start_us <= *shown_playing_us_) {
-        if (it->start_us == *shown_playing_us_) it->until_s = std::min(it->until_s, time_us * 1e-6);
-        break;
-      }
-      if (it->from_s + kPlayGraceS <= time_us * 1e-6 && !it->not_played) {
-        it->not_played = true;
-        ++plans_not_played_;
-      }
+    // The Command last shown playing, and the ones before it, did play.
+    const auto played_end = std::find_if(commanded_.rbegin(), commanded_.rend(), [&](const Sent& s) {
+      return shown_playing_us_ && s.start_us <= *shown_playing_us_;
+    });
+    if (played_end != commanded_.rend() && played_end->start_us == shown_playing_us_) {
+      played_end->until_s = std::min(played_end->until_s, time_us * 1e-6);
     }
+    MarkNotPlayed(played_end, time_us * 1e-6);
   }
   // A plan whose inputs apply from effective_s (global s) on: on the fly,
   // when it was sent (the previous plan until then); retarded, at its start.
@@ -394,7 +392,13 @@ class StateEstimator {
         match->from_s = since_us ? 0.5 * (*since_us + time_us) * 1e-6 : t_s;
       }
     }
-    for (auto it = commanded_.rbegin(); it != match; ++it) {
+    MarkNotPlayed(match, t_s);
+  }
+  // Every plan after end (newest first) whose time had come kPlayGraceS
+  // before t_s: not in force, counted once.
+  template <class ReverseIt>  // into commanded_
+  void MarkNotPlayed(ReverseIt end, double t_s) {
+    for (auto it = commanded_.rbegin(); it != end; ++it) {
       if (it->from_s + kPlayGraceS <= t_s && !it->not_played) {
         it->not_played = true;
         ++plans_not_played_;
