@@ -203,5 +203,34 @@ TEST(CentralizedTest, HoldsATriangleOnTheCircle) {
   EXPECT_NEAR(d(2, 1), 0.1, 0.01);
 }
 
+TEST(CentralizedTest, AStepSolvedAheadStartsWarmAndPlansNoWorseThanAColdStep) {
+  // Prime solves step 0's joint problem ahead: step 0 then re-solves from
+  // that optimum, in a few iterations, to a cost no higher than a cold step
+  // 0's (the cold solve stops at the solver's tolerance, the primed one goes
+  // on from there), and reports a step of its own. The heading alignment is
+  // off: it reads the neighbours' last joint plan, which the prime makes, so
+  // with it the two steps would solve different problems.
+  auto m = Triangle();
+  for (auto& v : m) v.controller.cost.heading_weight = 0.0;
+  const auto x = TriangleStates();
+  CentralizedController<WheeledModel> cold(m), primed(m);
+  std::vector<StepResult> a, b;
+  cold.Step(0.0, x, &a);
+  ASSERT_TRUE(primed.Prime(0.0, x));
+  primed.Step(0.0, x, &b);
+  ASSERT_TRUE(IsUsable(a[0].solve.status) && IsUsable(b[0].solve.status));
+  std::printf("cold step: %d iterations, cost %.9g; primed: %d, cost %.9g\n",
+              a[0].solve.iterations, a[0].solve.cost, b[0].solve.iterations, b[0].solve.cost);
+  EXPECT_GT(a[0].solve.iterations, 5);
+  EXPECT_LE(b[0].solve.iterations, 2);
+  EXPECT_LE(b[0].solve.cost, a[0].solve.cost * (1 + 1e-6));
+  for (int v = 0; v < 3; ++v) {
+    EXPECT_FALSE(b[v].fallback || b[v].neutral);
+    // Where the first period's inputs take it: the same to 1 mm.
+    const Eigen::VectorXd at_a = a[v].plan.StateAt(0.1), at_b = b[v].plan.StateAt(0.1);
+    EXPECT_LT((at_a - at_b).head<2>().norm(), 1e-3) << "vehicle " << v;
+  }
+}
+
 }  // namespace
 }  // namespace drhc

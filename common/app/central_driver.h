@@ -5,8 +5,9 @@
 // (the first vehicle's is its main endpoint, which syncs the clock; the
 // others speak as their vehicle, AlsoSpeakAs), so the camera, the plant and
 // the radio see the addresses and sender ids they would see from the nodes.
-// Every δ from global t = 0 it runs one joint step and sends every vehicle's
-// Command as soon as the joint solve ends. Beside LOG (the folder of --log),
+// Before global t = 0 it solves the first step's joint problem ahead
+// (CentralCore::Prime); every δ from t = 0 it runs one joint step and sends
+// every vehicle's Command as soon as the joint solve ends. Beside LOG (the folder of --log),
 // node_ID.csv and node_ID.summary.json for each vehicle as a node writes
 // them (every row carries the joint step's time), node_ID_rx.csv with its
 // header only (no StatePlans), and central.summary.json (the driver's
@@ -51,6 +52,10 @@ int RunCentral(const Scenario& sc, const NodeOptions& opt) {
   CentralCore<Model> core(configs, log_ptrs, plan_ptrs);
   driver.Receive([&](const Arrival& a) { core.OnMessage(a); });
   driver.Every(std::chrono::microseconds(kNeighbourWatchdogUs), [&](std::int64_t now, Outbox* out) {
+    // The first step's joint problem solved ahead while the vehicles wait
+    // (CentralCore::Prime): at least a period before t = 0, so that its
+    // cold solve ends before the first step is due.
+    if (now < -core.period_us()) core.Prime(0);
     for (int m = 0; m < core.size(); ++m) {
       for (const std::string& line : core.node(m).Changes(now)) std::cout << line << std::endl;
       for (Envelope& e : core.node(m).RepeatDue(now)) out->push_back(std::move(e));

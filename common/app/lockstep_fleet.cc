@@ -212,6 +212,18 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
       send(Party::Radio(), std::move(box));
     }
     if (centralized) {
+      // Before t = 0 (the vehicles at rest under neutral), once every
+      // vehicle has a state: the first step's joint problem solved ahead,
+      // untimed, as a controller prepares before the run is started.
+      if (t < -period_us && t % period_us == 0) {
+        std::visit(
+            [](auto& c) {
+              if constexpr (!std::is_same_v<std::decay_t<decltype(c)>, std::monostate>) {
+                c->Prime(0);
+              }
+            },
+            central.core);
+      }
       if (t >= 0 && t % period_us == 0) central.due = t;
       if (central.due && t >= central.busy_until) {
         const std::int64_t t_s = *central.due;

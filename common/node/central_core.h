@@ -82,6 +82,22 @@ class CentralCore {
     for (auto& n : nodes_) n->OnMessage(a);
   }
 
+  // Step t_s's joint problem solved ahead (CentralizedController::Prime),
+  // once, from the states the vehicles hold now: for a driver to call
+  // before the run starts, while the vehicles wait at rest. False while a
+  // vehicle has no state yet, or once it is done.
+  bool Prime(std::int64_t t_s) {
+    if (primed_) return false;
+    for (int m = 0; m < size(); ++m) {
+      const auto x = nodes_[m]->PlanStartState(t_s);
+      if (!x) return false;
+      states_[m] = *x;
+    }
+    primed_ = true;
+    controller_->Prime(nodes_.front()->PlanStart(t_s) * 1e-6, states_);
+    return true;
+  }
+
   // The joint step of t_s, started at started_us: every vehicle's Command,
   // sent when the joint solve ends (send_time of the joint result). Empty
   // until every vehicle has a state: the joint problem needs them all.
@@ -110,6 +126,7 @@ class CentralCore {
   std::unique_ptr<CentralizedController<Model>> controller_;
   std::vector<State> states_;
   std::vector<StepResult> results_;
+  bool primed_ = false;
 };
 
 }  // namespace drhc

@@ -122,6 +122,24 @@ class CentralizedController {
     }
   }
 
+  // The joint problem of a step at t_s solved ahead, from the states the
+  // vehicles hold while they wait for it (before the run starts, when they
+  // are at rest under neutral): its solution becomes the warm start of that
+  // step, and its plans the data-only terms' view of the fleet. The first
+  // joint solve from a cold start takes many iterations (217 ms at 48
+  // vehicles, two periods); solved ahead, the step itself re-solves from
+  // there. Nothing is sent and no failure is counted. True if it was usable.
+  bool Prime(double t_s, const std::vector<State>& x) {
+    Step(t_s, x, &primed_);
+    const bool usable = IsUsable(primed_.front().solve.status);
+    consecutive_failures_ = 0;
+    if (!usable) {
+      last_ws_ = {};
+      for (auto& s : slots_) s->last_plan = {};
+    }
+    return usable;
+  }
+
   // One joint step from the vehicles' states at t_s (in member order) into
   // out (one StepResult per vehicle; each carries the joint solve's status,
   // iterations, wall time and cost).
@@ -266,6 +284,7 @@ class CentralizedController {
   std::unique_ptr<Solver> solver_;
   WarmStart last_ws_, start_;
   SolveResult solve_;
+  std::vector<StepResult> primed_;  // Prime's plans, not sent
   double last_start_s_ = 0.0;
   int consecutive_failures_ = 0, failures_before_neutral_ = 3;
 };
