@@ -472,5 +472,41 @@ TEST(NodeLogicTest, ExactStatesSayWhichPlanThePlantPlayed) {
   EXPECT_GT(blind.d_max_v, 1.0);  // the run shows what the flag is for
 }
 
+// A simulated vehicle plays plan A from 0 s; plan B, sent at 1 s, is lost,
+// and at 1.195 s the plant's direct channel times out and goes neutral
+// (zero inputs), halfway between two truths. Exact states every 10 ms, each
+// with what the plant played. The neutral spell ends A: A did play (B never
+// did), so the prediction across the change holds A until it and the
+// offset-free filter learns nothing from it.
+TEST(NodeLogicTest, ANeutralTruthEndsThePlanThatPlayedAndLeavesItPlayed) {
+  const WheeledModel model;
+  StateEstimator<WheeledModel> est(model, true, {}, {true, 0.002, 0.01, true});
+  const WheeledModel::Input a(3.0, 3.5), b(6.0, 2.0);
+  est.OnCommanded(ConstantPlan(0.0, a), 0.0);
+  WheeledModel::State x;
+  x << 2.5, 2.5, 0.0, 0.0, 0.0;
+  double d_max_v = 0.0, error_m = 0.0;
+  for (std::int64_t t = 0; t <= 1'500'000; t += 1000) {
+    if (t == 1'000'000) est.OnCommanded(ConstantPlan(1.0, b), 1.0);
+    const bool neutral = t >= 1'195'000;
+    if (t % 10'000 == 0) {
+      // A's start is 0 µs (a neutral truth carries none).
+      est.OnExactState(x, t, neutral ? wire::Played::kNeutral : wire::Played::kCommand, 0);
+      d_max_v = std::max(d_max_v, est.input_offset().cwiseAbs().maxCoeff());
+    }
+    if (t == 1'300'000) {
+      WheeledModel::State ahead = x;
+      for (int k = 0; k < 100; ++k) ahead = Rk4Step(model, ahead, WheeledModel::Input::Zero(), 1e-3);
+      error_m = (est.At(1'400'000)->head<2>() - ahead.head<2>()).norm();
+    }
+    x = Rk4Step(model, x, neutral ? WheeledModel::Input::Zero() : a, 1e-3);
+  }
+  std::printf("neutral spell: |d| %.2e V, error 0.1 s ahead %.2e m, plans not played %d\n",
+              d_max_v, error_m, est.plans_not_played());
+  EXPECT_EQ(est.plans_not_played(), 1);  // B; A played
+  EXPECT_LT(d_max_v, 1e-3);
+  EXPECT_LT(error_m, 1e-6);
+}
+
 }  // namespace
 }  // namespace drhc

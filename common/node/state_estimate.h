@@ -199,30 +199,15 @@ class StateEstimator {
     SetLatest(time_us, x);
   }
   // The radio's word on what it played at time_us (radio_bridge.report_played;
-  // a radio-driven vehicle), as a simulated vehicle's Truth says it: plans it
-  // shows never played are not in force. The radio changes its output only
-  // at its frames, so a late plan is in force from the first frame that
-  // shows it, and a neutral spell (T_cmd ran out, the radio disarmed) ends
-  // the Command last shown playing at the first frame that shows neutral:
-  // it and the ones before it did play. Reports older than the last are
-  // ignored (the link may reorder them).
+  // a radio-driven vehicle), read as a simulated vehicle's Truth is
+  // (NotePlayed). The radio changes its output only at its frames, so what a
+  // report shows changed at that frame: a late plan is in force from it, and
+  // a neutral spell (T_cmd ran out, the radio disarmed) starts at it. Reports
+  // older than the last are ignored (the link may reorder them).
   void OnPlayedReport(std::int64_t time_us, wire::Played played, std::int64_t command_start_us) {
     if (last_report_us_ && time_us <= *last_report_us_) return;
     last_report_us_ = time_us;
-    if (played == wire::Played::kCommand) {
-      NotePlayed(time_us, played, command_start_us, time_us);
-      shown_playing_us_ = command_start_us;
-      return;
-    }
-    if (played != wire::Played::kNeutral) return;
-    // The Command last shown playing, and the ones before it, did play.
-    const auto played_end = std::find_if(commanded_.rbegin(), commanded_.rend(), [&](const Sent& s) {
-      return shown_playing_us_ && s.start_us <= *shown_playing_us_;
-    });
-    if (played_end != commanded_.rend() && played_end->start_us == shown_playing_us_) {
-      played_end->until_s = std::min(played_end->until_s, time_us * 1e-6);
-    }
-    MarkNotPlayed(played_end, time_us * 1e-6);
+    NotePlayed(time_us, played, command_start_us, time_us);
   }
   // A plan whose inputs apply from effective_s (global s) on: on the fly,
   // when it was sent (the previous plan until then); retarded, at its start.
@@ -373,23 +358,37 @@ class StateEstimator {
   // What the plant played up to time_us corrects which plan was in force
   // then. A plan sent after the one played whose time had come (kPlayGraceS
   // ago: a clean link's trip, under 1 ms, is not a loss) never reached the
-  // vehicle, lost or late on the link: not in force (neutral: none is).
-  // The plan played, if it was taken for one of those, came late: in force
-  // from halfway between the last word on it (since_us: the last truth or
-  // report) and this one. A Command this estimator never saw (from before a
-  // restart) changes nothing.
+  // vehicle, lost or late on the link: not in force. The plan played, if it
+  // was taken for one of those, came late: in force from the change, placed
+  // halfway between the last word on it (since_us: the last truth or
+  // report) and this one. Neutral (the channel's command timeout ran out)
+  // ends the plan last shown playing at the change; it and the plans before
+  // it did play, and only those after it never did (with none shown
+  // playing yet, none did). A plan shown playing again after its neutral
+  // spell is in force again. A Command this estimator never saw (from
+  // before a restart) changes nothing.
   void NotePlayed(std::int64_t time_us, wire::Played played, std::int64_t start_us,
                   std::optional<std::int64_t> since_us) {
     if (played == wire::Played::kUnknown) return;
     const double t_s = time_us * 1e-6;
+    const double changed_s = since_us ? 0.5 * (*since_us + time_us) * 1e-6 : t_s;
     auto match = commanded_.rend();
     if (played == wire::Played::kCommand) {
+      shown_playing_us_ = start_us;
       match = std::find_if(commanded_.rbegin(), commanded_.rend(),
                            [&](const Sent& s) { return s.start_us == start_us; });
       if (match == commanded_.rend()) return;
       if (match->not_played) {
         match->not_played = false;
-        match->from_s = since_us ? 0.5 * (*since_us + time_us) * 1e-6 : t_s;
+        match->from_s = changed_s;
+      }
+      match->until_s = std::numeric_limits<double>::infinity();
+    } else {
+      match = std::find_if(commanded_.rbegin(), commanded_.rend(), [&](const Sent& s) {
+        return shown_playing_us_ && s.start_us <= *shown_playing_us_;
+      });
+      if (match != commanded_.rend() && match->start_us == shown_playing_us_) {
+        match->until_s = std::min(match->until_s, changed_s);
       }
     }
     MarkNotPlayed(match, t_s);
@@ -445,13 +444,13 @@ class StateEstimator {
     std::int64_t start_us;  // the Command's start, global µs
     Plan plan;
     bool not_played = false;
-    // Neutral from here on (global s): a radio report showed it end.
+    // Neutral from here on (global s): a truth or radio report showed it end.
     double until_s = std::numeric_limits<double>::infinity();
   };
   std::deque<Sent> commanded_;
   int plans_not_played_ = 0;
   std::optional<std::int64_t> last_report_us_;  // OnPlayedReport's last, global µs
-  std::optional<std::int64_t> shown_playing_us_;  // the newest start a report showed playing
+  std::optional<std::int64_t> shown_playing_us_;  // the newest start shown playing
 };
 
 using WheeledStateEstimator = StateEstimator<WheeledModel>;
