@@ -127,7 +127,7 @@ class CentralizedController {
   // are at rest under neutral): its solution becomes the warm start of that
   // step, and its plans the data-only terms' view of the fleet. The first
   // joint solve from a cold start takes many iterations (217 ms at 48
-  // vehicles, two periods); solved ahead, the step itself re-solves from
+  // vehicles, over two periods); solved ahead, the step itself re-solves from
   // there. Nothing is sent and no failure is counted. True if it was usable.
   bool Prime(double t_s, const std::vector<State>& x) {
     Step(t_s, x, &primed_);
