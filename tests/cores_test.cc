@@ -214,6 +214,43 @@ TEST(CoresTest, ARadioThatReportsWhatItPlayedTellsTheNodeWhichCommandsNeverPlaye
   EXPECT_EQ(other.summary().commands_not_played, 1);
 }
 
+// rhc.resend_unplayed: a simulated leader's Command that its truths show
+// never played goes again at the next watchdog tick, once per tick that
+// finds it so and at most three times a step; one that plays goes no more,
+// and without the option nothing goes again.
+TEST(CoresTest, ACommandTheTruthShowsNeverPlayedIsSentAgain) {
+  const auto resends = [](bool on, bool plays) {
+    const Scenario sc =
+        Load("wheeled_formation_3", {std::string("rhc.resend_unplayed=") + (on ? "true" : "false")});
+    NodeCore<WheeledModel> leader(NodeConfigOf(sc, 1), nullptr);
+    const auto truth = [&](std::int64_t t, wire::Played played, std::int64_t start) {
+      leader.OnMessage(Arrival{wire::Truth{1, t, {2.37, 0.88, 0.0, 0.0, 0.0}, {0.0, 0.0}, played,
+                                           start},
+                               t, t + 100, 0});
+    };
+    truth(90'000, wire::Played::kNeutral, 0);
+    const auto out = leader.Step(100'000, 100'000, [](const StepResult&) { return 101'000; });
+    EXPECT_TRUE(out);
+    const std::int64_t start = out->command.start_us;
+    std::vector<std::int64_t> sent;  // the resent Commands' starts
+    for (std::int64_t t = 110'000; t < 200'000; t += 10'000) {
+      // The plant plays it from 130 ms on (a resend came), or never.
+      const bool playing = plays && t >= 130'000;
+      truth(t, playing ? wire::Played::kCommand : wire::Played::kNeutral, playing ? start : 0);
+      for (const Envelope& e : leader.RepeatDue(t + 1'000)) {
+        EXPECT_EQ(e.to, Party::Plant());
+        sent.push_back(std::get<wire::Command>(e.payload).start_us);
+      }
+    }
+    EXPECT_EQ(leader.summary().commands_resent, static_cast<std::int64_t>(sent.size()));
+    for (const std::int64_t s : sent) EXPECT_EQ(s, start);
+    return sent.size();
+  };
+  EXPECT_EQ(resends(true, false), 3u);  // 110, 120 and 130 ms showed it unplayed; at most 3
+  EXPECT_EQ(resends(true, true), 2u);   // 110 and 120 ms; from 130 ms it plays
+  EXPECT_EQ(resends(false, false), 0u);
+}
+
 // Vehicle 1's Command: 3 V on both inputs for 2 s (start_us set by the caller).
 wire::Command ThreeVoltsForVehicleOne() {
   wire::Command c;

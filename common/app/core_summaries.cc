@@ -62,6 +62,7 @@ nlohmann::json NodeSummaryJson(const NodeSummary& s, const wire::DecodeStats& da
           {"mismatch_25", MismatchJson(s)},
           {"plans_sent", {{"datagrams", s.plans_sent}, {"bytes", s.plan_bytes_sent}}},
           {"repeats_sent", s.repeats_sent},
+          {"commands_resent", s.commands_resent},
           {"commands_not_played", s.commands_not_played},
           {"datagrams", DatagramsJson(datagrams)}};
 }

@@ -505,6 +505,7 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
     }
     rhc.delay_compensation = r.Bool("delay_compensation", true);
     rhc.repeat_sends = r.Bool("repeat_sends", rhc.repeat_sends);
+    rhc.resend_unplayed = r.Bool("resend_unplayed", rhc.resend_unplayed);
     rhc.max_measurement_age_s =
         r.Number("max_measurement_age_s", rhc.max_measurement_age_s, 0.01, 60.0);
     rhc.separation_m = r.Number("separation_m", rhc.separation_m, 0.0, 10.0);

@@ -106,6 +106,16 @@ struct RhcSettings {
   // clean link it changes nothing but the traffic; off by default
   // (docs/faults.md).
   bool repeat_sends = false;
+  // Beyond the thesis, for lossy links: the last step's Command is sent
+  // again when the vehicle's word on what it plays (a simulated vehicle's
+  // truth; a radio's report with radio_bridge.report_played) shows it never
+  // played, once per watchdog tick that finds it so and at most
+  // kMaxResendsPerStep times a step: the vehicle's truth as the
+  // acknowledgement. With the repeat, a vehicle went neutral when a step's
+  // two copies and the next step's were all lost (T_cmd ran out); a resend
+  // 10-30 ms after the evidence needs more losses in a row. Where no such
+  // word comes it sends nothing; off by default (docs/faults.md).
+  bool resend_unplayed = false;
   // Beyond the thesis: keep separation_m (centre to centre; 0: off) from
   // every other vehicle, not only graph neighbours (SeparationTerm). A node
   // then shares its plan with every vehicle (all-to-all) and keeps apart

@@ -215,6 +215,14 @@ class StateEstimator {
     commanded_.push_back({effective_s, std::llround(plan.start_time_s * 1e6), plan});
     while (commanded_.size() > 64) commanded_.pop_front();
   }
+  // Whether the Command that starts at start_us (global µs) is one a truth
+  // or report showed never played (so far: it may still come late).
+  bool ShownNotPlayed(std::int64_t start_us) const {
+    for (auto it = commanded_.rbegin(); it != commanded_.rend(); ++it) {
+      if (it->start_us == start_us) return it->not_played;
+    }
+    return false;
+  }
   // How many plans a truth showed never played (lost on the link) or
   // played later than sent (late), so far.
   int plans_not_played() const { return plans_not_played_; }
