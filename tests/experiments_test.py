@@ -48,6 +48,7 @@ Each run goes to a temporary folder that is removed afterwards; the process
 run uses loopback ports of its own (from its pid) and the launcher stops
 everything it started.
 """
+import csv
 import json
 import os
 import pathlib
@@ -567,6 +568,17 @@ def test_orphans(tmp):
 LINK_FAULTS = "link_faults={all: {loss: 0.2, jitter_s: 0.03, duplicate: 0.01, corrupt: 0.001}}"
 
 
+def neutral_rows(run_dir, after_us=1_000_000):
+    """plant.csv rows after after_us (global µs) whose inputs are all zero
+    (neutral: the plant's T_cmd ran out), as (t_us, vehicle)."""
+    rows = []
+    with open(run_dir / "plant.csv") as f:
+        for r in csv.DictReader(f):
+            if int(r["t_us"]) > after_us and abs(float(r["u0"])) < 1e-5 and abs(float(r["u1"])) < 1e-5:
+                rows.append((int(r["t_us"]), r["vehicle"]))
+    return rows
+
+
 def clean_and_faulted(tmp, label, extra):
     """wheeled_formation_3 in lockstep at seeds 1-3, clean and under
     LINK_FAULTS, with the --set options extra: each run's formation error (m),
@@ -631,6 +643,27 @@ def test_link_faults(tmp):
     if median(faulty) > 1.5 * median(clean) or median(clean) > 0.002:
         fail(f"dense, repeats, 20 ms lead: median {100 * median(faulty):.3f} cm under link faults "
              f"against {100 * median(clean):.3f} cm clean (the bound is 1.5 times, and 0.2 cm clean)")
+    # And a Command the truths show never played sent again (rhc.resend_unplayed):
+    # it fires only on a loss, and no vehicle goes to neutral (zero inputs)
+    # after the start.
+    lead_clean = clean
+    clean, faulty = clean_and_faulted(
+        tmp, "resend", dense_sets("wheeled_formation_3") + ["--set", "rhc.repeat_sends=true",
+                                                            "--set", "rhc.command_lead_s=0.02",
+                                                            "--set", "rhc.resend_unplayed=true"])
+    print(f"link faults, the same and Commands resent: formation error with faults "
+          f"{[round(100 * e, 3) for e in faulty]} cm; ratio of medians {median(faulty) / median(clean):.2f}")
+    if clean != lead_clean:
+        fail(f"resend_unplayed changed the clean runs: {clean} against {lead_clean}")
+    if median(faulty) > 1.5 * median(clean):
+        fail(f"dense, repeats, lead, resends: median {100 * median(faulty):.3f} cm under link faults")
+    for seed in (1, 2, 3):
+        resent = sum(node_summary(tmp / f"resend_faults_{seed}", v)["commands_resent"] for v in (1, 2, 3))
+        clean_resent = sum(node_summary(tmp / f"resend_clean_{seed}", v)["commands_resent"] for v in (1, 2, 3))
+        if resent == 0 or clean_resent != 0:
+            fail(f"seed {seed}: {resent} Commands resent under faults, {clean_resent} clean")
+        if neutral := neutral_rows(tmp / f"resend_faults_{seed}"):
+            fail(f"seed {seed}: neutral inputs with Commands resent, first at {neutral[0]}")
     # As processes: the fault layer on every process's sends; receivers reject
     # the corrupted (CRC or tag) and duplicated (replay) copies. The clock
     # link keeps its loss, duplicates and corruption but not the jitter: with
