@@ -212,36 +212,27 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
       send(Party::Radio(), std::move(box));
     }
     if (centralized) {
-      // Before t = 0 (the vehicles at rest under neutral), once every
-      // vehicle has a state: the first step's joint problem solved ahead,
-      // untimed, as a controller prepares before the run is started.
-      if (t < -period_us && t % period_us == 0) {
-        std::visit(
-            [](auto& c) {
-              if constexpr (!std::is_same_v<std::decay_t<decltype(c)>, std::monostate>) {
-                c->Prime(0);
-              }
-            },
-            central.core);
-      }
       if (t >= 0 && t % period_us == 0) central.due = t;
-      if (central.due && t >= central.busy_until) {
-        const std::int64_t t_s = *central.due;
-        central.due.reset();
-        std::visit(
-            [&](auto& c) {
-              if constexpr (!std::is_same_v<std::decay_t<decltype(c)>, std::monostate>) {
-                Outbox box = c->Step(t_s, t, [&](const StepResult& r) {
-                  result.wall_solve_ms.push_back(r.solve.solve_time_s * 1e3);
-                  central.busy_until = t + std::max<std::int64_t>(
-                                               1, std::llround(r.solve.solve_time_s * 1e6));
-                  return central.busy_until;
-                });
-                send(Party::Node(central.first_id), std::move(box));
-              }
-            },
-            central.core);
-      }
+      std::visit(
+          [&](auto& c) {
+            if constexpr (!std::is_same_v<std::decay_t<decltype(c)>, std::monostate>) {
+              // Before t = 0 (the vehicles at rest under neutral), once every
+              // vehicle has a state: the first step's joint problem solved
+              // ahead, untimed, as a controller prepares before the run starts.
+              if (t < -period_us && t % period_us == 0) c->Prime(0);
+              if (!central.due || t < central.busy_until) return;
+              const std::int64_t t_s = *central.due;
+              central.due.reset();
+              Outbox box = c->Step(t_s, t, [&](const StepResult& r) {
+                result.wall_solve_ms.push_back(r.solve.solve_time_s * 1e3);
+                central.busy_until =
+                    t + std::max<std::int64_t>(1, std::llround(r.solve.solve_time_s * 1e6));
+                return central.busy_until;
+              });
+              send(Party::Node(central.first_id), std::move(box));
+            }
+          },
+          central.core);
     }
     for (auto& entry : nodes) {  // not a structured binding: lambdas capture these
       if (centralized) break;

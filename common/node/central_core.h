@@ -87,12 +87,7 @@ class CentralCore {
   // before the run starts, while the vehicles wait at rest. False while a
   // vehicle has no state yet, or once it is done.
   bool Prime(std::int64_t t_s) {
-    if (primed_) return false;
-    for (int m = 0; m < size(); ++m) {
-      const auto x = nodes_[m]->PlanStartState(t_s);
-      if (!x) return false;
-      states_[m] = *x;
-    }
+    if (primed_ || !GatherStates(t_s)) return false;
     primed_ = true;
     controller_->Prime(nodes_.front()->PlanStart(t_s) * 1e-6, states_);
     return true;
@@ -102,11 +97,7 @@ class CentralCore {
   // sent when the joint solve ends (send_time of the joint result). Empty
   // until every vehicle has a state: the joint problem needs them all.
   Outbox Step(std::int64_t t_s, std::int64_t started_us, const SendTime& send_time) {
-    for (int m = 0; m < size(); ++m) {
-      const auto x = nodes_[m]->PlanStartState(t_s);
-      if (!x) return {};
-      states_[m] = *x;
-    }
+    if (!GatherStates(t_s)) return {};
     controller_->Step(nodes_.front()->PlanStart(t_s) * 1e-6, states_, &results_);
     const std::int64_t sent_us = send_time(results_.front());
     const auto at_sent = [sent_us](const StepResult&) { return sent_us; };
@@ -122,6 +113,17 @@ class CentralCore {
   }
 
  private:
+  // Every vehicle's state at step t_s's plan start into states_; false
+  // while one has none yet.
+  bool GatherStates(std::int64_t t_s) {
+    for (int m = 0; m < size(); ++m) {
+      const auto x = nodes_[m]->PlanStartState(t_s);
+      if (!x) return false;
+      states_[m] = *x;
+    }
+    return true;
+  }
+
   std::vector<std::unique_ptr<NodeCore<Model>>> nodes_;
   std::unique_ptr<CentralizedController<Model>> controller_;
   std::vector<State> states_;

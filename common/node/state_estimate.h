@@ -399,13 +399,8 @@ class StateEstimator {
         match->until_s = std::min(match->until_s, changed_s);
       }
     }
-    MarkNotPlayed(match, t_s);
-  }
-  // Every plan after end (newest first) whose time had come kPlayGraceS
-  // before t_s: not in force, counted once.
-  template <class ReverseIt>  // into commanded_
-  void MarkNotPlayed(ReverseIt end, double t_s) {
-    for (auto it = commanded_.rbegin(); it != end; ++it) {
+    // Every plan after match whose time had come: not in force, counted once.
+    for (auto it = commanded_.rbegin(); it != match; ++it) {
       if (it->from_s + kPlayGraceS <= t_s && !it->not_played) {
         it->not_played = true;
         ++plans_not_played_;

@@ -128,16 +128,12 @@ class CentralizedController {
   // step, and its plans the data-only terms' view of the fleet. The first
   // joint solve from a cold start takes many iterations (217 ms at 48
   // vehicles, over two periods); solved ahead, the step itself re-solves from
-  // there. Nothing is sent and no failure is counted. True if it was usable.
+  // there. Nothing is sent and no failure is counted (an unusable prime
+  // leaves no plan, as an unusable first step does). True if it was usable.
   bool Prime(double t_s, const std::vector<State>& x) {
     Step(t_s, x, &primed_);
-    const bool usable = IsUsable(primed_.front().solve.status);
     consecutive_failures_ = 0;
-    if (!usable) {
-      last_ws_ = {};
-      for (auto& s : slots_) s->last_plan = {};
-    }
-    return usable;
+    return IsUsable(primed_.front().solve.status);
   }
 
   // One joint step from the vehicles' states at t_s (in member order) into
