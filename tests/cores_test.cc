@@ -215,8 +215,8 @@ TEST(CoresTest, ARadioThatReportsWhatItPlayedTellsTheNodeWhichCommandsNeverPlaye
 }
 
 // rhc.resend_unplayed: a simulated leader's Command that its truths show
-// never played goes again at the next watchdog tick, once per tick that
-// finds it so and at most three times a step; one that plays goes no more,
+// never played goes again at each watchdog tick that finds it so, at most
+// three times a step; one that plays goes no more,
 // and without the option nothing goes again.
 TEST(CoresTest, ACommandTheTruthShowsNeverPlayedIsSentAgain) {
   const auto resends = [](bool on, bool plays) {

@@ -109,7 +109,7 @@ struct RhcSettings {
   // Beyond the thesis, for lossy links: the last step's Command is sent
   // again when the vehicle's word on what it plays (a simulated vehicle's
   // truth; a radio's report with radio_bridge.report_played) shows it never
-  // played, once per watchdog tick that finds it so and at most
+  // played, at each watchdog tick that finds it so, at most
   // kMaxResendsPerStep times a step: the vehicle's truth as the
   // acknowledgement. With the repeat, a vehicle went neutral when a step's
   // two copies and the next step's were all lost (T_cmd ran out); a resend

@@ -222,14 +222,12 @@ class NodeCore {
       if (t->vehicle == me_.id && me_.simulated && static_cast<int>(t->state.size()) == Model::kNx) {
         estimator_.OnExactState(Eigen::Map<const State>(t->state.data()), t->time_us, t->played,
                                 t->command_start_us);
-        NoteIfUnplayed();
       }
     } else if (const auto* r = std::get_if<wire::Actuation>(&a.payload)) {
       // radio_bridge's report of what it played (report_played): only from
       // the radio, for a radio-driven vehicle.
       if (r->vehicle == me_.id && !me_.simulated && a.from == Party::Radio()) {
         estimator_.OnPlayedReport(r->time_us, r->played, r->command_start_us);
-        NoteIfUnplayed();
       }
     } else if (const auto* p = std::get_if<wire::StatePlan>(&a.payload)) {
       table_.OnStatePlan(*p, a.now_us);
@@ -426,20 +424,20 @@ class NodeCore {
     if (cfg_.to_viewer) out.status = Status(t_s, r, compute_us);
     max_delay_since_step_us_ = -1;
     if (cfg_.rhc.repeat_sends) repeat_ = Repeat{out.sent_us + period_us_ / 4, out};
-    if (cfg_.rhc.resend_unplayed) resend_ = Resend{out.command, 0, false};
+    if (cfg_.rhc.resend_unplayed) resend_ = Resend{out.command, 0};
     return out;
   }
   // The repeat of the last step's Command and StatePlans (rhc.repeat_sends;
   // not what goes to the viewer), once due: a quarter period after they
   // were sent. The drivers ask every kNeighbourWatchdogUs.
-  // The same call sends the last step's Command again when the vehicle's
-  // word showed it never played (rhc.resend_unplayed), once the repeat, if
+  // The same call sends the last step's Command again while the vehicle's
+  // word shows it never played (rhc.resend_unplayed), once the repeat, if
   // any, has gone.
   Outbox RepeatDue(std::int64_t now_us) {
     Outbox box;
-    if (resend_ && resend_->due && !repeat_ && resend_->sent < kMaxResendsPerStep) {
+    if (resend_ && !repeat_ && resend_->sent < kMaxResendsPerStep &&
+        estimator_.ShownNotPlayed(resend_->command.start_us)) {
       box.push_back({Actuator(), now_us, resend_->command});
-      resend_->due = false;
       ++resend_->sent;
       ++summary_.commands_resent;
     }
@@ -454,11 +452,6 @@ class NodeCore {
   }
 
  private:
-  // After a truth or report: the last step's Command is due to go again
-  // if the vehicle's word shows it never played.
-  void NoteIfUnplayed() {
-    if (resend_ && estimator_.ShownNotPlayed(resend_->command.start_us)) resend_->due = true;
-  }
   // Where Commands go: the plant plays a simulated vehicle's, the radio the rest.
   Party Actuator() const { return me_.simulated ? Party::Plant() : Party::Radio(); }
   // The separation term's vehicles this step: every other vehicle whose
@@ -639,12 +632,10 @@ class NodeCore {
     NodeOutput output;
   };
   std::optional<Repeat> repeat_;  // the last step's sends, until repeated
-  // rhc.resend_unplayed: the last step's Command, whether the vehicle's
-  // word now shows it never played (due), and how often it went again.
+  // rhc.resend_unplayed: the last step's Command, and how often it went again.
   struct Resend {
     wire::Command command;
     int sent = 0;
-    bool due = false;
   };
   std::optional<Resend> resend_;
   static constexpr int kMaxResendsPerStep = 3;
