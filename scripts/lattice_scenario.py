@@ -22,7 +22,12 @@ By default the lattice is one that holds at any size (docs/scale.md):
   - each follower keeps edges only to the vehicles 0.1 m from it in the row
     ahead (a directed graph: nobody is held back by the vehicles behind it);
   - each edge is in the displacement form, `offset: [dx, dy]` = p_i - p_j at
-    the start (FormationTerm), not a distance.
+    the start (FormationTerm), not a distance;
+  - the nodes solve on the dense backend (dense_lm), whose answers on these
+    lattices match Ipopt's (closed-loop cost within 1.7 % at 3-48) at a
+    fraction of its step time, and a centralized controller on Ipopt, which
+    is the faster of the two on the joint problem at 48 (docs/scale.md).
+    --backend puts every vehicle, and so a centralized controller too, on one.
 --literal writes the lattice as first tried, with the thesis's formation
 (57) taken literally: everyone heading +x with the rows along -x, every pair
 0.1 m apart an edge of both vehicles' costs, r_ij = 0.1 m (as
@@ -95,7 +100,8 @@ def main():
         ap.error(f"--duration {args.duration}: need > 0 s")
     pts = lattice(args.n, along_x, leader)
     heading = "0" if along_x else "1.5708"
-    solver = f", solver: {{backend: {args.backend}}}" if args.backend else ""
+    backend = args.backend or ("ipopt" if args.mode == "centralized" else "dense_lm")
+    solver = f", solver: {{backend: {backend}}}"
     ramp_key = f", ramp_s: {ramp:g}" if ramp > 0 else ""
     out = [f"# A triangular lattice of {args.n} wheeled vehicles behind the leader on (76)",
            f"# (scripts/lattice_scenario.py {' '.join(sys.argv[1:])}).",
