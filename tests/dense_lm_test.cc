@@ -90,6 +90,7 @@ SolverOptions Tight(SolverBackend b) {
   o.acceptable_tolerance = 1e-8;
   o.acceptable_iterations = 0;
   o.lm_relative_decrease = 1e-15;
+  o.lm_cold_relative_decrease = 1e-15;
   o.lm_gradient_tolerance = 1e-13;
   return o;
 }
@@ -131,6 +132,30 @@ TEST(DenseLmTest, MatchesIpoptOnTheWheeledLeader) {
       (WheeledModel::State() << 2.35, 1.2, std::numbers::pi / 2, 13.0, 17.0).finished();
   ExpectSameOptima("wheeled leader on the circle", WheeledModel(), WheeledCircleController(),
                    on_circle, ctx);
+}
+
+// From rest at (77), 0.32 m off the circle, the leader's first problem has
+// several minima (0.126, 0.159, 0.306, 0.373 and 0.410 from random starts).
+// From the cold guess (zero inputs) Ipopt reaches the lowest and projected
+// Levenberg-Marquardt the third; the controller's cold starts
+// (ControllerConfig::cold_starts, 5 on dense_lm by default) take it to the
+// lowest as well.
+TEST(DenseLmTest, ColdStartsTakeTheLeaderAtRestTo77sLowestMinimum) {
+  StepContext ctx;
+  ctx.reference = PositionStateReference(ThesisCircle76(), WheeledModel::kNx);
+  const WheeledModel::State at77 = (WheeledModel::State() << 2.37, 0.88, 0, 0, 0).finished();
+  ExpectSameOptima("wheeled leader at rest at (77)", WheeledModel(), WheeledCircleController(),
+                   at77, ctx);
+  ControllerConfig c = WheeledCircleController();
+  c.solver = Tight(SolverBackend::kDenseLm);
+  c.cold_starts = 1;
+  RhcController<WheeledModel> one(WheeledModel(), c);
+  c.cold_starts = 0;
+  RhcController<WheeledModel> five(WheeledModel(), c);
+  const StepResult r1 = one.Step(0.0, at77, ctx), r5 = five.Step(0.0, at77, ctx);
+  ASSERT_TRUE(IsUsable(r1.solve.status) && IsUsable(r5.solve.status));
+  EXPECT_GT(r1.solve.cost, 2.0 * r5.solve.cost);  // 0.306 against 0.126
+  EXPECT_GT(r5.solve.iterations, r1.solve.iterations);  // the guesses' iterations add up
 }
 
 TEST(DenseLmTest, MatchesIpoptOnFollowersWithOneTwoAndFourNeighbours) {

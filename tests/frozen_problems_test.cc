@@ -71,6 +71,7 @@ SolverOptions Tight(SolverOptions o) {
   o.acceptable_iterations = 0;
   o.lm_max_iterations = 100000;
   o.lm_relative_decrease = 1e-15;
+  o.lm_cold_relative_decrease = 1e-15;
   o.lm_gradient_tolerance = 1e-13;
   return o;
 }

@@ -182,11 +182,14 @@ void ApplyOverrides(const ConfigNode& v, ModelKind model, ControllerConfig* c) {
         static_cast<int>(s.Integer("lm_max_iterations", c->solver.lm_max_iterations, 1, 100000));
     c->solver.lm_relative_decrease =
         s.Number("lm_relative_decrease", c->solver.lm_relative_decrease, 0.0, 1.0);
+    c->solver.lm_cold_relative_decrease =
+        s.Number("lm_cold_relative_decrease", c->solver.lm_cold_relative_decrease, 0.0, 1.0);
     c->solver.lm_gradient_tolerance =
         s.Number("lm_gradient_tolerance", c->solver.lm_gradient_tolerance, 0.0, 1e3);
     c->solver.tolerance = s.Number("tolerance", c->solver.tolerance, 1e-12, 1.0);
     c->solver.acceptable_tolerance =
         s.Number("acceptable_tolerance", c->solver.acceptable_tolerance, 1e-12, 1e3);
+    c->cold_starts = static_cast<int>(s.Integer("cold_starts", c->cold_starts, 0, 64));
   }
 }
 

@@ -33,7 +33,26 @@ struct ControllerConfig {
   // Start each solve from the previous plan shifted by δ (and Ipopt's
   // multipliers). false: every solve starts cold, as a naive baseline.
   bool warm_start = true;
+  // How many starts a cold solve (no previous plan: the first step, or after
+  // neutral) tries: the cold guess, then each input channel held constant at
+  // a quarter of its range above or below the middle, in every sign pattern
+  // (ColdGuesses). The lowest usable cost wins; the time budget is the whole
+  // solve's. A cold problem is not convex: from rest at (77) the wheeled
+  // leader's first problem has minima at 0.126, 0.159, 0.306, 0.373 and
+  // 0.410, and projected Levenberg-Marquardt from zero inputs ends in the
+  // third (DenseLmTest.ColdStartsTakeTheLeaderAtRestTo77sLowestMinimum). 0: the backend's
+  // default, 5 on dense_lm, where a cold solve costs about 2.5 ms (50
+  // iterations), and 1 (the cold guess only) on Ipopt, where it costs 30-60
+  // iterations of about 1 ms and whose interior path from the cold guess
+  // finds the lowest of those minima.
+  int cold_starts = 0;
 };
+
+// ControllerConfig::cold_starts with its default resolved.
+inline int ColdStartsOf(const ControllerConfig& c) {
+  if (c.cold_starts > 0) return c.cold_starts;
+  return c.solver.backend == SolverBackend::kDenseLm ? 5 : 1;
+}
 
 struct StepResult {
   Plan plan;  // what to apply from now on
@@ -72,6 +91,23 @@ struct ShootingPolicy {
     p.VariableBounds(&lo, &hi);
     return Eigen::VectorXd::Zero(p.num_variables()).cwiseMax(lo).cwiseMin(hi);
   }
+  // Guess k of a cold solve: 0 is ColdGuess; k ≥ 1 holds input channel c at
+  // mid_c ± range_c / 4 over the horizon, the sign of c from bit c of k − 1
+  // (clear: +). nullopt past the 2^kNu sign patterns.
+  static std::optional<Eigen::VectorXd> ColdGuess(const Param& p, int k) {
+    if (k == 0) return ColdGuess(p);
+    if (k - 1 >= (1 << Model::kNu)) return std::nullopt;
+    Eigen::VectorXd lo, hi;
+    p.VariableBounds(&lo, &hi);
+    const Eigen::VectorXd mid = 0.5 * (lo + hi), quarter = 0.25 * (hi - lo);
+    const int nc = p.num_variables() / Model::kNu;
+    Eigen::VectorXd g(p.num_variables());
+    for (int c = 0; c < Model::kNu; ++c) {
+      const double sign = ((k - 1) >> c) & 1 ? -1.0 : 1.0;
+      g.segment(c * nc, nc) = mid.segment(c * nc, nc) + sign * quarter.segment(c * nc, nc);
+    }
+    return g;
+  }
   // The previous control points shifted to start at t_s, clamped to the
   // box, into *out (no allocation in steady state: Param::Shift).
   static void Shifted(const Param& p, const Eigen::VectorXd& prev, double prev_start,
@@ -87,6 +123,10 @@ struct FlatWheeledPolicy {
     return Param(m, FlatWheeledConfig{c.horizon});
   }
   static Eigen::VectorXd ColdGuess(const Param& p) { return p.StraightLineGuess(); }
+  // One cold guess only: the flat form's variables are positions, not inputs.
+  static std::optional<Eigen::VectorXd> ColdGuess(const Param& p, int k) {
+    return k == 0 ? std::optional<Eigen::VectorXd>(ColdGuess(p)) : std::nullopt;
+  }
   // The previous plan's predicted positions at the new knot times; past its
   // end they are extended along its final velocity (a held position would
   // mean stopping).
@@ -107,7 +147,8 @@ class RhcController {
         costs_(cfg_.cost, Model::kNx, Model::kNu, ModelLayout<Model>::kPos,
                ModelLayout<Model>::kTheta),
         problem_(&param_, costs_.terms()),
-        solver_(cfg_.solver) {}
+        solver_(cfg_.solver),
+        cold_starts_(ColdStartsOf(cfg_)) {}
   // The problem points into this object: neither copy nor move it.
   RhcController(const RhcController&) = delete;
   RhcController& operator=(const RhcController&) = delete;
@@ -126,7 +167,8 @@ class RhcController {
     costs_.Update(t_s, cfg_.horizon.horizon_s / cfg_.horizon.interpolation_points,
                   cfg_.horizon.interpolation_points, ctx);
     WarmStart& start = start_;
-    if (last_ws_.p.size() > 0 && cfg_.warm_start) {
+    const bool warm = last_ws_.p.size() > 0 && cfg_.warm_start;
+    if (warm) {
       Policy::Shifted(param_, last_ws_.p, last_plan_.start_time_s, last_plan_, t_s, &start.p);
       start.z_lower = last_ws_.z_lower;
       start.z_upper = last_ws_.z_upper;
@@ -137,8 +179,13 @@ class RhcController {
       start.z_upper.resize(0);
       start.lambda.resize(0);
     }
+    start.cold = !warm;
     out->fallback = out->neutral = false;
-    solver_.Solve(problem_, start, &out->solve);
+    if (warm || cold_starts_ <= 1) {
+      solver_.Solve(problem_, start, &out->solve);
+    } else {
+      SolveCold(&out->solve);
+    }
     if (IsUsable(out->solve.status)) {
       consecutive_failures_ = 0;
       last_ws_ = out->solve.solution;
@@ -194,6 +241,32 @@ class RhcController {
   void set_time_budget_s(double s) { solver_.set_time_budget_s(s); }
 
  private:
+  // A cold solve from up to cold_starts_ guesses (Policy::ColdGuess(param_,
+  // k), start_ holding the first) into *out: the lowest usable cost, else the
+  // first guess's result. Iterations and wall time add up over the guesses,
+  // and each guess gets what is left of the solver's budget.
+  void SolveCold(SolveResult* out) {
+    const double budget = solver_.options().time_budget_s;
+    solver_.Solve(problem_, start_, out);
+    int iterations = out->iterations;
+    double time_s = out->solve_time_s;
+    for (int k = 1; k < cold_starts_; ++k) {
+      const std::optional<Eigen::VectorXd> guess = Policy::ColdGuess(param_, k);
+      if (!guess || (budget > 0.0 && time_s >= budget)) break;
+      if (budget > 0.0) solver_.set_time_budget_s(budget - time_s);
+      solver_.Solve(problem_, WarmStart{*guess, {}, {}, {}, true}, &cold_trial_);
+      iterations += cold_trial_.iterations;
+      time_s += cold_trial_.solve_time_s;
+      if (IsUsable(cold_trial_.status) && (!IsUsable(out->status) || cold_trial_.cost < out->cost)) {
+        std::swap(*out, cold_trial_);
+        start_.p = *guess;
+      }
+    }
+    if (budget > 0.0) solver_.set_time_budget_s(budget);
+    out->iterations = iterations;
+    out->solve_time_s = time_s;
+  }
+
   // The plan of decision vector p, into *plan (its matrices reused).
   void MakePlan(const Eigen::VectorXd& p, Plan* out) {
     param_.Evaluate(p, false, &plan_samples_);
@@ -214,6 +287,8 @@ class RhcController {
   Solver solver_;
   WarmStart last_ws_;  // the last usable solution (empty: start cold)
   WarmStart start_;    // where the last solve began (a buffer reused every step)
+  int cold_starts_;         // ColdStartsOf(cfg_)
+  SolveResult cold_trial_;  // SolveCold's result for each guess after the first
   TrajectorySamples plan_samples_;  // MakePlan's samples, reused
   Plan last_plan_;     // its plan; starts at that solve's t_s
   int consecutive_failures_ = 0;

@@ -68,6 +68,9 @@ void DenseLmSolver::Solve(const LeastSquaresNlp& nlp, const WarmStart& start,
                             : Clock::time_point::max();
   nlp.VariableBounds(&lo_, &hi_);
   p_ = start.p.cwiseMax(lo_).cwiseMin(hi_);
+  if (start.cold) mu_ = kInitialMu;
+  const double relative_decrease =
+      start.cold ? options_.lm_cold_relative_decrease : options_.lm_relative_decrease;
   nlp.Residuals(p_, &r_, &J_);
   double f = r_.squaredNorm();
   const auto finish = [&](SolveStatus s, int iterations) {
@@ -130,7 +133,7 @@ void DenseLmSolver::Solve(const LeastSquaresNlp& nlp, const WarmStart& start,
       mu_ *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
       mu_ = std::max(mu_, 1e-12);
       nu = 2.0;
-      if (decrease <= options_.lm_relative_decrease * f) return finish(SolveStatus::kSuccess, it);
+      if (decrease <= relative_decrease * f) return finish(SolveStatus::kSuccess, it);
     } else if (d_.lpNorm<Eigen::Infinity>() <= 1e-14 * (1.0 + p_.lpNorm<Eigen::Infinity>())) {
       return finish(SolveStatus::kSuccess, it);  // no step left to take
     } else {

@@ -12,7 +12,9 @@
 // It stops with success when the projected gradient's largest entry is at
 // most gradient_tolerance or an accepted step lowers f by less than
 // relative_decrease·f; it stops at lm_max_iterations or the wall-clock budget
-// with the facade's statuses. μ carries over from one solve to the next (warm).
+// with the facade's statuses. μ carries over from one solve to the next (warm);
+// a cold start (WarmStart::cold) starts it afresh and stops at
+// lm_cold_relative_decrease.
 // Every buffer is sized at the first solve and reused while the sizes stay
 // the same: a steady-state solve allocates only the solution it returns.
 #pragma once
@@ -44,7 +46,8 @@ class DenseLmSolver final : public BoxBackend {
   void Resize(int n, int m);
 
   SolverOptions options_;
-  double mu_ = 1e-3;  // LM parameter, kept between solves
+  static constexpr double kInitialMu = 1e-3;
+  double mu_ = kInitialMu;  // LM parameter, kept between warm solves
   int n_ = -1, m_ = -1;
   Eigen::VectorXd lo_, hi_, p_, trial_, r_, r_trial_, g_, d_, rhs_;
   Eigen::MatrixXd J_, J_trial_, H_, A_;

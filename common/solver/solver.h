@@ -91,6 +91,11 @@ struct SolverOptions {
   // than this share of it, or a projected gradient (of Σ r²/2, cost per unit
   // of variable) whose largest entry is at most lm_gradient_tolerance.
   double lm_relative_decrease = 1e-3;
+  // The same for a cold start (WarmStart::cold). From a guess the cost can
+  // fall slowly for many iterations before it falls fast: at 1e-3 the
+  // wheeled leader's first problem from rest at (77) stops at 0.626 from
+  // one guess whose minimum is 0.126 (56 iterations at 1e-6).
+  double lm_cold_relative_decrease = 1e-6;
   // The dense backend's iteration limit. An iteration is one residual and
   // Jacobian evaluation and a Cholesky of n ≤ 40 (about 0.05 ms here), so the
   // wall-clock budget, not this, bounds a solve; a follower at rest behind a
@@ -122,6 +127,10 @@ struct WarmStart {
   Eigen::VectorXd p;
   Eigen::VectorXd z_lower, z_upper;  // bound multipliers (empty: none)
   Eigen::VectorXd lambda;            // constraint multipliers (empty: none)
+  // p is a guess, not a previous solution shifted (the first step, or after
+  // neutral): the dense backend starts its damping afresh and stops at
+  // lm_cold_relative_decrease. Ipopt starts the same either way.
+  bool cold = false;
 };
 
 struct SolveResult {
