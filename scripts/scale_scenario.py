@@ -11,21 +11,22 @@ size as in wheeled_formation_2. All vehicles are simulated (exact state,
 inputs applied directly), as the thesis's formation simulations; they start in
 a line behind the leader at (77)'s point. Ports: 9100-9103 for the testbed,
 9110 + i - 1 for node i. --backend sets every vehicle's solver backend
-(default: the preset's, Ipopt).
+(default: dense_lm, whose closed loop on these chains matches Ipopt's or
+costs less since its cold solves try several guesses: docs/scale.md).
 """
 import sys
 
 
 def main():
     args = sys.argv[1:]
-    backend = None
+    backend = "dense_lm"
     if len(args) == 3 and args[1] == "--backend" and args[2] in ("ipopt", "dense_lm"):
         backend = args[2]
         args = args[:1]
     if len(args) != 1 or not args[0].isdigit() or not 1 <= int(args[0]) <= 80:
         sys.exit("usage: scale_scenario.py N [--backend ipopt|dense_lm]   (1 <= N <= 80 vehicles)")
     n = int(args[0])
-    solver = f", solver: {{backend: {backend}}}" if backend else ""
+    solver = f", solver: {{backend: {backend}}}"
     # The compact form (docs/scenarios.md): ports from base_port, camera and
     # radio at their defaults, parameter seeds = ids.
     out = [f"# {n} wheeled vehicles in a chain (scripts/scale_scenario.py {n}).",

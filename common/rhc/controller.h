@@ -243,17 +243,22 @@ class RhcController {
  private:
   // A cold solve from up to cold_starts_ guesses (Policy::ColdGuess(param_,
   // k), start_ holding the first) into *out: the lowest usable cost, else the
-  // first guess's result. Iterations and wall time add up over the guesses,
-  // and each guess gets what is left of the solver's budget.
+  // first guess's result. Iterations and wall time add up over the guesses.
+  // The first guess has the solver's whole budget; the others share what is
+  // left of its first half (kColdGuessesShare), so that a cold step stays
+  // well inside the budget on a loaded machine (48 nodes starting on two
+  // cores: 1 ms an iteration), and a guess cut short there is dropped.
+  static constexpr double kColdGuessesShare = 0.5;
   void SolveCold(SolveResult* out) {
     const double budget = solver_.options().time_budget_s;
+    const double extra_until = kColdGuessesShare * budget;
     solver_.Solve(problem_, start_, out);
     int iterations = out->iterations;
     double time_s = out->solve_time_s;
     for (int k = 1; k < cold_starts_; ++k) {
       const std::optional<Eigen::VectorXd> guess = Policy::ColdGuess(param_, k);
-      if (!guess || (budget > 0.0 && time_s >= budget)) break;
-      if (budget > 0.0) solver_.set_time_budget_s(budget - time_s);
+      if (!guess || (budget > 0.0 && time_s >= extra_until)) break;
+      if (budget > 0.0) solver_.set_time_budget_s(extra_until - time_s);
       solver_.Solve(problem_, WarmStart{*guess, {}, {}, {}, true}, &cold_trial_);
       iterations += cold_trial_.iterations;
       time_s += cold_trial_.solve_time_s;
