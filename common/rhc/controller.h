@@ -36,15 +36,15 @@ struct ControllerConfig {
   // How many starts a cold solve (no previous plan: the first step, or after
   // neutral) tries: the cold guess, then each input channel held constant at
   // a quarter of its range above or below the middle, in every sign pattern
-  // (ColdGuesses). The lowest usable cost wins; the time budget is the whole
-  // solve's. A cold problem is not convex: from rest at (77) the wheeled
-  // leader's first problem has minima at 0.126, 0.159, 0.306, 0.373 and
-  // 0.410, and projected Levenberg-Marquardt from zero inputs ends in the
-  // third (DenseLmTest.ColdStartsTakeTheLeaderAtRestTo77sLowestMinimum). 0: the backend's
-  // default, 5 on dense_lm, where a cold solve costs about 2.5 ms (50
-  // iterations), and 1 (the cold guess only) on Ipopt, where it costs 30-60
-  // iterations of about 1 ms and whose interior path from the cold guess
-  // finds the lowest of those minima.
+  // (Policy::ColdGuess(p, k)). The lowest usable cost wins (SolveCold). A
+  // cold problem is not convex: from rest at (77) the wheeled leader's first
+  // problem has minima at 0.126, 0.159, 0.306, 0.373 and 0.410, and
+  // projected Levenberg-Marquardt from zero inputs ends in the third
+  // (DenseLmTest.ColdStartsTakeTheLeaderAtRestTo77sLowestMinimum). 0: the
+  // backend's default, 5 on dense_lm, where a cold solve costs about 2.5 ms
+  // (50 iterations), and 1 (the cold guess only) on Ipopt, where it costs
+  // 30-60 iterations of about 1 ms and whose interior path from the cold
+  // guess finds the lowest of those minima.
   int cold_starts = 0;
 };
 
