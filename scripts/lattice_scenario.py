@@ -24,7 +24,7 @@ By default the lattice is one that holds at any size (docs/scale.md):
   - each edge is in the displacement form, `offset: [dx, dy]` = p_i - p_j at
     the start (FormationTerm), not a distance;
   - the nodes solve on the dense backend (dense_lm), whose answers on these
-    lattices match Ipopt's (closed-loop cost within 1.7 % at 3-48) at a
+    lattices match Ipopt's (closed-loop cost within 1.6 % at 3-48) at a
     fraction of its step time, and a centralized controller on Ipopt, which
     is the faster of the two on the joint problem at 48 (docs/scale.md).
     --backend puts every vehicle, and so a centralized controller too, on one.
