@@ -91,11 +91,10 @@ struct ShootingPolicy {
     p.VariableBounds(&lo, &hi);
     return Eigen::VectorXd::Zero(p.num_variables()).cwiseMax(lo).cwiseMin(hi);
   }
-  // Guess k of a cold solve: 0 is ColdGuess; k ≥ 1 holds input channel c at
+  // Guess k ≥ 1 of a cold solve after ColdGuess: input channel c held at
   // mid_c ± range_c / 4 over the horizon, the sign of c from bit c of k − 1
   // (clear: +). nullopt past the 2^kNu sign patterns.
   static std::optional<Eigen::VectorXd> ColdGuess(const Param& p, int k) {
-    if (k == 0) return ColdGuess(p);
     if (k - 1 >= (1 << Model::kNu)) return std::nullopt;
     Eigen::VectorXd lo, hi;
     p.VariableBounds(&lo, &hi);
@@ -123,10 +122,8 @@ struct FlatWheeledPolicy {
     return Param(m, FlatWheeledConfig{c.horizon});
   }
   static Eigen::VectorXd ColdGuess(const Param& p) { return p.StraightLineGuess(); }
-  // One cold guess only: the flat form's variables are positions, not inputs.
-  static std::optional<Eigen::VectorXd> ColdGuess(const Param& p, int k) {
-    return k == 0 ? std::optional<Eigen::VectorXd>(ColdGuess(p)) : std::nullopt;
-  }
+  // No guess after ColdGuess: the flat form's variables are positions, not inputs.
+  static std::optional<Eigen::VectorXd> ColdGuess(const Param&, int) { return std::nullopt; }
   // The previous plan's predicted positions at the new knot times; past its
   // end they are extended along its final velocity (a held position would
   // mean stopping).
@@ -241,9 +238,10 @@ class RhcController {
   void set_time_budget_s(double s) { solver_.set_time_budget_s(s); }
 
  private:
-  // A cold solve from up to cold_starts_ guesses (Policy::ColdGuess(param_,
-  // k), start_ holding the first) into *out: the lowest usable cost, else the
-  // first guess's result. Iterations and wall time add up over the guesses.
+  // A cold solve from up to cold_starts_ guesses (start_ holding
+  // Policy::ColdGuess, then Policy::ColdGuess(param_, k)) into *out: the
+  // lowest usable cost, else the first guess's result. Iterations and wall
+  // time add up over the guesses.
   // The first guess has the solver's whole budget; the others share what is
   // left of its first half (kColdGuessesShare), so that a cold step stays
   // well inside the budget on a loaded machine (48 nodes starting on two
