@@ -101,18 +101,18 @@ def main():
     pts = lattice(args.n, along_x, leader)
     heading = "0" if along_x else "1.5708"
     backend = args.backend or ("ipopt" if args.mode == "centralized" else "dense_lm")
-    solver = f", solver: {{backend: {backend}}}"
     ramp_key = f", ramp_s: {ramp:g}" if ramp > 0 else ""
     out = [f"# A triangular lattice of {args.n} wheeled vehicles behind the leader on (76)",
            f"# (scripts/lattice_scenario.py {' '.join(sys.argv[1:])}).",
            f"duration_s: {args.duration:g}", "seed: 1", "base_port: 9100", f"mode: {args.mode}",
            "rhc: {horizon_s: 1.0, period_s: 0.1, control_points: 4, interpolation_points: 50}",
+           f"solver: {{backend: {backend}}}",
            "vehicles:",
            f"  - {{id: 1, model: wheeled, initial_state: [{leader[0]}, {leader[1]}, {heading}, 0, 0],"
-           f" simulated: true, role: leader, reference: {{type: circle76{ramp_key}}}{solver}}}"]
+           f" simulated: true, role: leader, reference: {{type: circle76{ramp_key}}}}}"]
     for i in range(1, args.n):
         out.append(f"  - {{id: {i + 1}, model: wheeled, initial_state: [{pts[i][0]:.4f}, {pts[i][1]:.4f}, {heading}, 0, 0],"
-                   f" simulated: true, role: follower, neighbours: [{edges(pts, i, all_pairs, distance, along_x)}]{solver}}}")
+                   f" simulated: true, role: follower, neighbours: [{edges(pts, i, all_pairs, distance, along_x)}]}}")
     print("\n".join(out))
 
 

@@ -26,19 +26,19 @@ def main():
     if len(args) != 1 or not args[0].isdigit() or not 1 <= int(args[0]) <= 80:
         sys.exit("usage: scale_scenario.py N [--backend ipopt|dense_lm]   (1 <= N <= 80 vehicles)")
     n = int(args[0])
-    solver = f", solver: {{backend: {backend}}}"
     # The compact form (docs/scenarios.md): ports from base_port, camera and
     # radio at their defaults, parameter seeds = ids.
     out = [f"# {n} wheeled vehicles in a chain (scripts/scale_scenario.py {n}).",
            "duration_s: 30", "seed: 1", "base_port: 9100",
            "rhc: {horizon_s: 1.0, period_s: 0.1, control_points: 4, interpolation_points: 50}",
+           f"solver: {{backend: {backend}}}",
            "vehicles:",
            "  - {id: 1, model: wheeled, initial_state: [2.37, 0.88, 0, 0, 0], simulated: true,"
-           f" role: leader, reference: {{type: circle76}}{solver}}}"]
+           f" role: leader, reference: {{type: circle76}}}}"]
     for i in range(2, n + 1):
         x = 2.37 - 0.1 * (i - 1)
         out.append(f"  - {{id: {i}, model: wheeled, initial_state: [{x:.2f}, 0.88, 0, 0, 0], simulated: true,"
-                   f" role: follower, neighbours: [{{id: {i - 1}, r_ij: 0.1}}]{solver}}}")
+                   f" role: follower, neighbours: [{{id: {i - 1}, r_ij: 0.1}}]}}")
     print("\n".join(out))
 
 

@@ -228,6 +228,36 @@ TEST(ScenarioTest, PresetsOverridesAndModesComeFromTheFile) {
   EXPECT_EQ(s.rhc.prediction, NeighbourPrediction::kSharedPlan);
 }
 
+TEST(ScenarioTest, TheBackendIsDenseUnlessTheFleetOrAVehicleNamesIpopt) {
+  // wheeled_formation_3 (compact) names Ipopt for the fleet; its followers'
+  // own solver sections set the Hessian only, so the fleet's backend stays.
+  const std::string f = DRHC_SCENARIO_DIR "/wheeled_formation_3.yaml";
+  const auto backends = [](const Scenario& s) {
+    std::vector<SolverBackend> b;
+    for (const FleetVehicle& v : s.vehicles) b.push_back(v.controller.solver.backend);
+    return b;
+  };
+  using B = SolverBackend;
+  EXPECT_EQ(backends(LoadScenario(f)), (std::vector<B>{B::kIpopt, B::kIpopt, B::kIpopt}));
+  EXPECT_EQ(LoadScenario(f).vehicles[2].controller.solver.hessian, HessianMode::kGradientDifferences);
+  // No solver named anywhere: the dense backend.
+  const std::string none = Write("no_backend", Replace(ScenarioText("wheeled_formation_3"),
+                                                       "solver: {backend: ipopt}", ""));
+  EXPECT_EQ(backends(LoadScenario(none)), (std::vector<B>{B::kDenseLm, B::kDenseLm, B::kDenseLm}));
+  // fleet.solver for every vehicle (long-form key), a vehicle's own over it.
+  EXPECT_EQ(backends(LoadScenario(f, {"fleet.solver.backend=dense_lm"})),
+            (std::vector<B>{B::kDenseLm, B::kDenseLm, B::kDenseLm}));
+  const Scenario mixed = LoadScenario(
+      f, {"solver.cold_starts=3", "vehicles[1].solver={backend: dense_lm, cold_starts: 2}"});
+  EXPECT_EQ(backends(mixed), (std::vector<B>{B::kIpopt, B::kDenseLm, B::kIpopt}));
+  EXPECT_EQ(mixed.vehicles[0].controller.cold_starts, 3);
+  EXPECT_EQ(mixed.vehicles[1].controller.cold_starts, 2);
+  // A bad backend is named, in the fleet's section too.
+  const std::string e = ErrorOf([&] { LoadScenario(f, {"fleet.solver.backend=ceres"}); });
+  EXPECT_NE(e.find("backend"), std::string::npos) << e;
+  EXPECT_NE(e.find("ceres"), std::string::npos) << e;
+}
+
 TEST(ScenarioTest, AnEdgeWeightScalesOnlyThatEdgesFormationTerm) {
   const Scenario s = LoadScenario(Write(
       "weighted", Replace(ScenarioText("wheeled_formation_3"),

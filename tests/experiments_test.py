@@ -275,8 +275,9 @@ def test_modes(tmp):
         check_bounds(f"{name} with {setting} (median of seeds {MODE_SEEDS})", runs, bounds)
 
 
-# The thesis's scenarios with every vehicle on the dense backend (solver:
-# {backend: dense_lm}) against the same bounds as with Ipopt, one seed each.
+# The thesis's scenarios, which name Ipopt (fleet.solver), with every vehicle
+# on the dense backend, the default of a scenario that names none, against the
+# same bounds as with Ipopt, one seed each.
 # Every scenario with a controller (the sysid_* step tests play schedules).
 DENSE = ["angle_regulation", "wheeled_circle", "wheeled_circle_exp1", "wheeled_circle_exp2",
          "testbed_wheeled", "wheeled_line_tuned", "wheeled_line_untuned", "wheeled_line_angle",
@@ -286,19 +287,13 @@ DENSE = ["angle_regulation", "wheeled_circle", "wheeled_circle_exp1", "wheeled_c
          "hovercraft_formation_3", "hovercraft_formation_3_identified", "compute_time"]
 
 
-def dense_sets(name):
-    """--set options that put every fleet vehicle of name on the dense backend."""
-    facts = yaml.safe_load(subprocess.run(
-        [str(pathlib.Path(os.environ.get("DRHC_BIN", ROOT / "build" / "bin")) / "node"), "--scenario",
-         str(SCENARIOS / f"{name}.yaml"), "--print-facts"], capture_output=True, text=True,
-        check=True).stdout)
-    fleet = [v for v in facts["vehicles"] if "role" in v]
-    return [a for k in range(len(fleet)) for a in ("--set", f"fleet.vehicles[{k}].solver.backend=dense_lm")]
+# The --set that puts a scenario naming Ipopt on the dense backend.
+DENSE_SET = ["--set", "fleet.solver.backend=dense_lm"]
 
 
 def test_backends(tmp):
     for name in DENSE:
-        rc, m = run([name, "--lockstep"] + dense_sets(name), tmp / f"dense_{name}")
+        rc, m = run([name, "--lockstep"] + DENSE_SET, tmp / f"dense_{name}")
         if rc != 0 or m is None:
             fail(f"{name} on dense_lm: launcher exited {rc}")
         check_bounds(f"{name} on dense_lm", [m], BOUNDS[name])
@@ -621,7 +616,7 @@ def test_link_faults(tmp):
     # to neutral at T_cmd, a lost plan comes before the neighbour's next step,
     # and the truths say which plan the plant played.
     clean, faulty = clean_and_faulted(
-        tmp, "dense", dense_sets("wheeled_formation_3") + ["--set", "rhc.repeat_sends=true"])
+        tmp, "dense", DENSE_SET + ["--set", "rhc.repeat_sends=true"])
     for seed in (1, 2, 3):
         repeats = node_summary(tmp / f"dense_faults_{seed}", 2)["repeats_sent"]
         if repeats < 2 * 250:  # its Command and its plan to node 3, every step
@@ -638,7 +633,7 @@ def test_link_faults(tmp):
     # a Command up to 20 ms late (less the solve) still starts on time, so
     # the Commands' jitter no longer costs; the issue's 1.5 times the clean run.
     clean, faulty = clean_and_faulted(
-        tmp, "lead", dense_sets("wheeled_formation_3") + ["--set", "rhc.repeat_sends=true",
+        tmp, "lead", DENSE_SET + ["--set", "rhc.repeat_sends=true",
                                                           "--set", "rhc.command_lead_s=0.02"])
     print(f"link faults, dense_lm, sends repeated, 20 ms lead: formation error clean "
           f"{[round(100 * e, 3) for e in clean]} cm, with faults {[round(100 * e, 3) for e in faulty]} "
@@ -651,7 +646,7 @@ def test_link_faults(tmp):
     # after the start.
     lead_clean = clean
     clean, faulty = clean_and_faulted(
-        tmp, "resend", dense_sets("wheeled_formation_3") + ["--set", "rhc.repeat_sends=true",
+        tmp, "resend", DENSE_SET + ["--set", "rhc.repeat_sends=true",
                                                             "--set", "rhc.command_lead_s=0.02",
                                                             "--set", "rhc.resend_unplayed=true"])
     print(f"link faults, the same and Commands resent: formation error with faults "
@@ -676,7 +671,7 @@ def test_link_faults(tmp):
     rc, m = run(["wheeled_formation_3", "--duration", "12", "--port-base", "auto", "--set",
                  LINK_FAULTS[:-1] + ", clock: {jitter_s: 0}}", "--set", "rhc.repeat_sends=true",
                  "--set", "rhc.command_lead_s=0.02"]
-                + dense_sets("wheeled_formation_3"), tmp / "processes", timeout=120)
+                + DENSE_SET, tmp / "processes", timeout=120)
     if rc != 0 or m is None or any(m["exit_codes"].values()):
         fail(f"process run with link faults: launcher {rc}, exit codes {m and m['exit_codes']}")
     sent = {"datagrams": 0, "lost": 0, "duplicated": 0, "corrupted": 0}

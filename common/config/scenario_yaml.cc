@@ -19,7 +19,7 @@ const std::set<std::string> kCompactKeys = {"duration_s", "seed",   "key_file", 
                                             "lockstep",   "host",   "base_port", "rhc",
                                             "plant",      "camera", "radio",     "vehicles",
                                             "faults",     "link_faults", "mode",
-                                            "clock"};
+                                            "clock",      "solver"};
 
 std::string At(const std::string& host, int port) { return host + ":" + std::to_string(port); }
 
@@ -61,6 +61,7 @@ YAML::Node Expand(const std::string& file, const YAML::Node& in) {
   YAML::Node fleet;
   if (in["rhc"]) fleet["rhc"] = in["rhc"];
   if (in["mode"]) fleet["mode"] = in["mode"];
+  if (in["solver"]) fleet["solver"] = in["solver"];
   plant["vehicles"] = YAML::Node(YAML::NodeType::Sequence);
   camera["nodes"] = YAML::Node(YAML::NodeType::Sequence);
   radio["channels"] = YAML::Node(YAML::NodeType::Sequence);

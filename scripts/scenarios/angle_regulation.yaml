@@ -23,6 +23,7 @@ radio_bridge:
   channels: []
 fleet:
   rhc: {horizon_s: 1.0, period_s: 0.1, control_points: 3, interpolation_points: 50}  # (36)
+  solver: {backend: ipopt}  # docs/ measured it on Ipopt; dense_lm passes its bounds too
   vehicles:
     - {id: 1, role: leader, reference: {type: constant, position: [1.5707963, 1.5707963]}}  # (38)
     - {id: 2, role: follower, neighbours: [{id: 1, r_ij: 0}]}   # (33), θ_12 = 0

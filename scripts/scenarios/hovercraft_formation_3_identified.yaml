@@ -49,6 +49,7 @@ radio_bridge:
   channels: [{id: 1, neutral_v: [0, 0]}, {id: 2, neutral_v: [0, 0]}, {id: 3, neutral_v: [0, 0]}]
 fleet:
   rhc: {horizon_s: 1.0, period_s: 0.1, control_points: 4, interpolation_points: 50}  # (80)
+  solver: {backend: ipopt}  # docs/ measured it on Ipopt; dense_lm passes its bounds too
   vehicles:
     - {id: 1, role: leader, reference: {type: line91_hold},
        nominal_params: params/hovercraft_seed1.yaml}   # identified (sysid)

@@ -34,6 +34,7 @@ fleet:
   # closest pair keeps 6.1-7.0 cm (seeds 1-3), the formation and the clearance as they were.
   # 5 cm pushed the formation apart (13 cm at seed 2) and the leader to 0.26 m of the obstacle.
   rhc: {horizon_s: 1.0, period_s: 0.1, control_points: 4, interpolation_points: 50, separation_m: 0.04}
+  solver: {backend: ipopt}  # docs/ measured it on Ipopt; dense_lm passes its bounds too
   vehicles:
     - {id: 1, role: leader, reference: {type: circle, center: [2.5, 2.5], radius_m: 1.5, rate_rad_s: 0.1}}   # (87); the reference (91)/(92)
     - {id: 2, role: follower, neighbours: [{id: 1, r_ij: 0.1}]}   # (88)/(89), r_ij (90)

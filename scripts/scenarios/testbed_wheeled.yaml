@@ -43,5 +43,6 @@ duration_s: 20
 seed: 1
 fleet:
   rhc: {horizon_s: 1.0, period_s: 0.1, control_points: 4, interpolation_points: 50}  # (58)
+  solver: {backend: ipopt}  # docs/ measured it on Ipopt; dense_lm passes its bounds too
   vehicles:
     - {id: 1, role: leader, reference: {type: circle76}}

@@ -16,6 +16,7 @@ duration_s: 30                   # s of experiment (global t = 0 .. 30)
 seed: 1                          # seeds the lockstep network; the camera and radio have their own
 base_port: 9100                  # clock_master 9100, plant_sim 9101, vision 9102, radio 9103, nodes 9110+
 rhc: {horizon_s: 1.0, period_s: 0.1, control_points: 4, interpolation_points: 50}  # T, δ, N_c, N_i (58)
+solver: {backend: ipopt}  # docs/ measured it on Ipopt; dense_lm passes its bounds too
 vehicles:                        # (77): all three start at one point
   - {id: 1, model: wheeled, initial_state: [2.37, 0.88, 0, 0, 0], simulated: true,
      role: leader, reference: {type: circle76}}

@@ -22,6 +22,7 @@ duration_s: 30
 seed: 1
 base_port: 9100
 rhc: {horizon_s: 1.0, period_s: 0.1, control_points: 4, interpolation_points: 50}  # (58)
+solver: {backend: ipopt}  # docs/ measured it on Ipopt; dense_lm passes its bounds too
 vehicles:   # rows 1 | 2 3 | 4 5 6, 0.1 m apart, behind (77)'s point
   - {id: 1, model: wheeled, initial_state: [2.37, 0.88, 0, 0, 0], simulated: true,
      role: leader, reference: {type: circle76}}

@@ -20,6 +20,7 @@ radio_bridge:  # radio defaults: 50 Hz frames, 12-bit D/A over ±10 V, 200 V/s, 
   channels: [{id: 1, neutral_v: [0, 0]}]
 fleet:
   rhc: {horizon_s: 1.0, period_s: 0.1, control_points: 4, interpolation_points: 50}  # (58)
+  solver: {backend: ipopt}  # docs/ measured it on Ipopt; dense_lm passes its bounds too
   vehicles:
     - {id: 1, role: leader, reference: {type: line63},
       weights: {tracking_q: [1, 1, 0, 0, 0], tracking_r: [1, 1, 0, 0, 0], angle_weight: 0, angle_terminal_weight: 0}}   # (60)

@@ -7,6 +7,7 @@
 duration_s: 30
 base_port: 9300
 rhc: {horizon_s: 1.0, period_s: 0.1, control_points: 4, interpolation_points: 50}
+solver: {backend: ipopt}  # docs/ measured it on Ipopt; dense_lm passes its bounds too
 vehicles:
   - {id: 1, model: wheeled, initial_state: [2.37, 0.88, 0, 0, 0], simulated: true, role: leader, reference: {type: circle76}}
   - {id: 2, model: wheeled, initial_state: [2.2834, 0.78, 0, 0, 0], simulated: true, role: follower, neighbours: [{id: 1, r_ij: 0.1323}]}
