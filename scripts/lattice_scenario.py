@@ -23,10 +23,11 @@ By default the lattice is one that holds at any size (docs/scale.md):
     ahead (a directed graph: nobody is held back by the vehicles behind it);
   - each edge is in the displacement form, `offset: [dx, dy]` = p_i - p_j at
     the start (FormationTerm), not a distance;
-  - the nodes solve on the dense backend (dense_lm), whose answers on these
-    lattices match Ipopt's (closed-loop cost within 1.6 % at 3-48) at a
-    fraction of its step time, and a centralized controller on Ipopt, which
-    is the faster of the two on the joint problem at 48 (docs/scale.md).
+  - the file names no solver backend, so the scenario's defaults hold: the
+    nodes on the dense backend (dense_lm), whose answers on these lattices
+    match Ipopt's (closed-loop cost within 1.6 % at 3-48) at a fraction of
+    its step time, and a centralized controller on Ipopt, which is the
+    faster of the two on the joint problem at 48 (docs/scale.md).
     --backend puts every vehicle, and so a centralized controller too, on one.
 --literal writes the lattice as first tried, with the thesis's formation
 (57) taken literally: everyone heading +x with the rows along -x, every pair
@@ -100,13 +101,12 @@ def main():
         ap.error(f"--duration {args.duration}: need > 0 s")
     pts = lattice(args.n, along_x, leader)
     heading = "0" if along_x else "1.5708"
-    backend = args.backend or ("ipopt" if args.mode == "centralized" else "dense_lm")
     ramp_key = f", ramp_s: {ramp:g}" if ramp > 0 else ""
     out = [f"# A triangular lattice of {args.n} wheeled vehicles behind the leader on (76)",
            f"# (scripts/lattice_scenario.py {' '.join(sys.argv[1:])}).",
            f"duration_s: {args.duration:g}", "seed: 1", "base_port: 9100", f"mode: {args.mode}",
            "rhc: {horizon_s: 1.0, period_s: 0.1, control_points: 4, interpolation_points: 50}",
-           f"solver: {{backend: {backend}}}",
+           *([f"solver: {{backend: {args.backend}}}"] if args.backend else []),
            "vehicles:",
            f"  - {{id: 1, model: wheeled, initial_state: [{leader[0]}, {leader[1]}, {heading}, 0, 0],"
            f" simulated: true, role: leader, reference: {{type: circle76{ramp_key}}}}}"]

@@ -19,7 +19,7 @@ import sys
 
 def main():
     args = sys.argv[1:]
-    backend = "dense_lm"
+    backend = None  # the scenario's default: dense_lm
     if len(args) == 3 and args[1] == "--backend" and args[2] in ("ipopt", "dense_lm"):
         backend = args[2]
         args = args[:1]
@@ -31,7 +31,7 @@ def main():
     out = [f"# {n} wheeled vehicles in a chain (scripts/scale_scenario.py {n}).",
            "duration_s: 30", "seed: 1", "base_port: 9100",
            "rhc: {horizon_s: 1.0, period_s: 0.1, control_points: 4, interpolation_points: 50}",
-           f"solver: {{backend: {backend}}}",
+           *([f"solver: {{backend: {backend}}}"] if backend else []),
            "vehicles:",
            "  - {id: 1, model: wheeled, initial_state: [2.37, 0.88, 0, 0, 0], simulated: true,"
            f" role: leader, reference: {{type: circle76}}}}"]

@@ -121,10 +121,15 @@ ParamSet LoadNominalParams(const ConfigNode& vehicle, const std::string& file,
 }
 
 // The backend of a scenario's controllers unless its fleet.solver or a
-// vehicle's solver names one: the dense backend, on every problem a scenario
-// can set (none has general constraints); the C++ presets keep Ipopt, the
-// reference the other backends are checked against.
-constexpr SolverBackend kScenarioBackend = SolverBackend::kDenseLm;
+// vehicle's solver names one: the dense backend for the nodes (no problem a
+// scenario can set has general constraints), Ipopt for a centralized
+// controller, whose joint problem of 48 wheeled vehicles (384 variables)
+// Ipopt solves in 14.5 ms and dense_lm's Cholesky in 26 (docs/scale.md). The
+// C++ presets keep Ipopt, the reference the other backends are checked
+// against.
+SolverBackend ScenarioBackend(FleetMode mode) {
+  return mode == FleetMode::kCentralized ? SolverBackend::kIpopt : SolverBackend::kDenseLm;
+}
 
 void ApplySolver(const ConfigNode& s, ControllerConfig* c);
 
@@ -552,6 +557,10 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
   std::set<int> channels;
   for (const auto& c : s.testbed.radio.channels) channels.insert(c.first);
 
+  s.mode = Choice(fleet, "mode", FleetMode::kDecentralized,
+                  {{"decentralized", FleetMode::kDecentralized},
+                   {"neighbourhood", FleetMode::kNeighbourhood},
+                   {"centralized", FleetMode::kCentralized}});
   const ConfigNode vs = fleet["vehicles"];
   if (vs.size() == 0) fleet.Fail("vehicles", "needs at least one vehicle");
   for (std::size_t i = 0; i < vs.size(); ++i) {
@@ -649,7 +658,7 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
       fv.nominal_params_file = v.String("nominal_params");
       fv.nominal_params = LoadNominalParams(v, fv.nominal_params_file, path, fv.model);
     }
-    fv.controller.solver.backend = kScenarioBackend;
+    fv.controller.solver.backend = ScenarioBackend(s.mode);
     if (fleet.Has("solver")) ApplySolver(fleet["solver"], &fv.controller);
     ApplyOverrides(v, fv.model, &fv.controller);
     for (std::size_t j = 0; j < fv.controller.cost.formation.size() && j < fv.neighbours.size();
@@ -677,10 +686,6 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
       }
     }
   }
-  s.mode = Choice(fleet, "mode", FleetMode::kDecentralized,
-                  {{"decentralized", FleetMode::kDecentralized},
-                   {"neighbourhood", FleetMode::kNeighbourhood},
-                   {"centralized", FleetMode::kCentralized}});
   if (s.mode == FleetMode::kNeighbourhood) ValidateNeighbourhoods(fleet, s);
   if (s.mode != FleetMode::kNeighbourhood && s.rhc.neighbourhood_prior_weight > 0) {
     fleet["rhc"].Fail("neighbourhood_prior_weight",

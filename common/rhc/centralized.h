@@ -170,6 +170,7 @@ class CentralizedController {
       start.z_lower = last_ws_.z_lower;
       start.z_upper = last_ws_.z_upper;
       start.lambda = last_ws_.lambda;
+      start.cold = false;
     } else {
       Eigen::VectorXd lo, hi;
       problem_->VariableBounds(&lo, &hi);
@@ -177,6 +178,7 @@ class CentralizedController {
       start.z_lower.resize(0);
       start.z_upper.resize(0);
       start.lambda.resize(0);
+      start.cold = true;  // a guess: dense_lm starts its damping afresh, stops tighter
     }
     solver_->Solve(*problem_, start, &solve_);
     const bool usable = IsUsable(solve_.status);
