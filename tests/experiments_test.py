@@ -297,6 +297,14 @@ def test_backends(tmp):
         if rc != 0 or m is None:
             fail(f"{name} on dense_lm: launcher exited {rc}")
         check_bounds(f"{name} on dense_lm", [m], BOUNDS[name])
+    # scripts/backends tables both backends side by side (docs/rhc.md).
+    r = subprocess.run([str(ROOT / "scripts" / "backends"), "wheeled_formation_2", "--out", str(tmp / "table")],
+                       capture_output=True, text=True, timeout=120)
+    row = [l for l in r.stdout.splitlines() if l.startswith("| wheeled_formation_2 |")]
+    cells = row[0].split("|") if row else []
+    if r.returncode != 0 or len(cells) != 10 or " / " not in cells[2] or cells[8].strip() != "0":
+        fail(f"scripts/backends: rc {r.returncode}, row {row}, {r.stderr[-500:]}")
+    print(f"scripts/backends: {row[0]}")
 
 
 def test_processes(tmp):
