@@ -568,6 +568,45 @@ TEST(CoresTest, SeparationInFleetOrderYieldsOnlyToTheVehiclesBeforeIt) {
   EXPECT_EQ(NodeConfigOf(mutual, 3).plan_recipients, std::vector<int>({1, 2, 4, 5, 6}));
 }
 
+// A vehicle whose plans stop (its node died or froze) comes to rest once its
+// commands time out (T_cmd). The separation term keeps apart from it where
+// its last plan put it then, not along that plan, and still does once it is
+// LOST.
+TEST(CoresTest, SeparationHoldsASilentVehicleWhereItsLastPlanPutItAtTCmd) {
+  const Scenario sc = Load("wheeled_formation_3", {"rhc.separation_m=0.05"});
+  const NodeConfig cfg = NodeConfigOf(sc, 2);
+  const std::int64_t t_cmd = std::llround(sc.testbed.radio.channel.command_timeout_s * 1e6);
+  ASSERT_GT(t_cmd, 100'000);
+  NodeCore<WheeledModel> node(cfg, nullptr);
+  const Eigen::Vector2d at(2.37, 0.88);
+  // A plan of vehicle id from t: from `from`, driving +x at 0.4 m/s for 1 s.
+  const auto plan = [&](std::uint16_t id, std::int64_t t, const Eigen::Vector2d& from) {
+    wire::StatePlan p;
+    p.vehicle = id;
+    p.state_time_us = t;
+    p.plan_start_us = t;
+    p.plan_dt_us = 20'000;
+    for (int k = 0; k <= 50; ++k) {
+      p.positions.push_back({static_cast<float>(from.x() + 0.4 * 0.02 * k), static_cast<float>(from.y())});
+    }
+    node.OnMessage(Arrival{p, t, t, 0});
+  };
+  // Vehicle 3 sends one plan at 0 and falls silent; the leader keeps sending.
+  plan(3, 0, at + Eigen::Vector2d(-0.3, 0.05));
+  const auto x3 = [&](std::int64_t t) { return at.x() - 0.3 + 0.4 * t * 1e-6; };
+  for (std::int64_t t = 0; t <= 600'000; t += 100'000) {
+    node.OnMessage(Arrival{wire::Truth{2, t, {at.x(), at.y(), 0.0, 0.0, 0.0}, {0.0, 0.0}}, t, t, 0});
+    plan(1, t, at + Eigen::Vector2d(0.0, 0.5));
+    ASSERT_TRUE(node.Step(t, t, [&](const StepResult&) { return t + 2'000; }));
+    const auto q = node.KeptApartAt(3, t + 500'000);
+    ASSERT_TRUE(q.has_value()) << "at " << t << " µs vehicle 3 is not kept apart from";
+    // Heard within T_cmd: along its plan; silent longer: held at 0 + T_cmd.
+    const std::int64_t held = t > t_cmd ? t_cmd : t + 500'000;
+    EXPECT_NEAR(q->x(), x3(held), 1e-5) << "at " << t << " µs";
+  }
+  EXPECT_EQ(node.summary().lost_events, 1);  // LOST after 500 ms, and still kept apart from
+}
+
 // The leader's reference governor: a follower whose edge to the leader is
 // 0.2 m off slows the leader's reference to 1 / (1 + 0.2 / g) of real time;
 // once the follower is in its place the reference runs at full speed again.

@@ -160,6 +160,11 @@ struct NodeConfig {
   // separation_in_fleet_order: the vehicles listed before this one (the
   // only ones it keeps apart from).
   std::vector<int> separation_ahead;
+  // How long after its last Command a vehicle whose node fell silent comes
+  // to rest: the radio's T_cmd, which a simulated vehicle's direct channel
+  // keeps too (s). The separation term holds such a vehicle where its last
+  // plan put it then.
+  double silent_rest_after_s = 0.25;
   // The edges other vehicles have to this one (their id and r_ij): what a
   // leader's governor measures.
   std::vector<FormationEdge> followers;

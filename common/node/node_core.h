@@ -129,6 +129,7 @@ class NodeCore {
         max_age_us_(std::llround(cfg_.rhc.max_measurement_age_s * 1e6)),
         period_us_(std::llround(me_.controller.period_s * 1e6)),
         lead_us_(std::llround(cfg_.rhc.command_lead_s * 1e6)),
+        rest_after_us_(std::llround(cfg_.silent_rest_after_s * 1e6)),
         table_(me_.controller.period_s),
         controller_(NominalModel<Model>(me_), me_.controller),
         estimator_(NominalModel<Model>(me_), cfg_.rhc.delay_compensation, cfg_.actuator,
@@ -451,6 +452,15 @@ class NodeCore {
     return box;
   }
 
+  // Where the last step's separation term took vehicle id to be at t_us
+  // (global µs), or nullopt if it did not keep apart from it.
+  std::optional<Eigen::Vector2d> KeptApartAt(int id, std::int64_t t_us) const {
+    for (const Candidate& c : candidates_) {
+      if (c.id == id) return table_.PositionAt(id, std::min(t_us, c.hold_us), cfg_.rhc.prediction);
+    }
+    return std::nullopt;
+  }
+
  private:
   // Where Commands go: the plant plays a simulated vehicle's, the radio the rest.
   Party Actuator() const { return me_.simulated ? Party::Plant() : Party::Radio(); }
@@ -469,21 +479,32 @@ class NodeCore {
               cfg_.separation_ahead.end()) {
         return;  // it yields to us, not we to it
       }
-      const NeighbourState st = table_.State(id, t_s);
-      if (st != NeighbourState::kFresh && st != NeighbourState::kStale) return;
+      // A vehicle silent for longer than T_cmd (STALE or LOST: its node may
+      // have died or frozen) has come to rest: it is held where its last plan
+      // put it then, not driven on along that plan, and stays an obstacle.
+      if (table_.State(id, t_s) == NeighbourState::kUnknown) return;  // (counts a LOST one)
+      const std::optional<std::int64_t> plan_us = table_.plan_time_us(id);
+      if (!plan_us) return;
+      const bool silent = t_s - *plan_us > rest_after_us_;
+      const std::int64_t hold_us = silent ? *plan_us + rest_after_us_ : kNoHold;
       double closest = std::numeric_limits<double>::infinity();
       for (int k = 0; k <= 10; ++k) {  // the plan every tenth of the horizon
-        const auto q = table_.PositionAt(id, t_plan + k * horizon_us / 10, cfg_.rhc.prediction);
+        const auto q = table_.PositionAt(id, std::min(t_plan + k * horizon_us / 10, hold_us),
+                                         cfg_.rhc.prediction);
         if (q) closest = std::min(closest, (*q - me).norm());
       }
-      if (closest <= cfg_.rhc.separation_radius_m) candidates_.push_back({closest, id});
+      if (closest <= cfg_.rhc.separation_radius_m) candidates_.push_back({closest, id, hold_us});
     });
     std::sort(candidates_.begin(), candidates_.end());
+    if (static_cast<int>(candidates_.size()) > cfg_.rhc.separation_slots) {
+      candidates_.resize(cfg_.rhc.separation_slots);
+    }
     ctx_.others.clear();
-    for (std::size_t k = 0;
-         k < candidates_.size() && static_cast<int>(k) < cfg_.rhc.separation_slots; ++k) {
-      ctx_.others.push_back([this, id = candidates_[k].second](double t) {
-        return table_.PositionAt(id, std::llround(t * 1e6), cfg_.rhc.prediction)
+    for (std::size_t k = 0; k < candidates_.size(); ++k) {
+      ctx_.others.push_back([this, k](double t) {
+        const Candidate& c = candidates_[k];
+        const std::int64_t t_us = std::min<std::int64_t>(std::llround(t * 1e6), c.hold_us);
+        return table_.PositionAt(c.id, t_us, cfg_.rhc.prediction)
             .value_or(Eigen::Vector2d(1e9, 1e9));
       });
     }
@@ -607,6 +628,7 @@ class NodeCore {
   const FleetVehicle& me_;
   std::int64_t max_age_us_, period_us_;
   std::int64_t lead_us_;  // rhc.command_lead_s, µs
+  std::int64_t rest_after_us_;  // NodeConfig::silent_rest_after_s, µs
   // actuator_model: fan_maps: [main, tail] by the input order, nominal maps.
   std::array<Actuators::Fan, 2> fans_{Actuators::MainFan(), Actuators::TailFan()};
   NeighbourTable table_;
@@ -619,7 +641,18 @@ class NodeCore {
   StateEstimator<Model> estimator_;
   StepContext ctx_;
   std::vector<NeighbourState> seen_;
-  std::vector<std::pair<double, int>> candidates_;  // ChooseOthers' (distance, id)
+  // ChooseOthers' vehicles to keep apart from, nearest first: the closest
+  // their plan comes (m), and the time they are held at (kNoHold: none).
+  struct Candidate {
+    double closest_m;
+    int id;
+    std::int64_t hold_us;
+    bool operator<(const Candidate& o) const {
+      return closest_m < o.closest_m || (closest_m == o.closest_m && id < o.id);
+    }
+  };
+  static constexpr std::int64_t kNoHold = std::numeric_limits<std::int64_t>::max();
+  std::vector<Candidate> candidates_;
   // The governed reference's clock (Govern): τ at the last plan start, the
   // plan start, and τ's rate since.
   bool governed_ = false;
