@@ -305,6 +305,14 @@ def test_backends(tmp):
     if r.returncode != 0 or len(cells) != 10 or " / " not in cells[2] or cells[8].strip() != "0":
         fail(f"scripts/backends: rc {r.returncode}, row {row}, {r.stderr[-500:]}")
     print(f"scripts/backends: {row[0]}")
+    # scripts/closest finds the closest pair metrics.json reports, with who and when.
+    m = json.loads((tmp / "table" / "wheeled_formation_2_dense_lm" / "metrics.json").read_text())
+    r = subprocess.run([str(ROOT / "scripts" / "closest"), str(tmp / "table" / "wheeled_formation_2_dense_lm")],
+                       capture_output=True, text=True, timeout=60)
+    found = re.search(r"vehicles 1 and 2, ([0-9.]+) cm apart at ([0-9.]+) s", r.stdout)
+    if r.returncode != 0 or not found or abs(float(found.group(1)) - m["min_separation_m"] * 100) > 0.006:
+        fail(f"scripts/closest: rc {r.returncode}, {r.stdout} {r.stderr}; metrics {m['min_separation_m']}")
+    print(f"scripts/closest: {r.stdout.strip()}")
 
 
 def test_processes(tmp):
