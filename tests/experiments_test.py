@@ -305,14 +305,17 @@ def test_backends(tmp):
     if r.returncode != 0 or len(cells) != 10 or " / " not in cells[2] or cells[8].strip() != "0":
         fail(f"scripts/backends: rc {r.returncode}, row {row}, {r.stderr[-500:]}")
     print(f"scripts/backends: {row[0]}")
-    # scripts/closest finds the closest pair metrics.json reports, with who and when.
-    m = json.loads((tmp / "table" / "wheeled_formation_2_dense_lm" / "metrics.json").read_text())
-    r = subprocess.run([str(ROOT / "scripts" / "closest"), str(tmp / "table" / "wheeled_formation_2_dense_lm")],
-                       capture_output=True, text=True, timeout=60)
-    found = re.search(r"vehicles 1 and 2, ([0-9.]+) cm apart at ([0-9.]+) s", r.stdout)
-    if r.returncode != 0 or not found or abs(float(found.group(1)) - m["min_separation_m"] * 100) > 0.006:
-        fail(f"scripts/closest: rc {r.returncode}, {r.stdout} {r.stderr}; metrics {m['min_separation_m']}")
-    print(f"scripts/closest: {r.stdout.strip()}")
+    # scripts/closest finds the closest pair metrics.json reports, with who and
+    # when, for wheeled [x y ...] and hovercraft [u v r x y θ] states alike.
+    for run_dir in (tmp / "table" / "wheeled_formation_2_dense_lm", tmp / "dense_hovercraft_formation_3"):
+        m = json.loads((run_dir / "metrics.json").read_text())
+        r = subprocess.run([str(ROOT / "scripts" / "closest"), str(run_dir)],
+                           capture_output=True, text=True, timeout=60)
+        found = re.search(r"vehicles \d+ and \d+, ([0-9.]+) cm apart at ([0-9.]+) s", r.stdout)
+        if r.returncode != 0 or not found or abs(float(found.group(1)) - m["min_separation_m"] * 100) > 0.006:
+            fail(f"scripts/closest {run_dir.name}: rc {r.returncode}, {r.stdout} {r.stderr}; "
+                 f"metrics {m['min_separation_m']}")
+        print(f"scripts/closest {run_dir.name}: {r.stdout.strip()}")
 
 
 def test_processes(tmp):
