@@ -124,14 +124,44 @@ ParamSet LoadNominalParams(const ConfigNode& vehicle, const std::string& file,
 // vehicle's solver names one: the dense backend for the nodes (no problem a
 // scenario can set has general constraints), Ipopt for a centralized
 // controller, whose joint problem of 48 wheeled vehicles (384 variables)
-// Ipopt solves in 14.5 ms and dense_lm's Cholesky in 26 (docs/scale.md). The
+// Ipopt solves in 14.5 ms and dense_lm's Cholesky in 27 (docs/scale.md). The
 // C++ presets keep Ipopt, the reference the other backends are checked
 // against.
 SolverBackend ScenarioBackend(FleetMode mode) {
   return mode == FleetMode::kCentralized ? SolverBackend::kIpopt : SolverBackend::kDenseLm;
 }
 
-void ApplySolver(const ConfigNode& s, ControllerConfig* c);
+// A `solver` section (a vehicle's, or fleet.solver for every vehicle): the
+// keys it gives replace the controller's.
+void ApplySolver(const ConfigNode& s, ControllerConfig* c) {
+  c->solver.backend = Choice(s, "backend", c->solver.backend,
+                             {{"ipopt", SolverBackend::kIpopt}, {"dense_lm", SolverBackend::kDenseLm}});
+  c->solver.ipopt_linear_solver =
+      Choice(s, "ipopt_linear_solver", c->solver.ipopt_linear_solver,
+             {{"dense", IpoptLinearSolver::kDense}, {"mumps", IpoptLinearSolver::kMumps}});
+  c->solver.ipopt_mu_oracle =
+      Choice(s, "ipopt_mu_oracle", c->solver.ipopt_mu_oracle,
+             {{"probing", IpoptMuOracle::kProbing},
+              {"quality_function", IpoptMuOracle::kQualityFunction}});
+  c->solver.hessian = Choice(s, "hessian", c->solver.hessian,
+                             {{"gauss_newton", HessianMode::kGaussNewton},
+                              {"gradient_differences", HessianMode::kGradientDifferences}});
+  c->solver.time_budget_s = s.Number("time_budget_s", c->solver.time_budget_s, 1e-3, 10.0);
+  c->solver.max_iterations =
+      static_cast<int>(s.Integer("max_iterations", c->solver.max_iterations, 1, 3000));
+  c->solver.lm_max_iterations =
+      static_cast<int>(s.Integer("lm_max_iterations", c->solver.lm_max_iterations, 1, 100000));
+  c->solver.lm_relative_decrease =
+      s.Number("lm_relative_decrease", c->solver.lm_relative_decrease, 0.0, 1.0);
+  c->solver.lm_cold_relative_decrease =
+      s.Number("lm_cold_relative_decrease", c->solver.lm_cold_relative_decrease, 0.0, 1.0);
+  c->solver.lm_gradient_tolerance =
+      s.Number("lm_gradient_tolerance", c->solver.lm_gradient_tolerance, 0.0, 1e3);
+  c->solver.tolerance = s.Number("tolerance", c->solver.tolerance, 1e-12, 1.0);
+  c->solver.acceptable_tolerance =
+      s.Number("acceptable_tolerance", c->solver.acceptable_tolerance, 1e-12, 1e3);
+  c->cold_starts = static_cast<int>(s.Integer("cold_starts", c->cold_starts, 0, 64));
+}
 
 // Per-vehicle overrides of the preset's weights and solver.
 void ApplyOverrides(const ConfigNode& v, ModelKind model, ControllerConfig* c) {
@@ -175,38 +205,6 @@ void ApplyOverrides(const ConfigNode& v, ModelKind model, ControllerConfig* c) {
     }
   }
   if (v.Has("solver")) ApplySolver(v["solver"], c);
-}
-
-// A `solver` section (a vehicle's, or fleet.solver for every vehicle): the
-// keys it gives replace the controller's.
-void ApplySolver(const ConfigNode& s, ControllerConfig* c) {
-  c->solver.backend = Choice(s, "backend", c->solver.backend,
-                             {{"ipopt", SolverBackend::kIpopt}, {"dense_lm", SolverBackend::kDenseLm}});
-  c->solver.ipopt_linear_solver =
-      Choice(s, "ipopt_linear_solver", c->solver.ipopt_linear_solver,
-             {{"dense", IpoptLinearSolver::kDense}, {"mumps", IpoptLinearSolver::kMumps}});
-  c->solver.ipopt_mu_oracle =
-      Choice(s, "ipopt_mu_oracle", c->solver.ipopt_mu_oracle,
-             {{"probing", IpoptMuOracle::kProbing},
-              {"quality_function", IpoptMuOracle::kQualityFunction}});
-  c->solver.hessian = Choice(s, "hessian", c->solver.hessian,
-                             {{"gauss_newton", HessianMode::kGaussNewton},
-                              {"gradient_differences", HessianMode::kGradientDifferences}});
-  c->solver.time_budget_s = s.Number("time_budget_s", c->solver.time_budget_s, 1e-3, 10.0);
-  c->solver.max_iterations =
-      static_cast<int>(s.Integer("max_iterations", c->solver.max_iterations, 1, 3000));
-  c->solver.lm_max_iterations =
-      static_cast<int>(s.Integer("lm_max_iterations", c->solver.lm_max_iterations, 1, 100000));
-  c->solver.lm_relative_decrease =
-      s.Number("lm_relative_decrease", c->solver.lm_relative_decrease, 0.0, 1.0);
-  c->solver.lm_cold_relative_decrease =
-      s.Number("lm_cold_relative_decrease", c->solver.lm_cold_relative_decrease, 0.0, 1.0);
-  c->solver.lm_gradient_tolerance =
-      s.Number("lm_gradient_tolerance", c->solver.lm_gradient_tolerance, 0.0, 1e3);
-  c->solver.tolerance = s.Number("tolerance", c->solver.tolerance, 1e-12, 1.0);
-  c->solver.acceptable_tolerance =
-      s.Number("acceptable_tolerance", c->solver.acceptable_tolerance, 1e-12, 1e3);
-  c->cold_starts = static_cast<int>(s.Integer("cold_starts", c->cold_starts, 0, 64));
 }
 
 }  // namespace

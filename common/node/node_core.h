@@ -456,7 +456,7 @@ class NodeCore {
   // (global µs), or nullopt if it did not keep apart from it.
   std::optional<Eigen::Vector2d> KeptApartAt(int id, std::int64_t t_us) const {
     for (const Candidate& c : candidates_) {
-      if (c.id == id) return table_.PositionAt(id, std::min(t_us, c.hold_us), cfg_.rhc.prediction);
+      if (c.id == id) return PositionOf(c, t_us);
     }
     return std::nullopt;
   }
@@ -482,18 +482,17 @@ class NodeCore {
       // A vehicle silent for longer than T_cmd (STALE or LOST: its node may
       // have died or frozen) has come to rest: it is held where its last plan
       // put it then, not driven on along that plan, and stays an obstacle.
-      if (table_.State(id, t_s) == NeighbourState::kUnknown) return;  // (counts a LOST one)
-      const std::optional<std::int64_t> plan_us = table_.plan_time_us(id);
-      if (!plan_us) return;
-      const bool silent = t_s - *plan_us > rest_after_us_;
-      const std::int64_t hold_us = silent ? *plan_us + rest_after_us_ : kNoHold;
-      double closest = std::numeric_limits<double>::infinity();
+      table_.State(id, t_s);  // counts its LOST event, if it is one
+      const std::int64_t plan_us = *table_.plan_time_us(id);  // known: it sent a plan
+      const bool silent = t_s - plan_us > rest_after_us_;
+      Candidate c{std::numeric_limits<double>::infinity(), id,
+                  silent ? plan_us + rest_after_us_ : kNoHold};
       for (int k = 0; k <= 10; ++k) {  // the plan every tenth of the horizon
-        const auto q = table_.PositionAt(id, std::min(t_plan + k * horizon_us / 10, hold_us),
-                                         cfg_.rhc.prediction);
-        if (q) closest = std::min(closest, (*q - me).norm());
+        if (const auto q = PositionOf(c, t_plan + k * horizon_us / 10)) {
+          c.closest_m = std::min(c.closest_m, (*q - me).norm());
+        }
       }
-      if (closest <= cfg_.rhc.separation_radius_m) candidates_.push_back({closest, id, hold_us});
+      if (c.closest_m <= cfg_.rhc.separation_radius_m) candidates_.push_back(c);
     });
     std::sort(candidates_.begin(), candidates_.end());
     if (static_cast<int>(candidates_.size()) > cfg_.rhc.separation_slots) {
@@ -502,9 +501,7 @@ class NodeCore {
     ctx_.others.clear();
     for (std::size_t k = 0; k < candidates_.size(); ++k) {
       ctx_.others.push_back([this, k](double t) {
-        const Candidate& c = candidates_[k];
-        const std::int64_t t_us = std::min<std::int64_t>(std::llround(t * 1e6), c.hold_us);
-        return table_.PositionAt(c.id, t_us, cfg_.rhc.prediction)
+        return PositionOf(candidates_[k], std::llround(t * 1e6))
             .value_or(Eigen::Vector2d(1e9, 1e9));
       });
     }
@@ -653,6 +650,11 @@ class NodeCore {
   };
   static constexpr std::int64_t kNoHold = std::numeric_limits<std::int64_t>::max();
   std::vector<Candidate> candidates_;
+  // Where the separation term takes candidate c to be at t_us (global µs):
+  // along its last plan, held from hold_us on.
+  std::optional<Eigen::Vector2d> PositionOf(const Candidate& c, std::int64_t t_us) const {
+    return table_.PositionAt(c.id, std::min(t_us, c.hold_us), cfg_.rhc.prediction);
+  }
   // The governed reference's clock (Govern): τ at the last plan start, the
   // plan start, and τ's rate since.
   bool governed_ = false;
