@@ -464,10 +464,10 @@ class NodeCore {
  private:
   // Where Commands go: the plant plays a simulated vehicle's, the radio the rest.
   Party Actuator() const { return me_.simulated ? Party::Plant() : Party::Radio(); }
-  // The separation term's vehicles this step: every other vehicle whose
-  // plan is FRESH or STALE and comes within separation_radius_m of this
-  // one's position over the horizon, nearest first, at most
-  // separation_slots of them.
+  // The separation term's vehicles this step: every other vehicle heard
+  // from (FRESH, STALE or LOST) whose plan, held where it came to rest if it
+  // fell silent, comes within separation_radius_m of this one's position
+  // over the horizon, nearest first, at most separation_slots of them.
   void ChooseOthers(std::int64_t t_s, std::int64_t t_plan, const State& x) {
     const Eigen::Vector2d me(x[kPos.x], x[kPos.y]);
     const std::int64_t horizon_us = std::llround(me_.controller.horizon.horizon_s * 1e6);
