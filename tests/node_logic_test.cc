@@ -10,6 +10,7 @@
 #include "common/node/neighbours.h"
 #include "common/rhc/presets.h"
 #include "common/node/state_estimate.h"
+#include "common/sim/radio.h"
 #include "common/sim/vision.h"
 
 namespace drhc {
@@ -239,6 +240,76 @@ TEST(NodeLogicTest, StateEstimateRunsTheSentInputsThroughTheActuatorLink) {
   // The direct link applies 8 V at once: a different, faster motion.
   EXPECT_LT((*direct.At(10'100'000) - no_link).cwiseAbs().maxCoeff(), 1e-6);
   EXPECT_GT(std::abs(no_link[3] - truth[3]), 1.0);  // rad/s
+}
+
+// A radio plays nothing until its K-th Command (K = 3) and goes to neutral
+// T_cmd (0.25 s) after the last: a node that sends six Commands, falls
+// silent for 0.5 s and sends four more drives its vehicle from 0.2 s to
+// 0.76 s and from 1.2 s on. The estimate that models the radio's arming
+// and timeout follows a real RadioChannel (50 Hz frames, 5 ms latency, the
+// D/A's steps and rate limit); one that takes every Command as played does
+// not.
+TEST(NodeLogicTest, StateEstimateKnowsTheRadioArmsAtItsKthCommandAndTimesOut) {
+  const WheeledModel model;
+  RadioConfig rc;
+  rc.neutral_v = Eigen::VectorXd::Zero(2);
+  RadioChannel radio(rc);
+  constexpr double kLatencyS = 0.005;
+  const ActuatorLink naive{kLatencyS + 0.5 / rc.frame_hz, rc.rate_limit_v_per_s};
+  ActuatorLink armed = naive;
+  armed.commands_to_arm = rc.valid_commands_to_arm;
+  armed.command_timeout_s = rc.command_timeout_s;
+  StateEstimator<WheeledModel> knows(model, true, armed), takes_all(model, true, naive);
+  WheeledModel::State x = WheeledModel::State::Zero();  // at rest at the origin
+  wire::Measurement m;
+  m.capture_time_us = 0;
+  m.pose = {0.0, 0.0, 0.0};
+  for (auto* e : {&knows, &takes_all}) e->OnMeasurement(m);
+
+  std::vector<std::int64_t> sends_us;
+  for (int n = 0; n < 6; ++n) sends_us.push_back(n * 100'000);
+  for (int n = 0; n < 4; ++n) sends_us.push_back(1'000'000 + n * 100'000);
+  std::size_t next = 0;
+  std::vector<std::pair<std::int64_t, wire::Command>> pending;  // arrival (µs), Command
+  Eigen::VectorXd out = rc.neutral_v;
+  double worst_knows = 0, worst_takes_all = 0;  // m, position error at each 10 ms
+  for (std::int64_t t = 0; t <= 1'500'000; t += 1000) {
+    if (next < sends_us.size() && sends_us[next] == t) {
+      const double volts = 3.0 + static_cast<double>(next % 4);  // 3-6 V on both wheels
+      Plan p;
+      p.start_time_s = t * 1e-6;
+      p.dt_s = 0.02;
+      p.inputs = Eigen::RowVector2d(volts, volts).replicate(50, 1);
+      p.states = Eigen::MatrixXd::Zero(51, 5);
+      for (auto* e : {&knows, &takes_all}) e->OnCommanded(p, t * 1e-6, t * 1e-6);
+      wire::Command c;
+      c.vehicle = 1;
+      c.start_us = t;
+      c.dt_us = 20'000;
+      c.num_inputs = 2;
+      c.inputs.assign(100, static_cast<float>(volts));
+      pending.push_back({t + std::llround(kLatencyS * 1e6), c});
+      ++next;
+    }
+    while (!pending.empty() && pending.front().first <= t) {
+      ASSERT_TRUE(radio.OnCommand(pending.front().second, t));
+      pending.erase(pending.begin());
+    }
+    if (t % 20'000 == 0) out = radio.Frame(t);
+    if (t % 10'000 == 0) {
+      worst_knows = std::max(worst_knows, (knows.At(t)->head<2>() - x.head<2>()).norm());
+      worst_takes_all = std::max(worst_takes_all, (takes_all.At(t)->head<2>() - x.head<2>()).norm());
+    }
+    x = Rk4Step(model, x, WheeledModel::Input(out[0], out[1]), 1e-3);
+  }
+  std::printf("worst position error over 1.5 s: %.2f mm modelling the radio, %.1f mm taking "
+              "every Command as played (the truth drove %.2f m)\n",
+              worst_knows * 1e3, worst_takes_all * 1e3, x[0]);
+  EXPECT_GT(x[0], 0.3);
+  // What is left is the radio's rate limit, taken in 4 V steps at its
+  // frames, against the estimate's even ramp (2.5 mm at 0.25 s).
+  EXPECT_LT(worst_knows, 0.004);
+  EXPECT_GT(worst_takes_all, 0.05);
 }
 
 }  // namespace

@@ -361,10 +361,13 @@ NodeConfig NodeConfigOf(const Scenario& sc, int id) {
   c.rhc = sc.rhc;
   const TestbedConfig& tb = sc.testbed;
   // The radio delivers commands a latency and half a playout frame late, at
-  // its rate limit; a simulated vehicle's apply directly.
+  // its rate limit, once armed; a simulated vehicle's apply directly from
+  // the first (DirectChannel). Both go neutral T_cmd after the last.
+  c.actuator.command_timeout_s = tb.radio.channel.command_timeout_s;
   if (!me->simulated) {
-    c.actuator = {tb.radio.latency_s + 0.5 / tb.radio.channel.frame_hz,
-                  tb.radio.channel.rate_limit_v_per_s};
+    c.actuator.delay_s = tb.radio.latency_s + 0.5 / tb.radio.channel.frame_hz;
+    c.actuator.rate_limit_v_per_s = tb.radio.channel.rate_limit_v_per_s;
+    c.actuator.commands_to_arm = tb.radio.channel.valid_commands_to_arm;
   }
   // A simulated vehicle's exact state is not filtered; offset-free it still
   // has d estimated.

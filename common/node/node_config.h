@@ -152,8 +152,9 @@ struct RhcSettings {
 struct NodeConfig {
   FleetVehicle me;
   RhcSettings rhc;
-  // The radio's latency and half a playout frame, at its rate limit; none
-  // for a simulated vehicle (its inputs apply directly).
+  // The radio's latency and half a playout frame, at its rate limit, armed
+  // by its K-th Command; none for a simulated vehicle (its inputs apply
+  // directly, from the first). Both time out to neutral after T_cmd.
   ActuatorLink actuator;
   CameraFilter filter;
   std::vector<int> plan_recipients;  // the vehicles whose cost uses this node's StatePlan

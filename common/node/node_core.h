@@ -381,7 +381,7 @@ class NodeCore {
         cmd.inputs.push_back(static_cast<float>(me_.fan_maps ? fans_[i].VoltageFor(u) : u));
       }
     }
-    estimator_.OnCommanded(r.plan, std::max(out.sent_us, t_plan) * 1e-6);
+    estimator_.OnCommanded(r.plan, std::max(out.sent_us, t_plan) * 1e-6, out.sent_us * 1e-6);
     wire::StatePlan& sp = out.plan;
     sp.vehicle = static_cast<std::uint16_t>(me_.id);
     sp.state_time_us = t_plan;

@@ -137,11 +137,18 @@ concept TakesInputOffset = requires(Model m, typename Model::Input d) {
 
 // What lies between a sent command and the vehicle's motors, as the
 // estimator models it: the link's delay (radio latency plus half a playout
-// frame, since each frame holds its sample) and the per-channel rate limit.
-// The default is a direct link (a simulated vehicle).
+// frame, since each frame holds its sample) and the per-channel rate limit;
+// and the radio's fail-safe (common/sim/radio.h): it plays nothing until the
+// K-th Command since it last went neutral for want of them
+// (valid_commands_to_arm), and goes to neutral, taken as zero input as in
+// every scenario, T_cmd after the last one it received (command_timeout_s).
+// The default is a direct link that plays the first Command and never times
+// out; a simulated vehicle's direct channel keeps the radio's T_cmd.
 struct ActuatorLink {
   double delay_s = 0.0;
   double rate_limit_v_per_s = std::numeric_limits<double>::infinity();
+  int commands_to_arm = 1;  // K
+  double command_timeout_s = std::numeric_limits<double>::infinity();  // T_cmd
 };
 
 template <class Model>
@@ -160,7 +167,8 @@ class StateEstimator {
         link_(link),
         filter_(filter),
         disturbance_(filter.enabled && filter.input_disturbance && TakesInputOffset<Model>),
-        delay_us_(static_cast<std::int64_t>(std::llround(link.delay_s * 1e6))) {}
+        delay_us_(static_cast<std::int64_t>(std::llround(link.delay_s * 1e6))),
+        commands_to_arm_(std::max(link.commands_to_arm, 1)) {}
 
   // A camera measurement. Filtered: the estimate at the previous capture is
   // predicted to this one (the model, the commands as the link delivered
@@ -211,8 +219,24 @@ class StateEstimator {
   }
   // A plan whose inputs apply from effective_s (global s) on: on the fly,
   // when it was sent (the previous plan until then); retarded, at its start.
-  void OnCommanded(const Plan& plan, double effective_s) {
-    commanded_.push_back({effective_s, std::llround(plan.start_time_s * 1e6), plan});
+  // sent_s (global s; effective_s if absent): when it left, from which the
+  // radio's T_cmd runs. Without a word from the vehicle (a truth, a report)
+  // the radio is taken to receive every Command: it arms when the K-th
+  // since the start, or since a silence longer than T_cmd (it went neutral
+  // and disarmed), is sent, and plays none of them before.
+  void OnCommanded(const Plan& plan, double effective_s, std::optional<double> sent_s = {}) {
+    const double sent = sent_s.value_or(effective_s);
+    if (last_sent_s_ && sent - *last_sent_s_ > link_.command_timeout_s) sent_since_neutral_ = 0;
+    last_sent_s_ = sent;
+    Sent s{effective_s, std::llround(plan.start_time_s * 1e6), plan};
+    s.sent_s = sent;
+    if (++sent_since_neutral_ > commands_to_arm_) s.armed_from_s = commanded_.back().armed_from_s;
+    commanded_.push_back(std::move(s));
+    if (sent_since_neutral_ == commands_to_arm_) {  // this one arms the radio
+      for (int k = 0; k < commands_to_arm_ && k < static_cast<int>(commanded_.size()); ++k) {
+        commanded_.rbegin()[k].armed_from_s = sent;
+      }
+    }
     while (commanded_.size() > 64) commanded_.pop_front();
   }
   // Whether the Command that starts at start_us (global µs) is one a truth
@@ -265,7 +289,7 @@ class StateEstimator {
   void SetLatest(std::int64_t time_us, const State& x) {
     constexpr std::int64_t kSettleUs = 200'000;
     std::int64_t t = time_us - kSettleUs;
-    Input u = Commanded(t - delay_us_);
+    Input u = Commanded(t - delay_us_).value_or(Input::Zero());
     for (; t < time_us; t += kStepUs) u = LinkStep(u, t);
     latest_ = Latest{time_us, x, u};
   }
@@ -390,6 +414,7 @@ class StateEstimator {
         match->not_played = false;
         match->from_s = changed_s;
       }
+      match->armed_from_s = std::min(match->armed_from_s, changed_s);  // the radio had armed
       match->until_s = std::numeric_limits<double>::infinity();
     } else {
       match = std::find_if(commanded_.rbegin(), commanded_.rend(), [&](const Sent& s) {
@@ -407,23 +432,31 @@ class StateEstimator {
       }
     }
   }
-  // The newest plan in force at t_us (global µs), at t_us; zero (the
-  // direct channel's neutral) before any.
-  Input Commanded(std::int64_t t_us) const {
+  // The newest plan in force at t_us (global µs), at t_us; neutral
+  // (nullopt) before any, before the radio armed, T_cmd after the last
+  // Command sent by then, and where a truth or report showed it.
+  std::optional<Input> Commanded(std::int64_t t_us) const {
     const double t_s = t_us * 1e-6;
+    const auto last_sent = std::find_if(commanded_.rbegin(), commanded_.rend(),
+                                        [&](const Sent& s) { return s.sent_s <= t_s; });
+    if (last_sent != commanded_.rend() && t_s - last_sent->sent_s > link_.command_timeout_s) {
+      return std::nullopt;
+    }
     for (auto it = commanded_.rbegin(); it != commanded_.rend(); ++it) {
       if (it->from_s <= t_s && !it->not_played) {
-        return t_s < it->until_s ? Input(it->plan.InputAt(t_s)) : Input::Zero();
+        if (t_s < it->armed_from_s || t_s >= it->until_s) return std::nullopt;
+        return Input(it->plan.InputAt(t_s));
       }
     }
-    return Input::Zero();
+    return std::nullopt;
   }
   // The actuator output at t_us, one step after it was u: towards the
   // delayed command by at most the rate limit.
   Input LinkStep(const Input& u, std::int64_t t_us) const {
     const double max_step = link_.rate_limit_v_per_s * kStepUs * 1e-6;
-    const Input target = Commanded(t_us - delay_us_);
-    return u + (target - u).cwiseMax(-max_step).cwiseMin(max_step);
+    const std::optional<Input> target = Commanded(t_us - delay_us_);
+    if (!target) return Input::Zero();  // neutral bypasses the rate limit
+    return u + (*target - u).cwiseMax(-max_step).cwiseMin(max_step);
   }
 
   static constexpr std::int64_t kStepUs = 1000;  // prediction step
@@ -449,11 +482,18 @@ class StateEstimator {
     bool not_played = false;
     // Neutral from here on (global s): a truth or radio report showed it end.
     double until_s = std::numeric_limits<double>::infinity();
+    double sent_s = 0.0;  // when it left (global s)
+    // When the radio armed for it (global s): the K-th Command's send since
+    // it was last neutral for want of them; never, until that is sent.
+    double armed_from_s = std::numeric_limits<double>::infinity();
   };
   std::deque<Sent> commanded_;
   int plans_not_played_ = 0;
   std::optional<std::int64_t> last_report_us_;  // OnPlayedReport's last, global µs
   std::optional<std::int64_t> shown_playing_us_;  // the newest start shown playing
+  int commands_to_arm_;                // K
+  int sent_since_neutral_ = 0;         // Commands sent since the radio last disarmed
+  std::optional<double> last_sent_s_;  // the last Command's send time (global s)
 };
 
 using WheeledStateEstimator = StateEstimator<WheeledModel>;
