@@ -225,10 +225,10 @@ MODES = [
     # Constant velocity runs a neighbour circling at 1 rad/s along its
     # tangent for the whole 1 s horizon (0.37 m off at t + T), and the
     # wheeled followers' K = 10 on the terminal term pulls towards that
-    # point: 6.5, 7.3, 7.4 cm (shared plans: 1.96, 0.38, 0.41 cm).
+    # point: 4.6, 8.0, 7.6 cm (shared plans: 1.28, 1.66, 1.33 cm).
     ("wheeled_formation_3_camera", "fleet.rhc.prediction=constant_velocity",
      [("formation_error_final_m", "<=", 0.10)]),
-    # (88) as written: 0.92, 0.95, 0.39 cm for seeds 1-3 (the approximation it
+    # (88) as written: 1.39, 0.89, 1.05 cm for seeds 1-3 (the approximation it
     # replaced, σ before arrival and the window cut at t + T: 3.7-4.8 cm).
     ("wheeled_formation_3_camera", "fleet.rhc.prediction=sigma_shift",
      [("formation_error_final_m", "<=", 0.03)]),
