@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -599,6 +600,26 @@ TEST(ScenarioTest, AClockStepIsClockMastersAndNeedsANonzeroStep) {
   expect("[{at_s: 4, step_clock: clock_master, by_s: 7200}]", {"by_s", "7200"});
   expect("[{at_s: 4, step_clock: clock_master, kill: node_2, by_s: 1}]",
          {"exactly one", "step_clock"});
+}
+
+// A node's estimator models what lies between its Commands and its motors
+// (common/node/state_estimate.h): through the radio, its latency and half a
+// frame, its rate limit, its K and its T_cmd; a simulated vehicle's direct
+// channel plays from the first Command, at once, with the same T_cmd.
+TEST(ScenarioTest, ANodeModelsItsRadioAndASimulatedVehicleItsDirectChannel) {
+  const Scenario sc =
+      LoadScenario(DRHC_SCENARIO_DIR "/wheeled_formation_3_mixed_a.yaml",
+                   {"radio_bridge.valid_commands_to_arm=5", "radio_bridge.command_timeout_s=0.3"});
+  const ActuatorLink camera = NodeConfigOf(sc, 1).actuator;  // the leader, through the radio
+  EXPECT_EQ(camera.commands_to_arm, 5);
+  EXPECT_DOUBLE_EQ(camera.command_timeout_s, 0.3);
+  EXPECT_DOUBLE_EQ(camera.delay_s, 0.005 + 0.5 / 50.0);
+  EXPECT_DOUBLE_EQ(camera.rate_limit_v_per_s, 200.0);
+  const ActuatorLink simulated = NodeConfigOf(sc, 2).actuator;
+  EXPECT_EQ(simulated.commands_to_arm, 1);
+  EXPECT_DOUBLE_EQ(simulated.command_timeout_s, 0.3);
+  EXPECT_DOUBLE_EQ(simulated.delay_s, 0.0);
+  EXPECT_TRUE(std::isinf(simulated.rate_limit_v_per_s));
 }
 
 TEST(ScenarioTest, NeighbourhoodModeGivesEachNodeItsNeighboursAndRefusesWhatItLacks) {
