@@ -393,7 +393,6 @@ NodeConfig NodeConfigOf(const Scenario& sc, int id) {
     }
     if (uses) c.plan_recipients.push_back(v.id);
   }
-  c.silent_rest_after_s = tb.radio.channel.command_timeout_s;
   c.to_viewer = tb.viewer.on();
   c.sensor_delay_bound_s = me->simulated ? 0.0 : tb.vision.camera.delay_max_s;
   if (sc.mode == FleetMode::kNeighbourhood) {

@@ -154,18 +154,16 @@ struct NodeConfig {
   RhcSettings rhc;
   // The radio's latency and half a playout frame, at its rate limit, armed
   // by its K-th Command; none for a simulated vehicle (its inputs apply
-  // directly, from the first). Both time out to neutral after T_cmd.
+  // directly, from the first). Both time out to neutral after T_cmd. T_cmd
+  // is one for every channel, so it is also how long after its last Command
+  // another vehicle whose node fell silent comes to rest: the separation
+  // term holds such a vehicle where its last plan put it then.
   ActuatorLink actuator;
   CameraFilter filter;
   std::vector<int> plan_recipients;  // the vehicles whose cost uses this node's StatePlan
   // separation_in_fleet_order: the vehicles listed before this one (the
   // only ones it keeps apart from).
   std::vector<int> separation_ahead;
-  // How long after its last Command a vehicle whose node fell silent comes
-  // to rest: the radio's T_cmd, which a simulated vehicle's direct channel
-  // keeps too (s). The separation term holds such a vehicle where its last
-  // plan put it then.
-  double silent_rest_after_s = 0.25;
   // The edges other vehicles have to this one (their id and r_ij): what a
   // leader's governor measures.
   std::vector<FormationEdge> followers;

@@ -22,6 +22,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -129,7 +130,9 @@ class NodeCore {
         max_age_us_(std::llround(cfg_.rhc.max_measurement_age_s * 1e6)),
         period_us_(std::llround(me_.controller.period_s * 1e6)),
         lead_us_(std::llround(cfg_.rhc.command_lead_s * 1e6)),
-        rest_after_us_(std::llround(cfg_.silent_rest_after_s * 1e6)),
+        rest_after_us_(std::isfinite(cfg_.actuator.command_timeout_s)
+                           ? std::llround(cfg_.actuator.command_timeout_s * 1e6)
+                           : kNoHold),
         table_(me_.controller.period_s),
         controller_(NominalModel<Model>(me_), me_.controller),
         estimator_(NominalModel<Model>(me_), cfg_.rhc.delay_compensation, cfg_.actuator,
@@ -625,7 +628,9 @@ class NodeCore {
   const FleetVehicle& me_;
   std::int64_t max_age_us_, period_us_;
   std::int64_t lead_us_;  // rhc.command_lead_s, µs
-  std::int64_t rest_after_us_;  // NodeConfig::silent_rest_after_s, µs
+  // T_cmd (cfg_.actuator.command_timeout_s), µs; kNoHold: no timeout, so a
+  // silent vehicle is never taken to have come to rest.
+  std::int64_t rest_after_us_;
   // actuator_model: fan_maps: [main, tail] by the input order, nominal maps.
   std::array<Actuators::Fan, 2> fans_{Actuators::MainFan(), Actuators::TailFan()};
   NeighbourTable table_;
