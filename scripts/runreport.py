@@ -103,6 +103,18 @@ class Run:
         ts = next(iter(self.truth.values()))[0] if self.truth else np.array([])
         return ts[(ts >= 0) & (ts <= self.duration + 1e-9)]
 
+    def plane_ids(self):
+        """The vehicles in the plane: an angle-only vehicle's, a rig motor's or
+        a bench fan's "position" is no place (see _load_truth)."""
+        return sorted(v for v in self.truth if self.models[v] not in NOT_IN_PLANE)
+
+    def pair_distances(self, t):
+        """{(a, b): distance at each of the times t} for every pair a < b of
+        vehicles in the plane, from ground truth."""
+        ids = self.plane_ids()
+        return {(a, b): np.linalg.norm(self.position_at(a, t) - self.position_at(b, t), axis=1)
+                for k, a in enumerate(ids) for b in ids[k + 1:]}
+
     def edge_series(self):
         """{(i, j, r): (t, distance)} over the experiment, from ground truth."""
         t = self.experiment_times()
@@ -177,13 +189,9 @@ def compute_metrics(run):
     if run.obstacles and len(t):
         clearance = min(float(np.min(np.linalg.norm(run.position_at(v, t) - c, axis=1) - rad))
                         for v in run.truth for c, rad in run.obstacles)
-    # Separation is between vehicles in the plane: an angle-only vehicle's,
-    # a rig motor's or a bench fan's "position" is no place (see _load_truth).
-    ids = sorted(v for v in run.truth if run.models[v] not in NOT_IN_PLANE)
-    separation = None
-    if len(ids) > 1 and len(t):
-        separation = min(float(np.min(np.linalg.norm(run.position_at(a, t) - run.position_at(b, t), axis=1)))
-                         for k, a in enumerate(ids) for b in ids[k + 1:])
+    # Separation is between vehicles in the plane (Run.plane_ids).
+    pairs = run.pair_distances(t) if len(t) else {}
+    separation = min(float(np.min(d)) for d in pairs.values()) if pairs else None
     rows = [r for rs in run.nodes.values() for r in rs]
     solve = [float(r["solve_ms"]) for r in rows]
     ages = [float(r["measurement_age_ms"]) for r in rows if r["measurement_age_ms"] != ""]
