@@ -20,6 +20,7 @@ struct VirtualLink {
   double offset_us = 0.5e6;
   double skew_ppm = 200.0;
   double jitter_us = 15e3;  // per direction
+  bool one_sided = false;   // the jitter on the requests only (as the fault layer's)
   double loss = 0.2;
   double master_step_us = 0.0;  // added to the master clock from step_at_us on
   double step_at_us = 1e18;
@@ -31,7 +32,8 @@ struct VirtualLink {
   std::optional<SyncSample> Exchange(double t) {
     std::uniform_real_distribution<double> U(0.0, 1.0);
     if (U(rng) < loss || U(rng) < loss) return std::nullopt;
-    const double up = jitter_us * U(rng), down = jitter_us * U(rng), turn = 50.0;
+    const double up = jitter_us * U(rng), turn = 50.0;
+    const double down = one_sided ? 30.0 : jitter_us * U(rng);
     SyncSample s;
     s.t1_us = std::llround(Local(t));
     s.t2_us = std::llround(Master(t + up));
@@ -56,6 +58,8 @@ TEST(ClockTest, ConvergesUnderOffsetSkewJitterAndLoss) {
     if (t >= 10e6) {
       ASSERT_EQ(est.Status(std::llround(link.Local(t))), SyncStatus::kSynced) << t;
       errors.push_back(std::abs(Error(est, link, t)));
+      // The bound is a bound: the truth is never outside it.
+      ASSERT_LE(errors.back(), est.ErrorBound(std::llround(link.Local(t)))) << t;
     }
   }
   std::sort(errors.begin(), errors.end());
@@ -64,6 +68,42 @@ TEST(ClockTest, ConvergesUnderOffsetSkewJitterAndLoss) {
   EXPECT_LE(errors[errors.size() * 99 / 100], 1000.0) << "p99 |error| µs";
   // The estimated drift of global against local time is −skew/(1 + skew).
   EXPECT_NEAR(est.drift_ppm(), -200.0 / (1 + 200e-6), 5.0);
+}
+
+// Delays on one side only bias every sample's offset by half its delay, the
+// same way: a fit to the samples' middles is off by that bias and its spread
+// says nothing of it. The interval estimate takes no side: the truth stays
+// inside the bound, and sync is kept, for every seed.
+TEST(ClockTest, TheBoundHoldsWhenOnlyTheRequestsAreDelayed) {
+  std::vector<double> errors;
+  double worst_ratio = 0.0, last_unsynced_s = 0.0;
+  for (int seed = 1; seed <= 10; ++seed) {
+    VirtualLink link;  // +0.5 s, +200 ppm, 20 % loss
+    link.rng.seed(seed);
+    link.one_sided = true;
+    link.jitter_us = 30e3;  // requests U(0, 30 ms), replies 30 µs
+    GlobalTime gt;
+    for (double t = 0; t < 50e6; t += 100e3) {
+      if (auto s = link.Exchange(t)) gt.AddSample(*s);
+      const std::int64_t local = std::llround(link.Local(t));
+      const auto g = gt.Synced(local);
+      if (!g) {
+        last_unsynced_s = std::max(last_unsynced_s, t * 1e-6);
+        continue;
+      }
+      const double error = std::abs(static_cast<double>(*g) - link.Master(t));
+      errors.push_back(error);
+      worst_ratio = std::max(worst_ratio, error / gt.estimator().ErrorBound(local));
+    }
+    EXPECT_EQ(gt.health().losses, 0) << "seed " << seed << ": " << gt.health().last_loss;
+  }
+  std::sort(errors.begin(), errors.end());
+  std::printf("|error| p50 %.0f p99 %.0f max %.0f µs, at most %.2f of the bound, synced from %.1f s\n",
+              errors[errors.size() / 2], errors[errors.size() * 99 / 100], errors.back(),
+              worst_ratio, last_unsynced_s);
+  EXPECT_LE(worst_ratio, 1.0);
+  EXPECT_LE(last_unsynced_s, 10.0);
+  EXPECT_LE(errors[errors.size() * 99 / 100], 1200.0);
 }
 
 TEST(ClockTest, DetectsAMasterStepAndResyncsWithinFiveSamples) {
@@ -110,8 +150,12 @@ TEST(ClockTest, GoesUnsyncedWhenHoldoverExceedsItsBound) {
   }
   ASSERT_GT(unsynced_at, 0);
   EXPECT_GT(est.ErrorBound(local(unsynced_at)), 2000.0);
-  // The bound grows at the assumed 10 ppm: (2 ms − bound at loss) / 10 ppm.
-  EXPECT_NEAR((unsynced_at - t) / 1e6, (2000.0 - bound_at_loss) / 10.0, 2.0);
+  // The bound grows at the assumed 10 ppm plus half the range of drifts the
+  // samples admit (the lines through the samples fan out as time goes on).
+  const double ppm = 10.0 + est.drift_halfwidth_ppm();
+  std::printf("bound at loss %.0f µs, drift ±%.2f ppm, unsynced after %.0f s\n", bound_at_loss,
+              est.drift_halfwidth_ppm(), (unsynced_at - t) / 1e6);
+  EXPECT_NEAR((unsynced_at - t) / 1e6, (2000.0 - bound_at_loss) / ppm, 2.0);
 }
 
 // A restarted clock_master (its time starts again 11 s back): the process

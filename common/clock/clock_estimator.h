@@ -2,22 +2,31 @@
 // exchanges: T1 local send, T2 master receive, T3 master send, T4 local receive,
 //   offset θ = ((T2 − T1) + (T3 − T4)) / 2   (global − local, at (T1 + T4)/2)
 //   delay  δ = (T4 − T1) − (T3 − T2)
-// The true offset lies within θ ± δ/2 whatever the path asymmetry, so a sample
-// is as good as its delay is small. The estimator keeps a window of samples,
-// fits offset + drift (a line in local time) to the lowest-delay ones, drops
-// samples whose interval contradicts the fit, and takes three contradicting
-// samples in a row as a master clock step: it then starts over from them.
+// Whatever the path asymmetry, the true offset lies in [T3 − T4, T2 − T1]
+// = θ ± δ/2: the request cannot arrive before it was sent, nor the reply
+// before it left. The estimator keeps a window of samples and the set of
+// lines offset(t) = a + b (t − t_ref), |b| ≤ max_drift_ppm, that pass
+// through every sample's interval (a convex polygon in (a, b)). At a local
+// time t the offset can be anything over that set: the estimate is the middle
+// of that range and the error bound its half-width, plus an assumed drift
+// error × time since the last sample. The bound holds for symmetric and
+// one-sided delays alike: no delay distribution is assumed, only that delays
+// are not negative and the drift changes little over the window.
 //
-// Status: SYNCED once the fit has enough samples and while the error bound
-// (3 standard errors of the fit + assumed drift error × time since the last
-// sample) stays under
-// the configured limit; UNSYNCED otherwise (holdover ran out, or never synced).
-// All times are µs; local time is passed in, never read here.
+// A sample whose interval misses the range by more than a margin contradicts
+// the estimate and is dropped; three in a row are a master clock step, and
+// the estimator starts over from them.
+//
+// Status: SYNCED once min_samples were taken and while the error bound stays
+// under the configured limit; UNSYNCED otherwise (holdover ran out, or never
+// synced). All times are µs; local time is passed in, never read here.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <deque>
 #include <optional>
+#include <vector>
 
 namespace drhc {
 
@@ -30,12 +39,17 @@ struct SyncSample {
 
 struct ClockEstimatorConfig {
   double window_s = 120.0;               // samples older than this are forgotten
-  int min_samples = 4;                   // before the first fit
-  double best_fraction = 0.3;            // of the window, by delay, used in the fit
-  double consistency_margin_us = 500.0;  // slack on a sample's ±δ/2 interval
+  int min_samples = 4;                   // before the first estimate
+  double max_drift_ppm = 500.0;          // |drift| of global against local time, at most
+  double drift_change_ppm = 1.0;         // how far the drift may wander across the window
+  double consistency_margin_us = 500.0;  // slack before a sample contradicts the estimate
   int step_samples = 3;                  // contradicting samples in a row = master step
   double holdover_drift_ppm = 10.0;      // assumed drift error once samples stop
   double max_error_us = 2000.0;          // UNSYNCED above this error bound
+  // A process takes sync only once the bound would stay under max_error_us
+  // this long with no new sample (GlobalTime), so a wide fan of drifts early
+  // on does not take sync and lose it again.
+  double take_hold_s = 5.0;
 };
 
 enum class SyncStatus { kUnsynced, kSynced };
@@ -45,31 +59,40 @@ class ClockEstimator {
   explicit ClockEstimator(ClockEstimatorConfig cfg = {});
 
   // Adds an exchange. Returns false if it was dropped (negative delay, or it
-  // contradicts the current fit without being part of a step).
+  // contradicts the current estimate without being part of a step).
   bool AddSample(const SyncSample& s);
 
-  // Global time for a local time (µs), from the current fit; nullopt before
-  // the first fit.
+  // Global time for a local time (µs); nullopt before the first estimate.
   std::optional<std::int64_t> ToGlobal(std::int64_t local_us) const;
   SyncStatus Status(std::int64_t local_us) const;
-  // Bound on |estimate − truth| at local_us (µs); infinite before a fit.
+  // Bound on |estimate − truth| at local_us (µs); infinite before an estimate.
   double ErrorBound(std::int64_t local_us) const;
-  double drift_ppm() const { return drift_ * 1e6; }
+  // The middle and the half-width of the drifts the samples admit (ppm).
+  double drift_ppm() const;
+  double drift_halfwidth_ppm() const;
   int steps_detected() const { return steps_; }
   int samples() const { return static_cast<int>(window_.size()); }
-  // Local mid-time of the last sample taken into the fit (µs).
+  // Local mid-time of the last sample taken into the estimate (µs).
   std::int64_t last_sample_local_us() const { return static_cast<std::int64_t>(last_sample_us_); }
 
  private:
-  void Refit();
-  double Predict(double local_us) const { return offset_ + drift_ * (local_us - ref_us_); }
+  // A line offset(t) = base_ + a + b·1e-6·(t − ref_us_): a in µs, b in ppm.
+  struct Line {
+    double a, b;
+  };
+  // The lowest and highest offset − base_ over the feasible lines at t.
+  struct Range {
+    double lo, hi;
+  };
+  void Rebuild();
+  Range RangeAt(double local_us) const;
 
   ClockEstimatorConfig cfg_;
   std::deque<SyncSample> window_;
   std::deque<SyncSample> contradicting_;
   bool fitted_ = false;
-  double ref_us_ = 0.0, offset_ = 0.0, drift_ = 0.0;  // offset(t) = offset_ + drift_ (t − ref)
-  double fit_error_us_ = 0.0;                         // standard error of the fitted offset
+  double ref_us_ = 0.0, base_us_ = 0.0;  // the newest sample's local time and offset
+  std::vector<Line> polygon_;            // the feasible set's vertices, in order
   double last_sample_us_ = 0.0;
   int steps_ = 0;
 };

@@ -9,7 +9,8 @@ namespace drhc {
 GlobalTime::GlobalTime(ClockEstimatorConfig cfg, std::optional<double> max_step_us)
     : estimator_(cfg),
       max_error_us_(cfg.max_error_us),
-      max_step_us_(max_step_us.value_or(cfg.max_error_us)) {}
+      max_step_us_(max_step_us.value_or(cfg.max_error_us)),
+      take_hold_s_(cfg.take_hold_s) {}
 
 void GlobalTime::AddSample(const SyncSample& s) {
   const int steps = estimator_.steps_detected();
@@ -36,8 +37,12 @@ std::optional<std::int64_t> GlobalTime::Synced(std::int64_t local_us) {
   // Hysteresis: sync is taken once the error bound is under half its limit
   // and kept while it stays under the limit, so a bound hovering at the
   // limit (few samples over a jittery link) does not flap in and out.
-  const bool in_bound = estimator_.Status(local_us) == SyncStatus::kSynced &&
-                        (health_.synced || estimator_.ErrorBound(local_us) <= 0.5 * max_error_us_);
+  const bool in_bound =
+      estimator_.Status(local_us) == SyncStatus::kSynced &&
+      (health_.synced ||
+       (estimator_.ErrorBound(local_us) <= 0.5 * max_error_us_ &&
+        estimator_.ErrorBound(local_us + static_cast<std::int64_t>(take_hold_s_ * 1e6)) <=
+            max_error_us_));
   if (!in_bound) {
     if (health_.synced) {
       std::ostringstream why;

@@ -56,7 +56,7 @@ class GlobalTime {
   void Lose(std::int64_t local_us, std::string why);
 
   ClockEstimator estimator_;
-  double max_error_us_, max_step_us_;
+  double max_error_us_, max_step_us_, take_hold_s_;
   MonotonicGlobalClock monotonic_;
   std::optional<std::int64_t> offset_us_;  // global − local at the last synced read
   SyncHealth health_;
