@@ -74,23 +74,26 @@ TEST(ClockTest, ConvergesUnderOffsetSkewJitterAndLoss) {
 // same way: a fit to the samples' middles is off by that bias and its spread
 // says nothing of it. The interval estimate takes no side: the truth stays
 // inside the bound, and sync is kept, for every seed.
+// Requests go as SyncedClock sends them: at 50 Hz until synced, then 10 Hz.
 TEST(ClockTest, TheBoundHoldsWhenOnlyTheRequestsAreDelayed) {
-  std::vector<double> errors;
-  double worst_ratio = 0.0, last_unsynced_s = 0.0;
+  std::vector<double> errors, first_sync_s;
+  double worst_ratio = 0.0;
   for (int seed = 1; seed <= 10; ++seed) {
     VirtualLink link;  // +0.5 s, +200 ppm, 20 % loss
     link.rng.seed(seed);
     link.one_sided = true;
     link.jitter_us = 30e3;  // requests U(0, 30 ms), replies 30 µs
     GlobalTime gt;
-    for (double t = 0; t < 50e6; t += 100e3) {
-      if (auto s = link.Exchange(t)) gt.AddSample(*s);
+    int tick = 0;
+    for (double t = 0; t < 50e6; t += 20e3) {
+      const bool synced = gt.health().synced;
+      if (!synced || ++tick % 5 == 0) {
+        if (auto s = link.Exchange(t)) gt.AddSample(*s);
+      }
       const std::int64_t local = std::llround(link.Local(t));
       const auto g = gt.Synced(local);
-      if (!g) {
-        last_unsynced_s = std::max(last_unsynced_s, t * 1e-6);
-        continue;
-      }
+      if (!g) continue;
+      if (!synced) first_sync_s.push_back(t * 1e-6);
       const double error = std::abs(static_cast<double>(*g) - link.Master(t));
       errors.push_back(error);
       worst_ratio = std::max(worst_ratio, error / gt.estimator().ErrorBound(local));
@@ -98,11 +101,15 @@ TEST(ClockTest, TheBoundHoldsWhenOnlyTheRequestsAreDelayed) {
     EXPECT_EQ(gt.health().losses, 0) << "seed " << seed << ": " << gt.health().last_loss;
   }
   std::sort(errors.begin(), errors.end());
-  std::printf("|error| p50 %.0f p99 %.0f max %.0f µs, at most %.2f of the bound, synced from %.1f s\n",
-              errors[errors.size() / 2], errors[errors.size() * 99 / 100], errors.back(),
-              worst_ratio, last_unsynced_s);
+  std::sort(first_sync_s.begin(), first_sync_s.end());
+  ASSERT_EQ(first_sync_s.size(), 10u);  // each seed synced once and never lost it
+  std::printf(
+      "|error| p50 %.0f p99 %.0f max %.0f µs, at most %.2f of the bound, first synced at "
+      "%.1f s median, %.1f s at the latest\n",
+      errors[errors.size() / 2], errors[errors.size() * 99 / 100], errors.back(), worst_ratio,
+      first_sync_s[5], first_sync_s.back());
   EXPECT_LE(worst_ratio, 1.0);
-  EXPECT_LE(last_unsynced_s, 10.0);
+  EXPECT_LE(first_sync_s.back(), 6.0);
   EXPECT_LE(errors[errors.size() * 99 / 100], 1200.0);
 }
 

@@ -12,8 +12,9 @@
 namespace drhc {
 
 // The t1 of the last kSize requests sent; a reply's t1 matches one of them
-// at most once. 16 requests at the nodes' 10 Hz is 1.6 s, far longer than
-// any reply takes on a LAN.
+// at most once. 16 requests at the nodes' 10 Hz is 1.6 s, and 0.32 s at the
+// 50 Hz of acquisition (synced_clock.h), far longer than any reply takes on
+// a LAN or through the fault layer's jitter.
 class OutstandingSyncRequests {
  public:
   static constexpr int kSize = 16;

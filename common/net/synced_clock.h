@@ -29,8 +29,16 @@ class SyncedClock {
   SyncedClock(EventLoop* loop, UdpEndpoint* ep, udp::endpoint master, double rate_hz = 10.0,
               std::uint16_t master_sender = wire::kClockMasterSender)
       : ep_(ep), master_(master), master_sender_(master_sender) {
-    loop->Every(std::chrono::microseconds(static_cast<std::int64_t>(1e6 / rate_hz)), [this] {
+    // Until synced, requests go out kAcquireFactor times faster: the
+    // estimate needs a few low-delay exchanges near its present, and over a
+    // jittery link those are rare (requests jittered by 0-30 ms, 20 % loss:
+    // first sync by 3.8 s in ten seeds instead of 8.6 s at 10 Hz,
+    // ClockTest.TheBoundHoldsWhenOnlyTheRequestsAreDelayed).
+    const auto period = std::chrono::microseconds(
+        static_cast<std::int64_t>(1e6 / (rate_hz * kAcquireFactor)));
+    loop->Every(period, [this] {
       if (serve_offset_us_) return;  // the source asks nobody
+      if (time_.health().synced && ++ticks_ % kAcquireFactor != 0) return;
       const std::int64_t now = MonotonicNowUs();
       requests_.Sent(now);
       ep_->Send(wire::TimeSyncRequest{now}, GlobalNow().value_or(0), master_);
@@ -92,6 +100,8 @@ class SyncedClock {
   std::optional<std::int64_t> serve_offset_us_;  // set: this process is the time source
   SyncHealth source_health_;                      // the source's: always synced
   std::int64_t answered_ = 0;
+  static constexpr int kAcquireFactor = 5;
+  int ticks_ = 0;
   GlobalTime time_;
   OutstandingSyncRequests requests_;
   std::int64_t rejected_replies_ = 0;
