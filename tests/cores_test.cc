@@ -331,6 +331,24 @@ TEST(CoresTest, APlantReceiverHoldsNeutralWhenRadioFramesStop) {
   EXPECT_NE(log.str().find(",2,2,1,0\n"), std::string::npos);
 }
 
+// The FM link keeps its frames in order; the emulation's datagrams may not
+// (the fault layer's jitter). A frame that arrives after a newer one is
+// dropped and counted, so the vehicle never goes back to an older voltage.
+TEST(CoresTest, APlantReceiverDropsARadioFrameOvertakenByANewerOne) {
+  const Scenario sc = Load("testbed_wheeled");
+  PlantCore plant(sc.testbed, nullptr);
+  Outbox out;
+  plant.OnMessage(Arrival{wire::Actuation{1, 20'000, {2.0, 2.0}}, 20'000, 21'000, 0});
+  plant.OnMessage(Arrival{wire::Actuation{1, 0, {5.0, 5.0}}, 0, 21'500, 0});  // overtaken
+  plant.Step(22'000, &out);
+  EXPECT_EQ(plant.plant().vehicle(0).u, Eigen::Vector2d(2.0, 2.0));
+  EXPECT_EQ(plant.frames_out_of_order(), 1);
+  plant.OnMessage(Arrival{wire::Actuation{1, 40'000, {3.0, 3.0}}, 40'000, 41'000, 0});
+  plant.Step(42'000, &out);
+  EXPECT_EQ(plant.plant().vehicle(0).u, Eigen::Vector2d(3.0, 3.0));
+  EXPECT_EQ(plant.frames_out_of_order(), 1);
+}
+
 TEST(CoresTest, RadioTakesAVehiclesCommandsOnlyFromThatVehiclesNode) {
   const Scenario sc = Load("testbed_wheeled");
   RadioCore radio(sc.testbed, nullptr, nullptr);

@@ -683,12 +683,10 @@ def test_link_faults(tmp):
             fail(f"seed {seed}: neutral inputs with Commands resent, first at {neutral[0]}")
     # As processes: the fault layer on every process's sends; receivers reject
     # the corrupted (CRC or tag) and duplicated (replay) copies. The clock
-    # link keeps its loss, duplicates and corruption but not the jitter: with
-    # 0-30 ms on the sync requests the estimate's error bound hovers at its
-    # 2 ms limit for seconds and processes (rightly) wait unsynced
-    # (docs/faults.md).
+    # link has the whole mix too: with 0-30 ms on the sync requests only,
+    # every process syncs within a few seconds and keeps it (docs/faults.md).
     rc, m = run(["wheeled_formation_3", "--duration", "12", "--port-base", "auto", "--set",
-                 LINK_FAULTS[:-1] + ", clock: {jitter_s: 0}}", "--set", "rhc.repeat_sends=true",
+                 LINK_FAULTS, "--set", "rhc.repeat_sends=true",
                  "--set", "rhc.command_lead_s=0.02"]
                 + DENSE_SET, tmp / "processes", timeout=120)
     if rc != 0 or m is None or any(m["exit_codes"].values()):
@@ -706,10 +704,13 @@ def test_link_faults(tmp):
         fail(f"process run: fault layer counts {sent}")
     if rejected.get("replay", 0) == 0 or (sent["corrupted"] and not (rejected.get("bad_crc", 0) + rejected.get("bad_tag", 0))):
         fail(f"process run: receivers rejected {rejected} for {sent}")
-    if m["steps"] < 3 * 10 * 9:
+    # Nodes step from when they have sync (about 2-3 s into the run here).
+    if m["steps"] < 3 * 10 * 8:
         fail(f"process run: {m['steps']} node steps in 12 s")
+    if m["sync_error_us"]["p99"] > 2000:
+        fail(f"process run: sync error {m['sync_error_us']} µs over the 2 ms limit")
     repeats = sum(node_summary(tmp / "processes", v)["repeats_sent"] for v in (1, 2, 3))
-    if repeats < 3 * 10 * 9:
+    if repeats < 3 * 10 * 8:
         fail(f"process run: {repeats} datagrams repeated in 12 s")
     print(f"link faults, processes (dense_lm, sends repeated, 20 ms lead): {sent}, receivers rejected "
           f"{rejected}, formation error {100 * m['formation_error_final_m']:.2f} cm")

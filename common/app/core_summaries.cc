@@ -85,7 +85,8 @@ nlohmann::json PlantSummaryJson(const PlantCore& plant) {
           {"steps", plant.steps()},
           {"overruns", plant.overruns()},
           {"holdover_steps", plant.holdover_steps()},
-          {"receiver_failsafes", plant.receiver_failsafes()}};
+          {"receiver_failsafes", plant.receiver_failsafes()},
+          {"frames_out_of_order", plant.frames_out_of_order()}};
 }
 
 nlohmann::json LinkFaultsJson(const LinkFaultCounts& c) {

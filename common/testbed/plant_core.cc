@@ -51,6 +51,13 @@ void PlantCore::OnMessage(const Arrival& a) {
         static_cast<Eigen::Index>(act->voltages.size()) != plant_.vehicle(it->second).u.size()) {
       return;  // not ours, a simulated vehicle (only its node drives it), or the wrong size
     }
+    if (const auto r = receivers_.find(it->second); r != receivers_.end()) {
+      if (r->second.newest_frame_us && act->time_us <= *r->second.newest_frame_us) {
+        ++frames_out_of_order_;
+        return;
+      }
+      r->second.newest_frame_us = act->time_us;
+    }
     arrived_.push_back({a.now_us, it->second,
                         Eigen::Map<const Eigen::VectorXd>(
                             act->voltages.data(), static_cast<Eigen::Index>(act->voltages.size()))});

@@ -12,7 +12,11 @@
 //
 // Each radio-driven vehicle has an FM receiver: when no Actuation has
 // arrived for receiver_timeout_s (and at boot, before the first), it holds
-// its channel's neutral, as a real receiver's failsafe does. The plant's
+// its channel's neutral, as a real receiver's failsafe does. A frame older
+// than one it already took (by the radio's frame time) is dropped: the FM
+// link delivers frames in order, so only the emulation's datagrams (under
+// the fault layer's jitter) can overtake each other, and playing the older
+// one would put the vehicle back on a voltage the radio no longer sends. The plant's
 // process runs on its own clock after a loss of sync (CoreTime), so the
 // world never freezes because a time server died; its rows say so.
 #pragma once
@@ -53,6 +57,8 @@ class PlantCore {
   std::int64_t overruns() const { return overruns_; }
   // Receiver failsafe events (a vehicle's frames stopped after it had some).
   std::int64_t receiver_failsafes() const { return receiver_failsafes_; }
+  // Radio frames that came after a newer one and were dropped (see OnMessage).
+  std::int64_t frames_out_of_order() const { return frames_out_of_order_; }
   // Plant steps run while the process had no global time.
   std::int64_t holdover_steps() const { return holdover_steps_; }
   const Plant& plant() const { return plant_; }
@@ -77,6 +83,7 @@ class PlantCore {
   struct Receiver {
     Eigen::VectorXd neutral;
     std::optional<std::int64_t> last_frame_us;
+    std::optional<std::int64_t> newest_frame_us;  // the radio's time of the newest frame taken
     bool failsafe = true;  // no frame yet
   };
   std::map<int, Receiver> receivers_;  // by plant index
@@ -85,6 +92,7 @@ class PlantCore {
   std::ostream* log_;
   std::optional<std::int64_t> next_us_;  // Tick: the next step's start
   std::int64_t steps_ = 0, overruns_ = 0, receiver_failsafes_ = 0, holdover_steps_ = 0;
+  std::int64_t frames_out_of_order_ = 0;
 };
 
 }  // namespace drhc
