@@ -27,9 +27,10 @@ int main(int argc, char** argv) {
     RadioCore core(cfg, &frames, &commands);
     driver.Receive([&](const Arrival& a) { core.OnMessage(a); });
     // Before the first sync nothing is sent (the plant's receivers hold
-    // neutral); after a loss of sync every channel sends neutral.
-    driver.EveryWithTime(std::chrono::microseconds(core.frame_period_us()),
-                         [&](const CoreTime& now, Outbox* out) { core.Tick(now, out); });
+    // neutral); after a loss of sync every channel sends neutral. The frames
+    // fall on lockstep's grid of global time.
+    driver.OnGlobalGrid(core.frame_period_us(), core.frame_phase_us(),
+                        [&](const CoreTime& now, Outbox* out) { core.Tick(now, out); });
     std::cout << "radio_bridge: " << core.channels() << " channels on " << cfg.radio.address
               << std::endl;
     driver.Run(args.duration_s);

@@ -3,8 +3,13 @@
 // clock), and the lockstep link model.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 
+#include <unistd.h>
+
+#include "common/app/lockstep_fleet.h"
 #include "common/config/scenario.h"
 #include "common/link/link_faults.h"
 #include "common/link/seeded_network.h"
@@ -347,6 +352,32 @@ TEST(CoresTest, APlantReceiverDropsARadioFrameOvertakenByANewerOne) {
   plant.Step(42'000, &out);
   EXPECT_EQ(plant.plant().vehicle(0).u, Eigen::Vector2d(3.0, 3.0));
   EXPECT_EQ(plant.frames_out_of_order(), 1);
+}
+
+// The radio's frames fall at k / frame_hz + frame_phase_s of global time in
+// lockstep (and in the process: NodeProcessTest); a phase of a frame or
+// more, or off the plant's steps, is refused.
+TEST(CoresTest, RadioFramesFallAtTheScenariosPhase) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("drhc_phase_" + std::to_string(::getpid()));
+  RunLockstepFleet(Load("wheeled_circle_exp1", {"radio_bridge.frame_phase_s=0.007"}),
+                   dir.string(), 0.5);
+  std::ifstream csv(dir / "radio.csv");
+  std::string line;
+  std::getline(csv, line);  // header
+  int frames = 0;
+  while (std::getline(csv, line)) {
+    const long long t = std::stoll(line.substr(0, line.find(',')));
+    EXPECT_EQ(((t - 7'000) % 20'000 + 20'000) % 20'000, 0) << t;
+    ++frames;
+  }
+  EXPECT_GT(frames, 25);
+  std::filesystem::remove_all(dir);
+  EXPECT_THROW(Load("wheeled_circle_exp1", {"radio_bridge.frame_phase_s=0.02"}), std::exception);
+  EXPECT_THROW(RunLockstepFleet(Load("wheeled_circle_exp1", {"radio_bridge.frame_phase_s=0.0075"}),
+                                dir.string(), 0.1),
+               std::runtime_error);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(CoresTest, RadioTakesAVehiclesCommandsOnlyFromThatVehiclesNode) {

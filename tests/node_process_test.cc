@@ -78,6 +78,17 @@ TEST(NodeProcessTest, WheeledLeaderTracksTheCircleThroughCameraAndRadio) {
     if (armed && r.at("neutral") == "1") ++drops, armed = false;
   }
   EXPECT_EQ(drops, 0) << "neutral frames while the node was commanding";
+  // The frames fall on lockstep's grid of global time (k · 20 ms, phase 0),
+  // each within a timer's lateness of it.
+  int frames = 0, off_grid = 0;
+  for (const auto& r : ReadCsv((dir / "radio.csv").string())) {
+    const long long t = std::atoll(r.at("t_us").c_str());
+    const long long past = ((t % 20'000) + 20'000) % 20'000;
+    ++frames;
+    if (past > 3'000) ++off_grid;
+  }
+  EXPECT_GT(frames, 500);
+  EXPECT_LE(off_grid, frames / 100) << off_grid << " of " << frames << " frames > 3 ms off the grid";
   std::filesystem::remove_all(dir);
 }
 

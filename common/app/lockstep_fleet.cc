@@ -187,13 +187,14 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
   };
 
   const std::int64_t step_us = plant.step_us();
-  const std::int64_t frame_us = radio.frame_period_us();
+  const std::int64_t frame_us = radio.frame_period_us(), phase_us = radio.frame_phase_us();
   const std::int64_t period_us = std::llround(sc.rhc.period_s * 1e6);
   const std::int64_t truth_us =
       std::max<std::int64_t>(1, std::llround(1e6 / cfg.plant.truth_hz) / step_us) * step_us;
   const std::int64_t end_us = std::llround(end_s * 1e6);
   // Every periodic event must fall on a plant step.
   for (const auto& [name, us] : {std::pair{"radio frame", frame_us},
+                                 {"radio frame phase", phase_us},
                                  {"control period", period_us},
                                  {"truth period", truth_us},
                                  {"neighbour watchdog", kNeighbourWatchdogUs}}) {
@@ -206,7 +207,7 @@ LockstepResult RunLockstepFleet(const Scenario& scenario, const std::string& out
   std::int64_t t = std::llround(ls.start_s * 1e6 / static_cast<double>(step_us)) * step_us;
   while (t < end_us) {
     while (const auto d = net.Due(t)) deliver(*d);
-    if (t % frame_us == 0) {
+    if ((t - phase_us) % frame_us == 0) {
       Outbox box;
       radio.Tick(CoreTime::Exact(t), &box);
       send(Party::Radio(), std::move(box));

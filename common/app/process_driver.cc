@@ -157,4 +157,38 @@ void ProcessDriver::EveryWithTime(std::chrono::microseconds period,
   });
 }
 
+void ProcessDriver::OnGlobalGrid(std::int64_t period_us, std::int64_t phase_us,
+                                 std::function<void(const CoreTime&, Outbox*)> fn) {
+  grid_.push_back({period_us, phase_us, std::move(fn), boost::asio::steady_timer(loop.io())});
+  OnGrid(&grid_.back());
+}
+
+void ProcessDriver::OnGrid(GridTask* g) {
+  const auto floor_div = [](std::int64_t a, std::int64_t b) {
+    return a >= 0 ? a / b : -((-a + b - 1) / b);
+  };
+  std::int64_t wait_us = g->period_us;
+  if (const auto now = TimeAt(net::MonotonicNowUs())) {
+    const std::int64_t rel = now->global_us - g->phase_us;
+    // The grid point this call is for: the nearest one (a timer may fire a
+    // little early or late), or, on the first call, none yet.
+    std::int64_t k = floor_div(rel, g->period_us) + 1;
+    if (g->on_grid) {
+      k = floor_div(rel + g->period_us / 2, g->period_us);
+      Outbox box;
+      g->fn(*now, &box);
+      if (!box.empty()) Send(std::move(box));
+      ++k;
+    }
+    g->on_grid = true;
+    wait_us = std::max<std::int64_t>(0, k * g->period_us + g->phase_us - now->global_us);
+  } else {
+    g->on_grid = false;
+  }
+  g->timer.expires_after(std::chrono::microseconds(wait_us));
+  g->timer.async_wait([this, g](const boost::system::error_code& ec) {
+    if (!ec) OnGrid(g);
+  });
+}
+
 }  // namespace drhc

@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <fstream>
 #include <functional>
+#include <list>
 #include <map>
 #include <memory>
 #include <optional>
@@ -63,6 +64,12 @@ class ProcessDriver {
   // The same with the core's whole time (synced or holdover, and local).
   void EveryWithTime(std::chrono::microseconds period,
                      std::function<void(const CoreTime&, Outbox*)> fn);
+  // fn(core time, outbox) at the global times k·period_us + phase_us, each
+  // on a timer set from the global time of the last (so no drift gathers,
+  // and the grid is the one lockstep runs on); a period at a time until the
+  // process has a global time.
+  void OnGlobalGrid(std::int64_t period_us, std::int64_t phase_us,
+                    std::function<void(const CoreTime&, Outbox*)> fn);
   // The core's time at local µs: nullopt when it has none (before the first
   // sync; unsynced, for a kWait core).
   std::optional<CoreTime> TimeAt(std::int64_t local_us);
@@ -78,6 +85,13 @@ class ProcessDriver {
 
  private:
   void WatchSync(std::int64_t local_us);
+  struct GridTask {
+    std::int64_t period_us, phase_us;
+    std::function<void(const CoreTime&, Outbox*)> fn;
+    boost::asio::steady_timer timer;
+    bool on_grid = false;  // the first wait only reaches the grid
+  };
+  void OnGrid(GridTask* g);
   // The endpoint a payload leaves from: a Command for vehicle v from node
   // v's (AlsoSpeakAs), everything else from ep.
   net::UdpEndpoint& From(const wire::Payload& payload);
@@ -89,6 +103,7 @@ class ProcessDriver {
   WhenUnsynced when_unsynced_;
   std::ofstream link_log_;  // before faults_, which writes to it
   LinkFaultLayer faults_;
+  std::list<GridTask> grid_;
   bool printed_synced_ = false;
   int printed_losses_ = 0;
 };

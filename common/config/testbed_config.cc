@@ -266,6 +266,11 @@ TestbedConfig LoadTestbedConfig(const ConfigNode& root) {
   ch.command_timeout_s = r.Number("command_timeout_s", 0.25, 1e-3, 10.0);
   ch.max_command_age_s = r.Number("max_command_age_s", ch.command_timeout_s, 1e-3, 10.0);
   c.radio.latency_s = r.Number("latency_s", 0.005, 0.0, 1.0);
+  c.radio.frame_phase_s = r.Number("frame_phase_s", 0.0, 0.0, 1.0);
+  if (c.radio.frame_phase_s >= 1.0 / ch.frame_hz) {
+    r.Fail("frame_phase_s", "must be under one frame (1 / frame_hz = " +
+                                std::to_string(1.0 / ch.frame_hz) + " s)");
+  }
   c.radio.loss_probability = r.Number("loss_probability", 0.0, 0.0, 1.0);
   c.radio.seed = static_cast<std::uint64_t>(r.Integer("seed", 1, 0, 1LL << 52));
   c.radio.report_played = r.Bool("report_played", false);

@@ -8,6 +8,7 @@ namespace drhc {
 
 RadioCore::RadioCore(const TestbedConfig& cfg, std::ostream* frames, std::ostream* commands)
     : frame_us_(std::llround(1e6 / cfg.radio.channel.frame_hz)),
+      phase_us_(std::llround(cfg.radio.frame_phase_s * 1e6)),
       latency_us_(std::llround(cfg.radio.latency_s * 1e6)),
       loss_probability_(cfg.radio.loss_probability),
       rng_(cfg.radio.seed),

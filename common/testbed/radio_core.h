@@ -39,6 +39,8 @@ class RadioCore {
   void Tick(const CoreTime& t, Outbox* out);
 
   std::int64_t frame_period_us() const { return frame_us_; }
+  // Frames fall at global k·frame_period_us() + frame_phase_us().
+  std::int64_t frame_phase_us() const { return phase_us_; }
   std::size_t channels() const { return channels_.size(); }
   std::int64_t frames() const { return frames_; }
   std::int64_t frames_lost() const { return lost_; }
@@ -56,7 +58,7 @@ class RadioCore {
  private:
   std::map<int, RadioChannel> channels_;
   std::set<int> report_to_;  // report_played: the radio-driven vehicles
-  std::int64_t frame_us_, latency_us_;
+  std::int64_t frame_us_, phase_us_, latency_us_;
   double loss_probability_;
   std::mt19937_64 rng_;
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};

@@ -66,6 +66,10 @@ struct TestbedConfig {
     std::string address, log;
     RadioConfig channel;  // neutral_v per channel below
     double latency_s = 0.005, loss_probability = 0.0;
+    // Frames go out at global times k / frame_hz + frame_phase_s, in
+    // lockstep and in the process alike: where the frames fall between the
+    // nodes' steps (at k·δ) changes what a late Command costs.
+    double frame_phase_s = 0.0;
     std::uint64_t seed = 1;
     // Beyond the thesis: every frame, each radio-driven vehicle's node is
     // also sent the frame's Actuation, which says which Command it played
