@@ -312,6 +312,66 @@ TEST(NodeLogicTest, StateEstimateKnowsTheRadioArmsAtItsKthCommandAndTimesOut) {
   EXPECT_GT(worst_takes_all, 0.05);
 }
 
+// With fleet.rhc.model_radio_frames the estimator plays Commands through the
+// radio's frames where they fall (here 7 ms after each send): each frame
+// holds its sample and takes a frame's rate-limit step, and reaches the
+// vehicle a latency (5 ms) later. Against a real RadioChannel it is closer
+// than the even ramp a latency and half a frame late.
+TEST(NodeLogicTest, StateEstimateThroughTheRadiosFramesWhereTheyFall) {
+  const WheeledModel model;
+  RadioConfig rc;
+  rc.neutral_v = Eigen::VectorXd::Zero(2);
+  rc.valid_commands_to_arm = 1;
+  RadioChannel radio(rc);
+  constexpr std::int64_t kLatencyUs = 5'000, kPhaseUs = 7'000, kFrameUs = 20'000;
+  ActuatorLink averaged{kLatencyUs * 1e-6 + 0.5 * kFrameUs * 1e-6, rc.rate_limit_v_per_s};
+  averaged.command_timeout_s = rc.command_timeout_s;
+  ActuatorLink framed = averaged;
+  framed.delay_s = kLatencyUs * 1e-6;
+  framed.frame_period_s = kFrameUs * 1e-6;
+  framed.frame_phase_s = kPhaseUs * 1e-6;
+  StateEstimator<WheeledModel> even(model, true, averaged), frames(model, true, framed);
+  WheeledModel::State x = WheeledModel::State::Zero();
+  wire::Measurement m;
+  m.capture_time_us = 0;
+  m.pose = {0.0, 0.0, 0.0};
+  for (auto* e : {&even, &frames}) e->OnMeasurement(m);
+  std::vector<std::pair<std::int64_t, Eigen::VectorXd>> on_air;  // (reaches the vehicle, volts)
+  Eigen::VectorXd at_vehicle = rc.neutral_v;
+  double worst_even = 0, worst_frames = 0;
+  for (std::int64_t t = 0; t <= 1'000'000; t += 1000) {
+    if (t % 100'000 == 0) {  // a step: 2-8 V, the wheels apart, so the rate limit acts
+      const double a = 2.0 + 2.0 * static_cast<double>((t / 100'000) % 4), b = 8.0 - a;
+      Plan p;
+      p.start_time_s = t * 1e-6;
+      p.dt_s = 0.02;
+      p.inputs = Eigen::RowVector2d(a, b).replicate(50, 1);
+      p.states = Eigen::MatrixXd::Zero(51, 5);
+      for (auto* e : {&even, &frames}) e->OnCommanded(p, t * 1e-6, t * 1e-6);
+      wire::Command c;
+      c.vehicle = 1;
+      c.start_us = t;
+      c.dt_us = 20'000;
+      c.num_inputs = 2;
+      for (int k = 0; k < 50; ++k) c.inputs.insert(c.inputs.end(), {float(a), float(b)});
+      ASSERT_TRUE(radio.OnCommand(c, t));
+    }
+    if ((t - kPhaseUs) % kFrameUs == 0) on_air.push_back({t + kLatencyUs, radio.Frame(t)});
+    while (!on_air.empty() && on_air.front().first <= t) {
+      at_vehicle = on_air.front().second;
+      on_air.erase(on_air.begin());
+    }
+    if (t % 10'000 == 0) {
+      worst_even = std::max(worst_even, (even.At(t)->head<2>() - x.head<2>()).norm());
+      worst_frames = std::max(worst_frames, (frames.At(t)->head<2>() - x.head<2>()).norm());
+    }
+    x = Rk4Step(model, x, WheeledModel::Input(at_vehicle[0], at_vehicle[1]), 1e-3);
+  }
+  std::printf("worst position error over 1 s: %.3f mm through the frames, %.3f mm on the even "
+              "ramp\n", worst_frames * 1e3, worst_even * 1e3);
+  EXPECT_LT(worst_frames, 0.5 * worst_even);
+}
+
 }  // namespace
 }  // namespace drhc
 

@@ -366,6 +366,11 @@ NodeConfig NodeConfigOf(const Scenario& sc, int id) {
   c.actuator.command_timeout_s = tb.radio.channel.command_timeout_s;
   if (!me->simulated) {
     c.actuator.delay_s = tb.radio.latency_s + 0.5 / tb.radio.channel.frame_hz;
+    if (c.rhc.model_radio_frames) {
+      c.actuator.delay_s = tb.radio.latency_s;
+      c.actuator.frame_period_s = 1.0 / tb.radio.channel.frame_hz;
+      c.actuator.frame_phase_s = tb.radio.frame_phase_s;
+    }
     c.actuator.rate_limit_v_per_s = tb.radio.channel.rate_limit_v_per_s;
     c.actuator.commands_to_arm = tb.radio.channel.valid_commands_to_arm;
   }
@@ -525,6 +530,7 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
     }
     rhc.delay_compensation = r.Bool("delay_compensation", true);
     rhc.repeat_sends = r.Bool("repeat_sends", rhc.repeat_sends);
+    rhc.model_radio_frames = r.Bool("model_radio_frames", rhc.model_radio_frames);
     rhc.resend_unplayed = r.Bool("resend_unplayed", rhc.resend_unplayed);
     rhc.max_measurement_age_s =
         r.Number("max_measurement_age_s", rhc.max_measurement_age_s, 0.01, 60.0);

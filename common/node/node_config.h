@@ -106,6 +106,12 @@ struct RhcSettings {
   // clean link it changes nothing but the traffic; off by default
   // (docs/faults.md).
   bool repeat_sends = false;
+  // Beyond the average: a radio-driven vehicle's estimator plays its
+  // Commands through the radio's frames as they fall on global time
+  // (radio_bridge.frame_hz and frame_phase_s): each frame holds the sample at
+  // its time, moves at most a frame's rate limit, and reaches the vehicle a
+  // latency later. Off: a latency and half a frame late, ramped evenly.
+  bool model_radio_frames = false;
   // Beyond the thesis, for lossy links: the last step's Command is sent
   // again when the vehicle's word on what it plays (a simulated vehicle's
   // truth; a radio's report with radio_bridge.report_played) shows it never

@@ -149,6 +149,10 @@ struct ActuatorLink {
   double rate_limit_v_per_s = std::numeric_limits<double>::infinity();
   int commands_to_arm = 1;  // K
   double command_timeout_s = std::numeric_limits<double>::infinity();  // T_cmd
+  // With frames (period > 0): the radio's output changes only at global
+  // k·frame_period_s + frame_phase_s, to the sample in force then, by at most
+  // the rate limit × a period; delay_s is then the latency alone.
+  double frame_period_s = 0.0, frame_phase_s = 0.0;
 };
 
 template <class Model>
@@ -168,7 +172,9 @@ class StateEstimator {
         filter_(filter),
         disturbance_(filter.enabled && filter.input_disturbance && TakesInputOffset<Model>),
         delay_us_(static_cast<std::int64_t>(std::llround(link.delay_s * 1e6))),
-        commands_to_arm_(std::max(link.commands_to_arm, 1)) {}
+        commands_to_arm_(std::max(link.commands_to_arm, 1)),
+        frame_us_(std::llround(link.frame_period_s * 1e6)),
+        phase_us_(std::llround(link.frame_phase_s * 1e6)) {}
 
   // A camera measurement. Filtered: the estimate at the previous capture is
   // predicted to this one (the model, the commands as the link delivered
@@ -453,6 +459,20 @@ class StateEstimator {
   // The actuator output at t_us, one step after it was u: towards the
   // delayed command by at most the rate limit.
   Input LinkStep(const Input& u, std::int64_t t_us) const {
+    if (frame_us_ > 0) {
+      // The output reaching the vehicle at t left the radio at g; it changed
+      // only if a frame fell in (g − step, g].
+      const auto floor_div = [](std::int64_t a, std::int64_t b) {
+        return a >= 0 ? a / b : -((-a + b - 1) / b);
+      };
+      const std::int64_t g = t_us - delay_us_;
+      const std::int64_t k = floor_div(g - phase_us_, frame_us_);
+      if (k == floor_div(g - kStepUs - phase_us_, frame_us_)) return u;
+      const std::optional<Input> target = Commanded(k * frame_us_ + phase_us_);
+      if (!target) return Input::Zero();  // neutral bypasses the rate limit
+      const double max_frame_step = link_.rate_limit_v_per_s * frame_us_ * 1e-6;
+      return u + (*target - u).cwiseMax(-max_frame_step).cwiseMin(max_frame_step);
+    }
     const double max_step = link_.rate_limit_v_per_s * kStepUs * 1e-6;
     const std::optional<Input> target = Commanded(t_us - delay_us_);
     if (!target) return Input::Zero();  // neutral bypasses the rate limit
@@ -492,6 +512,7 @@ class StateEstimator {
   std::optional<std::int64_t> last_report_us_;  // OnPlayedReport's last, global µs
   std::optional<std::int64_t> shown_playing_us_;  // the newest start shown playing
   int commands_to_arm_;                // K
+  std::int64_t frame_us_, phase_us_;    // the radio's frames (0: none)
   int sent_since_neutral_ = 0;         // Commands sent since the radio last disarmed
   std::optional<double> last_sent_s_;  // the last Command's send time (global s)
 };
