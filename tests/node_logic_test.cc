@@ -242,6 +242,25 @@ TEST(NodeLogicTest, StateEstimateRunsTheSentInputsThroughTheActuatorLink) {
   EXPECT_GT(std::abs(no_link[3] - truth[3]), 1.0);  // rad/s
 }
 
+// A plan that holds (a, b) V for 50 samples of 20 ms from t_us, as the
+// node's estimator takes it, and the Command that carries it to the radio.
+std::pair<Plan, wire::Command> HeldPlan(std::int64_t t_us, double a, double b) {
+  Plan p;
+  p.start_time_s = t_us * 1e-6;
+  p.dt_s = 0.02;
+  p.inputs = Eigen::RowVector2d(a, b).replicate(50, 1);
+  p.states = Eigen::MatrixXd::Zero(51, 5);
+  wire::Command c;
+  c.vehicle = 1;
+  c.start_us = t_us;
+  c.dt_us = 20'000;
+  c.num_inputs = 2;
+  for (int k = 0; k < 50; ++k) {
+    c.inputs.insert(c.inputs.end(), {static_cast<float>(a), static_cast<float>(b)});
+  }
+  return {p, c};
+}
+
 // A radio plays nothing until its K-th Command (K = 3) and goes to neutral
 // T_cmd (0.25 s) after the last: a node that sends six Commands, falls
 // silent for 0.5 s and sends four more drives its vehicle from 0.2 s to
@@ -276,18 +295,8 @@ TEST(NodeLogicTest, StateEstimateKnowsTheRadioArmsAtItsKthCommandAndTimesOut) {
   for (std::int64_t t = 0; t <= 1'500'000; t += 1000) {
     if (next < sends_us.size() && sends_us[next] == t) {
       const double volts = 3.0 + static_cast<double>(next % 4);  // 3-6 V on both wheels
-      Plan p;
-      p.start_time_s = t * 1e-6;
-      p.dt_s = 0.02;
-      p.inputs = Eigen::RowVector2d(volts, volts).replicate(50, 1);
-      p.states = Eigen::MatrixXd::Zero(51, 5);
+      const auto [p, c] = HeldPlan(t, volts, volts);
       for (auto* e : {&knows, &takes_all}) e->OnCommanded(p, t * 1e-6, t * 1e-6);
-      wire::Command c;
-      c.vehicle = 1;
-      c.start_us = t;
-      c.dt_us = 20'000;
-      c.num_inputs = 2;
-      c.inputs.assign(100, static_cast<float>(volts));
       pending.push_back({t + std::llround(kLatencyS * 1e6), c});
       ++next;
     }
@@ -342,18 +351,8 @@ TEST(NodeLogicTest, StateEstimateThroughTheRadiosFramesWhereTheyFall) {
   for (std::int64_t t = 0; t <= 1'000'000; t += 1000) {
     if (t % 100'000 == 0) {  // a step: 2-8 V, the wheels apart, so the rate limit acts
       const double a = 2.0 + 2.0 * static_cast<double>((t / 100'000) % 4), b = 8.0 - a;
-      Plan p;
-      p.start_time_s = t * 1e-6;
-      p.dt_s = 0.02;
-      p.inputs = Eigen::RowVector2d(a, b).replicate(50, 1);
-      p.states = Eigen::MatrixXd::Zero(51, 5);
+      const auto [p, c] = HeldPlan(t, a, b);
       for (auto* e : {&even, &frames}) e->OnCommanded(p, t * 1e-6, t * 1e-6);
-      wire::Command c;
-      c.vehicle = 1;
-      c.start_us = t;
-      c.dt_us = 20'000;
-      c.num_inputs = 2;
-      for (int k = 0; k < 50; ++k) c.inputs.insert(c.inputs.end(), {float(a), float(b)});
       ASSERT_TRUE(radio.OnCommand(c, t));
     }
     if ((t - kPhaseUs) % kFrameUs == 0) on_air.push_back({t + kLatencyUs, radio.Frame(t)});
