@@ -19,6 +19,7 @@
 #include <optional>
 
 #include "common/app/process_driver.h"
+#include "common/clock/time_grid.h"
 #include "common/app/core_summaries.h"
 #include "common/node/node_core.h"
 
@@ -38,7 +39,7 @@ struct NodeOptions {
 // The first step time after t (floor division: t is negative before the
 // experiment's zero).
 inline std::int64_t NextStepAfter(std::int64_t t, std::int64_t period_us) {
-  return (t >= 0 ? t / period_us : -((-t + period_us - 1) / period_us)) * period_us + period_us;
+  return FloorDiv(t, period_us) * period_us + period_us;
 }
 
 // step(t_s, now, outbox) at every step time t_s = k·δ ≥ 0, on a 1 ms timer

@@ -1,5 +1,7 @@
 #include "common/app/process_driver.h"
 
+#include "common/clock/time_grid.h"
+
 #include <iostream>
 #include <stdexcept>
 
@@ -164,17 +166,14 @@ void ProcessDriver::OnGlobalGrid(std::int64_t period_us, std::int64_t phase_us,
 }
 
 void ProcessDriver::OnGrid(GridTask* g) {
-  const auto floor_div = [](std::int64_t a, std::int64_t b) {
-    return a >= 0 ? a / b : -((-a + b - 1) / b);
-  };
   std::int64_t wait_us = g->period_us;
   if (const auto now = TimeAt(net::MonotonicNowUs())) {
     const std::int64_t rel = now->global_us - g->phase_us;
     // The grid point this call is for: the nearest one (a timer may fire a
     // little early or late), or, on the first call, none yet.
-    std::int64_t k = floor_div(rel, g->period_us) + 1;
+    std::int64_t k = FloorDiv(rel, g->period_us) + 1;
     if (g->on_grid) {
-      k = floor_div(rel + g->period_us / 2, g->period_us);
+      k = FloorDiv(rel + g->period_us / 2, g->period_us);
       Outbox box;
       g->fn(*now, &box);
       if (!box.empty()) Send(std::move(box));

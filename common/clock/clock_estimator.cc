@@ -126,18 +126,21 @@ double ClockEstimator::ErrorBound(std::int64_t local_us) const {
   return 0.5 * (r.hi - r.lo) + cfg_.holdover_drift_ppm * 1e-6 * since;
 }
 
-double ClockEstimator::drift_ppm() const {
-  if (polygon_.empty()) return 0.0;
+ClockEstimator::Range ClockEstimator::DriftRange() const {
+  if (polygon_.empty()) return {-cfg_.max_drift_ppm, cfg_.max_drift_ppm};
   const auto [lo, hi] = std::minmax_element(
       polygon_.begin(), polygon_.end(), [](const Line& x, const Line& y) { return x.b < y.b; });
-  return 0.5 * (lo->b + hi->b);
+  return {lo->b, hi->b};
+}
+
+double ClockEstimator::drift_ppm() const {
+  const Range r = DriftRange();
+  return 0.5 * (r.lo + r.hi);
 }
 
 double ClockEstimator::drift_halfwidth_ppm() const {
-  if (polygon_.empty()) return cfg_.max_drift_ppm;
-  const auto [lo, hi] = std::minmax_element(
-      polygon_.begin(), polygon_.end(), [](const Line& x, const Line& y) { return x.b < y.b; });
-  return 0.5 * (hi->b - lo->b);
+  const Range r = DriftRange();
+  return 0.5 * (r.hi - r.lo);
 }
 
 SyncStatus ClockEstimator::Status(std::int64_t local_us) const {

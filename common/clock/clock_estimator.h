@@ -86,6 +86,7 @@ class ClockEstimator {
   };
   void Rebuild();
   Range RangeAt(double local_us) const;
+  Range DriftRange() const;  // of b, ppm
 
   ClockEstimatorConfig cfg_;
   std::deque<SyncSample> window_;

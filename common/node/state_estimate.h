@@ -28,6 +28,7 @@
 #include <optional>
 #include <utility>
 
+#include "common/clock/time_grid.h"
 #include "common/models/angle.h"
 #include "common/models/hovercraft.h"
 #include "common/models/integrate.h"
@@ -462,12 +463,9 @@ class StateEstimator {
     if (frame_us_ > 0) {
       // The output reaching the vehicle at t left the radio at g; it changed
       // only if a frame fell in (g − step, g].
-      const auto floor_div = [](std::int64_t a, std::int64_t b) {
-        return a >= 0 ? a / b : -((-a + b - 1) / b);
-      };
       const std::int64_t g = t_us - delay_us_;
-      const std::int64_t k = floor_div(g - phase_us_, frame_us_);
-      if (k == floor_div(g - kStepUs - phase_us_, frame_us_)) return u;
+      const std::int64_t k = FloorDiv(g - phase_us_, frame_us_);
+      if (k == FloorDiv(g - kStepUs - phase_us_, frame_us_)) return u;
       const std::optional<Input> target = Commanded(k * frame_us_ + phase_us_);
       if (!target) return Input::Zero();  // neutral bypasses the rate limit
       const double max_frame_step = link_.rate_limit_v_per_s * frame_us_ * 1e-6;
