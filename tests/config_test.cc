@@ -647,6 +647,26 @@ TEST(ScenarioTest, NeighbourhoodModeGivesEachNodeItsNeighboursAndRefusesWhatItLa
   expect(f, {"mode=neighbourhood", "rhc.leader_governor_m=0.05"}, {"fleet.mode", "governor"});
 }
 
+// The separation term's form and horizon reach every controller but an
+// open-loop vehicle's; a bad form or a negative horizon is named.
+TEST(ScenarioTest, SeparationFormAndHorizonReachTheControllersAndBadOnesAreNamed) {
+  const std::string f = DRHC_SCENARIO_DIR "/wheeled_formation_3.yaml";
+  const Scenario sc = LoadScenario(f, {"rhc.separation_m=0.05", "rhc.separation_form=distance",
+                                       "rhc.separation_horizon_s=0.3"});
+  for (const FleetVehicle& v : sc.vehicles) {
+    EXPECT_EQ(v.controller.cost.separation_form, SeparationForm::kDistance) << v.id;
+    EXPECT_DOUBLE_EQ(v.controller.cost.separation_horizon_s, 0.3) << v.id;
+  }
+  const CostConfig plain = LoadScenario(f).vehicles[0].controller.cost;
+  EXPECT_EQ(plain.separation_form, SeparationForm::kHalfPlane);
+  EXPECT_DOUBLE_EQ(plain.separation_horizon_s, 0.2);
+  const std::string form = ErrorOf([&] { LoadScenario(f, {"rhc.separation_form=voronoi"}); });
+  EXPECT_NE(form.find("separation_form"), std::string::npos) << form;
+  EXPECT_NE(form.find("voronoi"), std::string::npos) << form;
+  const std::string horizon = ErrorOf([&] { LoadScenario(f, {"rhc.separation_horizon_s=-1"}); });
+  EXPECT_NE(horizon.find("separation_horizon_s"), std::string::npos) << horizon;
+}
+
 TEST(ScenarioTest, TheLeadersNodeCanBeTheClock) {
   const std::string f = DRHC_SCENARIO_DIR "/wheeled_formation_3.yaml";
   const TestbedConfig plain = LoadScenario(f).testbed;

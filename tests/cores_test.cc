@@ -656,6 +656,30 @@ TEST(CoresTest, SeparationHoldsASilentVehicleWhereItsLastPlanPutItAtTCmd) {
   EXPECT_EQ(node.summary().lost_events, 1);  // LOST after 500 ms, and still kept apart from
 }
 
+// A follower that has heard no neighbour yet has nothing to plan from.
+// Without separation it sends nothing; with it, it tells every vehicle where
+// it stands (a plan of standing still, and neutral to its actuator), so no
+// vehicle plans through it before its first real plan.
+TEST(CoresTest, AWaitingFollowerSharesWhereItStandsWhenSeparationIsOn) {
+  const Eigen::Vector2d at(2.2834, 0.93);
+  const auto first_step = [&](const std::vector<std::string>& sets) {
+    const Scenario sc = Load("wheeled_formation_6", sets);
+    NodeCore<WheeledModel> node(NodeConfigOf(sc, 4), nullptr);
+    node.OnMessage(Arrival{wire::Truth{4, 0, {at.x(), at.y(), 0.0, 0.0, 0.0}, {0.0, 0.0}}, 0, 0, 0});
+    return node.Step(0, 0, [](const StepResult&) { return 2'000; });
+  };
+  EXPECT_FALSE(first_step({}).has_value());
+  const auto out = first_step({"rhc.separation_m=0.05"});
+  ASSERT_TRUE(out.has_value());
+  EXPECT_TRUE(out->share_plan);
+  ASSERT_FALSE(out->plan.positions.empty());
+  for (const auto& p : out->plan.positions) {
+    EXPECT_NEAR(p[0], at.x(), 1e-6);
+    EXPECT_NEAR(p[1], at.y(), 1e-6);
+  }
+  for (const float u : out->command.inputs) EXPECT_EQ(u, 0.0f);
+}
+
 // The leader's reference governor: a follower whose edge to the leader is
 // 0.2 m off slows the leader's reference to 1 / (1 + 0.2 / g) of real time;
 // once the follower is in its place the reference runs at full speed again.

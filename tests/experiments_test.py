@@ -905,6 +905,12 @@ def test_lattice(tmp):
     if rc != 0 or m is None or m["vehicles"] != 12:
         fail(f"lattice of 12: launcher exited {rc}")
     check_bounds("lattice of 12", [m], bounds)
+    # The separation term as it comes (mutual half-planes over the plan's
+    # first 0.2 s) keeps clear of a lattice that holds: the same bounds.
+    rc, m = run([str(scenario), "--lockstep", "--set", "rhc.separation_m=0.05"], tmp / "separated")
+    if rc != 0 or m is None:
+        fail(f"lattice of 12, separation: launcher exited {rc}")
+    check_bounds("lattice of 12 with separation", [m], bounds)
     # Separation in fleet order: the formation still holds; the last vehicle,
     # which nobody keeps an edge to and which yields to all, sends no plan,
     # and the leader sends its plan to all eleven.

@@ -18,10 +18,11 @@ namespace {
 constexpr PositionIndex kPos = ModelLayout<WheeledModel>::kPos;
 const Eigen::Vector2d kA(1.0, 1.0), kB(2.0, 1.0);  // head-on
 
-ControllerConfig Leader(double separation_m) {
+ControllerConfig Leader(double separation_m, SeparationForm form) {
   ControllerConfig c = WheeledCircleController();
   c.cost.separation_m = separation_m;
   c.cost.separation_slots = 1;
+  c.cost.separation_form = form;
   return c;
 }
 
@@ -58,9 +59,9 @@ double ClosestApproach(StepFleet step) {
   return closest;
 }
 
-double Decentralized(double separation_m) {
-  RhcController<WheeledModel> a(WheeledModel(), Leader(separation_m));
-  RhcController<WheeledModel> b(WheeledModel(), Leader(separation_m));
+double Decentralized(double separation_m, SeparationForm form = SeparationForm::kDistance) {
+  RhcController<WheeledModel> a(WheeledModel(), Leader(separation_m, form));
+  RhcController<WheeledModel> b(WheeledModel(), Leader(separation_m, form));
   StepContext ca, cb;
   ca.reference = To(kB);
   cb.reference = To(kA);
@@ -75,6 +76,11 @@ double Decentralized(double separation_m) {
     if (separation_m > 0 && !last[0].empty()) {
       ca.others = {other(1)};
       cb.others = {other(0)};
+      // The half-planes' own side: each its own last plan, as shared.
+      ca.self_last_plan = other(0);
+      cb.self_last_plan = other(1);
+      ca.others_first = {true};
+      cb.others_first = {false};
     }
     (*plans)[0] = a.Step(t, x[0], ca).plan;
     (*plans)[1] = b.Step(t, x[1], cb).plan;
@@ -82,11 +88,11 @@ double Decentralized(double separation_m) {
   });
 }
 
-double Centralized(double separation_m) {
+double Centralized(double separation_m, SeparationForm form = SeparationForm::kDistance) {
   std::vector<CentralizedMember<WheeledModel>> m(2);
-  m[0].controller = Leader(separation_m);
+  m[0].controller = Leader(separation_m, form);
   m[0].reference = To(kB);
-  m[1].controller = Leader(separation_m);
+  m[1].controller = Leader(separation_m, form);
   m[1].reference = To(kA);
   CentralizedController<WheeledModel> c(m);
   std::vector<StepResult> out;
@@ -110,6 +116,17 @@ TEST(SeparationTest, TheCentralizedControllerKeepsItToo) {
             << " m with separation 0.05 m\n";
   EXPECT_LT(without, 0.05);
   EXPECT_GE(with, 0.05);
+}
+
+// The half-plane form: each keeps half the distance on its side of the plane
+// between the two last plans, so what both keep adds up to the whole.
+TEST(SeparationTest, HalfPlanesBetweenTheTwoPlansKeepItToo) {
+  const double decentralized = Decentralized(0.05, SeparationForm::kHalfPlane);
+  const double centralized = Centralized(0.05, SeparationForm::kHalfPlane);
+  std::cout << "half-planes: closest approach " << decentralized << " m decentralized, "
+            << centralized << " m centralized, separation 0.05 m\n";
+  EXPECT_GE(decentralized, 0.05);
+  EXPECT_GE(centralized, 0.05);
 }
 
 }  // namespace

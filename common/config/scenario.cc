@@ -542,6 +542,11 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
         static_cast<int>(r.Integer("separation_slots", rhc.separation_slots, 1, 64));
     rhc.separation_in_fleet_order = Choice(r, "separation_priority", rhc.separation_in_fleet_order,
                                            {{"mutual", false}, {"fleet_order", true}});
+    rhc.separation_form =
+        Choice(r, "separation_form", rhc.separation_form,
+               {{"distance", SeparationForm::kDistance}, {"halfplane", SeparationForm::kHalfPlane}});
+    rhc.separation_horizon_s =
+        r.Number("separation_horizon_s", rhc.separation_horizon_s, 0.0, 100.0);
     rhc.leader_governor_m = r.Number("leader_governor_m", rhc.leader_governor_m, 0.0, 10.0);
     rhc.neighbourhood_prior_weight =
         r.Number("neighbourhood_prior_weight", rhc.neighbourhood_prior_weight, 0.0, 1e6);
@@ -680,6 +685,8 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
       fv.controller.cost.separation_m = s.rhc.separation_m;
       fv.controller.cost.separation_weight = s.rhc.separation_weight;
       fv.controller.cost.separation_slots = s.rhc.separation_slots;
+      fv.controller.cost.separation_form = s.rhc.separation_form;
+      fv.controller.cost.separation_horizon_s = s.rhc.separation_horizon_s;
     }
     s.vehicles.push_back(fv);
   }

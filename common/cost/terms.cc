@@ -328,9 +328,12 @@ void FacingTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
 }
 
 SeparationTerm::SeparationTerm(std::string name, PositionIndex pos, int slots, double safety_m,
-                               double weight, double activation, double smoothing_m)
+                               double weight, SeparationForm form, double horizon_s,
+                               double activation, double smoothing_m)
     : CostTerm(std::move(name)),
       pos_(pos),
+      form_(form),
+      horizon_s_(horizon_s),
       activation_m_(activation * safety_m),
       weight_(weight),
       eps_(smoothing_m),
@@ -349,19 +352,57 @@ void SeparationTerm::SetOthers(const std::vector<std::vector<Eigen::Vector2d>>& 
   for (std::size_t k = 0; k < others.size(); ++k) others_[k].assign(others[k].begin(), others[k].end());
 }
 
+void SeparationTerm::SetSelf(const std::vector<Eigen::Vector2d>& self,
+                             const std::vector<bool>& first) {
+  if (first.size() != others_.size()) {
+    throw std::invalid_argument("separation term: " + std::to_string(first.size()) +
+                                " sides for " + std::to_string(others_.size()) + " slots");
+  }
+  self_.assign(self.begin(), self.end());
+  first_ = first;
+}
+
 void SeparationTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
                               Eigen::Ref<Eigen::MatrixXd> dr_dx,
                               Eigen::Ref<Eigen::MatrixXd> /*dr_du*/,
                               Eigen::Ref<Eigen::MatrixXd> /*dr_du_prev*/) const {
   if (s.terminal) return;
+  if (horizon_s_ > 0 && s.k * s.dt_s > horizon_s_ + 1e-9) return;  // beyond its horizon
   const double scale = Scale(s, weight_);
+  const Eigen::Vector2d p((*s.x)[pos_.x], (*s.x)[pos_.y]);
   for (std::size_t k = 0; k < others_.size(); ++k) {
     const std::vector<Eigen::Vector2d>& q = others_[k];
     if (q.size() <= static_cast<std::size_t>(s.k)) continue;  // an empty slot
-    const Eigen::Vector2d e((*s.x)[pos_.x] - q[s.k].x(), (*s.x)[pos_.y] - q[s.k].y());
+    const auto row = static_cast<Eigen::Index>(k);
+    if (form_ == SeparationForm::kHalfPlane) {
+      const double keep = 0.5 * activation_m_;
+      if (self_.size() <= static_cast<std::size_t>(s.k)) {
+        // No last plan of its own (none given): the plane halfway between
+        // the stage position and q, moving with p; half the distance form.
+        const Eigen::Vector2d e = p - q[s.k];
+        const double d = std::sqrt(e.squaredNorm() + eps_ * eps_);
+        if (0.5 * d >= keep) continue;
+        r[row] = scale * (keep - 0.5 * d);
+        dr_dx(row, pos_.x) = -0.5 * scale * e.x() / d;
+        dr_dx(row, pos_.y) = -0.5 * scale * e.y() / d;
+        continue;
+      }
+      const Eigen::Vector2d& own = self_[s.k];
+      const Eigen::Vector2d gap = own - q[s.k];
+      const double len = gap.norm();
+      const bool first = k < first_.size() && first_[k];
+      const Eigen::Vector2d n =
+          len > 1e-6 ? Eigen::Vector2d(gap / len) : Eigen::Vector2d(first ? -1.0 : 1.0, 0.0);
+      const double side = n.dot(p - 0.5 * (own + q[s.k]));  // m on this vehicle's side
+      if (side >= keep) continue;
+      r[row] = scale * (keep - side);
+      dr_dx(row, pos_.x) = -scale * n.x();
+      dr_dx(row, pos_.y) = -scale * n.y();
+      continue;
+    }
+    const Eigen::Vector2d e = p - q[s.k];
     const double d = std::sqrt(e.squaredNorm() + eps_ * eps_);
     if (d >= activation_m_) continue;
-    const auto row = static_cast<Eigen::Index>(k);
     r[row] = scale * (activation_m_ - d);
     dr_dx(row, pos_.x) = -scale * e.x() / d;
     dr_dx(row, pos_.y) = -scale * e.y() / d;

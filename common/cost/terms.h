@@ -327,21 +327,44 @@ class FacingTerm : public CostTerm {
 
 // Beyond the thesis: separation from other vehicles, whoever they are (not
 // only graph neighbours): for each of a fixed number of slots, each holding
-// another vehicle's predicted positions or nothing,
-//   ∫ w max(0, d_act − ‖p − q‖_ε)² dτ,   d_act = activation × safety,
-// a squared hinge that is zero while the two stay d_act apart, so a
-// formation at r_ij > d_act never feels it; with w large (1e4 m⁻² s⁻¹ by
-// default) a plan through the safety distance costs more than any formation
-// or tracking error it could save. Rows per stage: one per slot (fixed; an
-// empty slot writes zeros).
+// another vehicle's predicted positions q or nothing, a squared hinge that is
+// zero while the two stay apart, so a formation at r_ij > d_act never feels
+// it; with w large (1e4 m⁻² s⁻¹ by default) a plan through the safety
+// distance costs more than any formation or tracking error it could save.
+// Rows per stage: one per slot (fixed; an empty slot writes zeros). Two forms:
+//  - kDistance: ∫ w max(0, d_act − ‖p − q‖_ε)² dτ, d_act = activation ×
+//    safety. Each vehicle keeps the whole distance from the other's last
+//    plan, so two that both dodge can swing into each other (docs/scale.md).
+//  - kHalfPlane (buffered Voronoi cells along the plans; Zhou, Wang,
+//    Bandyopadhyay & Schwager, "Fast, on-line collision avoidance for dynamic
+//    vehicles using buffered Voronoi cells", RA-L 2017): at each stage the
+//    plane halfway between this vehicle's own last plan p̄ and q, normal
+//    n = (p̄ − q)/‖p̄ − q‖, and ∫ w max(0, d_act/2 − n·(p − (p̄ + q)/2))² dτ.
+//    Each keeps half the distance on its own side of one plane the two share
+//    (they hold the same two plans), so what both keep adds up to the whole
+//    and neither has to dodge for the other. Linear in p: no swing of the
+//    gradient as p moves. Coincident plans (a common start) take n = ±x̂,
+//    the sign from the pair's order, so the two go opposite ways.
+// Either form only over the first horizon_s of the plan (≤ 0: all of it):
+// plans' ends are the least certain part, replanned nine more times before
+// they come, and a lattice whose plan ends meet dodges conflicts that never
+// happen (docs/scale.md).
+enum class SeparationForm { kDistance, kHalfPlane };
+
 class SeparationTerm : public CostTerm {
  public:
   SeparationTerm(std::string name, PositionIndex pos, int slots, double safety_m, double weight,
+                 SeparationForm form = SeparationForm::kDistance, double horizon_s = 0.0,
                  double activation = 1.5, double smoothing_m = 1e-3);
   // Slot k: another vehicle's positions at the stage times 0..N, or an
   // empty vector for none.
   void SetOthers(const std::vector<std::vector<Eigen::Vector2d>>& others);
+  // kHalfPlane: this vehicle's own last plan at the stage times 0..N, and per
+  // slot whether this vehicle comes before the other in the pair's order
+  // (the side it takes when the two plans coincide).
+  void SetSelf(const std::vector<Eigen::Vector2d>& self, const std::vector<bool>& first);
   int slots() const { return static_cast<int>(others_.size()); }
+  SeparationForm form() const { return form_; }
 
   int stage_rows() const override { return slots(); }
   int terminal_rows() const override { return 0; }
@@ -351,8 +374,11 @@ class SeparationTerm : public CostTerm {
 
  private:
   PositionIndex pos_;
-  double activation_m_, weight_, eps_;
+  SeparationForm form_;
+  double horizon_s_, activation_m_, weight_, eps_;
   std::vector<std::vector<Eigen::Vector2d>> others_;
+  std::vector<Eigen::Vector2d> self_;
+  std::vector<bool> first_;
 };
 
 // Obstacle potential (85): ∫ P (‖p − z_o‖ − R_o)⁻² dτ, as the residual

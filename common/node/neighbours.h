@@ -85,12 +85,7 @@ class NeighbourTable {
         // Past the plan's end (a plan as old as its age ends that much before
         // t + T; a STALE one much earlier) it goes on at its last velocity
         // rather than stopping there.
-        const int n = static_cast<int>(path.states.rows());
-        const double end_s = path.start_time_s + (n - 1) * path.dt_s;
-        if (n < 2 || t <= end_s) return path.StateAt(t);
-        const Eigen::Vector2d last = path.states.row(n - 1).transpose();
-        const Eigen::Vector2d v = (last - path.states.row(n - 2).transpose()) / path.dt_s;
-        return Eigen::Vector2d(last + v * (t - end_s));
+        return path.PositionAt(t, 0, 1);
       }
       case NeighbourPrediction::kConstantVelocity: {
         const Eigen::Vector2d p0 = path.states.row(0).transpose();

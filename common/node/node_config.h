@@ -139,6 +139,16 @@ struct RhcSettings {
   // default): everyone from everyone, and two vehicles that both dodge the
   // other's last plan can swing into each other (docs/scale.md).
   bool separation_in_fleet_order = false;
+  // `separation_form`: `halfplane` (the default) keeps half the distance on
+  // this vehicle's side of the plane halfway between its own last plan and
+  // the other's (SeparationForm; buffered Voronoi cells along the plans);
+  // `distance` keeps the whole distance from the other's last plan.
+  SeparationForm separation_form = SeparationForm::kHalfPlane;
+  // Over the plan's first separation_horizon_s only (0: the whole horizon).
+  // The default, two periods, is what plays before two more replans; over
+  // longer horizons a lattice dodges its plans' ends, which never come to
+  // pass, and folds (docs/scale.md).
+  double separation_horizon_s = 0.2;
   // Beyond the thesis: a reference governor on every leader (0: off, the
   // thesis's leader, which keeps no formation term). The leader's reference
   // runs at the rate 1 / (1 + E / leader_governor_m) of real time, E the mean

@@ -296,7 +296,7 @@ class NodeCore {
 
   // The step of t_s, started at started_us. nullopt when there is nothing to
   // send: no measurement yet (closed loop), or a follower without any live
-  // neighbour.
+  // neighbour (with separation on: neutral, and its plan of standing still).
   std::optional<NodeOutput> Step(std::int64_t t_s, std::int64_t started_us,
                                  const SendTime& send_time) {
     return Step(t_s, started_us, send_time, nullptr);
@@ -345,11 +345,17 @@ class NodeCore {
         if (active) summary_.plan_age_at_use_ms.push_back(plan_age_ms);
       }
     }
-    if (!any_neighbour && !too_old) return std::nullopt;
+    // A follower with no live neighbour yet has nothing to plan from. With
+    // separation on it still tells the others where it stands (neutral, at
+    // rest), so that no vehicle plans through it before its first plan.
+    const bool waiting = !any_neighbour && !too_old;
+    if (waiting && !(cfg_.rhc.separation_m > 0)) return std::nullopt;
     if (cfg_.rhc.separation_m > 0) ChooseOthers(t_s, t_plan, *x);
     if (cfg_.rhc.leader_governor_m > 0 && me_.reference && !too_old) Govern(t_s, t_plan, *x);
     if (me_.schedule) {
       step_ = ScheduleStep(t_plan);
+    } else if (waiting) {
+      controller_.Neutral(t_plan * 1e-6, *x, &step_);
     } else if (too_old) {
       controller_.Neutral(t_plan * 1e-6, *x, &step_);
       ++summary_.stale_measurement_steps;
@@ -502,11 +508,23 @@ class NodeCore {
       candidates_.resize(cfg_.rhc.separation_slots);
     }
     ctx_.others.clear();
+    ctx_.others_first.clear();
     for (std::size_t k = 0; k < candidates_.size(); ++k) {
       ctx_.others.push_back([this, k](double t) {
         return PositionOf(candidates_[k], std::llround(t * 1e6))
             .value_or(Eigen::Vector2d(1e9, 1e9));
       });
+      ctx_.others_first.push_back(me_.id < candidates_[k].id);
+    }
+    // The half-planes' own side: the plan this node shared last step (the
+    // one its neighbours hold of it), or where it stands before any.
+    if (step_.plan.empty()) {
+      ctx_.self_last_plan = [me](double) { return me; };
+    } else {
+      // Past its end it goes on as the others predict it (Plan::PositionAt);
+      // held there instead, the pair's two planes would differ over the
+      // plan's tail.
+      ctx_.self_last_plan = [this](double t) { return step_.plan.PositionAt(t, kPos.x, kPos.y); };
     }
   }
 

@@ -258,11 +258,15 @@ class CentralizedController {
     }
     std::sort(near.begin(), near.end());
     s.ctx.others.clear();
+    s.ctx.others_first.clear();
     for (std::size_t k = 0;
          k < near.size() && static_cast<int>(k) < s.member.controller.cost.separation_slots; ++k) {
       const Slot* n = slots_[near[k].second].get();
       s.ctx.others.push_back([n](double t) { return PositionOf(*n, t); });
+      s.ctx.others_first.push_back(m < near[k].second);
     }
+    const Slot* self = &s;  // the half-planes' own side: its own last joint plan
+    s.ctx.self_last_plan = [self](double t) { return PositionOf(*self, t); };
   }
 
   static void MakePlan(Slot& s, const Eigen::VectorXd& p, Plan* out) {

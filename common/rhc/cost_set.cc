@@ -72,7 +72,9 @@ CostTermSet::CostTermSet(const CostConfig& cfg, int nx, int nu, PositionIndex po
   }
   if (cfg.separation_m > 0.0) {
     separation_ = std::make_unique<SeparationTerm>("separation", pos, cfg.separation_slots,
-                                                   cfg.separation_m, cfg.separation_weight);
+                                                   cfg.separation_m, cfg.separation_weight,
+                                                   cfg.separation_form,
+                                                   cfg.separation_horizon_s);
     views_.push_back(separation_.get());
     others_.resize(static_cast<std::size_t>(cfg.separation_slots));
   }
@@ -146,6 +148,18 @@ void CostTermSet::Update(double t0, double dt, int N, const StepContext& ctx) {
       for (int j = 0; j <= N; ++j) others_[k][j] = ctx.others[k](t0 + j * dt);
     }
     separation_->SetOthers(others_);
+    if (separation_->form() == SeparationForm::kHalfPlane) {
+      self_.clear();
+      if (ctx.self_last_plan) {
+        self_.resize(N + 1);
+        for (int j = 0; j <= N; ++j) self_[j] = ctx.self_last_plan(t0 + j * dt);
+      }
+      first_.assign(others_.size(), false);
+      for (std::size_t k = 0; k < others_.size() && k < ctx.others_first.size(); ++k) {
+        first_[k] = ctx.others_first[k];
+      }
+      separation_->SetSelf(self_, first_);
+    }
   }
 }
 

@@ -70,6 +70,8 @@ struct CostConfig {
   double separation_m = 0.0;
   double separation_weight = 1e4;
   int separation_slots = 4;
+  SeparationForm separation_form = SeparationForm::kHalfPlane;
+  double separation_horizon_s = 0.2;  // the plan's first seconds it keeps apart over (0: all)
 };
 
 // What a controller needs to know at one step besides its own state.
@@ -87,6 +89,13 @@ struct StepContext {
   // first; fewer than its slots leaves the rest empty), predicted in
   // absolute time.
   std::vector<std::function<Eigen::Vector2d(double)>> others;
+  // SeparationForm::kHalfPlane: this vehicle's own last plan (as it shared
+  // it), in absolute time, and per slot of others whether this vehicle comes
+  // before that one (the lower id, or the centralized controller's earlier
+  // member): the side it takes where the two plans coincide. Without a last
+  // plan: its stage position.
+  std::function<Eigen::Vector2d(double)> self_last_plan;
+  std::vector<bool> others_first;
 };
 
 class CostTermSet {
@@ -116,6 +125,8 @@ class CostTermSet {
   std::unique_ptr<PathFacingTerm> path_facing_;
   std::unique_ptr<SeparationTerm> separation_;
   std::vector<std::vector<Eigen::Vector2d>> others_;  // its slots' samples
+  std::vector<Eigen::Vector2d> self_;  // kHalfPlane: own last plan's samples
+  std::vector<bool> first_;             // kHalfPlane: per slot, this vehicle first
   std::vector<const CostTerm*> views_;
   PositionIndex pos_;
   bool formation_terminal_at_end_;

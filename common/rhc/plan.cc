@@ -22,4 +22,16 @@ Eigen::VectorXd Plan::StateAt(double t) const {
   return ((1.0 - a) * states.row(k) + a * states.row(k + 1)).transpose();
 }
 
+Eigen::Vector2d Plan::PositionAt(double t, int ix, int iy) const {
+  const int n = static_cast<int>(states.rows());
+  const double end_s = start_time_s + (n - 1) * dt_s;
+  if (n < 2 || t <= end_s) {
+    const Eigen::VectorXd x = StateAt(t);
+    return Eigen::Vector2d(x[ix], x[iy]);
+  }
+  const Eigen::Vector2d last(states(n - 1, ix), states(n - 1, iy));
+  const Eigen::Vector2d v = (last - Eigen::Vector2d(states(n - 2, ix), states(n - 2, iy))) / dt_s;
+  return Eigen::Vector2d(last + v * (t - end_s));
+}
+
 }  // namespace drhc

@@ -21,6 +21,11 @@ struct Plan {
   Eigen::VectorXd InputAt(double t) const;
   // State at t, linearly interpolated; held outside the plan.
   Eigen::VectorXd StateAt(double t) const;
+  // The position (states' columns ix, iy) at t, linearly interpolated; past
+  // the plan's end it goes on at its last velocity rather than stopping
+  // there, as a shared plan is predicted (NeighbourTable::PositionAt), and
+  // before its start it is held.
+  Eigen::Vector2d PositionAt(double t, int ix, int iy) const;
 };
 
 // The plan of a solved trajectory's samples: its inputs clipped to the

@@ -31,9 +31,12 @@ radio_bridge:  # radio defaults: 50 Hz frames, 12-bit D/A over ±10 V, 200 V/s, 
 fleet:
   # (80); beyond the thesis, the separation term at 4 cm (docs/scale.md): round the obstacle
   # two of them came within 4.6 cm (lockstep, seed 1) without it; with it the
-  # closest pair keeps 6.1-7.0 cm (seeds 1-3), the formation and the clearance as they were.
+  # closest pair keeps 6.3-6.9 cm (seeds 1-3), the formation and the clearance as they were.
   # 5 cm pushed the formation apart (13 cm at seed 2) and the leader to 0.26 m of the obstacle.
-  rhc: {horizon_s: 1.0, period_s: 0.1, control_points: 4, interpolation_points: 50, separation_m: 0.04}
+  # Over the plan's first 0.5 s, not the wheeled default 0.2: a hovercraft brakes slowly
+  # (4.7 cm at seed 1 over 0.2 s; over the whole horizon the formation ends 2.3-4.0 cm off).
+  rhc: {horizon_s: 1.0, period_s: 0.1, control_points: 4, interpolation_points: 50,
+        separation_m: 0.04, separation_horizon_s: 0.5}
   solver: {backend: ipopt}  # docs/ measured it on Ipopt; dense_lm passes its bounds too
   vehicles:
     - {id: 1, role: leader, reference: {type: circle, center: [2.5, 2.5], radius_m: 1.5, rate_rad_s: 0.1}}   # (87); the reference (91)/(92)
