@@ -665,6 +665,15 @@ TEST(ScenarioTest, SeparationFormAndHorizonReachTheControllersAndBadOnesAreNamed
   EXPECT_NE(form.find("voronoi"), std::string::npos) << form;
   const std::string horizon = ErrorOf([&] { LoadScenario(f, {"rhc.separation_horizon_s=-1"}); });
   EXPECT_NE(horizon.find("separation_horizon_s"), std::string::npos) << horizon;
+  // In fleet order only the later vehicle keeps apart: the whole distance.
+  EXPECT_EQ(LoadScenario(f, {"rhc.separation_priority=fleet_order"})
+                .vehicles[1].controller.cost.separation_form,
+            SeparationForm::kDistance);
+  const std::string ordered = ErrorOf([&] {
+    LoadScenario(f, {"rhc.separation_priority=fleet_order", "rhc.separation_form=halfplane"});
+  });
+  EXPECT_NE(ordered.find("separation_form"), std::string::npos) << ordered;
+  EXPECT_NE(ordered.find("fleet_order"), std::string::npos) << ordered;
 }
 
 TEST(ScenarioTest, TheLeadersNodeCanBeTheClock) {

@@ -542,9 +542,21 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
         static_cast<int>(r.Integer("separation_slots", rhc.separation_slots, 1, 64));
     rhc.separation_in_fleet_order = Choice(r, "separation_priority", rhc.separation_in_fleet_order,
                                            {{"mutual", false}, {"fleet_order", true}});
+    // The half-planes are a mutual scheme (each of two keeps half); in fleet
+    // order only the later vehicle keeps apart, so it keeps the whole
+    // distance: the distance form, unless the scenario asks otherwise.
+    const bool form_given = r.Has("separation_form");
     rhc.separation_form =
         Choice(r, "separation_form", rhc.separation_form,
                {{"distance", SeparationForm::kDistance}, {"halfplane", SeparationForm::kHalfPlane}});
+    if (rhc.separation_in_fleet_order && rhc.separation_form == SeparationForm::kHalfPlane) {
+      if (form_given) {
+        r.Fail("separation_form", "halfplane keeps half the distance on each side, for "
+                                  "separation_priority mutual; in fleet_order only the later "
+                                  "vehicle keeps apart (use distance)");
+      }
+      rhc.separation_form = SeparationForm::kDistance;
+    }
     rhc.separation_horizon_s =
         r.Number("separation_horizon_s", rhc.separation_horizon_s, 0.0, 100.0);
     rhc.leader_governor_m = r.Number("leader_governor_m", rhc.leader_governor_m, 0.0, 10.0);
