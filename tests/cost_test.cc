@@ -96,8 +96,8 @@ std::vector<std::unique_ptr<CostTerm>> AllTerms(int nx, int nu, PositionIndex po
                          {},
                          std::vector<Eigen::Vector2d>(51, Eigen::Vector2d(9.0, 9.0))});
   terms.push_back(std::move(separation));
-  // The half-plane form, with its own last plan and without (the plane then
-  // moves with the stage position).
+  // The half-plane form, with its own last plan and without (then it keeps
+  // the whole distance), two slots given sides for one.
   for (const bool with_self : {true, false}) {
     auto half = std::make_unique<SeparationTerm>(
         with_self ? "separation_halfplane" : "separation_halfplane_no_plan", pos, 2, 0.6, 1e4,
@@ -105,7 +105,7 @@ std::vector<std::unique_ptr<CostTerm>> AllTerms(int nx, int nu, PositionIndex po
     half->SetOthers({std::vector<Eigen::Vector2d>(51, Eigen::Vector2d(0.2, -0.1)), {}});
     half->SetSelf(with_self ? std::vector<Eigen::Vector2d>(51, Eigen::Vector2d(-0.1, 0.05))
                             : std::vector<Eigen::Vector2d>{},
-                  {true, false});
+                  {true});
     terms.push_back(std::move(half));
   }
   return terms;

@@ -18,9 +18,9 @@
 #include <iostream>
 #include <optional>
 
+#include "common/app/core_summaries.h"
 #include "common/app/process_driver.h"
 #include "common/clock/time_grid.h"
-#include "common/app/core_summaries.h"
 #include "common/node/node_core.h"
 
 namespace drhc {

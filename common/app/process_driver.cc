@@ -1,9 +1,9 @@
 #include "common/app/process_driver.h"
 
-#include "common/clock/time_grid.h"
-
 #include <iostream>
 #include <stdexcept>
+
+#include "common/clock/time_grid.h"
 
 namespace drhc {
 namespace {
@@ -151,12 +151,15 @@ void ProcessDriver::Every(std::chrono::microseconds period,
 void ProcessDriver::EveryWithTime(std::chrono::microseconds period,
                                   std::function<void(const CoreTime&, Outbox*)> fn) {
   loop.Every(period, [this, fn = std::move(fn)] {
-    const auto now = TimeAt(net::MonotonicNowUs());
-    if (!now) return;
-    Outbox box;
-    fn(*now, &box);
-    if (!box.empty()) Send(std::move(box));
+    if (const auto now = TimeAt(net::MonotonicNowUs())) RunAndSend(fn, *now);
   });
+}
+
+void ProcessDriver::RunAndSend(const std::function<void(const CoreTime&, Outbox*)>& fn,
+                               const CoreTime& now) {
+  Outbox box;
+  fn(now, &box);
+  if (!box.empty()) Send(std::move(box));
 }
 
 void ProcessDriver::OnGlobalGrid(std::int64_t period_us, std::int64_t phase_us,
@@ -169,18 +172,16 @@ void ProcessDriver::OnGrid(GridTask* g) {
   std::int64_t wait_us = g->period_us;
   if (const auto now = TimeAt(net::MonotonicNowUs())) {
     const std::int64_t rel = now->global_us - g->phase_us;
-    // The grid point this call is for: the nearest one (a timer may fire a
-    // little early or late), or, on the first call, none yet.
-    std::int64_t k = FloorDiv(rel, g->period_us) + 1;
+    // The next grid point: after the nearest one when this call is for a
+    // grid point (a timer may fire a little early or late); after now on
+    // the first call, which only reaches the grid.
+    std::int64_t next = FloorDiv(rel, g->period_us) + 1;
     if (g->on_grid) {
-      k = FloorDiv(rel + g->period_us / 2, g->period_us);
-      Outbox box;
-      g->fn(*now, &box);
-      if (!box.empty()) Send(std::move(box));
-      ++k;
+      RunAndSend(g->fn, *now);
+      next = FloorDiv(rel + g->period_us / 2, g->period_us) + 1;
     }
     g->on_grid = true;
-    wait_us = std::max<std::int64_t>(0, k * g->period_us + g->phase_us - now->global_us);
+    wait_us = std::max<std::int64_t>(0, next * g->period_us + g->phase_us - now->global_us);
   } else {
     g->on_grid = false;
   }

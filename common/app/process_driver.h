@@ -92,6 +92,8 @@ class ProcessDriver {
     bool on_grid = false;  // the first wait only reaches the grid
   };
   void OnGrid(GridTask* g);
+  // fn(now, outbox), and the outbox sent.
+  void RunAndSend(const std::function<void(const CoreTime&, Outbox*)>& fn, const CoreTime& now);
   // The endpoint a payload leaves from: a Command for vehicle v from node
   // v's (AlsoSpeakAs), everything else from ep.
   net::UdpEndpoint& From(const wire::Payload& payload);

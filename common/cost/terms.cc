@@ -354,12 +354,12 @@ void SeparationTerm::SetOthers(const std::vector<std::vector<Eigen::Vector2d>>& 
 
 void SeparationTerm::SetSelf(const std::vector<Eigen::Vector2d>& self,
                              const std::vector<bool>& first) {
-  if (first.size() != others_.size()) {
+  if (first.size() > others_.size()) {
     throw std::invalid_argument("separation term: " + std::to_string(first.size()) +
                                 " sides for " + std::to_string(others_.size()) + " slots");
   }
   self_.assign(self.begin(), self.end());
-  first_ = first;
+  first_.assign(first.begin(), first.end());
 }
 
 void SeparationTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
@@ -374,19 +374,10 @@ void SeparationTerm::Evaluate(const Stage& s, Eigen::Ref<Eigen::VectorXd> r,
     const std::vector<Eigen::Vector2d>& q = others_[k];
     if (q.size() <= static_cast<std::size_t>(s.k)) continue;  // an empty slot
     const auto row = static_cast<Eigen::Index>(k);
-    if (form_ == SeparationForm::kHalfPlane) {
+    // Without its own last plan (none given) the half-plane form keeps the
+    // whole distance, as the distance form does.
+    if (form_ == SeparationForm::kHalfPlane && self_.size() > static_cast<std::size_t>(s.k)) {
       const double keep = 0.5 * activation_m_;
-      if (self_.size() <= static_cast<std::size_t>(s.k)) {
-        // No last plan of its own (none given): the plane halfway between
-        // the stage position and q, moving with p; half the distance form.
-        const Eigen::Vector2d e = p - q[s.k];
-        const double d = std::sqrt(e.squaredNorm() + eps_ * eps_);
-        if (0.5 * d >= keep) continue;
-        r[row] = scale * (keep - 0.5 * d);
-        dr_dx(row, pos_.x) = -0.5 * scale * e.x() / d;
-        dr_dx(row, pos_.y) = -0.5 * scale * e.y() / d;
-        continue;
-      }
       const Eigen::Vector2d& own = self_[s.k];
       const Eigen::Vector2d gap = own - q[s.k];
       const double len = gap.norm();

@@ -359,9 +359,10 @@ class SeparationTerm : public CostTerm {
   // Slot k: another vehicle's positions at the stage times 0..N, or an
   // empty vector for none.
   void SetOthers(const std::vector<std::vector<Eigen::Vector2d>>& others);
-  // kHalfPlane: this vehicle's own last plan at the stage times 0..N, and per
-  // slot whether this vehicle comes before the other in the pair's order
-  // (the side it takes when the two plans coincide).
+  // kHalfPlane: this vehicle's own last plan at the stage times 0..N (empty:
+  // none, and the whole distance is kept), and per slot, from the first,
+  // whether this vehicle comes before the other in the pair's order (the
+  // side it takes when the two plans coincide; a slot not given: after).
   void SetSelf(const std::vector<Eigen::Vector2d>& self, const std::vector<bool>& first);
   int slots() const { return static_cast<int>(others_.size()); }
   SeparationForm form() const { return form_; }

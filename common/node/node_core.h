@@ -354,11 +354,9 @@ class NodeCore {
     if (cfg_.rhc.leader_governor_m > 0 && me_.reference && !too_old) Govern(t_s, t_plan, *x);
     if (me_.schedule) {
       step_ = ScheduleStep(t_plan);
-    } else if (waiting) {
+    } else if (waiting || too_old) {
       controller_.Neutral(t_plan * 1e-6, *x, &step_);
-    } else if (too_old) {
-      controller_.Neutral(t_plan * 1e-6, *x, &step_);
-      ++summary_.stale_measurement_steps;
+      if (too_old) ++summary_.stale_measurement_steps;
     } else if (solved) {
       solved(t_plan * 1e-6, *x, &step_);
     } else if (joint_) {

@@ -154,11 +154,7 @@ void CostTermSet::Update(double t0, double dt, int N, const StepContext& ctx) {
         self_.resize(N + 1);
         for (int j = 0; j <= N; ++j) self_[j] = ctx.self_last_plan(t0 + j * dt);
       }
-      first_.assign(others_.size(), false);
-      for (std::size_t k = 0; k < others_.size() && k < ctx.others_first.size(); ++k) {
-        first_[k] = ctx.others_first[k];
-      }
-      separation_->SetSelf(self_, first_);
+      separation_->SetSelf(self_, ctx.others_first);
     }
   }
 }

@@ -93,7 +93,7 @@ struct StepContext {
   // it), in absolute time, and per slot of others whether this vehicle comes
   // before that one (the lower id, or the centralized controller's earlier
   // member): the side it takes where the two plans coincide. Without a last
-  // plan: its stage position.
+  // plan the half-plane form keeps the whole distance.
   std::function<Eigen::Vector2d(double)> self_last_plan;
   std::vector<bool> others_first;
 };
@@ -126,7 +126,6 @@ class CostTermSet {
   std::unique_ptr<SeparationTerm> separation_;
   std::vector<std::vector<Eigen::Vector2d>> others_;  // its slots' samples
   std::vector<Eigen::Vector2d> self_;  // kHalfPlane: own last plan's samples
-  std::vector<bool> first_;             // kHalfPlane: per slot, this vehicle first
   std::vector<const CostTerm*> views_;
   PositionIndex pos_;
   bool formation_terminal_at_end_;

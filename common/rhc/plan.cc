@@ -25,9 +25,14 @@ Eigen::VectorXd Plan::StateAt(double t) const {
 Eigen::Vector2d Plan::PositionAt(double t, int ix, int iy) const {
   const int n = static_cast<int>(states.rows());
   const double end_s = start_time_s + (n - 1) * dt_s;
-  if (n < 2 || t <= end_s) {
-    const Eigen::VectorXd x = StateAt(t);
-    return Eigen::Vector2d(x[ix], x[iy]);
+  if (n < 2 || t <= end_s) {  // StateAt's interpolation, on two columns (no allocation)
+    const double s = (t - start_time_s) / dt_s;
+    if (s <= 0.0) return Eigen::Vector2d(states(0, ix), states(0, iy));
+    if (s >= n - 1) return Eigen::Vector2d(states(n - 1, ix), states(n - 1, iy));
+    const int k = static_cast<int>(std::floor(s));
+    const double a = s - k;
+    return Eigen::Vector2d((1.0 - a) * states(k, ix) + a * states(k + 1, ix),
+                           (1.0 - a) * states(k, iy) + a * states(k + 1, iy));
   }
   const Eigen::Vector2d last(states(n - 1, ix), states(n - 1, iy));
   const Eigen::Vector2d v = (last - Eigen::Vector2d(states(n - 2, ix), states(n - 2, iy))) / dt_s;
