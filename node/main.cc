@@ -3,7 +3,7 @@
 // runs the vehicle's model, role and controller from it.
 //
 //   node --scenario FILE --vehicle ID [--duration S] [--end T] [--log FILE]
-//        [--no-delay-compensation] [--set KEY=VALUE ...]
+//        [--no-delay-compensation] [--append-logs] [--set KEY=VALUE ...]
 //   node --scenario FILE --central [--duration S] [--end T] [--log DIR/central.csv]
 //        the centralized controller of the whole fleet (fleet.mode: centralized;
 //        common/app/central_driver.h)
@@ -17,16 +17,18 @@
 #include "common/config/scenario.h"
 #include "common/config/scenario_facts.h"
 #include "common/util/cli.h"
+#include "common/util/log_file.h"
 
 namespace {
 constexpr const char* kUsage =
     "usage: node --scenario FILE --vehicle ID [--duration S] [--end T] [--log FILE]\n"
-    "            [--no-delay-compensation] [--set KEY=VALUE ...]\n"
+    "            [--no-delay-compensation] [--append-logs] [--set KEY=VALUE ...]\n"
     "       node --scenario FILE --central [--duration S] [--end T] [--log DIR/central.csv]\n"
     "  --duration S: stop after S s of wall time; --end T: stop at global time T s\n"
     "  --zero-in S: with clock: leader, the leader's node (the time source) puts global\n"
     "       t = 0 S s after its start\n"
     "  --central: the whole fleet's centralized controller (fleet.mode: centralized)\n"
+    "  --append-logs: a restarted life, its logs go on after the earlier life's\n"
     "       node --scenario FILE [--set KEY=VALUE ...] --check | --print-resolved |\n"
     "            --print-facts\n";
 }
@@ -63,6 +65,8 @@ int main(int argc, char** argv) {
         no_compensation = true;
       } else if (f == "--central") {
         central = true;
+      } else if (f == "--append-logs") {
+        AppendLogs() = true;
       } else if (f == "--check") {
         check = true;
       } else if (f == "--print-resolved") {

@@ -13,6 +13,7 @@
 #include "common/app/core_summaries.h"
 #include "common/app/testbed_args.h"
 #include "common/testbed/plant_core.h"
+#include "common/util/log_file.h"
 
 int main(int argc, char** argv) {
   using namespace drhc;
@@ -23,7 +24,7 @@ int main(int argc, char** argv) {
   try {
     ProcessDriver driver(cfg, cfg.plant.address, kPlantSimSender, WhenUnsynced::kHoldover,
                          SiblingLog(cfg.plant.log, "_link"));
-    std::ofstream log(cfg.plant.log);
+    std::ofstream log = OpenLog(cfg.plant.log);
     PlantCore core(cfg, &log);
     driver.Receive([&](const Arrival& a) { core.OnMessage(a); });
     driver.EveryWithTime(std::chrono::microseconds(core.step_us()),

@@ -13,6 +13,7 @@
 #include "common/app/core_summaries.h"
 #include "common/app/testbed_args.h"
 #include "common/testbed/radio_core.h"
+#include "common/util/log_file.h"
 
 int main(int argc, char** argv) {
   using namespace drhc;
@@ -23,7 +24,8 @@ int main(int argc, char** argv) {
   try {
     ProcessDriver driver(cfg, cfg.radio.address, kRadioBridgeSender, WhenUnsynced::kHoldover,
                          SiblingLog(cfg.radio.log, "_link"));
-    std::ofstream frames(cfg.radio.log), commands(SiblingLog(cfg.radio.log, "_commands"));
+    std::ofstream frames = OpenLog(cfg.radio.log);
+    std::ofstream commands = OpenLog(SiblingLog(cfg.radio.log, "_commands"));
     RadioCore core(cfg, &frames, &commands);
     driver.Receive([&](const Arrival& a) { core.OnMessage(a); });
     // Before the first sync nothing is sent (the plant's receivers hold

@@ -841,6 +841,36 @@ def test_centralized(tmp):
         if m["nodes"][f"node_{v}"]["steps"] < 50:
             fail(f"centralized processes: vehicle {v} made {m['nodes'][f'node_{v}']['steps']} steps in 6 s")
     check_on_time("centralized processes", m)
+    # The controller restarted at 3 s: its logs go on after its first life's
+    # (one header, every step of both lives, in time order), and it solves
+    # its first joint problem ahead instead of stepping cold, so its first
+    # step after the restart re-solves from that in a few iterations.
+    run_dir = tmp / "restart"
+    rc, m = run(["wheeled_formation_3", "--set", "mode=centralized", "--duration", "6",
+                 "--port-base", "auto", "--set", "faults=[{at_s: 3, restart: central}]"],
+                run_dir, timeout=120)
+    if rc != 0 or m is None:
+        fail(f"centralized restart: launcher exited {rc}")
+    t_restart = float(csv_rows(run_dir / "faults.csv")[0]["t_s"])
+    for v in ("1", "2", "3"):
+        text = (run_dir / f"node_{v}.csv").read_text()
+        if text.count("t_s,") != 1:
+            fail(f"centralized restart: node_{v}.csv has {text.count('t_s,')} headers")
+        times = [float(r["t_s"]) for r in csv_rows(run_dir / f"node_{v}.csv")]
+        before = [t for t in times if t < t_restart]
+        after = [r for r in csv_rows(run_dir / f"node_{v}.csv") if float(r["t_s"]) > t_restart]
+        if len(before) < 25 or len(after) < 20 or times != sorted(times):
+            fail(f"centralized restart: node_{v}.csv has {len(before)} steps before the restart "
+                 f"at {t_restart:.2f} s and {len(after)} after (in order: {times == sorted(times)})")
+        first = after[0]
+        if first["status"] not in ("success", "acceptable"):
+            fail(f"centralized restart: vehicle {v}'s first step after it at {first['t_s']} s: "
+                 f"{first['status']} in {first['iterations']} iterations")
+    primes = [l for l in (run_dir / "central.out").read_text().splitlines() if "solved ahead" in l]
+    if len(primes) != 2 or "step t = 0 s" not in primes[0]:
+        fail(f"centralized restart: the controller's solves ahead: {primes}")
+    print(f"centralized restart at {t_restart:.2f} s: {primes[1]}; first step after it at "
+          f"{after[0]['t_s']} s, {after[0]['status']} in {after[0]['iterations']} iterations")
 
 
 def test_neighbourhood(tmp):

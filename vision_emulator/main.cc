@@ -12,6 +12,7 @@
 #include "common/app/core_summaries.h"
 #include "common/app/testbed_args.h"
 #include "common/testbed/vision_core.h"
+#include "common/util/log_file.h"
 
 int main(int argc, char** argv) {
   using namespace drhc;
@@ -22,7 +23,7 @@ int main(int argc, char** argv) {
   try {
     ProcessDriver driver(cfg, cfg.vision.address, kVisionEmulatorSender, WhenUnsynced::kWait,
                          SiblingLog(cfg.vision.log, "_link"));
-    std::ofstream log(cfg.vision.log);
+    std::ofstream log = OpenLog(cfg.vision.log);
     VisionCore core(cfg, &log);
     driver.Receive([&](const Arrival& a) { core.OnMessage(a); });
     driver.Every(std::chrono::milliseconds(1),

@@ -22,6 +22,7 @@
 #include "common/app/process_driver.h"
 #include "common/clock/time_grid.h"
 #include "common/node/node_core.h"
+#include "common/util/log_file.h"
 
 namespace drhc {
 
@@ -80,10 +81,9 @@ int RunNode(const TestbedConfig& testbed, NodeConfig cfg, const NodeOptions& opt
     std::cout << "node " << id << ": serving global time, global_minus_monotonic_us "
               << *time_offset_us << std::endl;
   }
-  std::ofstream log(opt.log_path);
-  if (!log) throw std::runtime_error("cannot write the log " + opt.log_path);
-  std::ofstream rx_log(SiblingLog(opt.log_path, "_rx"));
-  std::ofstream plan_log(SiblingLog(opt.log_path, "_plan"));
+  std::ofstream log = OpenLog(opt.log_path);
+  std::ofstream rx_log = OpenLog(SiblingLog(opt.log_path, "_rx"));
+  std::ofstream plan_log = OpenLog(SiblingLog(opt.log_path, "_plan"));
   NodeCore<Model> core(std::move(cfg), &log, &rx_log, &plan_log);
   driver.Receive([&](const Arrival& a) { core.OnMessage(a); });
   // Neighbour watchdog: state changes are printed as they happen (10 ms

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "common/clock/time_grid.h"
+#include "common/util/log_file.h"
 
 namespace drhc {
 namespace {
@@ -32,9 +33,8 @@ ProcessDriver::ProcessDriver(const TestbedConfig& cfg, const std::string& bind,
       faults_(cfg.link_faults, sender_id, name_,
               cfg.link_faults.active() && !link_log.empty() ? &link_log_ : nullptr) {
   if (cfg.link_faults.active() && !link_log.empty()) {
-    link_log_.open(link_log);
-    if (!link_log_) throw std::runtime_error("cannot write the link log " + link_log);
-    link_log_ << kLinkLogHeader << '\n';
+    link_log_ = OpenLog(link_log);
+    LogHeader(link_log_, kLinkLogHeader);
   }
   ep.SetFaults(&faults_);
   address_[Party::Plant()] = net::ParseEndpoint(cfg.plant.address);

@@ -1,5 +1,6 @@
 // The command line shared by the testbed processes: --config FILE
-// [--duration S] [--help]. Returns an exit code when main should stop there
+// [--duration S] [--append-logs] [--help] (--append-logs: a restarted life,
+// common/util/log_file.h). Returns an exit code when main should stop there
 // (0 after --help, 2 after a bad argument or config, with the reason and the
 // usage on stderr), nullopt when it should go on with *config loaded.
 #pragma once
@@ -10,6 +11,7 @@
 
 #include "common/config/testbed_config.h"
 #include "common/util/cli.h"
+#include "common/util/log_file.h"
 
 namespace drhc {
 
@@ -21,7 +23,7 @@ struct TestbedArgs {
 
 inline std::optional<int> ParseTestbedArgs(int argc, char** argv, const std::string& name,
                                            TestbedArgs* out) {
-  const std::string usage = "usage: " + name + " --config FILE [--duration S]\n";
+  const std::string usage = "usage: " + name + " --config FILE [--duration S] [--append-logs]\n";
   try {
     cli::Args a(argc, argv);
     while (a.Next()) {
@@ -33,6 +35,8 @@ inline std::optional<int> ParseTestbedArgs(int argc, char** argv, const std::str
         out->config_path = a.Value();
       } else if (f == "--duration") {
         out->duration_s = cli::Positive(f, a.Value());
+      } else if (f == "--append-logs") {
+        AppendLogs() = true;
       } else {
         throw std::invalid_argument("unknown argument '" + f + "'");
       }

@@ -10,6 +10,7 @@
 // joint solve's time, iterations and status.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -83,21 +84,30 @@ class CentralCore {
   }
 
   // Step t_s's joint problem solved ahead (CentralizedController::Prime),
-  // once, from the states the vehicles hold now: for a driver to call
-  // before the run starts, while the vehicles wait at rest. False while a
-  // vehicle has no state yet, or once it is done.
+  // once, before the core's first step, from the states the vehicles hold
+  // now: for a driver to call while the vehicles wait, before the run starts
+  // or when a restarted controller takes over (every vehicle neutral since
+  // its commands stopped). False while a vehicle has no state yet, or once
+  // it is done or the core has stepped.
   bool Prime(std::int64_t t_s) {
-    if (primed_ || !GatherStates(t_s)) return false;
+    if (primed_ || stepped_ || !GatherStates(t_s)) return false;
     primed_ = true;
     controller_->Prime(nodes_.front()->PlanStart(t_s) * 1e-6, states_);
     return true;
   }
+  // Steps before t_s send nothing and are not logged: for a driver whose
+  // prime ended after the steps it overran (the vehicles stay neutral).
+  void SkipStepsBefore(std::int64_t t_s) { first_step_us_ = t_s; }
+  // The prime's joint solve, or null before it.
+  const SolveResult* primed_solve() const { return controller_->primed_solve(); }
+  bool stepped() const { return stepped_; }
 
   // The joint step of t_s, started at started_us: every vehicle's Command,
   // sent when the joint solve ends (send_time of the joint result). Empty
   // until every vehicle has a state: the joint problem needs them all.
   Outbox Step(std::int64_t t_s, std::int64_t started_us, const SendTime& send_time) {
-    if (!GatherStates(t_s)) return {};
+    if (t_s < first_step_us_ || !GatherStates(t_s)) return {};
+    stepped_ = true;
     controller_->Step(nodes_.front()->PlanStart(t_s) * 1e-6, states_, &results_);
     const std::int64_t sent_us = send_time(results_.front());
     const auto at_sent = [sent_us](const StepResult&) { return sent_us; };
@@ -129,6 +139,8 @@ class CentralCore {
   std::vector<State> states_;
   std::vector<StepResult> results_;
   bool primed_ = false;
+  bool stepped_ = false;  // a joint step has run
+  std::int64_t first_step_us_ = std::numeric_limits<std::int64_t>::min();
 };
 
 }  // namespace drhc

@@ -43,6 +43,7 @@
 #include "common/util/percentile.h"
 #include "common/wire/codec.h"
 #include "common/wire/messages.h"
+#include "common/util/log_file.h"
 
 namespace drhc {
 
@@ -182,12 +183,12 @@ class NodeCore {
                                                             cfg_.rhc.neighbourhood_prior_weight);
     }
     if (log_) {
-      *log_ << kNodeLogHeader << '\n';
+      LogHeader(*log_, kNodeLogHeader);
       log_->precision(9);
     }
-    if (rx_log_) *rx_log_ << kNodeRxLogHeader << '\n';
+    if (rx_log_) LogHeader(*rx_log_, kNodeRxLogHeader);
     if (plan_log_) {
-      *plan_log_ << kNodePlanLogHeader << '\n';
+      LogHeader(*plan_log_, kNodePlanLogHeader);
       plan_log_->precision(6);
     }
   }

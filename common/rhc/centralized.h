@@ -129,11 +129,21 @@ class CentralizedController {
   // joint solve from a cold start takes many iterations (217 ms at 48
   // vehicles, over two periods); solved ahead, the step itself re-solves from
   // there. Nothing is sent and no failure is counted (an unusable prime
-  // leaves no plan, as an unusable first step does). True if it was usable.
+  // leaves no plan, as an unusable first step does). No step waits for it,
+  // so it runs with kPrimeBudgetS in place of the solver's time budget
+  // (the iteration limit still holds). True if it was usable.
+  static constexpr double kPrimeBudgetS = 1.0;
   bool Prime(double t_s, const std::vector<State>& x) {
+    const double budget = solver_->options().time_budget_s;
+    if (budget > 0.0) solver_->set_time_budget_s(std::max(budget, kPrimeBudgetS));
     Step(t_s, x, &primed_);
+    if (budget > 0.0) solver_->set_time_budget_s(budget);
     consecutive_failures_ = 0;
     return IsUsable(primed_.front().solve.status);
+  }
+  // The last Prime's joint solve (status, iterations, wall time), or null.
+  const SolveResult* primed_solve() const {
+    return primed_.empty() ? nullptr : &primed_.front().solve;
   }
 
   // One joint step from the vehicles' states at t_s (in member order) into
@@ -189,9 +199,20 @@ class CentralizedController {
     } else {
       ++consecutive_failures_;
     }
+    // A solve cut short is not applied, but the next one goes on from its
+    // last iterate: a joint problem that needs more iterations than one
+    // period holds (after a restart, at 48 vehicles) is then solved over
+    // several, where a cold start every step would fail every step.
+    const bool cut_short = !usable && IsCutShort(solve_.status) &&
+                           solve_.solution.p.size() == start.p.size() &&
+                           solve_.solution.p.allFinite();
+    if (cut_short) {
+      last_ws_ = solve_.solution;
+      last_start_s_ = t_s;
+    }
     const bool neutral =
         !usable && (consecutive_failures_ >= failures_before_neutral_ || slots_[0]->last_plan.empty());
-    if (neutral) last_ws_ = {};  // re-start cold once it recovers
+    if (neutral && !cut_short) last_ws_ = {};  // re-start cold once it recovers
     for (int m = 0; m < size(); ++m) {
       Slot& s = *slots_[m];
       StepResult& r = (*out)[m];

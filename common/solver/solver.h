@@ -121,6 +121,11 @@ std::string_view ToString(SolveStatus status);
 inline bool IsUsable(SolveStatus s) {
   return s == SolveStatus::kSuccess || s == SolveStatus::kAcceptable;
 }
+// Cut short by the iteration limit or the time budget: not applied, but its
+// last iterate is where the next solve can go on from.
+inline bool IsCutShort(SolveStatus s) {
+  return s == SolveStatus::kMaxIterations || s == SolveStatus::kTimeBudgetExceeded;
+}
 
 // Primal point plus the multipliers Ipopt needs to warm start well.
 struct WarmStart {

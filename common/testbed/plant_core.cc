@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "common/testbed/testbed_parts.h"
+#include "common/util/log_file.h"
 
 namespace drhc {
 
@@ -39,7 +40,7 @@ PlantCore::PlantCore(const TestbedConfig& cfg, std::ostream* log)
     receivers_.emplace(it->second, std::move(r));
   }
   if (log_) {
-    *log_ << kPlantLogHeader << '\n';
+    LogHeader(*log_, kPlantLogHeader);
     log_->precision(9);
   }
 }

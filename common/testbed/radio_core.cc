@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "common/testbed/testbed_parts.h"
+#include "common/util/log_file.h"
 
 namespace drhc {
 
@@ -21,10 +22,10 @@ RadioCore::RadioCore(const TestbedConfig& cfg, std::ostream* frames, std::ostrea
     channels_.emplace(id, RadioChannel(rc));
   }
   if (frames_log_) {
-    *frames_log_ << kRadioLogHeader << '\n';
+    LogHeader(*frames_log_, kRadioLogHeader);
     frames_log_->precision(9);
   }
-  if (commands_log_) *commands_log_ << kRadioCommandsHeader << '\n';
+  if (commands_log_) LogHeader(*commands_log_, kRadioCommandsHeader);
   if (cfg.radio.report_played) {
     for (const VehicleConfig& v : cfg.plant.vehicles) {
       if (!v.simulated && channels_.count(v.id)) report_to_.insert(v.id);

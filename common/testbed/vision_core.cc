@@ -1,6 +1,7 @@
 #include "common/testbed/vision_core.h"
 
 #include "common/testbed/testbed_parts.h"
+#include "common/util/log_file.h"
 
 namespace drhc {
 
@@ -15,7 +16,7 @@ VisionCore::VisionCore(const TestbedConfig& cfg, std::ostream* log)
     cameras_.emplace(v.id, Camera{v.model, VisionEmulator(c)});
   }
   if (log_) {
-    *log_ << kVisionLogHeader << '\n';
+    LogHeader(*log_, kVisionLogHeader);
     log_->precision(9);
   }
 }
