@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
-
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <sstream>
 
@@ -141,6 +141,38 @@ TEST(ClosedLoopTest, ControllerFallsBackThenGoesNeutralWhenSolvesFail) {
   EXPECT_TRUE(IsUsable(back.solve.status));
   EXPECT_FALSE(back.neutral);
   EXPECT_EQ(ok.consecutive_failures(), 0);
+}
+
+// A solve cut short by the iteration limit whose last iterate costs less
+// than its start is applied (a real-time iteration), where it used to give
+// neutral with no plan yet, or the previous plan (one whose budget left it at
+// its start, no descent, still does: ControllerFallsBackThenGoesNeutral...).
+TEST(ClosedLoopTest, ASolveCutShortThatDescendedIsApplied) {
+  CaseOptions opt;
+  ControllerConfig c = WheeledCircleController(opt);
+  c.solver.time_budget_s = 0.0;
+  c.solver.max_iterations = 2;  // far too few to converge from rest
+  RhcController<WheeledModel> short_of_iterations(WheeledModel(), c);
+  StepContext ctx;
+  ctx.reference = PositionStateReference(ThesisCircle76(), WheeledModel::kNx);
+  WheeledModel::State x0;
+  x0 << 2.051, 0.815, 0, 0, 0;
+  const StepResult first = short_of_iterations.Step(0.0, x0, ctx);
+  ASSERT_EQ(first.solve.status, SolveStatus::kMaxIterations);
+  EXPECT_FALSE(first.neutral);
+  EXPECT_FALSE(first.fallback);
+  EXPECT_GT(first.plan.InputAt(0.05).norm(), 0.0);
+  EXPECT_EQ(short_of_iterations.consecutive_failures(), 0);
+  // The next step goes on from it.
+  const StepResult second = short_of_iterations.Step(0.1, x0, ctx);
+  EXPECT_FALSE(second.neutral);
+  c.solver.max_iterations = 1000;
+  RhcController<WheeledModel> converged(WheeledModel(), c);
+  const StepResult full = converged.Step(0.0, x0, ctx);
+  ASSERT_TRUE(IsUsable(full.solve.status));
+  EXPECT_LT(full.solve.cost, first.solve.cost);  // two iterations are not the optimum
+  std::printf("cut short after 2 iterations: cost %.4f; converged in %d: %.4f\n",
+              first.solve.cost, full.solve.iterations, full.solve.cost);
 }
 
 TEST(ClosedLoopTest, CsvHasAHeaderAndOneRowPerStep) {

@@ -17,6 +17,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -191,7 +192,7 @@ class CentralizedController {
       start.cold = true;  // a guess: dense_lm starts its damping afresh, stops tighter
     }
     solver_->Solve(*problem_, start, &solve_);
-    const bool usable = IsUsable(solve_.status);
+    const bool usable = IsUsable(solve_.status) || DescendedFromStart(start);
     if (usable) {
       consecutive_failures_ = 0;
       last_ws_ = solve_.solution;
@@ -199,10 +200,10 @@ class CentralizedController {
     } else {
       ++consecutive_failures_;
     }
-    // A solve cut short is not applied, but the next one goes on from its
-    // last iterate: a joint problem that needs more iterations than one
-    // period holds (after a restart, at 48 vehicles) is then solved over
-    // several, where a cold start every step would fail every step.
+    // A solve cut short that is not applied still leaves the next one to go
+    // on from its last iterate: a joint problem that needs more iterations
+    // than one period holds (after a restart, at 48 vehicles) is then solved
+    // over several, where a cold start every step would fail every step.
     const bool cut_short = !usable && IsCutShort(solve_.status) &&
                            solve_.solution.p.size() == start.p.size() &&
                            solve_.solution.p.allFinite();
@@ -235,6 +236,18 @@ class CentralizedController {
   }
 
  private:
+  // A joint solve cut short whose last iterate costs less than its start
+  // (the previous joint plan shifted, or the cold guess): applied, as
+  // RhcController::DescendedFromStart.
+  bool DescendedFromStart(const WarmStart& start) {
+    if (!IsCutShort(solve_.status) || solve_.solution.p.size() != start.p.size() ||
+        !solve_.solution.p.allFinite() || !std::isfinite(solve_.cost)) {
+      return false;
+    }
+    problem_->Residuals(start.p, &start_residuals_, nullptr);
+    return solve_.cost < start_residuals_.squaredNorm();
+  }
+
   struct Slot {
     explicit Slot(CentralizedMember<Model> m)
         : member(std::move(m)),
@@ -305,6 +318,7 @@ class CentralizedController {
   std::vector<std::pair<double, int>> near_;  // ChooseOthers' candidates, reused every step
   std::unique_ptr<JointRhcProblem> problem_;
   std::unique_ptr<Solver> solver_;
+  Eigen::VectorXd start_residuals_;  // DescendedFromStart's buffer
   WarmStart last_ws_, start_;
   SolveResult solve_;
   std::vector<StepResult> primed_;  // Prime's plans, not sent

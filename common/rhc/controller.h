@@ -6,10 +6,13 @@
 // start from the previous solution shifted to t_s (with Ipopt's multipliers),
 // solve within the time budget. An unusable solve keeps the previous plan
 // (which is in absolute time, so it is already "shifted"); after
-// failures_before_neutral unusable solves in a row the plan is neutral.
+// failures_before_neutral unusable solves in a row the plan is neutral. A
+// solve cut short (iteration limit, budget) whose last iterate costs less
+// than its start is applied (DescendedFromStart).
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <optional>
 
 #include "common/models/angle.h"
@@ -183,7 +186,7 @@ class RhcController {
     } else {
       SolveCold(&out->solve);
     }
-    if (IsUsable(out->solve.status)) {
+    if (IsUsable(out->solve.status) || DescendedFromStart(out->solve)) {
       consecutive_failures_ = 0;
       last_ws_ = out->solve.solution;
       MakePlan(out->solve.solution.p, &out->plan);
@@ -270,6 +273,20 @@ class RhcController {
     out->solve_time_s = time_s;
   }
 
+  // A solve cut short (iteration limit or budget) whose last iterate costs
+  // less than the point it started from: the start is the previous plan
+  // shifted (what a fallback applies) or the cold guess (zero inputs, what
+  // neutral applies), and every iterate keeps the input bounds, so the
+  // iterate is the better plan of the two (a real-time iteration).
+  bool DescendedFromStart(const SolveResult& r) {
+    if (!IsCutShort(r.status) || r.solution.p.size() != param_.num_variables() ||
+        !r.solution.p.allFinite() || !std::isfinite(r.cost)) {
+      return false;
+    }
+    problem_.Residuals(start_.p, &start_residuals_, nullptr);
+    return r.cost < start_residuals_.squaredNorm();
+  }
+
   // The plan of decision vector p, into *plan (its matrices reused).
   void MakePlan(const Eigen::VectorXd& p, Plan* out) {
     param_.Evaluate(p, false, &plan_samples_);
@@ -282,6 +299,7 @@ class RhcController {
     return NeutralPlanOf(model_, t_s, x, h.horizon_s / h.interpolation_points, h.interpolation_points);
   }
 
+  Eigen::VectorXd start_residuals_;  // DescendedFromStart's buffer
   ControllerConfig cfg_;
   Model model_;
   Param param_;
