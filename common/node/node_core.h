@@ -40,10 +40,10 @@
 #include "common/node/neighbours.h"
 #include "common/node/node_config.h"
 #include "common/node/state_estimate.h"
+#include "common/util/log_file.h"
 #include "common/util/percentile.h"
 #include "common/wire/codec.h"
 #include "common/wire/messages.h"
-#include "common/util/log_file.h"
 
 namespace drhc {
 

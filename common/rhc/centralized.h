@@ -17,7 +17,6 @@
 #pragma once
 
 #include <algorithm>
-#include <cmath>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -192,7 +191,11 @@ class CentralizedController {
       start.cold = true;  // a guess: dense_lm starts its damping afresh, stops tighter
     }
     solver_->Solve(*problem_, start, &solve_);
-    const bool usable = IsUsable(solve_.status) || DescendedFromStart(start);
+    // A solve cut short whose last iterate costs less than its start (the
+    // previous joint plan shifted, or the cold guess of zero inputs) is
+    // applied, as RhcController does.
+    const bool usable = IsUsable(solve_.status) ||
+                        DescendedFromStart(*problem_, start.p, solve_, &start_residuals_);
     if (usable) {
       consecutive_failures_ = 0;
       last_ws_ = solve_.solution;
@@ -236,18 +239,6 @@ class CentralizedController {
   }
 
  private:
-  // A joint solve cut short whose last iterate costs less than its start
-  // (the previous joint plan shifted, or the cold guess): applied, as
-  // RhcController::DescendedFromStart.
-  bool DescendedFromStart(const WarmStart& start) {
-    if (!IsCutShort(solve_.status) || solve_.solution.p.size() != start.p.size() ||
-        !solve_.solution.p.allFinite() || !std::isfinite(solve_.cost)) {
-      return false;
-    }
-    problem_->Residuals(start.p, &start_residuals_, nullptr);
-    return solve_.cost < start_residuals_.squaredNorm();
-  }
-
   struct Slot {
     explicit Slot(CentralizedMember<Model> m)
         : member(std::move(m)),

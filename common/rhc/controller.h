@@ -12,7 +12,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <cmath>
 #include <optional>
 
 #include "common/models/angle.h"
@@ -88,6 +87,7 @@ struct ModelLayout<AngleModel> {
 template <class Model>
 struct ShootingPolicy {
   using Param = ShootingParameterization<Model>;
+  static constexpr bool kColdGuessIsNeutral = true;  // zero inputs, in the box
   static Param Make(const Model& m, const ControllerConfig& c) { return Param(m, c.horizon); }
   static Eigen::VectorXd ColdGuess(const Param& p) {
     Eigen::VectorXd lo, hi;
@@ -121,6 +121,7 @@ struct ShootingPolicy {
 
 struct FlatWheeledPolicy {
   using Param = FlatWheeledParameterization;
+  static constexpr bool kColdGuessIsNeutral = false;  // a straight line of positions
   static Param Make(const WheeledModel& m, const ControllerConfig& c) {
     return Param(m, FlatWheeledConfig{c.horizon});
   }
@@ -274,17 +275,14 @@ class RhcController {
   }
 
   // A solve cut short (iteration limit or budget) whose last iterate costs
-  // less than the point it started from: the start is the previous plan
-  // shifted (what a fallback applies) or the cold guess (zero inputs, what
-  // neutral applies), and every iterate keeps the input bounds, so the
-  // iterate is the better plan of the two (a real-time iteration).
+  // less than the point it started from (DescendedFromStart in solver.h):
+  // the start is the previous plan shifted (what a fallback applies) or, for
+  // a policy whose cold guess is zero inputs, what neutral applies, so the
+  // iterate is the better plan of the two (a real-time iteration). The flat
+  // form's cold guess is a straight line, not neutral: not compared.
   bool DescendedFromStart(const SolveResult& r) {
-    if (!IsCutShort(r.status) || r.solution.p.size() != param_.num_variables() ||
-        !r.solution.p.allFinite() || !std::isfinite(r.cost)) {
-      return false;
-    }
-    problem_.Residuals(start_.p, &start_residuals_, nullptr);
-    return r.cost < start_residuals_.squaredNorm();
+    if (start_.cold && !Policy::kColdGuessIsNeutral) return false;
+    return drhc::DescendedFromStart(problem_, start_.p, r, &start_residuals_);
   }
 
   // The plan of decision vector p, into *plan (its matrices reused).

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <string_view>
@@ -145,6 +146,20 @@ struct SolveResult {
   double cost = 0.0;          // Σ r² at the returned point
   WarmStart solution;         // the returned point and its multipliers
 };
+
+// A solve of nlp cut short (IsCutShort) whose last iterate is finite and
+// costs less than the point it started from (Σ r² there, computed into
+// *residuals): a plan better than its start, which a controller may apply
+// (a real-time iteration). Every iterate keeps the variable bounds.
+inline bool DescendedFromStart(const LeastSquaresNlp& nlp, const Eigen::VectorXd& start,
+                               const SolveResult& r, Eigen::VectorXd* residuals) {
+  if (!IsCutShort(r.status) || r.solution.p.size() != start.size() ||
+      !r.solution.p.allFinite() || !std::isfinite(r.cost)) {
+    return false;
+  }
+  nlp.Residuals(start, residuals, nullptr);
+  return r.cost < residuals->squaredNorm();
+}
 
 // The backend chosen in the options, reused for every solve of a run. Ipopt:
 // one application (its setup and MUMPS's symbolic analysis are paid once
