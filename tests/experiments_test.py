@@ -856,9 +856,10 @@ def test_centralized(tmp):
         text = (run_dir / f"node_{v}.csv").read_text()
         if text.count("t_s,") != 1:
             fail(f"centralized restart: node_{v}.csv has {text.count('t_s,')} headers")
-        times = [float(r["t_s"]) for r in csv_rows(run_dir / f"node_{v}.csv")]
+        rows = csv_rows(run_dir / f"node_{v}.csv")
+        times = [float(r["t_s"]) for r in rows]
         before = [t for t in times if t < t_restart]
-        after = [r for r in csv_rows(run_dir / f"node_{v}.csv") if float(r["t_s"]) > t_restart]
+        after = [r for r in rows if float(r["t_s"]) > t_restart]
         if len(before) < 25 or len(after) < 20 or times != sorted(times):
             fail(f"centralized restart: node_{v}.csv has {len(before)} steps before the restart "
                  f"at {t_restart:.2f} s and {len(after)} after (in order: {times == sorted(times)})")

@@ -203,20 +203,9 @@ class CentralizedController {
     } else {
       ++consecutive_failures_;
     }
-    // A solve cut short that is not applied still leaves the next one to go
-    // on from its last iterate: a joint problem that needs more iterations
-    // than one period holds (after a restart, at 48 vehicles) is then solved
-    // over several, where a cold start every step would fail every step.
-    const bool cut_short = !usable && IsCutShort(solve_.status) &&
-                           solve_.solution.p.size() == start.p.size() &&
-                           solve_.solution.p.allFinite();
-    if (cut_short) {
-      last_ws_ = solve_.solution;
-      last_start_s_ = t_s;
-    }
     const bool neutral =
         !usable && (consecutive_failures_ >= failures_before_neutral_ || slots_[0]->last_plan.empty());
-    if (neutral && !cut_short) last_ws_ = {};  // re-start cold once it recovers
+    if (neutral) last_ws_ = {};  // re-start cold once it recovers
     for (int m = 0; m < size(); ++m) {
       Slot& s = *slots_[m];
       StepResult& r = (*out)[m];
