@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <memory>
 #include <fstream>
 #include <sstream>
 
@@ -722,6 +723,48 @@ TEST(CoresTest, AGovernedLeaderWaitsForItsFormation) {
   run(10, 0.1);  // in place (the first of these steps still runs at the old rate)
   EXPECT_NEAR(leader.summary().reference_lag_s, slow_lag + 0.1 * (1.0 - 1.0 / (1.0 + 0.2 / g)),
               1e-3);
+}
+
+// A leader whose first step comes mid-run (its node restarted, or synced
+// late) stood while its reference ran on: it reads the reference from the
+// point nearest where it stands, ramped up from rest, instead of chasing the
+// reference at t (RhcSettings::rejoin_ramp_s).
+TEST(CoresTest, ALeaderThatStartsLateRejoinsItsReferenceFromWhereItStands) {
+  const PositionReference path = ThesisCircle76();  // wheeled_formation_3's leader's
+  const Eigen::Vector2d at = path(2.0);              // it stands where the reference was at 2 s
+  const auto first_step = [&](const std::vector<std::string>& overrides, std::int64_t t) {
+    auto leader = std::make_unique<NodeCore<WheeledModel>>(
+        NodeConfigOf(Load("wheeled_formation_3", overrides), 1), nullptr);
+    leader->OnMessage(
+        Arrival{wire::Truth{1, t, {at.x(), at.y(), 0.0, 0.0, 0.0}, {0.0, 0.0}}, t, t, 0});
+    EXPECT_TRUE(leader->Step(t, t, [&](const StepResult&) { return t + 2'000; }));
+    return leader;
+  };
+  const auto position = [](const ReferenceState& x) { return Eigen::Vector2d(x[0], x[1]); };
+
+  auto late = first_step({}, 5'000'000);  // first step at 5 s
+  const double t1 = late->PlanStart(5'000'000) * 1e-6;
+  EXPECT_LT((position(late->ReferenceAt(t1)) - at).norm(), 0.005);  // nearest point, 10 ms apart
+  // One second on, the ramp (2 s) has covered 1² / (2·2) = 0.25 s of the path.
+  EXPECT_LT((position(late->ReferenceAt(t1 + 1.0)) - path(2.25)).norm(), 0.005);
+  EXPECT_NEAR(late->summary().reference_lag_s, t1 - 2.0 + 1.0, 0.011);
+  const std::vector<std::string> said = late->Changes(5'000'000);
+  ASSERT_EQ(said.size(), 1u);
+  EXPECT_NE(said[0].find("rejoins its reference"), std::string::npos) << said[0];
+
+  // Off (rejoin_ramp_s 0), or a first step on time: the reference at t.
+  auto chasing = first_step({"rhc.rejoin_ramp_s=0"}, 5'000'000);
+  EXPECT_LT((position(chasing->ReferenceAt(t1)) - path(t1)).norm(), 1e-9);
+  EXPECT_EQ(chasing->summary().reference_lag_s, 0.0);
+  auto on_time = first_step({}, 0);
+  EXPECT_LT((position(on_time->ReferenceAt(1.0)) - path(1.0)).norm(), 1e-9);
+  // Late but where its reference is then (its vehicle went on playing its
+  // last plan): it goes on with the reference at t.
+  const std::int64_t t2 = 2'000'000 - late->PlanStart(0);  // its plan starts at 2 s
+  auto on_its_way = first_step({}, t2);
+  EXPECT_NEAR(on_its_way->PlanStart(t2) * 1e-6, 2.0, 1e-9);
+  EXPECT_LT((position(on_its_way->ReferenceAt(3.0)) - path(3.0)).norm(), 1e-9);
+  EXPECT_EQ(on_its_way->summary().reference_lag_s, 0.0);
 }
 
 TEST(CoresTest, ANodeLogsEveryPlanItReceivesWithItsDelay) {

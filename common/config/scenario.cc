@@ -560,6 +560,7 @@ Scenario LoadFleet(const ConfigNode& root, const std::string& path) {
     rhc.separation_horizon_s =
         r.Number("separation_horizon_s", rhc.separation_horizon_s, 0.0, 100.0);
     rhc.leader_governor_m = r.Number("leader_governor_m", rhc.leader_governor_m, 0.0, 10.0);
+    rhc.rejoin_ramp_s = r.Number("rejoin_ramp_s", rhc.rejoin_ramp_s, 0.0, 60.0);
     rhc.neighbourhood_prior_weight =
         r.Number("neighbourhood_prior_weight", rhc.neighbourhood_prior_weight, 0.0, 1e6);
   }

@@ -38,12 +38,21 @@ class CentralCore {
         throw std::invalid_argument("centralized fleet: vehicle " + std::to_string(v.id) +
                                     " is open-loop (role open_loop has no place in a joint solve)");
       }
+      // The vehicle's own node, without neighbours (the joint problem has
+      // its edges) and without plan recipients (no StatePlans).
+      NodeConfig own = vehicles[m];
+      own.me.neighbours.clear();
+      own.me.controller.cost.formation.clear();
+      own.plan_recipients.clear();
+      nodes_.push_back(std::make_unique<NodeCore<Model>>(
+          own, logs[m], nullptr, m < plan_logs.size() ? plan_logs[m] : nullptr));
+      nodes_.back()->LogComputeTimeAsSolveTime();  // the joint step's time, as the fleet saw it
       CentralizedMember<Model> member{NominalModel<Model>(v), v.controller, {}, {},
                                       vehicles[m].rhc.separation_radius_m};
-      if (v.reference) {
-        member.reference = PositionStateReference(MakeReference(*v.reference), Model::kNx,
-                                                  ModelLayout<Model>::kPos.x,
-                                                  ModelLayout<Model>::kPos.y);
+      if (nodes_.back()->has_reference()) {
+        // The reference as the vehicle's node reads it (and logs it): with a
+        // rejoin, from where the vehicle stood (NodeCore::RejoinIfLate).
+        member.reference = [node = nodes_.back().get()](double t) { return node->ReferenceAt(t); };
       }
       for (const FormationEdge& e : v.neighbours) {
         int j = -1;
@@ -58,15 +67,6 @@ class CentralCore {
         member.neighbours.push_back(j);
       }
       members.push_back(std::move(member));
-      // The vehicle's own node, without neighbours (the joint problem has
-      // its edges) and without plan recipients (no StatePlans).
-      NodeConfig own = vehicles[m];
-      own.me.neighbours.clear();
-      own.me.controller.cost.formation.clear();
-      own.plan_recipients.clear();
-      nodes_.push_back(std::make_unique<NodeCore<Model>>(
-          own, logs[m], nullptr, m < plan_logs.size() ? plan_logs[m] : nullptr));
-      nodes_.back()->LogComputeTimeAsSolveTime();  // the joint step's time, as the fleet saw it
     }
     controller_ = std::make_unique<CentralizedController<Model>>(std::move(members));
     states_.resize(nodes_.size());
@@ -87,11 +87,13 @@ class CentralCore {
   // once, before the core's first step, from the states the vehicles hold
   // now: for a driver to call while the vehicles wait, before the run starts
   // or when a restarted controller takes over (every vehicle neutral since
-  // its commands stopped). False while a vehicle has no state yet, or once
-  // it is done or the core has stepped.
+  // its commands stopped). A leader then rejoins its reference from where
+  // it stands (NodeCore::RejoinIfLate) before the solve. False while a
+  // vehicle has no state yet, or once it is done or the core has stepped.
   bool Prime(std::int64_t t_s) {
     if (primed_ || stepped_ || !GatherStates(t_s)) return false;
     primed_ = true;
+    for (int m = 0; m < size(); ++m) nodes_[m]->RejoinIfLate(t_s, states_[m]);
     controller_->Prime(nodes_.front()->PlanStart(t_s) * 1e-6, states_);
     return true;
   }
@@ -108,6 +110,7 @@ class CentralCore {
   Outbox Step(std::int64_t t_s, std::int64_t started_us, const SendTime& send_time) {
     if (t_s < first_step_us_ || !GatherStates(t_s)) return {};
     stepped_ = true;
+    for (int m = 0; m < size(); ++m) nodes_[m]->RejoinIfLate(t_s, states_[m]);  // unless primed
     controller_->Step(nodes_.front()->PlanStart(t_s) * 1e-6, states_, &results_);
     const std::int64_t sent_us = send_time(results_.front());
     const auto at_sent = [sent_us](const StepResult&) { return sent_us; };

@@ -157,6 +157,13 @@ struct RhcSettings {
   // behind and runs at full speed once it holds; its followers then share
   // their plans with it.
   double leader_governor_m = 0.0;
+  // Beyond the thesis: a leader whose first step comes more than
+  // kRejoinAfterS after t = 0 (its controller restarted mid-run, or synced
+  // late), farther than kRejoinGapM from its reference, rejoins the
+  // reference from where it stands, speeding up from rest over
+  // rejoin_ramp_s (ReferenceRejoin), rather than chase a reference that ran
+  // on while it stood (NodeCore::RejoinIfLate). 0: chase it.
+  double rejoin_ramp_s = 2.0;
   // Beyond the thesis, fleet.mode neighbourhood only (0: off, the first
   // approach as written): each neighbour that is a follower also tracks its
   // last shared plan's positions with this weight (m⁻²) in the node's joint

@@ -32,6 +32,7 @@
 #include <sstream>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "common/link/envelope.h"
@@ -148,12 +149,10 @@ class NodeCore {
                              me.controller.horizon.interpolation_points;
     summary_.sensor_delay_bound_s = cfg_.sensor_delay_bound_s;
     if (me.reference) {
-      // The reference at its own time τ: τ = t without the governor; with
-      // it τ runs at rate_ from tau_ at the plan start gov_t_s_, over the
-      // horizon too, so a slowed leader plans (and shares) a slow path.
-      ctx_.reference = [this, ref = PositionStateReference(MakeReference(*me.reference),
-                                                           Model::kNx, kPos.x, kPos.y)](double t) {
-        return ref(governed_ ? tau_s_ + rate_ * (t - gov_t_s_) : t);
+      reference_path_ = MakeReference(*me.reference);
+      ctx_.reference = [this, ref = PositionStateReference(reference_path_, Model::kNx, kPos.x,
+                                                           kPos.y)](double t) {
+        return ref(ReferenceTime(t));
       };
     }
     if constexpr (std::is_same_v<Model, AngleModel>) {
@@ -261,6 +260,7 @@ class NodeCore {
   // back, since the last call, as printable lines.
   std::vector<std::string> Changes(std::int64_t now_us) {
     std::vector<std::string> out;
+    if (!rejoin_note_.empty()) out.push_back(std::exchange(rejoin_note_, {}));
     if (const bool stale = MeasurementTooOld(now_us); stale != reported_stale_) {
       reported_stale_ = stale;
       std::ostringstream line;
@@ -352,6 +352,7 @@ class NodeCore {
     const bool waiting = !any_neighbour && !too_old;
     if (waiting && !(cfg_.rhc.separation_m > 0)) return std::nullopt;
     if (cfg_.rhc.separation_m > 0) ChooseOthers(t_s, t_plan, *x);
+    RejoinIfLate(t_s, *x);
     if (cfg_.rhc.leader_governor_m > 0 && me_.reference && !too_old) Govern(t_s, t_plan, *x);
     if (me_.schedule) {
       step_ = ScheduleStep(t_plan);
@@ -460,6 +461,38 @@ class NodeCore {
     return box;
   }
 
+  // The reference rejoin (RhcSettings::rejoin_ramp_s), decided once, at the
+  // first step with a state (t_s) or before it (the centralized controller's
+  // solve ahead): a leader whose first step comes later than kRejoinAfterS,
+  // farther than kRejoinGapM from its reference then, reads its reference
+  // from the point nearest x (searched over the last kRejoinSearchS), ramped
+  // up from rest. One still on its way (a node restarted while its vehicle
+  // played the last plan it was sent) goes on as it was.
+  static constexpr std::int64_t kRejoinAfterUs = 500'000;
+  static constexpr double kRejoinGapM = 0.1;
+  static constexpr double kRejoinSearchS = 10.0;
+  void RejoinIfLate(std::int64_t t_s, const State& x) {
+    if (rejoin_decided_) return;
+    rejoin_decided_ = true;
+    if (!me_.reference || !(cfg_.rhc.rejoin_ramp_s > 0) || t_s < kRejoinAfterUs) return;
+    const double t1 = PlanStart(t_s) * 1e-6;
+    const Eigen::Vector2d p(x[kPos.x], x[kPos.y]);
+    if ((p - reference_path_(t1)).norm() <= kRejoinGapM) return;
+    const double tau0 =
+        NearestReferenceTime(reference_path_, p, std::max(0.0, t1 - kRejoinSearchS), t1);
+    rejoin_ = ReferenceRejoin{t1, tau0, cfg_.rhc.rejoin_ramp_s};
+    summary_.reference_lag_s = rejoin_->lag_s();
+    std::ostringstream line;
+    line << "node " << me_.id << ": first step at t " << t_s * 1e-6
+         << " s: rejoins its reference at tau " << tau0 << " s, ramped over "
+         << rejoin_->ramp_s << " s";
+    rejoin_note_ = line.str();
+  }
+  // The reference x_D at t (s), as this node's controller reads it (at τ,
+  // with the governor or a rejoin).
+  ReferenceState ReferenceAt(double t) const { return ctx_.reference(t); }
+  bool has_reference() const { return static_cast<bool>(ctx_.reference); }
+
   // Where the last step's separation term took vehicle id to be at t_us
   // (global µs), or nullopt if it did not keep apart from it.
   std::optional<Eigen::Vector2d> KeptApartAt(int id, std::int64_t t_us) const {
@@ -545,7 +578,7 @@ class NodeCore {
     const double error = n ? sum / n : 0.0;
     const double t = t_plan * 1e-6;
     if (!governed_) {
-      tau_s_ = t;
+      tau_s_ = rejoin_ ? rejoin_->TimeAt(t) : t;
       governed_ = true;
     } else {
       tau_s_ += rate_ * (t - gov_t_s_);  // τ at this plan start, at the last rate
@@ -681,6 +714,16 @@ class NodeCore {
   // plan start, and τ's rate since.
   bool governed_ = false;
   double tau_s_ = 0.0, gov_t_s_ = 0.0, rate_ = 1.0;
+  PositionReference reference_path_;  // a leader's reference, at its own time
+  bool rejoin_decided_ = false;       // RejoinIfLate has looked
+  std::optional<ReferenceRejoin> rejoin_;
+  std::string rejoin_note_;  // for Changes, once
+  // The time τ the reference is read at for t (s): the governor's, else the
+  // rejoin's, else t.
+  double ReferenceTime(double t) const {
+    if (governed_) return tau_s_ + rate_ * (t - gov_t_s_);
+    return rejoin_ ? rejoin_->TimeAt(t) : t;
+  }
   std::ostream *log_, *rx_log_, *plan_log_;
   NodeSummary summary_;
   std::int64_t max_delay_since_step_us_ = -1;  // of the StatePlans since the last step

@@ -46,6 +46,21 @@ double RampedTime(double t, double ramp_s) {
   return t < ramp_s ? t * t / (2 * ramp_s) : t - 0.5 * ramp_s;
 }
 
+double NearestReferenceTime(const PositionReference& ref, const Eigen::Vector2d& p, double from_s,
+                            double to_s, double step_s) {
+  double best_tau = to_s, best = (ref(to_s) - p).squaredNorm();
+  const int n = static_cast<int>(std::ceil((to_s - from_s) / step_s));
+  for (int k = 1; k <= n; ++k) {  // from to_s backwards: a tie keeps the later
+    const double tau = std::max(from_s, to_s - k * step_s);
+    const double d = (ref(tau) - p).squaredNorm();
+    if (d < best) {
+      best = d;
+      best_tau = tau;
+    }
+  }
+  return best_tau;
+}
+
 namespace {
 
 PositionReference Path(const ReferenceSpec& s) {

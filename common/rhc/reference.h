@@ -39,6 +39,24 @@ PositionReference MakeReference(const ReferenceSpec& spec);
 // τ(t) of ReferenceSpec::ramp_s.
 double RampedTime(double t_s, double ramp_s);
 
+// Beyond the thesis: a vehicle that starts late rejoins its reference rather
+// than chase it. A leader whose controller was restarted mid-run (or synced
+// late) stood while its reference ran on; from its first step t1 it reads
+// the reference at τ(t) = τ0 + RampedTime(t − t1, ramp_s), τ0 the reference
+// time of the point nearest where it stands: the reference waits there and
+// speeds up from rest over ramp_s, as a start's ramp does, and stays
+// t1 − τ0 + ramp_s / 2 behind from then on.
+struct ReferenceRejoin {
+  double t1_s = 0.0, tau0_s = 0.0, ramp_s = 0.0;
+  double TimeAt(double t_s) const { return tau0_s + RampedTime(t_s - t1_s, ramp_s); }
+  double lag_s() const { return t1_s - tau0_s + 0.5 * ramp_s; }  // once ramped
+};
+
+// The τ in [from_s, to_s] whose reference point is nearest p, sampled every
+// step_s (the latest of equally near ones).
+double NearestReferenceTime(const PositionReference& ref, const Eigen::Vector2d& p, double from_s,
+                            double to_s, double step_s = 0.01);
+
 
 
 // A full state of any model (at most 8 entries), held without the heap, so
