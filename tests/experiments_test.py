@@ -50,6 +50,7 @@ everything it started.
 """
 import csv
 import json
+import math
 import os
 import pathlib
 import re
@@ -872,6 +873,28 @@ def test_centralized(tmp):
         fail(f"centralized restart: the controller's solves ahead: {primes}")
     print(f"centralized restart at {t_restart:.2f} s: {primes[1]}; first step after it at "
           f"{after[0]['t_s']} s, {after[0]['status']} in {after[0]['iterations']} iterations")
+    # Down for a second (killed at 2.5 s, started at 3.5 s), so the vehicles
+    # stood while the reference ran on: the leader rejoins the reference where
+    # it stands (rhc.rejoin_ramp_s) instead of chasing the circle (76) at t.
+    run_dir = tmp / "down_1s"
+    rc, m = run(["wheeled_formation_3", "--set", "mode=centralized", "--duration", "6",
+                 "--port-base", "auto", "--set",
+                 "faults=[{at_s: 2.5, kill: central}, {at_s: 3.5, start: central}]"],
+                run_dir, timeout=120)
+    if rc != 0 or m is None:
+        fail(f"centralized down 1 s: launcher exited {rc}")
+    said = [l for l in (run_dir / "central.out").read_text().splitlines() if "rejoins" in l]
+    t_start = float(csv_rows(run_dir / "faults.csv")[1]["t_s"])
+    first = [r for r in csv_rows(run_dir / "node_1.csv") if float(r["t_s"]) > t_start][0]
+    t = float(first["t_plan_s"])
+    at, ref = (float(first["x"]), float(first["y"])), (float(first["ref_x"]), float(first["ref_y"]))
+    circle = (1.6 + 0.75 * math.cos(t), 1.2 + 0.75 * math.sin(t))  # (76) at t: what a chase reads
+    if len(said) != 1 or math.dist(at, ref) > 0.1 or math.dist(at, circle) < 0.3 \
+            or first["status"] not in ("success", "acceptable"):
+        fail(f"centralized down 1 s: {said}; leader at {at} at {t} s, reference {ref} "
+             f"(the circle at t: {circle}), {first['status']}")
+    print(f"centralized down 1 s: {said[0]}; the leader {math.dist(at, ref) * 100:.1f} cm from its "
+          f"reference, {math.dist(at, circle) * 100:.0f} cm from the circle at t")
 
 
 def test_neighbourhood(tmp):
