@@ -507,11 +507,21 @@ class NodeCore {
   Party Actuator() const { return me_.simulated ? Party::Plant() : Party::Radio(); }
   // The separation term's vehicles this step: every other vehicle heard
   // from (FRESH, STALE or LOST) whose plan, held where it came to rest if it
-  // fell silent, comes within separation_radius_m of this one's position
-  // over the horizon, nearest first, at most separation_slots of them.
+  // fell silent, comes within separation_radius_m of this one's own last
+  // plan at the same times over the term's window (separation_horizon_s; of
+  // where it stands, before its first plan), nearest first, at most
+  // separation_slots of them. Ranked by where this vehicle stands instead,
+  // the vehicles standing beside it in a lattice took every slot from one
+  // driving at it from farther off (from (77)'s start a lattice of 24 came
+  // within 0.42 cm); ranked over the whole horizon, by where plans' ends
+  // meet, a lattice of 48 lost the slots of the vehicles beside it
+  // (docs/scale.md).
   void ChooseOthers(std::int64_t t_s, std::int64_t t_plan, const State& x) {
     const Eigen::Vector2d me(x[kPos.x], x[kPos.y]);
-    const std::int64_t horizon_us = std::llround(me_.controller.horizon.horizon_s * 1e6);
+    // Over the part of the plans the term keeps apart over (all of it if 0).
+    const double window_s = cfg_.rhc.separation_horizon_s > 0 ? cfg_.rhc.separation_horizon_s
+                                                              : me_.controller.horizon.horizon_s;
+    const std::int64_t window_us = std::llround(window_s * 1e6);
     candidates_.clear();
     table_.ForEachKnown([&](int id) {
       if (id == me_.id) return;
@@ -528,9 +538,10 @@ class NodeCore {
       const bool silent = t_s - plan_us > rest_after_us_;
       Candidate c{std::numeric_limits<double>::infinity(), id,
                   silent ? plan_us + rest_after_us_ : kNoHold};
-      for (int k = 0; k <= 10; ++k) {  // the plan every tenth of the horizon
-        if (const auto q = PositionOf(c, t_plan + k * horizon_us / 10)) {
-          c.closest_m = std::min(c.closest_m, (*q - me).norm());
+      for (int k = 0; k <= 10; ++k) {  // both plans every tenth of the window
+        const std::int64_t t = t_plan + k * window_us / 10;
+        if (const auto q = PositionOf(c, t)) {
+          c.closest_m = std::min(c.closest_m, (*q - SelfAt(t * 1e-6, me)).norm());
         }
       }
       if (c.closest_m <= cfg_.rhc.separation_radius_m) candidates_.push_back(c);
@@ -550,14 +561,15 @@ class NodeCore {
     }
     // The half-planes' own side: the plan this node shared last step (the
     // one its neighbours hold of it), or where it stands before any.
-    if (step_.plan.empty()) {
-      ctx_.self_last_plan = [me](double) { return me; };
-    } else {
-      // Past its end it goes on as the others predict it (Plan::PositionAt);
-      // held there instead, the pair's two planes would differ over the
-      // plan's tail.
-      ctx_.self_last_plan = [this](double t) { return step_.plan.PositionAt(t, kPos.x, kPos.y); };
-    }
+    ctx_.self_last_plan = [this, me](double t) { return SelfAt(t, me); };
+  }
+
+  // Where this vehicle's last shared plan puts it at t (s), or `now` before
+  // its first plan. Past the plan's end it goes on as the others predict it
+  // (Plan::PositionAt); held there instead, a pair's two half-planes would
+  // differ over the plan's tail.
+  Eigen::Vector2d SelfAt(double t, const Eigen::Vector2d& now) const {
+    return step_.plan.empty() ? now : step_.plan.PositionAt(t, kPos.x, kPos.y);
   }
 
   // The leader's reference governor (RhcSettings::leader_governor_m): the

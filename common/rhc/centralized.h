@@ -253,20 +253,24 @@ class CentralizedController {
     return Eigen::Vector2d(x[kPos.x], x[kPos.y]);
   }
 
-  // Member m's separation slots this step, as a node chooses them, from the
-  // fleet's last joint plan: data, not variables (a pair term per pair
-  // within reach would change the problem's structure every step).
+  // Member m's separation slots this step, as a node chooses them (the
+  // closest the two last plans come over the term's window), from the
+  // fleet's last joint plan:
+  // data, not variables (a pair term per pair within reach would change
+  // the problem's structure every step).
   void ChooseOthers(int m, double t_s) {
     Slot& s = *slots_[m];
-    const Eigen::Vector2d me(s.x[kPos.x], s.x[kPos.y]);
-    const double horizon = s.member.controller.horizon.horizon_s;
+    const CostConfig& cost = s.member.controller.cost;  // the term's window, as a node's
+    const double window =
+        cost.separation_horizon_s > 0 ? cost.separation_horizon_s : s.member.controller.horizon.horizon_s;
     std::vector<std::pair<double, int>>& near = near_;  // (distance, member), reused
     near.clear();
     for (int j = 0; j < size(); ++j) {
       if (j == m) continue;
       double closest = std::numeric_limits<double>::infinity();
       for (int k = 0; k <= 10; ++k) {
-        closest = std::min(closest, (PositionOf(*slots_[j], t_s + k * horizon / 10) - me).norm());
+        const double t = t_s + k * window / 10;
+        closest = std::min(closest, (PositionOf(*slots_[j], t) - PositionOf(s, t)).norm());
       }
       if (closest <= s.member.separation_radius_m) near.push_back({closest, j});
     }
