@@ -657,6 +657,39 @@ TEST(CoresTest, SeparationHoldsASilentVehicleWhereItsLastPlanPutItAtTCmd) {
   EXPECT_EQ(node.summary().lost_events, 1);  // LOST after 500 ms, and still kept apart from
 }
 
+// The separation term's slots go to the vehicles whose plans come nearest
+// this one's over the term's window (0.2 s), not to one whose plan meets it
+// only at the horizon's end: four vehicles standing 8 cm around the leader
+// keep the four slots from a fifth 0.8 m off that drives at it at 1 m/s.
+TEST(CoresTest, SeparationSlotsGoToTheVehiclesNearestOverTheTermsWindow) {
+  const Scenario sc = Load("wheeled_formation_6", {"rhc.separation_m=0.05"});
+  ASSERT_EQ(sc.rhc.separation_slots, 4);
+  ASSERT_NEAR(sc.rhc.separation_horizon_s, 0.2, 1e-12);
+  NodeCore<WheeledModel> leader(NodeConfigOf(sc, 1), nullptr);
+  const Eigen::Vector2d at(2.37, 0.88);
+  // Vehicle id's plan from t = 0: from `from` at `v` (m/s) for 1 s.
+  const auto plan = [&](std::uint16_t id, const Eigen::Vector2d& from, const Eigen::Vector2d& v) {
+    wire::StatePlan p;
+    p.vehicle = id;
+    p.plan_dt_us = 20'000;
+    for (int k = 0; k <= 50; ++k) {
+      const Eigen::Vector2d q = from + v * 0.02 * k;
+      p.positions.push_back({static_cast<float>(q.x()), static_cast<float>(q.y())});
+    }
+    leader.OnMessage(Arrival{p, 0, 0, 0});
+  };
+  const Eigen::Vector2d rest = Eigen::Vector2d::Zero();
+  plan(2, at + Eigen::Vector2d(0.08, 0.0), rest);
+  plan(3, at + Eigen::Vector2d(-0.08, 0.0), rest);
+  plan(4, at + Eigen::Vector2d(0.0, 0.08), rest);
+  plan(5, at + Eigen::Vector2d(0.0, -0.08), rest);
+  plan(6, at + Eigen::Vector2d(0.8, 0.0), Eigen::Vector2d(-1.0, 0.0));  // at the leader at 0.8 s
+  leader.OnMessage(Arrival{wire::Truth{1, 0, {at.x(), at.y(), 0.0, 0.0, 0.0}, {0.0, 0.0}}, 0, 0, 0});
+  ASSERT_TRUE(leader.Step(0, 0, [](const StepResult&) { return 2'000; }));
+  for (const int id : {2, 3, 4, 5}) EXPECT_TRUE(leader.KeptApartAt(id, 0).has_value()) << id;
+  EXPECT_FALSE(leader.KeptApartAt(6, 0).has_value());
+}
+
 // A follower that has heard no neighbour yet has nothing to plan from.
 // Without separation it sends nothing; with it, it tells every vehicle where
 // it stands (a plan of standing still, and neutral to its actuator), so no
