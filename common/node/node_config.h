@@ -157,9 +157,9 @@ struct RhcSettings {
   // behind and runs at full speed once it holds; its followers then share
   // their plans with it.
   double leader_governor_m = 0.0;
-  // Beyond the thesis: a leader whose first step comes more than
-  // kRejoinAfterS after t = 0 (its controller restarted mid-run, or synced
-  // late), farther than kRejoinGapM from its reference, rejoins the
+  // Beyond the thesis: a leader whose first step comes more than 0.5 s
+  // after t = 0 (its controller restarted mid-run, or synced late), farther
+  // than 0.1 m from its reference then, rejoins the
   // reference from where it stands, speeding up from rest over
   // rejoin_ramp_s (ReferenceRejoin), rather than chase a reference that ran
   // on while it stood (NodeCore::RejoinIfLate). 0: chase it.

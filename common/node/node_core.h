@@ -463,7 +463,7 @@ class NodeCore {
 
   // The reference rejoin (RhcSettings::rejoin_ramp_s), decided once, at the
   // first step with a state (t_s) or before it (the centralized controller's
-  // solve ahead): a leader whose first step comes later than kRejoinAfterS,
+  // solve ahead): a leader whose first step comes later than kRejoinAfterUs,
   // farther than kRejoinGapM from its reference then, reads its reference
   // from the point nearest x (searched over the last kRejoinSearchS), ramped
   // up from rest. One still on its way (a node restarted while its vehicle

@@ -255,9 +255,8 @@ class CentralizedController {
 
   // Member m's separation slots this step, as a node chooses them (the
   // closest the two last plans come over the term's window), from the
-  // fleet's last joint plan:
-  // data, not variables (a pair term per pair within reach would change
-  // the problem's structure every step).
+  // fleet's last joint plan: data, not variables (a pair term per pair
+  // within reach would change the problem's structure every step).
   void ChooseOthers(int m, double t_s) {
     Slot& s = *slots_[m];
     const CostConfig& cost = s.member.controller.cost;  // the term's window, as a node's
