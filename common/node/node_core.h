@@ -518,10 +518,9 @@ class NodeCore {
   // (docs/scale.md).
   void ChooseOthers(std::int64_t t_s, std::int64_t t_plan, const State& x) {
     const Eigen::Vector2d me(x[kPos.x], x[kPos.y]);
-    // Over the part of the plans the term keeps apart over (all of it if 0).
-    const double window_s = cfg_.rhc.separation_horizon_s > 0 ? cfg_.rhc.separation_horizon_s
-                                                              : me_.controller.horizon.horizon_s;
-    const std::int64_t window_us = std::llround(window_s * 1e6);
+    const ControllerConfig& c = me_.controller;
+    const std::int64_t window_us =
+        std::llround(c.cost.SeparationWindowS(c.horizon.horizon_s) * 1e6);
     candidates_.clear();
     table_.ForEachKnown([&](int id) {
       if (id == me_.id) return;

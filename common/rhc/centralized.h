@@ -259,9 +259,8 @@ class CentralizedController {
   // within reach would change the problem's structure every step).
   void ChooseOthers(int m, double t_s) {
     Slot& s = *slots_[m];
-    const CostConfig& cost = s.member.controller.cost;  // the term's window, as a node's
-    const double window =
-        cost.separation_horizon_s > 0 ? cost.separation_horizon_s : s.member.controller.horizon.horizon_s;
+    const ControllerConfig& c = s.member.controller;
+    const double window = c.cost.SeparationWindowS(c.horizon.horizon_s);
     std::vector<std::pair<double, int>>& near = near_;  // (distance, member), reused
     near.clear();
     for (int j = 0; j < size(); ++j) {

@@ -72,6 +72,10 @@ struct CostConfig {
   int separation_slots = 4;
   SeparationForm separation_form = SeparationForm::kHalfPlane;
   double separation_horizon_s = 0.2;  // the plan's first seconds it keeps apart over (0: all)
+  // The seconds of a horizon_s plan the separation term acts over.
+  double SeparationWindowS(double horizon_s) const {
+    return separation_horizon_s > 0 ? separation_horizon_s : horizon_s;
+  }
 };
 
 // What a controller needs to know at one step besides its own state.
