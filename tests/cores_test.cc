@@ -714,6 +714,70 @@ TEST(CoresTest, AWaitingFollowerSharesWhereItStandsWhenSeparationIsOn) {
   for (const float u : out->command.inputs) EXPECT_EQ(u, 0.0f);
 }
 
+// With separation on, a node's first step that has heard none of the others
+// only says where it stands: no first plan drives blind through vehicles
+// it has not heard (wheeled_formation_6's leader reversed to 4.1 cm of
+// vehicle 2). A period later, with their plans, it plans; one that heard
+// another before its first step plans at once, and without the term the
+// first step always plans.
+TEST(CoresTest, AFirstStepThatHeardNoOneStandsWhenSeparationIsOn) {
+  const Eigen::Vector2d at(2.37, 0.88);  // (77), the leader's start
+  const auto truth = [&](NodeCore<WheeledModel>& node, std::int64_t t) {
+    node.OnMessage(Arrival{wire::Truth{1, t, {at.x(), at.y(), 0.0, 0.0, 0.0}, {0.0, 0.0}}, t, t, 0});
+  };
+  const auto standing = [&](NodeCore<WheeledModel>& node, std::int64_t t) {
+    for (const std::uint16_t id : {2, 3}) {  // the two followers behind it, at rest
+      wire::StatePlan p;
+      p.vehicle = id;
+      p.state_time_us = t;
+      p.plan_start_us = t;
+      p.plan_dt_us = 20'000;
+      p.positions.assign(51, {static_cast<float>(at.x() - 0.0866),
+                              static_cast<float>(at.y() + (id == 2 ? 0.05 : -0.05))});
+      node.OnMessage(Arrival{p, t, t, 0});
+    }
+  };
+  const auto moves = [](const NodeOutput& out) {
+    for (const float u : out.command.inputs) {
+      if (u != 0.0f) return true;
+    }
+    return false;
+  };
+  const auto step = [](NodeCore<WheeledModel>& node, std::int64_t t) {
+    return node.Step(t, t, [t](const StepResult&) { return t + 2'000; });
+  };
+  const Scenario on = Load("wheeled_formation_6", {"rhc.separation_m=0.05"});
+  NodeCore<WheeledModel> leader(NodeConfigOf(on, 1), nullptr);
+  truth(leader, 0);
+  const auto first = step(leader, 0);
+  ASSERT_TRUE(first.has_value());
+  EXPECT_FALSE(moves(*first));
+  EXPECT_TRUE(first->share_plan);
+  ASSERT_FALSE(first->plan.positions.empty());
+  for (const auto& p : first->plan.positions) {
+    EXPECT_NEAR(p[0], at.x(), 1e-6);
+    EXPECT_NEAR(p[1], at.y(), 1e-6);
+  }
+  standing(leader, 50'000);
+  truth(leader, 100'000);
+  const auto second = step(leader, 100'000);
+  ASSERT_TRUE(second.has_value());
+  EXPECT_TRUE(moves(*second));
+  // Heard before its first step: it plans at once.
+  NodeCore<WheeledModel> told(NodeConfigOf(on, 1), nullptr);
+  standing(told, 0);
+  truth(told, 0);
+  const auto at_once = step(told, 0);
+  ASSERT_TRUE(at_once.has_value());
+  EXPECT_TRUE(moves(*at_once));
+  // Without the term the first step plans.
+  NodeCore<WheeledModel> off(NodeConfigOf(Load("wheeled_formation_6"), 1), nullptr);
+  truth(off, 0);
+  const auto plain = step(off, 0);
+  ASSERT_TRUE(plain.has_value());
+  EXPECT_TRUE(moves(*plain));
+}
+
 // The leader's reference governor: a follower whose edge to the leader is
 // 0.2 m off slows the leader's reference to 1 / (1 + 0.2 / g) of real time;
 // once the follower is in its place the reference runs at full speed again.

@@ -44,6 +44,7 @@ class CentralCore {
       own.me.neighbours.clear();
       own.me.controller.cost.formation.clear();
       own.plan_recipients.clear();
+      own.separation_ahead.clear();  // the joint plan has every vehicle: none to wait for
       nodes_.push_back(std::make_unique<NodeCore<Model>>(
           own, logs[m], nullptr, m < plan_logs.size() ? plan_logs[m] : nullptr));
       nodes_.back()->LogComputeTimeAsSolveTime();  // the joint step's time, as the fleet saw it

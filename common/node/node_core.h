@@ -348,8 +348,11 @@ class NodeCore {
     }
     // A follower with no live neighbour yet has nothing to plan from. With
     // separation on it still tells the others where it stands (neutral, at
-    // rest), so that no vehicle plans through it before its first plan.
-    const bool waiting = !any_neighbour && !too_old;
+    // rest), so that no vehicle plans through it before its first plan; and
+    // a node's first step that has heard none of the vehicles it keeps
+    // apart from only does that too (UnheardOfAll), so its first plan, a
+    // period later, sees where they stand.
+    const bool waiting = (!any_neighbour || UnheardOfAll()) && !too_old;
     if (waiting && !(cfg_.rhc.separation_m > 0)) return std::nullopt;
     if (cfg_.rhc.separation_m > 0) ChooseOthers(t_s, t_plan, *x);
     RejoinIfLate(t_s, *x);
@@ -563,6 +566,25 @@ class NodeCore {
     ctx_.self_last_plan = [this, me](double t) { return SelfAt(t, me); };
   }
 
+  // True once per life, at the first step with a state, if separation is on
+  // and none of the vehicles this node keeps apart from has been heard yet.
+  // Every node's first step comes before any other plan has arrived: a
+  // leader's first plan from (77)'s start then reversed blind into the
+  // followers standing behind it (wheeled_formation_6: 4.1 cm from vehicle
+  // 2 at 0.23 s). One period of standing still is the price; bounded to
+  // that one step, so a fleet whose others never speak still moves.
+  bool UnheardOfAll() {
+    if (looked_around_ || !(cfg_.rhc.separation_m > 0)) return false;
+    looked_around_ = true;
+    const std::vector<int>& from =
+        cfg_.rhc.separation_in_fleet_order ? cfg_.separation_ahead : cfg_.plan_recipients;
+    if (from.empty()) return false;
+    for (const int id : from) {
+      if (table_.plan_time_us(id)) return false;
+    }
+    return true;
+  }
+
   // Where this vehicle's last shared plan puts it at t (s), or `now` before
   // its first plan. Past the plan's end it goes on as the others predict it
   // (Plan::PositionAt); held there instead, a pair's two half-planes would
@@ -752,6 +774,7 @@ class NodeCore {
   static constexpr int kMaxResendsPerStep = 3;
   std::vector<wire::NeighbourStatus> neighbour_status_;  // this step's, for Status (viewer only)
   std::int64_t steps_ = 0, missed_ = 0;
+  bool looked_around_ = false;  // UnheardOfAll has been asked
   bool solve_time_is_compute_ = false;
   bool reported_stale_ = false;  // Changes: the measurement was too old
 };
