@@ -29,14 +29,14 @@ radio_bridge:  # radio defaults: 50 Hz frames, 12-bit D/A over ±10 V, 200 V/s, 
   address: 127.0.0.1:9103
   channels: [{id: 1, neutral_v: [0, 0]}, {id: 2, neutral_v: [0, 0]}, {id: 3, neutral_v: [0, 0]}]
 fleet:
-  # (80); beyond the thesis, the separation term at 4 cm (docs/scale.md): round the obstacle
-  # two of them came within 4.6 cm (lockstep, seed 1) without it; with it the
-  # closest pair keeps 6.3-6.9 cm (seeds 1-3), the formation and the clearance as they were.
-  # 5 cm pushed the formation apart (13 cm at seed 2) and the leader to 0.26 m of the obstacle.
-  # Over the plan's first 0.5 s, not the wheeled default 0.2: a hovercraft brakes slowly
-  # (4.7 cm at seed 1 over 0.2 s; over the whole horizon the formation ends 2.3-4.0 cm off).
+  # (80); beyond the thesis, the separation term at the default 5 cm (docs/scale.md): round
+  # the obstacle two of them came within 4.6 cm (lockstep, seed 1) without it; with it the
+  # closest pair keeps 5.84-7.83 cm (seeds 1-3), every edge within 1.9 cm, the clearance
+  # 0.43-0.45 m. Over the plan's first 0.5 s, not the wheeled default 0.2: a hovercraft
+  # brakes slowly (over 0.2 s 5.31-7.38 cm; over the whole horizon the formation ends 0.8-5.7
+  # cm off and the leader 0.25 m from the obstacle).
   rhc: {horizon_s: 1.0, period_s: 0.1, control_points: 4, interpolation_points: 50,
-        separation_m: 0.04, separation_horizon_s: 0.5}
+        separation_m: 0.05, separation_horizon_s: 0.5}
   solver: {backend: ipopt}  # docs/ measured it on Ipopt; dense_lm passes its bounds too
   vehicles:
     - {id: 1, role: leader, reference: {type: circle, center: [2.5, 2.5], radius_m: 1.5, rate_rad_s: 0.1}}   # (87); the reference (91)/(92)
