@@ -566,8 +566,9 @@ class NodeCore {
     ctx_.self_last_plan = [this, me](double t) { return SelfAt(t, me); };
   }
 
-  // True once per life, at the first step with a state, if separation is on
-  // and none of the vehicles this node keeps apart from has been heard yet.
+  // True once per life, at the first step that would plan (a follower's
+  // first with a live neighbour), if separation is on and none of the
+  // vehicles this node keeps apart from has been heard yet.
   // Every node's first step comes before any other plan has arrived: a
   // leader's first plan from (77)'s start then reversed blind into the
   // followers standing behind it (wheeled_formation_6: 4.1 cm from vehicle
