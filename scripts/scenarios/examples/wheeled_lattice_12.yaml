@@ -2,7 +2,9 @@
 # the circle (76), eleven followers in rows of 3, 4 and 4 behind it, 0.1 m
 # apart, each tied to the vehicles ahead of and beside it. An example of the
 # form (tests/config_test.cc loads it); as a formation it is the scale
-# issue's starting point, not a tuned experiment.
+# issue's starting point, not a tuned experiment: its edges fold it (lockstep:
+# the worst edge 9.1 cm off at the end, two vehicles within 0.02 cm).
+# scripts/lattice_scenario.py 12 writes the lattice that holds (docs/scale.md).
 #   scripts/experiment scripts/scenarios/examples/wheeled_lattice_12.yaml --lockstep
 duration_s: 30
 base_port: 9300
