@@ -1,8 +1,9 @@
 #include "common/wire/codec.h"
 
+#include <openssl/core_names.h>
 #include <openssl/crypto.h>
 #include <openssl/evp.h>
-#include <openssl/hmac.h>
+#include <openssl/params.h>
 
 #include <algorithm>
 #include <bit>
@@ -303,15 +304,6 @@ bool KnownType(std::uint8_t t) {
          t <= static_cast<std::uint8_t>(MessageType::kNodeStatus);
 }
 
-std::array<std::uint8_t, kTagSize> Tag(const Key& key, std::span<const std::uint8_t> data) {
-  std::array<std::uint8_t, EVP_MAX_MD_SIZE> mac{};
-  unsigned int len = 0;
-  HMAC(EVP_sha256(), key.data(), static_cast<int>(key.size()), data.data(), data.size(), mac.data(),
-       &len);
-  std::array<std::uint8_t, kTagSize> tag{};
-  std::copy_n(mac.begin(), kTagSize, tag.begin());
-  return tag;
-}
 
 template <class T>
 T Read(std::span<const std::uint8_t> d, std::size_t at) {
@@ -321,6 +313,43 @@ T Read(std::span<const std::uint8_t> d, std::size_t at) {
 }
 
 }  // namespace
+
+void Signer::Free::operator()(evp_mac_ctx_st* ctx) const { EVP_MAC_CTX_free(ctx); }
+
+Signer::Signer(const Key& key) {
+  // The algorithm is fetched once per process; the key once per Signer.
+  static EVP_MAC* const hmac = EVP_MAC_fetch(nullptr, "HMAC", nullptr);
+  if (hmac) ctx_.reset(EVP_MAC_CTX_new(hmac));
+  char digest[] = "SHA256";
+  const OSSL_PARAM params[] = {OSSL_PARAM_construct_utf8_string(OSSL_MAC_PARAM_DIGEST, digest, 0),
+                               OSSL_PARAM_construct_end()};
+  if (!ctx_ || EVP_MAC_init(ctx_.get(), key.data(), key.size(), params) != 1) {
+    throw std::runtime_error("wire: OpenSSL could not key HMAC-SHA256");
+  }
+}
+
+Signer::Signer(const Signer& other) : ctx_(EVP_MAC_CTX_dup(other.ctx_.get())) {
+  if (!ctx_) throw std::runtime_error("wire: OpenSSL could not copy an HMAC context");
+}
+
+Signer& Signer::operator=(const Signer& other) {
+  if (this != &other) *this = Signer(other);
+  return *this;
+}
+
+std::array<std::uint8_t, kTagSize> Signer::Tag(std::span<const std::uint8_t> data) const {
+  std::array<std::uint8_t, EVP_MAX_MD_SIZE> mac{};
+  std::size_t len = 0;
+  // A null key restarts the context with the key it already holds.
+  if (EVP_MAC_init(ctx_.get(), nullptr, 0, nullptr) != 1 ||
+      EVP_MAC_update(ctx_.get(), data.data(), data.size()) != 1 ||
+      EVP_MAC_final(ctx_.get(), mac.data(), &len, mac.size()) != 1 || len < kTagSize) {
+    throw std::runtime_error("wire: HMAC-SHA256 failed");
+  }
+  std::array<std::uint8_t, kTagSize> tag{};
+  std::copy_n(mac.begin(), kTagSize, tag.begin());
+  return tag;
+}
 
 std::uint32_t Crc32c(std::span<const std::uint8_t> data) {
   static const auto table = [] {
@@ -446,7 +475,9 @@ std::uint64_t DecodeStats::total_rejected() const {
 }
 
 Encoder::Encoder(std::uint16_t sender, std::uint64_t epoch, std::optional<Key> key)
-    : sender_(sender), epoch_(epoch), key_(key) {}
+    : sender_(sender), epoch_(epoch) {
+  if (key) signer_.emplace(*key);
+}
 
 std::vector<std::uint8_t> Encoder::Encode(const Payload& payload, std::int64_t send_time_us) {
   std::vector<std::uint8_t> body;
@@ -458,7 +489,7 @@ std::vector<std::uint8_t> Encoder::Encode(const Payload& payload, std::int64_t s
   w.Put(kMagic);
   w.Put(kVersion);
   w.Put(static_cast<std::uint8_t>(TypeOf(payload)));
-  w.Put<std::uint16_t>(key_ ? kFlagSigned : 0);
+  w.Put<std::uint16_t>(signer_ ? kFlagSigned : 0);
   w.Put(sender_);
   w.Put(epoch_);
   w.Put(sequence_ + 1);
@@ -469,12 +500,14 @@ std::vector<std::uint8_t> Encoder::Encode(const Payload& payload, std::int64_t s
   out.resize(at + body.size());
   if (!body.empty()) std::memcpy(out.data() + at, body.data(), body.size());
   w.Put(Crc32c(out));
-  if (key_) w.Put(Tag(*key_, out));
+  if (signer_) w.Put(signer_->Tag(out));
   ++sequence_;  // only once the datagram exists
   return out;
 }
 
-Decoder::Decoder(DecoderConfig config) : config_(std::move(config)) {}
+Decoder::Decoder(DecoderConfig config) : config_(std::move(config)) {
+  if (config_.key) signer_.emplace(*config_.key);
+}
 
 std::optional<Message> Decoder::Fail(Reject r) {
   last_reject_ = r;
@@ -514,7 +547,7 @@ std::optional<Message> Decoder::Decode(std::span<const std::uint8_t> d, bool tru
   if (Crc32c(d.first(body_end)) != Read<std::uint32_t>(d, body_end)) return Fail(Reject::kBadCrc);
   if (config_.key) {
     if (!is_signed) return Fail(Reject::kMissingTag);
-    const auto tag = Tag(*config_.key, d.first(body_end + kCrcSize));
+    const auto tag = signer_->Tag(d.first(body_end + kCrcSize));
     if (CRYPTO_memcmp(tag.data(), d.data() + body_end + kCrcSize, kTagSize) != 0) {
       return Fail(Reject::kBadTag);
     }

@@ -22,12 +22,16 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
 #include <string_view>
 #include <unordered_map>
 #include <vector>
+
+// OpenSSL's EVP_MAC_CTX (openssl/types.h), held by Signer.
+struct evp_mac_ctx_st;
 
 #include "common/wire/messages.h"
 
@@ -72,6 +76,28 @@ std::uint16_t ClaimedSender(std::span<const std::uint8_t> datagram);
 // Throws std::runtime_error naming the file and what is wrong.
 Key LoadKeyFile(const std::string& path);
 
+// HMAC-SHA256 under one key, truncated to kTagSize: the datagram's tag. The
+// context is keyed once and reused, where OpenSSL's one-shot HMAC() looks up
+// the digest and keys a fresh context for every datagram (1.28 µs against
+// 0.38 µs for 320 bytes here: build/bin/wire_bench). Copies hold their own
+// context; not for use from two threads at once.
+class Signer {
+ public:
+  explicit Signer(const Key& key);
+  Signer(const Signer& other);
+  Signer& operator=(const Signer& other);
+  Signer(Signer&&) noexcept = default;
+  Signer& operator=(Signer&&) noexcept = default;
+  ~Signer() = default;
+  std::array<std::uint8_t, kTagSize> Tag(std::span<const std::uint8_t> data) const;
+
+ private:
+  struct Free {
+    void operator()(evp_mac_ctx_st* ctx) const;
+  };
+  std::unique_ptr<evp_mac_ctx_st, Free> ctx_;
+};
+
 struct Header {
   MessageType type = MessageType::kHeartbeat;
   std::uint16_t flags = 0;
@@ -98,7 +124,7 @@ class Encoder {
  private:
   std::uint16_t sender_;
   std::uint64_t epoch_;
-  std::optional<Key> key_;
+  std::optional<Signer> signer_;
   std::uint64_t sequence_ = 0;
 };
 
@@ -159,6 +185,7 @@ class Decoder {
   void Commit(const Header& h, std::uint64_t key);
 
   DecoderConfig config_;
+  std::optional<Signer> signer_;  // config_.key's
   DecodeStats stats_;
   Reject last_reject_ = Reject::kShort;
   std::unordered_map<std::uint64_t, Window> windows_;  // by source << 16 | sender
