@@ -156,6 +156,29 @@ TEST(WireTest, Crc32cMatchesTheStandardCheckValue) {
   EXPECT_EQ(Crc32c({reinterpret_cast<const std::uint8_t*>(s.data()), s.size()}), 0xE3069283u);
 }
 
+// The tag is HMAC-SHA256 truncated to 16 bytes: RFC 4231's test case 2 (key
+// "Jefe", which HMAC pads with zeros as our 32-byte keys are), each call
+// on the reused context as the first, and a copy tags alike.
+TEST(WireTest, SignerMatchesRfc4231AndAnswersAlikeOnEveryCallAndCopy) {
+  Key key{};
+  const std::string jefe = "Jefe", data = "what do ya want for nothing?";
+  std::copy(jefe.begin(), jefe.end(), key.begin());
+  const std::span<const std::uint8_t> bytes(reinterpret_cast<const std::uint8_t*>(data.data()),
+                                            data.size());
+  const std::array<std::uint8_t, kTagSize> expected = {0x5b, 0xdc, 0xc1, 0x46, 0xbf, 0x60,
+                                                       0x75, 0x4e, 0x6a, 0x04, 0x24, 0x26,
+                                                       0x08, 0x95, 0x75, 0xc7};
+  const Signer signer(key);
+  EXPECT_EQ(signer.Tag(bytes), expected);
+  EXPECT_NE(signer.Tag(bytes.first(bytes.size() - 1)), expected);
+  EXPECT_EQ(signer.Tag(bytes), expected);  // the context restarts with its key
+  Signer copy(signer);
+  EXPECT_EQ(copy.Tag(bytes), expected);
+  Signer other(TestKey(1));
+  other = signer;
+  EXPECT_EQ(other.Tag(bytes), expected);
+}
+
 TEST(WireTest, EncoderRefusesWhatDecodeWouldReject) {
   Encoder enc(1, 1);
   EXPECT_THROW(enc.Encode(Actuation{1, 0, {std::nan("")}}, 0), std::invalid_argument);
