@@ -304,7 +304,6 @@ bool KnownType(std::uint8_t t) {
          t <= static_cast<std::uint8_t>(MessageType::kNodeStatus);
 }
 
-
 template <class T>
 T Read(std::span<const std::uint8_t> d, std::size_t at) {
   T v;
@@ -545,7 +544,7 @@ std::optional<Message> Decoder::Decode(std::span<const std::uint8_t> d, bool tru
     return Fail(Reject::kLengthMismatch);
   }
   if (Crc32c(d.first(body_end)) != Read<std::uint32_t>(d, body_end)) return Fail(Reject::kBadCrc);
-  if (config_.key) {
+  if (signer_) {  // config_.key's
     if (!is_signed) return Fail(Reject::kMissingTag);
     const auto tag = signer_->Tag(d.first(body_end + kCrcSize));
     if (CRYPTO_memcmp(tag.data(), d.data() + body_end + kCrcSize, kTagSize) != 0) {
