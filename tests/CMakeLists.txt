@@ -26,6 +26,7 @@ target_link_libraries(closed_loop_test PRIVATE harness)
 drhc_test(frozen_problems_test)
 target_link_libraries(frozen_problems_test PRIVATE harness ceres_lm)
 drhc_test(wire_test)
+drhc_test(quantile_sketch_test)
 drhc_test(clock_test)
 # Timing-sensitive process tests run alone (no other test competing for the 2 cores).
 drhc_test(testbed_test)

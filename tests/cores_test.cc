@@ -872,7 +872,8 @@ TEST(CoresTest, ANodeLogsEveryPlanItReceivesWithItsDelay) {
   p.vehicle = 1;
   node.OnMessage(Arrival{p, 1'000, 1'250, -7});
   EXPECT_EQ(rx.str(), std::string(kNodeRxLogHeader) + "\n1250,1,250,-7\n");
-  EXPECT_EQ(node.summary().comm_delay_us, std::vector<double>({250.0}));
+  EXPECT_EQ(node.summary().comm_delay_us.count(), 1u);
+  EXPECT_EQ(*node.summary().comm_delay_us.Quantile(0.5), 250.0);
 }
 
 TEST(CoresTest, TheLinkModelDelaysWithinItsBoundsAndKeepsEachPairInOrder) {

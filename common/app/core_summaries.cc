@@ -2,25 +2,24 @@
 
 #include <sstream>
 
-#include "common/util/percentile.h"
 
 namespace drhc {
 namespace {
 
 // {"p50": …, "p99": …, "max": …} of values, null where there are none.
-nlohmann::json Spread(const std::vector<double>& v) {
+nlohmann::json Spread(const QuantileSketch& v) {
   const auto put = [](std::optional<double> x) { return x ? nlohmann::json(*x) : nullptr; };
-  return {{"p50", put(Percentile(v, 0.5))},
-          {"p99", put(Percentile(v, 0.99))},
-          {"max", put(Percentile(v, 1.0))}};
+  return {{"p50", put(v.Quantile(0.5))},
+          {"p99", put(v.Quantile(0.99))},
+          {"max", put(v.Quantile(1.0))}};
 }
 
 // σ = ζ + φ + T_SD (81) as the run measured it (the medians of the plans'
 // delays and of the solves, the camera's bound), beside the scenario's σ and
 // the shift this node's (88) window used.
 nlohmann::json SigmaJson(const NodeSummary& s) {
-  const std::optional<double> zeta_us = Percentile(s.comm_delay_us, 0.5);
-  const std::optional<double> phi_ms = Percentile(s.solve_ms, 0.5);
+  const std::optional<double> zeta_us = s.comm_delay_us.Quantile(0.5);
+  const std::optional<double> phi_ms = s.solve_ms.Quantile(0.5);
   nlohmann::json j = {{"scenario_s", s.sigma_s},
                       {"window_shift_s", s.sigma_shift_s},
                       {"t_sd_s", s.sensor_delay_bound_s},
@@ -37,9 +36,10 @@ nlohmann::json MismatchJson(const NodeSummary& s) {
   if (s.epsilon.empty()) return nullptr;
   return {{"epsilon", Spread(s.epsilon)},
           {"epsilon_positions", Spread(s.epsilon_positions)},
-          {"samples", s.epsilon.size()},
+          {"samples", s.epsilon.count()},
           {"check_27_held", s.check_27_held},
-          {"check_27_held_fraction", static_cast<double>(s.check_27_held) / s.epsilon.size()}};
+          {"check_27_held_fraction",
+           static_cast<double>(s.check_27_held) / static_cast<double>(s.epsilon.count())}};
 }
 
 }  // namespace

@@ -2,7 +2,9 @@
 // its end (NAME.summary.json: node_3.summary.json, plant_sim.summary.json,
 // clock_master.summary.json, ...), the same from a process run and from
 // lockstep; scripts/runreport.py reads these, never a process's printed
-// text. Every key names its unit; percentiles are common/util/percentile.h's.
+// text. Every key names its unit; percentiles are common/util/percentile.h's
+// (a node's run-long series past 4096 values: common/util/quantile_sketch.h's,
+// within 0.5 %).
 // What each core reports is in common/app/core_summaries.h.
 #pragma once
 

@@ -42,7 +42,7 @@
 #include "common/node/node_config.h"
 #include "common/node/state_estimate.h"
 #include "common/util/log_file.h"
-#include "common/util/percentile.h"
+#include "common/util/quantile_sketch.h"
 #include "common/wire/codec.h"
 #include "common/wire/messages.h"
 
@@ -87,18 +87,19 @@ struct NodeSummary {
   int lost_events = 0;                     // neighbour FRESH/STALE → LOST
   std::int64_t iterations_total = 0;       // solver iterations, all steps
   int iterations_max = 0;
-  std::vector<double> solve_ms;            // as logged (measured, or modeled in lockstep)
-  std::vector<double> comm_delay_us;       // StatePlans received
-  std::vector<double> measurement_age_ms;  // at each step
+  // Run-long series, in bounded memory (exact up to 4096 values).
+  QuantileSketch solve_ms;            // as logged (measured, or modeled in lockstep)
+  QuantileSketch comm_delay_us;       // StatePlans received
+  QuantileSketch measurement_age_ms;  // at each step
   // Each live neighbour's plan at each step: solve start − its state time.
-  std::vector<double> plan_age_at_use_ms;
+  QuantileSketch plan_age_at_use_ms;
   double reference_lag_s = 0.0;            // a governed leader's, at the end
   // (81): the scenario's σ, the (i−1)σ this node's window is shifted by (0
   // unless sigma_shift), and T_SD, for the σ the run measured.
   double sigma_s = 0.0, sigma_shift_s = 0.0, sensor_delay_bound_s = 0.0;
   // fleet.mode neighbourhood: every ε_ij of (25) measured (one per
   // neighbour and step) and how many of them met (27).
-  std::vector<double> epsilon, epsilon_positions;  // the latter ε's state part
+  QuantileSketch epsilon, epsilon_positions;  // the latter ε's state part
   std::int64_t check_27_held = 0;
   // StatePlans this node sent to other nodes (not the viewer), and their
   // bytes as unsigned datagrams (wire::DatagramSize).
@@ -236,7 +237,7 @@ class NodeCore {
     } else if (const auto* p = std::get_if<wire::StatePlan>(&a.payload)) {
       table_.OnStatePlan(*p, a.now_us);
       const std::int64_t delay_us = a.now_us - a.sent_us;
-      summary_.comm_delay_us.push_back(static_cast<double>(delay_us));
+      summary_.comm_delay_us.Add(static_cast<double>(delay_us));
       max_delay_since_step_us_ = std::max(max_delay_since_step_us_, delay_us);
       if (rx_log_) {
         *rx_log_ << a.now_us << ',' << p->vehicle << ',' << delay_us << ',' << a.clock_offset_us
@@ -343,7 +344,7 @@ class NodeCore {
       if (const auto plan_t = table_.plan_time_us(id)) {
         const double plan_age_ms = (started_us - *plan_t) * 1e-3;
         plan_ages << plan_age_ms;
-        if (active) summary_.plan_age_at_use_ms.push_back(plan_age_ms);
+        if (active) summary_.plan_age_at_use_ms.Add(plan_age_ms);
       }
     }
     // A follower with no live neighbour yet has nothing to plan from. With
@@ -368,8 +369,8 @@ class NodeCore {
       mismatch_.clear();
       joint_->Step(t_plan * 1e-6, *x, table_, ctx_.neighbour_active, &step_, &mismatch_);
       for (const MismatchSample& m : mismatch_) {
-        summary_.epsilon.push_back(m.epsilon);
-        summary_.epsilon_positions.push_back(m.epsilon_positions);
+        summary_.epsilon.Add(m.epsilon);
+        summary_.epsilon_positions.Add(m.epsilon_positions);
         summary_.check_27_held += m.held() ? 1 : 0;
       }
     } else {
@@ -416,14 +417,14 @@ class NodeCore {
     }
     ++steps_;
     const std::int64_t compute_us = out.sent_us - t_s;
-    summary_.solve_ms.push_back(solve_time_is_compute_ ? compute_us * 1e-3
+    summary_.solve_ms.Add(solve_time_is_compute_ ? compute_us * 1e-3
                                                        : r.solve.solve_time_s * 1e3);
     summary_.iterations_total += r.solve.iterations;
     summary_.iterations_max = std::max(summary_.iterations_max, r.solve.iterations);
     summary_.fallbacks += r.fallback ? 1 : 0;
     summary_.neutral_steps += r.neutral ? 1 : 0;
     if (const auto age = estimator_.measurement_age_us(t_s)) {
-      summary_.measurement_age_ms.push_back(*age * 1e-3);
+      summary_.measurement_age_ms.Add(*age * 1e-3);
     }
     if (log_) {
       WriteRow(t_s, t_plan, *x, r, compute_us, ids.str(), ages.str(), states.str(), plan_ages.str());
