@@ -51,10 +51,32 @@ TEST(QuantileSketchTest, PastItsCapEachQuantileIsWithinItsRelativeAccuracyInBoun
     }
     EXPECT_EQ(*s.Quantile(1.0), *std::max_element(v.begin(), v.end()));
     EXPECT_EQ(*s.Quantile(0.0), *std::min_element(v.begin(), v.end()));
-    // 230 bins a decade over the magnitudes seen (about 1 µs to 100 ms for
-    // the positives, fewer for the negatives), not one slot per value.
-    EXPECT_LT(s.bins(), 2000u) << "seed " << seed;
+    // One bin per factor γ between the smallest and largest magnitude of
+    // each sign (460 a decade), whatever the count: memory bounded by the
+    // span of the values, not by how many there are.
+    double pos_lo = 1e300, pos_hi = 0, neg_lo = 1e300, neg_hi = 0;
+    for (const double x : v) {
+      if (x > 0) pos_lo = std::min(pos_lo, x), pos_hi = std::max(pos_hi, x);
+      if (x < 0) neg_lo = std::min(neg_lo, -x), neg_hi = std::max(neg_hi, -x);
+    }
+    const double per_factor = 1.0 / std::log1p(QuantileSketch::kRelativeAccuracy);
+    const double span = std::log(pos_hi / pos_lo) + std::log(neg_hi / neg_lo);
+    EXPECT_LE(s.bins(), static_cast<std::size_t>(span * per_factor) + 4) << "seed " << seed;
+    EXPECT_LT(s.bins(), v.size() / 200) << "seed " << seed;
   }
+}
+
+TEST(QuantileSketchTest, PastItsCapIntegerMicrosecondsStillReadAsObservedValues) {
+  std::mt19937 rng(4);
+  std::uniform_int_distribution<int> us(0, 150);  // one integer per bin up to 200
+  std::vector<double> v;
+  QuantileSketch s;
+  for (int i = 0; i < 100'000; ++i) {
+    v.push_back(us(rng));
+    s.Add(v.back());
+  }
+  ASSERT_GT(s.bins(), 0u);
+  for (const double q : kQs) EXPECT_EQ(*s.Quantile(q), *Percentile(v, q)) << "q " << q;
 }
 
 TEST(QuantileSketchTest, NonFiniteValuesAreNotCounted) {

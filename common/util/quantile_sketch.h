@@ -8,13 +8,15 @@
 // observed value; scripts/runreport.py's, read from the logs, agree). Past it
 // the values move into logarithmic bins (DDSketch: Masson, Rim and Lee, "A
 // fast and fully-mergeable quantile sketch with relative-error guarantees",
-// VLDB 2019): bin i holds the magnitudes in (γ^(i−1), γ^i], γ = (1 + α)/(1 − α),
-// and a quantile reads its bin as 2γ^i/(γ + 1), within α = 0.5 % of the order
-// statistic (relative), clamped to the observed extremes. The min (q = 0) and
-// the max (q = 1) stay exact. Magnitudes under kZeroBelow count as 0.
-// Non-finite values are not counted. Memory: kExactValues doubles, then one
-// counter per bin between the smallest and the largest magnitude seen (230 a
-// decade).
+// VLDB 2019): bin i holds the magnitudes in (γ^(i−1), γ^i], γ = 1 + α, so
+// any value in a quantile's bin is within α = 0.5 % of it (relative). A
+// quantile reads its bin as the mean of the values in it (DDSketch reads the
+// bin's midpoint and halves the bins): the value itself where the bin holds
+// one distinct value, as integer microseconds below 200 µs do. The min
+// (q = 0) and the max (q = 1) stay exact. Magnitudes under kZeroBelow count
+// as 0. Non-finite values are not counted. Memory: kExactValues doubles,
+// then a count and a sum per bin between the smallest and the largest
+// magnitude seen (460 bins a decade, 7.4 kB).
 #pragma once
 
 #include <algorithm>
@@ -54,7 +56,7 @@ class QuantileSketch {
 
   std::size_t count() const { return count_; }
   bool empty() const { return count_ == 0; }
-  // Counters held (0 while exact): the memory the sketch uses past the cap.
+  // Bins held (0 while exact): the memory the sketch uses past the cap.
   std::size_t bins() const { return positive_.counts.size() + negative_.counts.size(); }
 
   // The order statistic at index ⌊q·n⌋ (clamped to n − 1), as Percentile;
@@ -71,51 +73,56 @@ class QuantileSketch {
     std::size_t below = 0;  // values before the bin looked at
     for (std::size_t j = negative_.counts.size(); j-- > 0;) {
       below += static_cast<std::size_t>(negative_.counts[j]);
-      if (below > k) return Clamp(-Value(negative_.offset + static_cast<int>(j)));
+      if (below > k) return -negative_.Mean(j);
     }
     below += static_cast<std::size_t>(zeros_);
-    if (below > k) return Clamp(0.0);
+    if (below > k) return 0.0;
     for (std::size_t j = 0; j < positive_.counts.size(); ++j) {
       below += static_cast<std::size_t>(positive_.counts[j]);
-      if (below > k) return Clamp(Value(positive_.offset + static_cast<int>(j)));
+      if (below > k) return positive_.Mean(j);
     }
     return max_;
   }
 
  private:
-  // Counters for the bins offset, offset + 1, …: contiguous, grown at
-  // either end to the bins used.
+  // The bins offset, offset + 1, … of one sign (magnitudes): how many
+  // values each holds and their sum, contiguous, grown at either end to the
+  // bins used.
   struct Store {
     int offset = 0;
     std::vector<std::int64_t> counts;
-    void Add(int i) {
+    std::vector<double> sums;
+    void Add(int i, double magnitude) {
       if (counts.empty()) {
         offset = i;
         counts.assign(1, 0);
+        sums.assign(1, 0.0);
       } else if (i < offset) {
         counts.insert(counts.begin(), static_cast<std::size_t>(offset - i), 0);
+        sums.insert(sums.begin(), static_cast<std::size_t>(offset - i), 0.0);
         offset = i;
       } else if (i >= offset + static_cast<int>(counts.size())) {
         counts.resize(static_cast<std::size_t>(i - offset + 1), 0);
+        sums.resize(counts.size(), 0.0);
       }
       ++counts[static_cast<std::size_t>(i - offset)];
+      sums[static_cast<std::size_t>(i - offset)] += magnitude;
     }
+    double Mean(std::size_t j) const { return sums[j] / static_cast<double>(counts[j]); }
   };
 
-  static double Gamma() { return (1.0 + kRelativeAccuracy) / (1.0 - kRelativeAccuracy); }
+  static double Gamma() { return 1.0 + kRelativeAccuracy; }
   static int Index(double magnitude) {
     return static_cast<int>(std::ceil(std::log(magnitude) / std::log(Gamma())));
   }
-  static double Value(int i) { return 2.0 * std::pow(Gamma(), i) / (Gamma() + 1.0); }
-  double Clamp(double v) const { return std::clamp(v, min_, max_); }
 
   void Bin(double x) {
     if (std::abs(x) < kZeroBelow) {
       ++zeros_;
     } else if (x > 0) {
-      positive_.Add(Index(x));
+      positive_.Add(Index(x), x);
     } else {
-      negative_.Add(Index(-x));
+      negative_.Add(Index(-x), -x);
     }
   }
 
