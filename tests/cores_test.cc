@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <memory>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 #include <unistd.h>
@@ -14,12 +14,12 @@
 #include "common/config/scenario.h"
 #include "common/link/link_faults.h"
 #include "common/link/seeded_network.h"
-#include "common/wire/codec.h"
 #include "common/node/node_core.h"
 #include "common/testbed/plant_core.h"
 #include "common/testbed/radio_core.h"
 #include "common/testbed/testbed_parts.h"
 #include "common/testbed/vision_core.h"
+#include "common/wire/codec.h"
 
 namespace drhc {
 namespace {
