@@ -16,7 +16,8 @@
 // (q = 0) and the max (q = 1) stay exact. Magnitudes under kZeroBelow count
 // as 0. Non-finite values are not counted. Memory: kExactValues doubles,
 // then a count and a sum per bin between the smallest and the largest
-// magnitude seen (460 bins a decade, 7.4 kB).
+// magnitude seen (460 bins a decade, 7.4 kB). Written here: Debian packages
+// no C or C++ DDSketch or HdrHistogram (only Java's and Go's HdrHistogram).
 #pragma once
 
 #include <algorithm>
