@@ -2,7 +2,6 @@
 
 #include <sstream>
 
-
 namespace drhc {
 namespace {
 

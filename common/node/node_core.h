@@ -418,7 +418,7 @@ class NodeCore {
     ++steps_;
     const std::int64_t compute_us = out.sent_us - t_s;
     summary_.solve_ms.Add(solve_time_is_compute_ ? compute_us * 1e-3
-                                                       : r.solve.solve_time_s * 1e3);
+                                                 : r.solve.solve_time_s * 1e3);
     summary_.iterations_total += r.solve.iterations;
     summary_.iterations_max = std::max(summary_.iterations_max, r.solve.iterations);
     summary_.fallbacks += r.fallback ? 1 : 0;

@@ -13,12 +13,15 @@
 
 namespace drhc {
 
+// The index ⌊q·n⌋ of n > 0 sorted values, clamped to n − 1.
+inline std::size_t PercentileIndex(std::size_t n, double q) {
+  return std::min(n - 1, static_cast<std::size_t>(std::floor(q * static_cast<double>(n))));
+}
+
 // nullopt for no values.
 inline std::optional<double> Percentile(std::vector<double> values, double q) {
   if (values.empty()) return std::nullopt;
-  const std::size_t n = values.size();
-  const std::size_t k =
-      std::min(n - 1, static_cast<std::size_t>(std::floor(q * static_cast<double>(n))));
+  const std::size_t k = PercentileIndex(values.size(), q);
   std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k), values.end());
   return values[k];
 }

@@ -65,8 +65,7 @@ class QuantileSketch {
   std::optional<double> Quantile(double q) const {
     if (count_ == 0) return std::nullopt;
     if (!binned_) return Percentile(exact_, q);
-    const std::size_t k =
-        std::min(count_ - 1, static_cast<std::size_t>(std::floor(q * static_cast<double>(count_))));
+    const std::size_t k = PercentileIndex(count_, q);
     if (k == 0) return min_;
     if (k == count_ - 1) return max_;
     // Ascending: the negatives from the largest magnitude, the zeros, the
@@ -112,9 +111,10 @@ class QuantileSketch {
     double Mean(std::size_t j) const { return sums[j] / static_cast<double>(counts[j]); }
   };
 
-  static double Gamma() { return 1.0 + kRelativeAccuracy; }
+  // The bin of a magnitude: ⌈log_γ(magnitude)⌉, γ = 1 + α.
   static int Index(double magnitude) {
-    return static_cast<int>(std::ceil(std::log(magnitude) / std::log(Gamma())));
+    static const double log_gamma = std::log1p(kRelativeAccuracy);
+    return static_cast<int>(std::ceil(std::log(magnitude) / log_gamma));
   }
 
   void Bin(double x) {
